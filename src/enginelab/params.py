@@ -1,0 +1,189 @@
+"""Parameter sets: frozen dataclasses registered as JAX pytrees, validated at the edge.
+
+A subclass of :class:`Params` is a frozen dataclass whose fields are declared with
+:func:`param` (default, unit, bounds, doc). Instances are JAX pytrees, so a model can be
+``jit``-compiled once and evaluated for many parameter sets, or ``vmap``-ped over arrays.
+
+Construction validates every concrete field (numbers and numpy arrays; traced values inside
+``jit``/``vmap`` are skipped) and raises one :class:`~enginelab.errors.ParameterError` that
+lists **all** problems, each with key path, value and allowed range. Files (TOML or YAML) and
+``--set key=value`` overrides go through :meth:`Params.from_dict`, which also rejects unknown
+keys with a did-you-mean suggestion.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+from typing import Any, ClassVar, Self
+
+import jax
+import numpy as np
+import yaml
+
+from .errors import ParameterError, Problem, unknown_key
+from .units import parse_quantity, unit_of
+
+
+def param(default: float, *, doc: str, gt: float | None = None, ge: float | None = None,
+          lt: float | None = None, le: float | None = None) -> Any:
+    """Declare a Params field: its default, a one-line doc and its bounds (gt/ge/lt/le).
+
+    The unit is read from the field name's suffix (see :mod:`enginelab.units`).
+    """
+    return dataclasses.field(default=default,
+                             metadata={"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le})
+
+
+def _bounds_text(meta: dict) -> str:
+    parts = [f"{op} {meta[key]:g}" for key, op in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤"))
+             if meta[key] is not None]
+    return "must be a finite number" + (" " + " and ".join(parts) if parts else "")
+
+
+def _violates(values: np.ndarray, meta: dict) -> np.ndarray:
+    bad = ~np.isfinite(values)
+    with np.errstate(invalid="ignore"):
+        for key, failed in (("gt", values <= (meta["gt"] or 0)), ("ge", values < (meta["ge"] or 0)),
+                            ("lt", values >= (meta["lt"] or 0)), ("le", values > (meta["le"] or 0))):
+            if meta[key] is not None:
+                bad |= failed
+    return bad
+
+
+def _is_concrete(value: object) -> bool:
+    """True for the values a user passes (numbers, strings, arrays), False inside JAX transforms."""
+    if isinstance(value, jax.core.Tracer):
+        return False
+    return isinstance(value, (int, float, str, np.ndarray, np.number, jax.Array))
+
+
+class Params:
+    """Base of every parameter set. Subclasses become frozen dataclasses and JAX pytrees."""
+
+    #: Dotted prefix used in error messages (set by the owner of a nested set).
+    _path: ClassVar[str] = ""
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        dataclasses.dataclass(frozen=True)(cls)
+        names = [f.name for f in dataclasses.fields(cls)]
+        jax.tree_util.register_dataclass(cls, data_fields=names, meta_fields=[])
+
+    def __post_init__(self):
+        if not all(_is_concrete(getattr(self, f.name)) for f in dataclasses.fields(self)):
+            return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
+        problems = self._bound_problems()
+        if not problems:
+            problems = self.check()
+        if problems:
+            raise ParameterError(problems)
+
+    def _bound_problems(self) -> list[Problem]:
+        problems = []
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            try:
+                array = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                problems.append(Problem(self._path + f.name, value, _bounds_text(f.metadata)))
+                continue
+            bad = _violates(array, f.metadata)
+            if bad.any():
+                shown = array[bad].flat[0] if array.ndim else float(array)
+                where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
+                problems.append(Problem(self._path + f.name, shown, _bounds_text(f.metadata) + where))
+        return problems
+
+    def check(self) -> list[Problem]:
+        """Problems that involve several fields; override in subclasses. Runs on valid bounds."""
+        return []
+
+    # ---- construction from files and overrides -------------------------------------------
+    @classmethod
+    def field_names(cls) -> list[str]:
+        return [f.name for f in dataclasses.fields(cls)]
+
+    @classmethod
+    def describe(cls) -> list[tuple[str, str, float, str, str]]:
+        """(name, unit, default, allowed, doc) for every field, for tables and docs."""
+        return [(f.name, unit_of(f.name), f.default, _bounds_text(f.metadata), f.metadata["doc"])
+                for f in dataclasses.fields(cls)]
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], prefix: str = "") -> Self:
+        """Build from a mapping of field name to value (number, or string such as ``"1 bar"``).
+
+        Unknown keys, unparsable values and out-of-range values are all reported at once.
+        """
+        known = cls.field_names()
+        problems, values = [], {}
+        for key, raw in data.items():
+            if key not in known:
+                problems.append(unknown_key(prefix + key, raw, known))
+                continue
+            try:
+                values[key] = _to_float(raw, unit_of(key))
+            except ValueError as exc:
+                problems.append(Problem(prefix + key, raw, str(exc)))
+        if problems:
+            try:
+                cls(**values)
+            except ParameterError as exc:
+                problems += exc.problems
+            raise ParameterError(problems)
+        return cls(**values)
+
+    @classmethod
+    def from_file(cls, path: str | Path, overrides: list[str] = ()) -> Self:
+        """Load a TOML or YAML file whose keys are the field names, then apply ``key=value`` overrides."""
+        return cls.from_dict({**load_mapping(path), **parse_overrides(overrides)})
+
+    def replace(self, **changes: Any) -> Self:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, float]:
+        return {name: getattr(self, name) for name in self.field_names()}
+
+
+def _to_float(raw: Any, si_unit: str) -> float:
+    if isinstance(raw, bool):
+        raise ValueError("must be a number, not a boolean")
+    if isinstance(raw, (int, float)):
+        return float(raw)
+    if isinstance(raw, str):
+        return parse_quantity(raw, si_unit)
+    raise ValueError(f"must be a number, got {type(raw).__name__}")
+
+
+def load_mapping(path: str | Path) -> dict[str, Any]:
+    """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a flat dict."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(Problem("--config", str(path), "file not found"))
+    try:
+        if path.suffix == ".toml":
+            data = tomllib.loads(path.read_text())
+        elif path.suffix in (".yaml", ".yml"):
+            data = yaml.safe_load(path.read_text()) or {}
+        else:
+            raise ParameterError(Problem("--config", str(path), "must end in .toml, .yaml or .yml"))
+    except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
+        raise ParameterError(Problem("--config", str(path), f"cannot be parsed: {exc}")) from None
+    if not isinstance(data, dict):
+        raise ParameterError(Problem("--config", str(path), "must hold a mapping of keys to values"))
+    return data
+
+
+def parse_overrides(items: list[str]) -> dict[str, str]:
+    """Turn ``["compression_ratio=12", "intake_pressure_pa=0.9 bar"]`` into a dict of strings."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ParameterError(Problem("--set", item, "must look like key=value"))
+        out[key.strip()] = value.strip()
+    return out
+
