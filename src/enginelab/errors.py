@@ -32,11 +32,20 @@ class ParameterError(EngineLabError, ValueError):
         super().__init__(head + ":\n  " + "\n  ".join(lines))
 
 
+def _did_you_mean(word: str, known: list[str]) -> str:
+    close = difflib.get_close_matches(word, known, n=3, cutoff=0.5)
+    return f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+
+
 def unknown_key(path: str, value: object, known: list[str]) -> Problem:
     """A Problem for a key that does not exist, with a did-you-mean suggestion."""
-    close = difflib.get_close_matches(path.rsplit(".", 1)[-1], known, n=3, cutoff=0.5)
-    hint = f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+    hint = _did_you_mean(path.rsplit(".", 1)[-1], known)
     return Problem(path, value, f"unknown key; {hint}known keys: {', '.join(known)}")
+
+
+def unknown_choice(path: str, value: str, choices: list[str]) -> Problem:
+    """A Problem for a value outside a list of names (a cycle, a fuel), with a did-you-mean."""
+    return Problem(path, value, f"unknown {path}; {_did_you_mean(str(value), choices)}one of: {', '.join(choices)}")
 
 
 class DataError(EngineLabError, ValueError):

@@ -91,7 +91,7 @@ class Params:
                 continue
             bad = _violates(array, f.metadata)
             if bad.any():
-                shown = array[bad].flat[0] if array.ndim else float(array)
+                shown = float(array[bad].flat[0])
                 where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
                 problems.append(Problem(self._path + f.name, shown, _bounds_text(f.metadata) + where))
         return problems

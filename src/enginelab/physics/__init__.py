@@ -1,0 +1,1 @@
+"""Level 1: pure functions on jax.numpy, SI units, no state. One topic per module."""

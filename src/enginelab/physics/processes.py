@@ -127,3 +127,24 @@ def polytropic(gas: IdealGas, start: GasState, exponent, volume_m3) -> Process:
     work = jnp.where(near_one, start.pressure_pa * start.volume_m3 * jnp.log(volume_m3 / start.volume_m3),
                      (start.pressure_pa * start.volume_m3 - p2 * volume_m3) / (safe - 1.0))
     return _process(gas, start, GasState(p2, volume_m3, t2), work)
+
+
+_PATH_BY_VOLUME = {"isothermal": isothermal, "isentropic": isentropic}
+_PATH_BY_TEMPERATURE = {"isochoric": isochoric, "isobaric": isobaric}
+
+
+def path(gas: IdealGas, kind: str, start: GasState, end: GasState, points: int = 60) -> GasState:
+    """Intermediate states of a process of ``kind`` from ``start`` to ``end``, for p-V and T-s plots.
+
+    Isothermal and isentropic paths are stepped in volume (geometrically), isochoric and isobaric
+    ones in temperature; each point is the end state of the same process to that target.
+    """
+    if kind in _PATH_BY_VOLUME:
+        targets = jnp.geomspace(start.volume_m3, end.volume_m3, points)
+        change = _PATH_BY_VOLUME[kind]
+    elif kind in _PATH_BY_TEMPERATURE:
+        targets = jnp.linspace(start.temperature_k, end.temperature_k, points)
+        change = _PATH_BY_TEMPERATURE[kind]
+    else:
+        raise ValueError(f"unknown process kind {kind!r}")
+    return jax.vmap(lambda target: change(gas, start, target).end)(targets)

@@ -1,0 +1,255 @@
+"""The ``enginelab`` command line.
+
+Exit codes: 0 success, 2 bad input (the message names the field, value and allowed range),
+1 a computation that failed.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from . import __version__
+from .errors import DataError, EngineLabError, ParameterError, SimulationError, unknown_key
+from .io import atomic_write
+from .params import load_mapping, parse_overrides
+
+app = typer.Typer(help="enginelab: engines, powertrains and vehicles from physics.", no_args_is_help=True,
+                  add_completion=False, pretty_exceptions_enable=False)
+cycle_app = typer.Typer(help="Ideal thermodynamic cycles (Kiencke & Nielsen ch. 2).", no_args_is_help=True)
+app.add_typer(cycle_app, name="cycle")
+
+console = Console()
+error_console = Console(stderr=True, soft_wrap=True)
+
+
+class OutputFormat(str, Enum):
+    table = "table"
+    json = "json"
+    csv = "csv"
+
+
+class Properties(str, Enum):
+    constant = "constant"
+    temperature_dependent = "temperature-dependent"
+
+
+@app.callback()
+def main(version: Annotated[bool, typer.Option("--version", help="Print the version and exit.")] = False):
+    if version:
+        console.print(f"enginelab {__version__}")
+        raise typer.Exit()
+
+
+def run_guarded(action):
+    """Run ``action``; map enginelab errors to exit codes 2 (bad input) and 1 (failed computation)."""
+    try:
+        return action()
+    except (ParameterError, DataError) as exc:
+        error_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False)
+        raise typer.Exit(2) from None
+    except (SimulationError, EngineLabError) as exc:
+        error_console.print(f"[bold red]computation failed:[/] {escape(str(exc))}", highlight=False)
+        raise typer.Exit(1) from None
+
+
+# ---- tables ------------------------------------------------------------------------------------
+def _state_rows(result) -> tuple[list[str], list[list]]:
+    c = result.cycle
+    header = ["state", "p [bar]", "V [cm³]", "T [K]", "s − s₁ [J/(kg·K)]"]
+    rows = [[name, p / 1e5, v * 1e6, t, s] for name, p, v, t, s in
+            zip(c.state_names, c.pressure_pa, c.volume_m3, c.temperature_k, c.entropy_j_kgk)]
+    return header, rows
+
+
+def _process_rows(result) -> tuple[list[str], list[list]]:
+    c = result.cycle
+    header = ["process", "kind", "W [J]", "Q [J]", "ΔU [J]", "ΔH [J]", "ΔS [J/K]"]
+    rows = [[name, kind + (" (regenerator)" if regen else ""), w, q, du, dh, ds] for name, kind, regen, w, q, du, dh, ds
+            in zip(c.process_names, c.process_kinds, c.regenerated, c.work_j, c.heat_j,
+                   c.internal_energy_change_j, c.enthalpy_change_j, c.entropy_change_j_k)]
+    return header, rows
+
+
+def _summary_rows(result) -> tuple[list[str], list[list]]:
+    s = result.summary()
+    rows = [["η_th from the processes", s["thermal_eff"]],
+            [f"η_th closed form (eq. {result.kind.equation}, κ = {result.params.heat_capacity_ratio:g})",
+             s["closed_form_eff"]],
+            ["net work W [J]", s["net_work_j"]], ["heat input Q_in [J]", s["heat_input_j"]],
+            ["mean effective pressure [bar]", s["mean_effective_pressure_pa"] / 1e5],
+            ["gas mass [g]", s["mass_kg"] * 1e3]]
+    return ["quantity", "value"], rows
+
+
+def _fmt(value, scale: float = 0.0) -> str:
+    """Six significant digits; round-off below 1e-10 of the column's largest value prints as 0."""
+    if isinstance(value, (float, np.floating)):
+        return "0" if abs(value) <= 1e-10 * scale else f"{value:.6g}"
+    return str(value)
+
+
+def _rich_table(title: str, header: list[str], rows: list[list]) -> Table:
+    table = Table(title=escape(title), title_justify="left")
+    for i, column in enumerate(header):
+        table.add_column(escape(column), justify="left" if i == 0 else "right")
+    scales = [max((abs(r[i]) for r in rows if isinstance(r[i], (float, np.floating))), default=0.0)
+              for i in range(len(header))]
+    for row in rows:
+        table.add_row(*(escape(_fmt(v, scale)) for v, scale in zip(row, scales)))
+    return table
+
+
+def _csv_text(header: list[str], rows: list[list]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([[_fmt(v) for v in row] for row in rows])
+    return buffer.getvalue()
+
+
+def _json_record(result) -> dict:
+    c = result.cycle
+    return {"cycle": result.kind.name, "properties": result.properties,
+            "params": {k: float(v) for k, v in result.params.to_dict().items()},
+            "states": {name: {"pressure_pa": float(p), "volume_m3": float(v), "temperature_k": float(t),
+                              "entropy_j_kgk": float(s)}
+                       for name, p, v, t, s in zip(c.state_names, c.pressure_pa, c.volume_m3,
+                                                   c.temperature_k, c.entropy_j_kgk)},
+            "processes": {name: {"kind": kind, "regenerated": bool(regen), "work_j": float(w), "heat_j": float(q),
+                                 "internal_energy_change_j": float(du), "enthalpy_change_j": float(dh),
+                                 "entropy_change_j_k": float(ds)}
+                          for name, kind, regen, w, q, du, dh, ds in
+                          zip(c.process_names, c.process_kinds, c.regenerated, c.work_j, c.heat_j,
+                              c.internal_energy_change_j, c.enthalpy_change_j, c.entropy_change_j_k)},
+            "summary": result.summary()}
+
+
+def _report(results, fmt: OutputFormat, out: Optional[Path], stem: str):
+    from .plotting import cycle_diagrams
+
+    if fmt is OutputFormat.json:
+        records = [_json_record(r) for r in results]
+        sys.stdout.write(json.dumps(records[0] if len(records) == 1 else records, indent=2) + "\n")
+    for result in results:
+        tables = {"states": _state_rows(result), "processes": _process_rows(result),
+                  "summary": _summary_rows(result)}
+        if fmt is OutputFormat.table:
+            title = f"{result.kind.title} cycle — {result.properties} properties"
+            for name, (header, rows) in tables.items():
+                console.print(_rich_table(f"{title}: {name}", header, rows))
+        elif fmt is OutputFormat.csv:
+            sys.stdout.write("\n".join(_csv_text(*t) for t in tables.values()))
+        if out is not None:
+            for name, table in tables.items():
+                atomic_write(out / f"{result.kind.name}-{name}.csv", _csv_text(*table))
+            atomic_write(out / f"{result.kind.name}.json", json.dumps(_json_record(result), indent=2))
+    if out is not None:
+        written = cycle_diagrams(results, out, stem)
+        if fmt is OutputFormat.table:
+            console.print(f"wrote {len(written)} plots and the data to {out}/")
+
+
+# ---- the cycle verb ------------------------------------------------------------------------------
+def _cycle_values(config: Optional[Path], sets: list[str], shortcuts: dict[str, Optional[float]]) -> dict:
+    """Parameters from the file, then the shortcut options, then the --set overrides."""
+    values = dict(load_mapping(config)) if config else {}
+    values.update({k: v for k, v in shortcuts.items() if v is not None})
+    values.update(parse_overrides(sets))
+    return values
+
+
+ConfigOption = Annotated[Optional[Path], typer.Option("--config", help="TOML or YAML file of parameters.")]
+SetOption = Annotated[list[str], typer.Option("--set", help="Override a parameter: key=value, e.g. "
+                                                             "initial_pressure_pa='0.9 bar'. Repeatable.")]
+PropertiesOption = Annotated[Properties, typer.Option(help="Gas model: the air standard with constant κ, or "
+                                                           "air with cp(T) from NASA polynomials.")]
+OutOption = Annotated[Optional[Path], typer.Option("--out", help="Folder for plots and data files.")]
+FormatOption = Annotated[OutputFormat, typer.Option("--format", help="Output on the terminal.")]
+RatioOption = lambda text: Annotated[Optional[float], typer.Option(help=text)]  # noqa: E731
+
+
+def _make_cycle_command(name: str):
+    from .cycles import KINDS
+
+    spec = KINDS[name]
+
+    def command(compression_ratio: RatioOption("ε (Otto, Diesel, Seiliger, Stirling, steam).") = None,
+                cutoff_ratio: RatioOption("ρ, the injection / cut-off ratio (Diesel, Seiliger, steam).") = None,
+                pressure_ratio: RatioOption("χ or π, the pressure ratio (Otto, Seiliger, Brayton, steam).") = None,
+                t_hot_k: RatioOption("Hot temperature in K (Carnot, Brayton, Stirling).") = None,
+                isothermal_ratio: RatioOption("V2/V1 of the isothermal expansion (Carnot).") = None,
+                config: ConfigOption = None, set_: SetOption = [],
+                properties: PropertiesOption = Properties.constant,
+                out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
+        from .cycles import evaluate
+
+        shortcuts = dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
+                         pressure_ratio=pressure_ratio, t_hot_k=t_hot_k, isothermal_ratio=isothermal_ratio)
+
+        def act():
+            params = spec.params.from_dict(_cycle_values(config, set_, shortcuts))
+            _report([evaluate(name, params, properties.value)], format, out, name)
+        run_guarded(act)
+
+    command.__doc__ = f"{spec.title} cycle: states, process energies, efficiency (eq. {spec.equation}), plots."
+    return command
+
+
+def _register_cycle_commands():
+    from .cycles import KINDS
+
+    for name in KINDS:
+        cycle_app.command(name)(_make_cycle_command(name))
+
+
+_register_cycle_commands()
+
+
+@cycle_app.command("compare")
+def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cycles to overlay.")] = None,
+                  compression_ratio: RatioOption("ε for every cycle that has one.") = None,
+                  cutoff_ratio: RatioOption("ρ for every cycle that has one.") = None,
+                  pressure_ratio: RatioOption("χ or π for every cycle that has one.") = None,
+                  t_hot_k: RatioOption("Hot temperature in K for every cycle that has one.") = None,
+                  set_: SetOption = [], properties: PropertiesOption = Properties.constant,
+                  out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
+    """Overlay several cycles (default: Otto, Diesel, Seiliger) and plot η over ε (Figure 2.13).
+
+    Each option and --set applies to every cycle that has that parameter."""
+    from .cycles import efficiency_curves, evaluate, kind
+    from .plotting import efficiency_vs_compression
+
+    def act():
+        specs = [kind(name) for name in kinds or ["otto", "diesel", "seiliger"]]
+        known = sorted({f for spec in specs for f in spec.params.field_names()})
+        values = {k: v for k, v in dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
+                                        pressure_ratio=pressure_ratio, t_hot_k=t_hot_k).items() if v is not None}
+        values.update(parse_overrides(set_))
+        unknown = [unknown_key(k, v, known) for k, v in values.items() if k not in known]
+        if unknown:
+            raise ParameterError(unknown)
+        results = [evaluate(spec.name, spec.params.from_dict(
+            {k: v for k, v in values.items() if k in spec.params.field_names()}), properties.value)
+            for spec in specs]
+        _report(results, format, out, "compare")
+        if out is not None:
+            eps = np.linspace(2.0, 24.0, 200)
+            efficiency_vs_compression(efficiency_curves(eps, results[0].params.heat_capacity_ratio), eps,
+                                      out / "efficiency-vs-compression.png")
+        if format is OutputFormat.table:
+            console.print(_rich_table("comparison", ["cycle", "η_th (processes)", "η_th (closed form)", "mep [bar]"],
+                                      [[r.kind.title, r.thermal_eff, r.closed_form_eff,
+                                        r.summary()["mean_effective_pressure_pa"] / 1e5] for r in results]))
+    run_guarded(act)

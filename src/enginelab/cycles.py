@@ -1,0 +1,277 @@
+"""Ideal cycles as a user runs them: parameter sets, evaluation, checks and tables.
+
+``evaluate("otto", OttoParams(compression_ratio=11))`` builds the cycle from
+:mod:`enginelab.physics.ideal_cycles` with constant properties (the book's air standard,
+κ = 1.4) or with ``properties="temperature-dependent"`` (air with NASA cp(T)), and returns a
+:class:`CycleResult` with the state points, the process energies, the efficiency from the sum
+of the processes and from the closed form, and the mean effective pressure.
+
+``cycle_function(kind, properties)`` gives the pure, jit-compiled ``params -> (Cycle, η_closed)``
+for batch work with ``jax.vmap``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from functools import cache
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .errors import ParameterError, Problem, SimulationError, unknown_choice
+from .params import Params, param
+from .physics import gas as g
+from .physics import ideal_cycles as ic
+from .physics.processes import GasState, path
+
+PROPERTIES = ("constant", "temperature-dependent")
+
+
+class CycleParams(Params):
+    """State at the start of compression and the air-standard gas."""
+
+    initial_pressure_pa: float = param(1.0e5, doc="pressure at the start of compression", gt=0.0)
+    initial_temperature_k: float = param(300.0, doc="temperature at the start of compression (the cold side)", gt=0.0)
+    initial_volume_m3: float = param(5.0e-4, doc="volume at the start of compression", gt=0.0)
+    heat_capacity_ratio: float = param(1.4, doc="κ = cp/cv of the constant-property gas and of the closed forms",
+                                       gt=1.0, le=1.7)
+    gas_constant_j_kgk: float = param(287.05, doc="specific gas constant R of the constant-property gas", gt=0.0)
+
+
+class CarnotParams(CycleParams):
+    t_hot_k: float = param(1500.0, doc="temperature of the hot isotherm ϑ1 = ϑ2", gt=0.0)
+    isothermal_ratio: float = param(2.0, doc="volume ratio V2/V1 of the isothermal expansion", gt=1.0)
+
+    def check(self):
+        return _hotter(self.t_hot_k, self.initial_temperature_k)
+
+
+class OttoParams(CycleParams):
+    compression_ratio: float = param(10.0, doc="ε = V1/V2 (eq. 2.69)", gt=1.0)
+    pressure_ratio: float = param(3.0, doc="χ = p3/p2 of the isochoric heat input", gt=1.0)
+
+
+class DieselParams(CycleParams):
+    compression_ratio: float = param(18.0, doc="ε = V1/V2", gt=1.0)
+    cutoff_ratio: float = param(2.0, doc="injection ratio ρ = V3/V2 (eq. 2.72)", gt=1.0)
+
+
+class SeiligerParams(CycleParams):
+    compression_ratio: float = param(16.0, doc="ε = V1/V2", gt=1.0)
+    pressure_ratio: float = param(1.5, doc="χ = p3/p2 of the isochoric part (eq. 2.74)", ge=1.0)
+    cutoff_ratio: float = param(1.5, doc="ρ = V3'/V3 of the isobaric part", ge=1.0)
+
+    def check(self):
+        if self.pressure_ratio == 1.0 and self.cutoff_ratio == 1.0:
+            return [Problem("pressure_ratio", 1.0, "pressure_ratio and cutoff_ratio cannot both be 1 "
+                            "(no heat input)")]
+        return []
+
+
+class BraytonParams(CycleParams):
+    pressure_ratio: float = param(10.0, doc="π = p2/p1 of the compressor", gt=1.0)
+    t_hot_k: float = param(1400.0, doc="turbine inlet temperature ϑ3", gt=0.0)
+
+    def compressor_outlet_temperature_k(self) -> float:
+        """ϑ2 = ϑ1 π^((κ-1)/κ) for the constant-κ gas."""
+        k = self.heat_capacity_ratio
+        return self.initial_temperature_k * self.pressure_ratio ** ((k - 1.0) / k)
+
+    def check(self):
+        return _hotter(self.t_hot_k, self.compressor_outlet_temperature_k(), "the compressor outlet ϑ2")
+
+
+class BraytonRecuperatedParams(BraytonParams):
+    pressure_ratio: float = param(4.0, doc="π = p2/p1 of the compressor", gt=1.0)
+
+    def check(self):
+        # complete recuperation needs ϑ4 ≥ ϑ2, i.e. ϑ3 ≥ ϑ2²/ϑ1
+        t2 = self.compressor_outlet_temperature_k()
+        needed = t2 * t2 / self.initial_temperature_k
+        if self.t_hot_k < needed:
+            return [Problem("t_hot_k", self.t_hot_k, f"must be ≥ {needed:.1f} K so that the turbine outlet "
+                            f"is hotter than the compressor outlet ({t2:.1f} K) and the recuperator can work; "
+                            f"or lower pressure_ratio")]
+        return []
+
+
+class StirlingParams(CycleParams):
+    compression_ratio: float = param(3.0, doc="ε = V1/V2 of the isothermal compression", gt=1.0)
+    t_hot_k: float = param(900.0, doc="heater temperature ϑ3 = ϑ4", gt=0.0)
+
+    def check(self):
+        return _hotter(self.t_hot_k, self.initial_temperature_k)
+
+
+class SteamParams(CycleParams):
+    compression_ratio: float = param(3.0, doc="ε = V3/V1, largest over smallest volume", gt=1.0)
+    cutoff_ratio: float = param(2.0, doc="ρ = V2/V1 = V3/V4, admission and compression ratio", gt=1.0)
+    pressure_ratio: float = param(10.0, doc="χ = p1'/p1 of the steam admission", gt=1.0)
+
+    def check(self):
+        if self.cutoff_ratio >= self.compression_ratio:
+            return [Problem("cutoff_ratio", self.cutoff_ratio,
+                            f"must be < compression_ratio = {self.compression_ratio:g}")]
+        return []
+
+
+def _hotter(t_hot_k: float, t_cold_k: float, what: str = "initial_temperature_k") -> list[Problem]:
+    if t_hot_k <= t_cold_k:
+        return [Problem("t_hot_k", t_hot_k, f"must be > {t_cold_k:.1f} K ({what})")]
+    return []
+
+
+@dataclasses.dataclass(frozen=True)
+class CycleKind:
+    """One cycle: its parameters, its process chain and its closed-form efficiency."""
+
+    name: str
+    title: str
+    params: type[CycleParams]
+    build: Callable[[g.IdealGas, GasState, CycleParams], ic.Cycle]
+    closed_form: Callable[[CycleParams], jax.Array]
+    equation: str
+
+
+KINDS: dict[str, CycleKind] = {k.name: k for k in (
+    CycleKind("carnot", "Carnot", CarnotParams,
+              lambda gas, s, p: ic.carnot_cycle(gas, s, p.t_hot_k, p.isothermal_ratio),
+              lambda p: ic.carnot_efficiency(p.t_hot_k, p.initial_temperature_k), "2.63"),
+    CycleKind("otto", "Otto (SI)", OttoParams,
+              lambda gas, s, p: ic.otto_cycle(gas, s, p.compression_ratio, p.pressure_ratio),
+              lambda p: ic.otto_efficiency(p.compression_ratio, p.heat_capacity_ratio), "2.71"),
+    CycleKind("diesel", "Diesel", DieselParams,
+              lambda gas, s, p: ic.diesel_cycle(gas, s, p.compression_ratio, p.cutoff_ratio),
+              lambda p: ic.diesel_efficiency(p.compression_ratio, p.cutoff_ratio, p.heat_capacity_ratio), "2.73"),
+    CycleKind("seiliger", "Seiliger (dual)", SeiligerParams,
+              lambda gas, s, p: ic.seiliger_cycle(gas, s, p.compression_ratio, p.pressure_ratio, p.cutoff_ratio),
+              lambda p: ic.seiliger_efficiency(p.compression_ratio, p.pressure_ratio, p.cutoff_ratio,
+                                               p.heat_capacity_ratio), "2.75"),
+    CycleKind("brayton", "Brayton / Joule", BraytonParams,
+              lambda gas, s, p: ic.brayton_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
+              lambda p: ic.brayton_efficiency(p.pressure_ratio, p.heat_capacity_ratio), "2.79"),
+    CycleKind("brayton-recuperated", "Brayton with complete recuperation", BraytonRecuperatedParams,
+              lambda gas, s, p: ic.brayton_recuperated_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
+              lambda p: ic.brayton_recuperated_efficiency(p.pressure_ratio, p.t_hot_k, p.initial_temperature_k,
+                                                          p.heat_capacity_ratio), "2.82"),
+    CycleKind("stirling", "Stirling with regenerator", StirlingParams,
+              lambda gas, s, p: ic.stirling_cycle(gas, s, p.compression_ratio, p.t_hot_k),
+              lambda p: ic.stirling_efficiency(p.t_hot_k, p.initial_temperature_k), "2.83"),
+    CycleKind("steam", "Steam engine (ideal gas)", SteamParams,
+              lambda gas, s, p: ic.steam_cycle(gas, s, p.compression_ratio, p.cutoff_ratio, p.pressure_ratio),
+              lambda p: ic.steam_efficiency(p.compression_ratio, p.cutoff_ratio, p.pressure_ratio,
+                                            p.heat_capacity_ratio), "2.86 (derived)"),
+)}
+
+
+def kind(name: str) -> CycleKind:
+    """The cycle called ``name``; an unknown name raises ParameterError with a did-you-mean."""
+    if name not in KINDS:
+        raise ParameterError(unknown_choice("cycle", name, list(KINDS)))
+    return KINDS[name]
+
+
+def _gas(properties: str, params: CycleParams) -> g.IdealGas:
+    if properties == "constant":
+        return g.constant_property_gas(params.heat_capacity_ratio, params.gas_constant_j_kgk)
+    if properties == "temperature-dependent":
+        return g.air()
+    raise ParameterError(unknown_choice("properties", properties, list(PROPERTIES)))
+
+
+@cache
+def cycle_function(name: str, properties: str = "constant") -> Callable:
+    """Compiled pure function ``params -> (Cycle, closed-form η)`` for one cycle and gas model."""
+    spec = kind(name)
+    _gas(properties, spec.params())  # validates ``properties``
+
+    def run(params: CycleParams):
+        gas = _gas(properties, params)
+        initial = GasState(params.initial_pressure_pa, params.initial_volume_m3, params.initial_temperature_k)
+        return spec.build(gas, initial, params), spec.closed_form(params)
+    return jax.jit(run)
+
+
+@dataclasses.dataclass(frozen=True)
+class CycleResult:
+    """One evaluated cycle with its inputs; the arrays are numpy."""
+
+    kind: CycleKind
+    params: CycleParams
+    properties: str
+    cycle: ic.Cycle
+    closed_form_eff: float
+
+    @property
+    def thermal_eff(self) -> float:
+        return float(self.cycle.thermal_eff)
+
+    @property
+    def gas(self) -> g.IdealGas:
+        return _gas(self.properties, self.params)
+
+    def paths(self, points: int = 60) -> list[dict[str, np.ndarray]]:
+        """p, V, T and s (relative to the initial state) along every process, for plots."""
+        gas, c, p = self.gas, self.cycle, self.params
+        s_ref = g.entropy_j_kgk(gas, p.initial_temperature_k, p.initial_pressure_pa)
+        states = [GasState(*(getattr(c, a)[i] for a in ("pressure_pa", "volume_m3", "temperature_k")))
+                  for i in range(len(c.state_names))]
+        index = {name: i for i, name in enumerate(c.state_names)}
+        out = []
+        for name, process_kind in zip(c.process_names, c.process_kinds):
+            a, b = name.split("→")
+            line = path(gas, process_kind, states[index[a]], states[index[b]], points)
+            out.append({"pressure_pa": np.asarray(line.pressure_pa), "volume_m3": np.asarray(line.volume_m3),
+                        "temperature_k": np.asarray(line.temperature_k),
+                        "entropy_j_kgk": np.asarray(g.entropy_j_kgk(gas, line.temperature_k, line.pressure_pa) - s_ref)})
+        return out
+
+    def summary(self) -> dict[str, float]:
+        """Scalar results in SI units."""
+        c = self.cycle
+        return {"thermal_eff": self.thermal_eff, "closed_form_eff": self.closed_form_eff,
+                "net_work_j": float(c.net_work_j), "heat_input_j": float(c.heat_input_j),
+                "mean_effective_pressure_pa": float(c.mean_effective_pressure_pa),
+                "mass_kg": float(c.mass_kg), "closure_ratio": float(c.closure_ratio)}
+
+
+def evaluate(name: str, params: CycleParams | None = None, properties: str = "constant") -> CycleResult:
+    """Evaluate one ideal cycle and check the result.
+
+    Raises ParameterError for bad inputs or a cycle that leaves the range of the gas
+    properties, SimulationError if a quantity comes out non-finite.
+    """
+    spec = kind(name)
+    params = spec.params() if params is None else params
+    if not isinstance(params, spec.params):
+        raise ParameterError(Problem("params", type(params).__name__, f"must be {spec.params.__name__}"))
+    cycle, closed = jax.tree.map(np.asarray, cycle_function(name, properties)(params))
+    gas = _gas(properties, params)
+    for state, t in zip(cycle.state_names, cycle.temperature_k):
+        if not gas.t_min_k <= t <= gas.t_max_k:
+            raise ParameterError(Problem(f"state {state} temperature_k", float(t),
+                                         f"outside {gas.t_min_k:g}-{gas.t_max_k:g} K, the range of the "
+                                         f"{gas.name} properties; change the cycle parameters or use constant properties"))
+    for field in ("pressure_pa", "volume_m3", "temperature_k", "work_j", "heat_j"):
+        values = getattr(cycle, field)
+        if not np.all(np.isfinite(values)):
+            names = cycle.state_names if values.shape == cycle.pressure_pa.shape else cycle.process_names
+            bad = names[int(np.argmin(np.isfinite(values)))]
+            raise SimulationError(field, f"{'state' if names is cycle.state_names else 'process'} {bad}",
+                                  "is not finite")
+    return CycleResult(spec, params, properties, cycle, float(closed))
+
+
+def efficiency_curves(compression_ratio: np.ndarray, heat_capacity_ratio: float = 1.4,
+                      cutoff_ratios=(1.5, 2.0, 3.0), pressure_ratios=(1.5, 2.0)) -> dict[str, np.ndarray]:
+    """η(ε) of Otto (eq. 2.71), Diesel at each ρ (2.73) and Seiliger at each χ, ρ (2.75): Figure 2.13."""
+    eps = jnp.asarray(compression_ratio, float)
+    curves = {"Otto": ic.otto_efficiency(eps, heat_capacity_ratio)}
+    for rho in cutoff_ratios:
+        curves[f"Diesel ρ={rho:g}"] = ic.diesel_efficiency(eps, rho, heat_capacity_ratio)
+    for chi in pressure_ratios:
+        for rho in cutoff_ratios:
+            curves[f"Seiliger χ={chi:g} ρ={rho:g}"] = ic.seiliger_efficiency(eps, chi, rho, heat_capacity_ratio)
+    return {k: np.asarray(v) for k, v in curves.items()}

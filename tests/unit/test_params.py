@@ -1,0 +1,95 @@
+import jax
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from enginelab.errors import ParameterError
+from enginelab.params import Params, load_mapping, param, parse_overrides
+
+
+class EngineParams(Params):
+    compression_ratio: float = param(10.0, doc="ε", gt=1.0)
+    intake_pressure_pa: float = param(1.0e5, doc="p", gt=0.0)
+    efficiency_eff: float = param(0.3, doc="η", ge=0.0, le=1.0)
+
+
+def test_reports_every_problem_at_once_with_range():
+    with pytest.raises(ParameterError) as info:
+        EngineParams(compression_ratio=0.9, intake_pressure_pa=-1.0, efficiency_eff=float("nan"))
+    text = str(info.value)
+    assert len(info.value.problems) == 3
+    assert "compression_ratio = 0.9: must be a finite number > 1" in text
+    assert "intake_pressure_pa = -1.0" in text and "efficiency_eff = nan" in text
+
+
+def test_unknown_key_suggests_the_closest_name():
+    with pytest.raises(ParameterError, match="did you mean 'compression_ratio'"):
+        EngineParams.from_dict({"compresion_ratio": 11})
+
+
+def test_unknown_key_and_bad_value_reported_together():
+    with pytest.raises(ParameterError) as info:
+        EngineParams.from_dict({"compresion_ratio": 11, "intake_pressure_pa": "-2 bar"})
+    assert [p.path for p in info.value.problems] == ["compresion_ratio", "intake_pressure_pa"]
+
+
+def test_values_with_units_from_files(tmp_path):
+    toml = tmp_path / "engine.toml"
+    toml.write_text('compression_ratio = 12\nintake_pressure_pa = "0.9 bar"\n')
+    yml = tmp_path / "engine.yaml"
+    yml.write_text("compression_ratio: 12\nintake_pressure_pa: 90 kPa\n")
+    for path in (toml, yml):
+        p = EngineParams.from_file(path, ["efficiency_eff=0.4"])
+        assert (p.compression_ratio, p.intake_pressure_pa, p.efficiency_eff) == (12.0, pytest.approx(9e4), 0.4)
+
+
+def test_bad_files_are_named(tmp_path):
+    with pytest.raises(ParameterError, match="file not found"):
+        load_mapping(tmp_path / "missing.toml")
+    broken = tmp_path / "broken.toml"
+    broken.write_text("compression_ratio = = 3")
+    with pytest.raises(ParameterError, match="cannot be parsed"):
+        load_mapping(broken)
+    with pytest.raises(ParameterError, match="key=value"):
+        parse_overrides(["compression_ratio"])
+
+
+def test_params_are_pytrees_for_jit_vmap_and_grad():
+    batch = EngineParams(np.linspace(2.0, 20.0, 7), np.full(7, 1e5), np.full(7, 0.3))
+    eta = jax.vmap(lambda p: 1.0 - p.compression_ratio ** -0.4)(batch)
+    assert eta.shape == (7,) and np.all(np.diff(eta) > 0)
+    gradient = jax.grad(lambda p: p.compression_ratio * p.intake_pressure_pa)(EngineParams())
+    assert gradient.compression_ratio == pytest.approx(1e5)
+
+
+def test_batched_arrays_are_validated_elementwise():
+    with pytest.raises(ParameterError, match=r"compression_ratio = 0.5: .* \(and 1 more\)"):
+        EngineParams(compression_ratio=np.array([3.0, 0.5, 0.7]))
+
+
+def test_params_are_frozen():
+    with pytest.raises(AttributeError):
+        EngineParams().compression_ratio = 3.0
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(st.text(min_size=1, max_size=12), st.one_of(st.floats(), st.text(max_size=8), st.booleans()),
+                       max_size=4))
+def test_parser_either_builds_valid_params_or_names_every_bad_key(data):
+    try:
+        p = EngineParams.from_dict(data)
+    except ParameterError as exc:
+        paths = {problem.path for problem in exc.problems}
+        assert paths, "a ParameterError must name at least one field"
+        assert paths <= set(data) | set(EngineParams.field_names())
+        assert {k for k in data if k not in EngineParams.field_names()} <= paths
+    else:
+        assert p.compression_ratio > 1.0 and p.intake_pressure_pa > 0.0 and 0.0 <= p.efficiency_eff <= 1.0
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.floats(min_value=1e-3, max_value=1e3, allow_nan=False))
+def test_parser_reads_engineering_units(bar):
+    p = EngineParams.from_dict({"intake_pressure_pa": f"{bar!r} bar"})
+    assert p.intake_pressure_pa == pytest.approx(bar * 1e5, rel=1e-12)

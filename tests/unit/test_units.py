@@ -1,0 +1,36 @@
+import math
+
+import pytest
+
+from enginelab import units
+
+
+def test_suffix_vocabulary_names_units():
+    assert units.unit_of("volume_m3") == "m³"
+    assert units.unit_of("speed_rad_s") == "rad/s"
+    assert units.unit_of("gas_constant_j_kgk") == "J/(kg·K)"
+    assert units.unit_of("compression_ratio") == "1"
+    with pytest.raises(ValueError, match="no unit suffix"):
+        units.unit_of("volume")
+
+
+def test_edge_conversions_round_trip():
+    assert units.rpm_to_rad_s(60.0) == pytest.approx(2.0 * math.pi)
+    assert units.rad_s_to_rpm(units.rpm_to_rad_s(2100.0)) == pytest.approx(2100.0)
+    assert units.bar_to_pa(1.013) == pytest.approx(101300.0)
+    assert units.celsius_to_k(80.0) == pytest.approx(353.15)
+    assert units.rad_to_deg(units.deg_to_rad(30.0)) == pytest.approx(30.0)
+
+
+@pytest.mark.parametrize("text, unit, expected", [
+    ("1.2 bar", "Pa", 1.2e5), ("25 degC", "K", 298.15), ("2000 rpm", "rad/s", 2000 * math.pi / 30),
+    ("0.5 L", "m³", 5e-4), ("300", "K", 300.0), ("45 kPa", "Pa", 45e3)])
+def test_parse_quantity(text, unit, expected):
+    assert units.parse_quantity(text, unit) == pytest.approx(expected)
+
+
+def test_parse_quantity_rejects_wrong_dimension_and_garbage():
+    with pytest.raises(ValueError, match="not a unit of Pa; accepted: bar"):
+        units.parse_quantity("3 rpm", "Pa")
+    with pytest.raises(ValueError, match="not a number"):
+        units.parse_quantity("ten bar", "Pa")
