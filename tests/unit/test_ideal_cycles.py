@@ -1,0 +1,139 @@
+"""Ideal cycles: process sums against closed forms, cyclic integrals, limits, cp(T) closure."""
+
+import jax
+import numpy as np
+import pytest
+
+from enginelab import cycles as C
+from enginelab.errors import ParameterError
+from enginelab.physics import ideal_cycles as ic
+
+ALL = list(C.KINDS)
+
+
+@pytest.fixture(scope="module", params=ALL)
+def constant(request):
+    return C.evaluate(request.param)
+
+
+def test_closed_form_equals_sum_of_processes_to_1e_10(constant):
+    assert constant.thermal_eff == pytest.approx(constant.closed_form_eff, abs=1e-10)
+
+
+def test_cycle_closes_and_its_cyclic_integrals_vanish(constant):
+    c = constant.cycle
+    scale = float(np.abs(c.heat_j).max())
+    assert float(c.closure_ratio) < 1e-12
+    assert float(c.heat_j.sum() - c.work_j.sum()) == pytest.approx(0.0, abs=1e-12 * scale)  # ∮dq = ∮dw
+    assert float(c.internal_energy_change_j.sum()) == pytest.approx(0.0, abs=1e-12 * scale)  # ∮du = 0
+    assert float(c.entropy_change_j_k.sum()) == pytest.approx(0.0, abs=1e-12 * scale / 300.0)  # ∮dS = 0
+    assert 0.0 < constant.thermal_eff < 1.0 and float(c.net_work_j) > 0.0
+
+
+def test_efficiency_is_below_carnot_between_the_same_extremes(constant):
+    c = constant.cycle
+    carnot = 1.0 - c.temperature_k.min() / c.temperature_k.max()
+    assert constant.thermal_eff <= carnot + 1e-12
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_temperature_dependent_cycles_close(name):
+    params = C.kind(name).params()
+    if name == "steam":
+        params = params.replace(pressure_ratio=5.0)  # the book's χ = 10 leaves the 3500 K range
+    result = C.evaluate(name, params, "temperature-dependent")
+    c = result.cycle
+    assert float(c.closure_ratio) < 1e-12
+    assert float(c.heat_j.sum() - c.work_j.sum()) == pytest.approx(0.0, abs=1e-11 * float(np.abs(c.heat_j).max()))
+    assert abs(float(c.entropy_change_j_k.sum())) < 1e-12
+    assert 0.0 < result.thermal_eff < 1.0
+
+
+@pytest.mark.parametrize("name", ["otto", "diesel", "seiliger", "brayton"])
+def test_cp_rising_with_temperature_lowers_the_efficiency(name):
+    """κ falls as T rises, so the real-gas air cycle is less efficient than the air standard."""
+    constant, real = C.evaluate(name), C.evaluate(name, properties="temperature-dependent")
+    assert real.thermal_eff < constant.thermal_eff - 0.02
+
+
+@pytest.mark.parametrize("name", ["carnot", "stirling"])
+def test_isothermal_cycles_keep_the_carnot_value_with_cp_of_t(name):
+    real = C.evaluate(name, properties="temperature-dependent")
+    assert real.thermal_eff == pytest.approx(real.closed_form_eff, abs=1e-12)
+
+
+def test_seiliger_limits_are_otto_and_diesel():
+    """Eq. 2.75 becomes 2.71 at ρ = 1 and 2.73 at χ = 1 (Figure 2.13), in closed form and in processes."""
+    otto = C.evaluate("otto", C.OttoParams(compression_ratio=14.0, pressure_ratio=2.5))
+    diesel = C.evaluate("diesel", C.DieselParams(compression_ratio=14.0, cutoff_ratio=2.2))
+    as_otto = C.evaluate("seiliger", C.SeiligerParams(compression_ratio=14.0, pressure_ratio=2.5, cutoff_ratio=1.0))
+    as_diesel = C.evaluate("seiliger", C.SeiligerParams(compression_ratio=14.0, pressure_ratio=1.0, cutoff_ratio=2.2))
+    assert as_otto.thermal_eff == pytest.approx(otto.thermal_eff, abs=1e-12)
+    assert as_diesel.thermal_eff == pytest.approx(diesel.thermal_eff, abs=1e-12)
+    assert as_otto.closed_form_eff == pytest.approx(otto.closed_form_eff, abs=1e-15)
+    assert as_diesel.closed_form_eff == pytest.approx(diesel.closed_form_eff, abs=1e-15)
+    assert float(as_otto.cycle.work_j.sum()) == pytest.approx(float(otto.cycle.work_j.sum()), rel=1e-12)
+
+
+def test_diesel_efficiency_falls_with_load_and_tends_to_otto():
+    eps = 18.0
+    etas = [float(ic.diesel_efficiency(eps, rho, 1.4)) for rho in (1.0001, 1.5, 2.0, 3.0)]
+    assert np.all(np.diff(etas) < 0)
+    assert etas[0] == pytest.approx(float(ic.otto_efficiency(eps, 1.4)), abs=1e-4)
+
+
+def test_recuperation_beats_the_simple_brayton_only_at_low_pressure_ratio():
+    """Eq. 2.82 vs 2.79: both equal when ϑ4 = ϑ2, i.e. ϑ3/ϑ1 = π^(2(κ-1)/κ)."""
+    pi_equal = (1400.0 / 300.0) ** (1.4 / 0.8)
+    simple, recuperated = ic.brayton_efficiency(pi_equal, 1.4), ic.brayton_recuperated_efficiency(pi_equal, 1400.0, 300.0, 1.4)
+    assert float(simple) == pytest.approx(float(recuperated), rel=1e-12)
+    assert ic.brayton_recuperated_efficiency(4.0, 1400.0, 300.0, 1.4) > ic.brayton_efficiency(4.0, 1.4)
+
+
+def test_mean_effective_pressure_is_net_work_over_displacement():
+    r = C.evaluate("otto")
+    c = r.cycle
+    assert float(c.mean_effective_pressure_pa) == pytest.approx(
+        float(c.net_work_j) / (5e-4 * (1 - 1 / 10.0)), rel=1e-12)
+
+
+def test_vmap_over_parameter_sets_matches_single_evaluations():
+    eps = np.linspace(4.0, 22.0, 9)
+    batch = C.OttoParams(*(np.full(9, v) for v in (1e5, 300.0, 5e-4, 1.4, 287.05)), eps, np.full(9, 3.0))
+    cycles, closed = jax.vmap(C.cycle_function("otto"))(batch)
+    np.testing.assert_allclose(cycles.thermal_eff, closed, atol=1e-12)
+    assert cycles.temperature_k.shape == (9, 4)
+    assert float(closed[4]) == pytest.approx(C.evaluate("otto", C.OttoParams(compression_ratio=eps[4])).closed_form_eff)
+
+
+def test_efficiency_gradient_by_autodiff():
+    """dη/dε = (κ-1) ε^(-κ) for Otto, from the process chain by AD."""
+    f = lambda eps: C.cycle_function("otto")(C.OttoParams().replace(compression_ratio=eps))[0].thermal_eff
+    assert float(jax.grad(f)(10.0)) == pytest.approx(0.4 * 10.0 ** -1.4, rel=1e-10)
+
+
+@pytest.mark.parametrize("name, changes, message", [
+    ("otto", {"compression_ratio": 1.0}, "compression_ratio = 1.0: must be a finite number > 1"),
+    ("carnot", {"t_hot_k": 250.0}, "t_hot_k = 250.0: must be > 300.0 K"),
+    ("stirling", {"t_hot_k": 300.0}, "t_hot_k = 300.0: must be > 300.0 K"),
+    ("brayton", {"t_hot_k": 500.0}, "compressor outlet"),
+    ("brayton-recuperated", {"pressure_ratio": 20.0}, "recuperator"),
+    ("diesel", {"initial_pressure_pa": -1e5}, "initial_pressure_pa = -100000.0"),
+    ("steam", {"cutoff_ratio": 4.0}, "must be < compression_ratio = 3"),
+    ("seiliger", {"pressure_ratio": 1.0, "cutoff_ratio": 1.0}, "cannot both be 1"),
+])
+def test_bad_parameters_name_the_field_and_the_range(name, changes, message):
+    with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        C.kind(name).params(**changes)
+
+
+def test_leaving_the_property_range_names_the_state():
+    with pytest.raises(ParameterError, match="state 1' temperature_k = 3526.*outside 200-3500 K"):
+        C.evaluate("steam", properties="temperature-dependent")
+
+
+def test_unknown_cycle_and_properties_suggest_names():
+    with pytest.raises(ParameterError, match="did you mean 'stirling'"):
+        C.kind("sterling")
+    with pytest.raises(ParameterError, match="did you mean 'constant'"):
+        C.evaluate("otto", properties="constnt")
