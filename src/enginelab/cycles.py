@@ -21,7 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
-from .params import Params, param
+from .params import Params, param, problems_where
 from .physics import gas as g
 from .physics import ideal_cycles as ic
 from .physics.processes import GasState, path
@@ -64,10 +64,9 @@ class SeiligerParams(CycleParams):
     cutoff_ratio: float = param(1.5, doc="ρ = V3'/V3 of the isobaric part", ge=1.0)
 
     def check(self):
-        if self.pressure_ratio == 1.0 and self.cutoff_ratio == 1.0:
-            return [Problem("pressure_ratio", 1.0, "pressure_ratio and cutoff_ratio cannot both be 1 "
-                            "(no heat input)")]
-        return []
+        no_heat = (np.asarray(self.pressure_ratio) == 1.0) & (np.asarray(self.cutoff_ratio) == 1.0)
+        return problems_where("pressure_ratio", self.pressure_ratio, no_heat,
+                              "pressure_ratio and cutoff_ratio cannot both be 1 (no heat input)")
 
 
 class BraytonParams(CycleParams):
@@ -76,8 +75,8 @@ class BraytonParams(CycleParams):
 
     def compressor_outlet_temperature_k(self) -> float:
         """ϑ2 = ϑ1 π^((κ-1)/κ) for the constant-κ gas."""
-        k = self.heat_capacity_ratio
-        return self.initial_temperature_k * self.pressure_ratio ** ((k - 1.0) / k)
+        k = np.asarray(self.heat_capacity_ratio)
+        return np.asarray(self.initial_temperature_k) * np.asarray(self.pressure_ratio) ** ((k - 1.0) / k)
 
     def check(self):
         return _hotter(self.t_hot_k, self.compressor_outlet_temperature_k(), "the compressor outlet ϑ2")
@@ -89,12 +88,10 @@ class BraytonRecuperatedParams(BraytonParams):
     def check(self):
         # complete recuperation needs ϑ4 ≥ ϑ2, i.e. ϑ3 ≥ ϑ2²/ϑ1
         t2 = self.compressor_outlet_temperature_k()
-        needed = t2 * t2 / self.initial_temperature_k
-        if self.t_hot_k < needed:
-            return [Problem("t_hot_k", self.t_hot_k, f"must be ≥ {needed:.1f} K so that the turbine outlet "
-                            f"is hotter than the compressor outlet ({t2:.1f} K) and the recuperator can work; "
-                            f"or lower pressure_ratio")]
-        return []
+        needed = t2 * t2 / np.asarray(self.initial_temperature_k)
+        return problems_where("t_hot_k", self.t_hot_k, np.asarray(self.t_hot_k) < needed,
+                              "must be ≥ {limit:.1f} K so that the turbine outlet is hotter than the compressor "
+                              "outlet and the recuperator can work; or lower pressure_ratio", needed)
 
 
 class StirlingParams(CycleParams):
@@ -111,16 +108,14 @@ class SteamParams(CycleParams):
     pressure_ratio: float = param(10.0, doc="χ = p1'/p1 of the steam admission", gt=1.0)
 
     def check(self):
-        if self.cutoff_ratio >= self.compression_ratio:
-            return [Problem("cutoff_ratio", self.cutoff_ratio,
-                            f"must be < compression_ratio = {self.compression_ratio:g}")]
-        return []
+        return problems_where("cutoff_ratio", self.cutoff_ratio,
+                              np.asarray(self.cutoff_ratio) >= np.asarray(self.compression_ratio),
+                              "must be < compression_ratio = {limit:g}", self.compression_ratio)
 
 
-def _hotter(t_hot_k: float, t_cold_k: float, what: str = "initial_temperature_k") -> list[Problem]:
-    if t_hot_k <= t_cold_k:
-        return [Problem("t_hot_k", t_hot_k, f"must be > {t_cold_k:.1f} K ({what})")]
-    return []
+def _hotter(t_hot_k, t_cold_k, what: str = "initial_temperature_k") -> list[Problem]:
+    return problems_where("t_hot_k", t_hot_k, np.asarray(t_hot_k) <= np.asarray(t_cold_k),
+                          f"must be > {{limit:.1f}} K ({what})", t_cold_k)
 
 
 @dataclasses.dataclass(frozen=True)

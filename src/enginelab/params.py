@@ -187,3 +187,14 @@ def parse_overrides(items: list[str]) -> dict[str, str]:
         out[key.strip()] = value.strip()
     return out
 
+
+
+def problems_where(path: str, values, bad, allowed: str, limit=np.nan) -> list[Problem]:
+    """Cross-field check helper for scalars and batches: no Problem if no element of ``bad`` holds,
+    otherwise one for the first offender. ``allowed`` may contain ``{limit}`` (formatted there)."""
+    values, bad, limit = np.broadcast_arrays(np.asarray(values, float), np.asarray(bad), np.asarray(limit, float))
+    if not bad.any():
+        return []
+    i = int(np.flatnonzero(bad)[0])
+    more = f" (and {int(bad.sum()) - 1} more)" if bad.sum() > 1 else ""
+    return [Problem(path, float(values.flat[i]), allowed.format(limit=float(limit.flat[i])) + more)]

@@ -216,7 +216,7 @@ def temperature_k(gas: IdealGas, mass_kg, pressure_pa, volume_m3):
 
 
 # ---- isentropic end temperature (Newton, exact in one step for constant properties) ----------
-_NEWTON_STEPS = 30
+_NEWTON_STEPS = 8  # converges to round-off in 4 steps over 200-3500 K and volume ratios 1/50-50
 
 
 def _isentropic(gas: IdealGas, temperature_k, log_ratio, given_volume: bool):

@@ -11,6 +11,7 @@ are exact (polynomials), not mean-κ approximations.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import jax
 import jax.numpy as jnp
@@ -133,6 +134,7 @@ _PATH_BY_VOLUME = {"isothermal": isothermal, "isentropic": isentropic}
 _PATH_BY_TEMPERATURE = {"isochoric": isochoric, "isobaric": isobaric}
 
 
+@functools.partial(jax.jit, static_argnames=("kind", "points"))
 def path(gas: IdealGas, kind: str, start: GasState, end: GasState, points: int = 60) -> GasState:
     """Intermediate states of a process of ``kind`` from ``start`` to ``end``, for p-V and T-s plots.
 

@@ -1,0 +1,47 @@
+"""Run every benchmark (bench_*.py) and optionally rewrite BENCHMARKS.md.
+
+    python benchmarks/run.py [--write BENCHMARKS.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import platform
+import sys
+from datetime import date
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import jax  # noqa: E402
+
+import enginelab  # noqa: E402,F401  (float64)
+from enginelab.io import atomic_write  # noqa: E402
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--write", type=Path, help="rewrite this Markdown file with the results")
+    args = parser.parse_args()
+    results = []
+    for path in sorted(HERE.glob("bench_*.py")):
+        for m in importlib.import_module(path.stem).run():
+            print(f"{m.name}: {m.figure}; {m.ratio:.1f}x {m.baseline}", flush=True)
+            results.append(m)
+    if args.write:
+        lines = ["# Benchmarks", "",
+                 "Written by `make bench`. Each ratio compares enginelab with a baseline measured in the same",
+                 "process on the same machine, so ratios are comparable across machines; the absolute figures are not.",
+                 "", f"- date: {date.today().isoformat()}",
+                 f"- machine: {platform.machine()}, {os.cpu_count()} logical CPUs, {platform.system()}",
+                 f"- python {platform.python_version()}, jax {jax.__version__}, backend {jax.default_backend()}",
+                 "", "| benchmark | enginelab | baseline | ratio |", "|---|---|---|---|"]
+        lines += [f"| {m.name} | {m.figure} | {m.baseline} | {m.ratio:.1f}× |" for m in results]
+        atomic_write(args.write, "\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,76 @@
+"""The enginelab command run for real, in a subprocess."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+# share the suite's persistent JAX compilation cache with the subprocesses
+ENV = {**os.environ, "JAX_COMPILATION_CACHE_DIR": str(Path(__file__).resolve().parents[2] / ".jax_cache"),
+       "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS": "0.5"}
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True, cwd=cwd,
+                          env=ENV)
+
+
+def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
+    done = run("cycle", "otto", "--compression-ratio", "11", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert "0.616785" in done.stdout  # η = 1 - 11^-0.4, Kiencke & Nielsen's 0.617
+    for name in ("otto-pv.png", "otto-ts.png", "otto-states.csv", "otto-processes.csv", "otto.json"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_json_output_is_machine_readable(tmp_path):
+    done = run("cycle", "diesel", "--format", "json", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert record["summary"]["thermal_eff"] == pytest.approx(record["summary"]["closed_form_eff"], abs=1e-10)
+    assert set(record["states"]) == {"1", "2", "3", "4"}
+
+
+def test_csv_output_and_temperature_dependent_properties(tmp_path):
+    done = run("cycle", "brayton", "--format", "csv", "--properties", "temperature-dependent", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0] == "state,p [bar],V [cm³],T [K],s − s₁ [J/(kg·K)]"
+
+
+def test_config_file_and_set_overrides(tmp_path):
+    config = tmp_path / "engine.toml"
+    config.write_text('compression_ratio = 9\ninitial_pressure_pa = "0.8 bar"\n')
+    done = run("cycle", "otto", "--config", str(config), "--set", "compression_ratio=11", "--format", "json",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    params = json.loads(done.stdout)["params"]
+    assert params["compression_ratio"] == 11.0 and params["initial_pressure_pa"] == pytest.approx(8e4)
+
+
+def test_compare_overlays_and_plots_figure_2_13(tmp_path):
+    done = run("cycle", "compare", "otto", "diesel", "seiliger", "--compression-ratio", "16", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "compare-pv.png").exists() and (tmp_path / "efficiency-vs-compression.png").exists()
+    assert "comparison" in done.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["cycle", "otto", "--compression-ratio", "1"], "compression_ratio = 1.0: must be a finite number > 1"),
+    (["cycle", "carnot", "--t-hot-k", "250"], "t_hot_k = 250.0: must be > 300.0 K"),
+    (["cycle", "diesel", "--set", "initial_pressure_pa=-1 bar"], "initial_pressure_pa = -100000.0: must be a finite number > 0"),
+    (["cycle", "otto", "--set", "compresion_ratio=9"], "did you mean 'compression_ratio'"),
+    (["cycle", "compare", "otto", "sterling"], "did you mean 'stirling'"),
+    (["cycle", "otto", "--config", "missing.toml"], "file not found"),
+])
+def test_bad_input_exits_2_and_names_the_problem(tmp_path, args, message):
+    done = run(*args, "--out", str(tmp_path), cwd=tmp_path)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert message in done.stderr
+
+
+def test_unknown_cycle_is_a_usage_error():
+    done = run("cycle", "wankel")
+    assert done.returncode == 2 and "wankel" in done.stderr
