@@ -245,17 +245,16 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
     cycle, closed = jax.tree.map(np.asarray, cycle_function(name, properties)(params))
     gas = _gas(properties, params)
     for state, t in zip(cycle.state_names, cycle.temperature_k):
-        if not gas.t_min_k <= t <= gas.t_max_k:
+        if np.isfinite(t) and not gas.t_min_k <= t <= gas.t_max_k:
             raise ParameterError(Problem(f"state {state} temperature_k", float(t),
                                          f"outside {gas.t_min_k:g}-{gas.t_max_k:g} K, the range of the "
                                          f"{gas.name} properties; change the cycle parameters or use constant properties"))
-    for field in ("pressure_pa", "volume_m3", "temperature_k", "work_j", "heat_j"):
-        values = getattr(cycle, field)
-        if not np.all(np.isfinite(values)):
-            names = cycle.state_names if values.shape == cycle.pressure_pa.shape else cycle.process_names
-            bad = names[int(np.argmin(np.isfinite(values)))]
-            raise SimulationError(field, f"{'state' if names is cycle.state_names else 'process'} {bad}",
-                                  "is not finite")
+    for where, names, fields in (("state", cycle.state_names, ("pressure_pa", "volume_m3", "temperature_k")),
+                                 ("process", cycle.process_names, ("work_j", "heat_j"))):
+        for field in fields:
+            finite = np.isfinite(getattr(cycle, field))
+            if not finite.all():
+                raise SimulationError(field, f"{where} {names[int(np.argmin(finite))]}", "is not finite")
     return CycleResult(spec, params, properties, cycle, float(closed))
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import tomllib
 from pathlib import Path
-from typing import Any, ClassVar, Self
+from typing import Any, Self
 
 import jax
 import numpy as np
@@ -62,9 +62,6 @@ def _is_concrete(value: object) -> bool:
 class Params:
     """Base of every parameter set. Subclasses become frozen dataclasses and JAX pytrees."""
 
-    #: Dotted prefix used in error messages (set by the owner of a nested set).
-    _path: ClassVar[str] = ""
-
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         dataclasses.dataclass(frozen=True)(cls)
@@ -87,13 +84,13 @@ class Params:
             try:
                 array = np.asarray(value, dtype=float)
             except (TypeError, ValueError):
-                problems.append(Problem(self._path + f.name, value, _bounds_text(f.metadata)))
+                problems.append(Problem(f.name, value, _bounds_text(f.metadata)))
                 continue
             bad = _violates(array, f.metadata)
             if bad.any():
                 shown = float(array[bad].flat[0])
                 where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
-                problems.append(Problem(self._path + f.name, shown, _bounds_text(f.metadata) + where))
+                problems.append(Problem(f.name, shown, _bounds_text(f.metadata) + where))
         return problems
 
     def check(self) -> list[Problem]:
@@ -106,13 +103,7 @@ class Params:
         return [f.name for f in dataclasses.fields(cls)]
 
     @classmethod
-    def describe(cls) -> list[tuple[str, str, float, str, str]]:
-        """(name, unit, default, allowed, doc) for every field, for tables and docs."""
-        return [(f.name, unit_of(f.name), f.default, _bounds_text(f.metadata), f.metadata["doc"])
-                for f in dataclasses.fields(cls)]
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any], prefix: str = "") -> Self:
+    def from_dict(cls, data: dict[str, Any]) -> Self:
         """Build from a mapping of field name to value (number, or string such as ``"1 bar"``).
 
         Unknown keys, unparsable values and out-of-range values are all reported at once.
@@ -121,12 +112,12 @@ class Params:
         problems, values = [], {}
         for key, raw in data.items():
             if key not in known:
-                problems.append(unknown_key(prefix + key, raw, known))
+                problems.append(unknown_key(key, raw, known))
                 continue
             try:
                 values[key] = _to_float(raw, unit_of(key))
             except ValueError as exc:
-                problems.append(Problem(prefix + key, raw, str(exc)))
+                problems.append(Problem(key, raw, str(exc)))
         if problems:
             try:
                 cls(**values)

@@ -137,3 +137,11 @@ def test_unknown_cycle_and_properties_suggest_names():
         C.kind("sterling")
     with pytest.raises(ParameterError, match="did you mean 'constant'"):
         C.evaluate("otto", properties="constnt")
+
+
+def test_a_non_finite_result_names_the_quantity_and_the_state():
+    from enginelab.errors import SimulationError
+
+    # valid by bounds, but ϑ3 = χ ϑ2 overflows float64 to infinity
+    with pytest.raises(SimulationError, match="is not finite at state"):
+        C.evaluate("otto", C.OttoParams(compression_ratio=1e308 ** 0.5, pressure_ratio=1e300))
