@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml constraints.txt
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/enginelab cycle compare otto diesel seiliger --compression-ratio 16 --out demo-output
+	$(BIN)/enginelab cycle compare --out demo-output
 
 # pytest exits 5 when it collects no tests: a suite that runs nothing is a failure here.
 test: $(STAMP)

@@ -7,6 +7,7 @@ Exit codes: 0 success, 2 bad input (the message names the field, value and allow
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import json
 import sys
@@ -14,6 +15,7 @@ from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
+import jax
 import numpy as np
 import typer
 from rich.console import Console
@@ -23,7 +25,7 @@ from rich.table import Table
 from . import __version__
 from .errors import DataError, EngineLabError, ParameterError, SimulationError, unknown_key
 from .io import atomic_write
-from .params import load_mapping, parse_overrides
+from .params import bounds_text, load_mapping, parse_overrides
 
 app = typer.Typer(help="enginelab: engines, powertrains and vehicles from physics.", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -67,7 +69,7 @@ def run_guarded(action):
 # ---- tables ------------------------------------------------------------------------------------
 def _state_rows(result) -> tuple[list[str], list[list]]:
     c = result.cycle
-    header = ["state", "p [bar]", "V [cm³]", "T [K]", "s − s₁ [J/(kg·K)]"]
+    header = ["state", "p [bar]", "V [cm³]", "T [K]", "s − s₀ [J/(kg·K)]"]
     rows = [[name, p / 1e5, v * 1e6, t, s] for name, p, v, t, s in
             zip(c.state_names, c.pressure_pa, c.volume_m3, c.temperature_k, c.entropy_j_kgk)]
     return header, rows
@@ -122,6 +124,7 @@ def _csv_text(header: list[str], rows: list[list]) -> str:
 def _json_record(result) -> dict:
     c = result.cycle
     return {"cycle": result.kind.name, "properties": result.properties,
+            "versions": {"enginelab": __version__, "jax": jax.__version__},
             "params": {k: float(v) for k, v in result.params.to_dict().items()},
             "states": {name: {"pressure_pa": float(p), "volume_m3": float(v), "temperature_k": float(t),
                               "entropy_j_kgk": float(s)}
@@ -203,15 +206,24 @@ def _make_cycle_command(name: str):
             _report([evaluate(name, params, properties.value)], format, out, name)
         run_guarded(act)
 
-    command.__doc__ = f"{spec.title} cycle: states, process energies, efficiency (eq. {spec.equation}), plots."
+    command.__doc__ = (f"{spec.title} cycle: states, process energies, efficiency (eq. {spec.equation}), plots. "
+                       "s₀ is the entropy at the start of compression.")
     return command
+
+
+def _parameter_epilog(params: type) -> str:
+    """The parameters a --set or --config may give, with default, allowed range and meaning."""
+    lines = [f"{f.name} = {f.default:g}  ({f.metadata['doc']}; {bounds_text(f.metadata)})"
+             for f in dataclasses.fields(params)]
+    return "Parameters for --set KEY=VALUE and --config:\n\n" + "\n\n".join(lines)
+
 
 
 def _register_cycle_commands():
     from .cycles import KINDS
 
-    for name in KINDS:
-        cycle_app.command(name)(_make_cycle_command(name))
+    for name, spec in KINDS.items():
+        cycle_app.command(name, epilog=_parameter_epilog(spec.params))(_make_cycle_command(name))
 
 
 _register_cycle_commands()

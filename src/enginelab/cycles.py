@@ -40,25 +40,38 @@ class CycleParams(Params):
     gas_constant_j_kgk: float = param(287.05, doc="specific gas constant R of the constant-property gas", gt=0.0)
 
 
-class CarnotParams(CycleParams):
-    t_hot_k: float = param(1500.0, doc="temperature of the hot isotherm ϑ1 = ϑ2", gt=0.0)
-    isothermal_ratio: float = param(2.0, doc="volume ratio V2/V1 of the isothermal expansion", gt=1.0)
+class TwoIsothermParams(CycleParams):
+    """Cycles between a cold isotherm at the initial temperature and a hot one at ``t_hot_k``."""
+
+    t_hot_k: float = param(1500.0, doc="temperature of the hot isotherm", gt=0.0)
 
     def check(self):
         return _hotter(self.t_hot_k, self.initial_temperature_k)
 
 
+class CarnotParams(TwoIsothermParams):
+    """Carnot cycle, Figure 2.9."""
+
+    isothermal_ratio: float = param(2.0, doc="volume ratio V2/V1 of the isothermal expansion", gt=1.0)
+
+
 class OttoParams(CycleParams):
+    """Otto (SI) cycle, Figure 2.10."""
+
     compression_ratio: float = param(10.0, doc="ε = V1/V2 (eq. 2.69)", gt=1.0)
     pressure_ratio: float = param(3.0, doc="χ = p3/p2 of the isochoric heat input", gt=1.0)
 
 
 class DieselParams(CycleParams):
+    """Diesel cycle, Figure 2.11."""
+
     compression_ratio: float = param(18.0, doc="ε = V1/V2", gt=1.0)
     cutoff_ratio: float = param(2.0, doc="injection ratio ρ = V3/V2 (eq. 2.72)", gt=1.0)
 
 
 class SeiligerParams(CycleParams):
+    """Seiliger (dual) cycle, Figure 2.12; ρ = 1 gives Otto, χ = 1 Diesel."""
+
     compression_ratio: float = param(16.0, doc="ε = V1/V2", gt=1.0)
     pressure_ratio: float = param(1.5, doc="χ = p3/p2 of the isochoric part (eq. 2.74)", ge=1.0)
     cutoff_ratio: float = param(1.5, doc="ρ = V3'/V3 of the isobaric part", ge=1.0)
@@ -70,6 +83,8 @@ class SeiligerParams(CycleParams):
 
 
 class BraytonParams(CycleParams):
+    """Brayton / Joule gas-turbine cycle, Figure 2.17."""
+
     pressure_ratio: float = param(10.0, doc="π = p2/p1 of the compressor", gt=1.0)
     t_hot_k: float = param(1400.0, doc="turbine inlet temperature ϑ3", gt=0.0)
 
@@ -83,6 +98,8 @@ class BraytonParams(CycleParams):
 
 
 class BraytonRecuperatedParams(BraytonParams):
+    """Brayton cycle with complete recuperation, Figure 2.18."""
+
     pressure_ratio: float = param(4.0, doc="π = p2/p1 of the compressor", gt=1.0)
 
     def check(self):
@@ -94,15 +111,16 @@ class BraytonRecuperatedParams(BraytonParams):
                               "outlet and the recuperator can work; or lower pressure_ratio", needed)
 
 
-class StirlingParams(CycleParams):
-    compression_ratio: float = param(3.0, doc="ε = V1/V2 of the isothermal compression", gt=1.0)
-    t_hot_k: float = param(900.0, doc="heater temperature ϑ3 = ϑ4", gt=0.0)
+class StirlingParams(TwoIsothermParams):
+    """Stirling cycle with ideal regenerator, Figure 2.20."""
 
-    def check(self):
-        return _hotter(self.t_hot_k, self.initial_temperature_k)
+    t_hot_k: float = param(900.0, doc="heater temperature ϑ3 = ϑ4", gt=0.0)
+    compression_ratio: float = param(3.0, doc="ε = V1/V2 of the isothermal compression", gt=1.0)
 
 
 class SteamParams(CycleParams):
+    """The book's ideal-gas steam-engine cycle, Figure 2.23."""
+
     compression_ratio: float = param(3.0, doc="ε = V3/V1, largest over smallest volume", gt=1.0)
     cutoff_ratio: float = param(2.0, doc="ρ = V2/V1 = V3/V4, admission and compression ratio", gt=1.0)
     pressure_ratio: float = param(10.0, doc="χ = p1'/p1 of the steam admission", gt=1.0)
@@ -259,7 +277,7 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
 
 
 def efficiency_curves(compression_ratio: np.ndarray, heat_capacity_ratio: float = 1.4,
-                      cutoff_ratios=(1.5, 2.0, 3.0), pressure_ratios=(1.5, 2.0)) -> dict[str, np.ndarray]:
+                      cutoff_ratios=(1.5, 2.0, 3.0), pressure_ratios=(1.5,)) -> dict[str, np.ndarray]:
     """η(ε) of Otto (eq. 2.71), Diesel at each ρ (2.73) and Seiliger at each χ, ρ (2.75): Figure 2.13."""
     eps = jnp.asarray(compression_ratio, float)
     curves = {"Otto": ic.otto_efficiency(eps, heat_capacity_ratio)}

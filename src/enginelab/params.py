@@ -36,7 +36,8 @@ def param(default: float, *, doc: str, gt: float | None = None, ge: float | None
                              metadata={"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le})
 
 
-def _bounds_text(meta: dict) -> str:
+def bounds_text(meta: dict) -> str:
+    """What a field with these bounds allows, as error messages and help texts say it."""
     parts = [f"{op} {meta[key]:g}" for key, op in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤"))
              if meta[key] is not None]
     return "must be a finite number" + (" " + " and ".join(parts) if parts else "")
@@ -71,6 +72,9 @@ class Params:
     def __post_init__(self):
         if not all(_is_concrete(getattr(self, f.name)) for f in dataclasses.fields(self)):
             return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
+        for f in dataclasses.fields(self):  # 11 and 11.0 are one parameter set (and one compilation)
+            if isinstance(getattr(self, f.name), int) and not isinstance(getattr(self, f.name), bool):
+                object.__setattr__(self, f.name, float(getattr(self, f.name)))
         problems = self._bound_problems()
         if not problems:
             problems = self.check()
@@ -84,13 +88,13 @@ class Params:
             try:
                 array = np.asarray(value, dtype=float)
             except (TypeError, ValueError):
-                problems.append(Problem(f.name, value, _bounds_text(f.metadata)))
+                problems.append(Problem(f.name, value, bounds_text(f.metadata)))
                 continue
             bad = _violates(array, f.metadata)
             if bad.any():
                 shown = float(array[bad].flat[0])
                 where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
-                problems.append(Problem(f.name, shown, _bounds_text(f.metadata) + where))
+                problems.append(Problem(f.name, shown, bounds_text(f.metadata) + where))
         return problems
 
     def check(self) -> list[Problem]:

@@ -50,7 +50,8 @@ def cycle_diagrams(results, out_dir: str | Path, stem: str = "cycle") -> list[Pa
                            xytext=(3, 3), textcoords="offset points")
             ax_ts.annotate(name, (s_i / 1e3, t), color=colour, fontsize=8, xytext=(3, 3), textcoords="offset points")
     ax_pv.set(xlabel="volume [cm³]", ylabel="pressure [bar]", title="p–V diagram")
-    ax_ts.set(xlabel="specific entropy s − s₁ [kJ/(kg·K)]", ylabel="temperature [K]", title="T–s diagram")
+    ax_ts.set(xlabel="specific entropy s − s₀ [kJ/(kg·K)], s₀ at the start of compression", ylabel="temperature [K]",
+               title="T–s diagram")
     for ax in (ax_pv, ax_ts):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -62,9 +63,11 @@ def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: 
     """η_th over ε for Otto, Diesel and Seiliger at several loads (Kiencke & Nielsen Figure 2.13)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 5))
+    loads = sorted({label.split("ρ=")[1] for label in curves if "ρ=" in label}, key=float)
     for label, eta in curves.items():
+        colour = "black" if "ρ=" not in label else f"C{loads.index(label.split('ρ=')[1])}"
         style = "-" if label.startswith("Otto") else "--" if label.startswith("Diesel") else ":"
-        ax.plot(compression_ratio, eta, style, label=label)
+        ax.plot(compression_ratio, eta, style, color=colour, label=label)
     ax.set(xlabel="compression ratio ε [-]", ylabel="thermal efficiency η_th [-]",
            title="Ideal-cycle efficiency (κ const, eq. 2.71, 2.73, 2.75)")
     ax.grid(alpha=0.3)

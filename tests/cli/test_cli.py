@@ -37,7 +37,7 @@ def test_json_output_is_machine_readable(tmp_path):
 def test_csv_output_and_temperature_dependent_properties(tmp_path):
     done = run("cycle", "brayton", "--format", "csv", "--properties", "temperature-dependent", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    assert done.stdout.splitlines()[0] == "state,p [bar],V [cm³],T [K],s − s₁ [J/(kg·K)]"
+    assert done.stdout.splitlines()[0] == "state,p [bar],V [cm³],T [K],s − s₀ [J/(kg·K)]"
 
 
 def test_config_file_and_set_overrides(tmp_path):
@@ -74,3 +74,11 @@ def test_bad_input_exits_2_and_names_the_problem(tmp_path, args, message):
 def test_unknown_cycle_is_a_usage_error():
     done = run("cycle", "wankel")
     assert done.returncode == 2 and "wankel" in done.stderr
+
+
+def test_help_lists_every_parameter_with_its_range():
+    done = run("cycle", "seiliger", "--help")
+    assert done.returncode == 0
+    for field in ("initial_pressure_pa", "compression_ratio", "pressure_ratio", "cutoff_ratio"):
+        assert field in done.stdout
+    assert "≥ 1" in done.stdout

@@ -93,3 +93,16 @@ def test_parser_either_builds_valid_params_or_names_every_bad_key(data):
 def test_parser_reads_engineering_units(bar):
     p = EngineParams.from_dict({"intake_pressure_pa": f"{bar!r} bar"})
     assert p.intake_pressure_pa == pytest.approx(bar * 1e5, rel=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(ratio=st.floats(1.0001, 1e6), pressure_kpa=st.floats(1e-3, 1e6), fmt=st.sampled_from(["toml", "yaml"]))
+def test_files_round_trip_through_the_parser(tmp_path_factory, ratio, pressure_kpa, fmt):
+    path = tmp_path_factory.mktemp("cfg") / f"engine.{fmt}"
+    if fmt == "toml":
+        path.write_text(f'compression_ratio = {ratio!r}\nintake_pressure_pa = "{pressure_kpa!r} kPa"\n')
+    else:
+        path.write_text(f"compression_ratio: {ratio!r}\nintake_pressure_pa: {pressure_kpa!r} kPa\n")
+    p = EngineParams.from_file(path)
+    assert p.compression_ratio == pytest.approx(ratio, rel=1e-15)
+    assert p.intake_pressure_pa == pytest.approx(pressure_kpa * 1e3, rel=1e-15)
