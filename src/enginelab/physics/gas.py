@@ -42,7 +42,8 @@ class IdealGas:
     """An ideal gas: specific gas constant R and NASA-7 coefficients a1..a7 of cp/R, h/RT, s°/R.
 
     ``coefficients_low`` apply below ``t_mid_k``, ``coefficients_high`` above it; the polynomial
-    is trusted on [``t_min_k``, ``t_max_k``].
+    is trusted on [``t_min_k``, ``t_max_k``]. ``constant_cp`` marks a gas whose cp has no
+    temperature terms (known when it is built, so compiled code can use it).
     """
 
     gas_constant_j_kgk: jax.Array
@@ -52,11 +53,12 @@ class IdealGas:
     t_min_k: float = 0.0
     t_mid_k: float = 1000.0
     t_max_k: float = float("inf")
+    constant_cp: bool = False
 
 
 jax.tree_util.register_dataclass(
     IdealGas, data_fields=["gas_constant_j_kgk", "coefficients_low", "coefficients_high"],
-    meta_fields=["name", "t_min_k", "t_mid_k", "t_max_k"])
+    meta_fields=["name", "t_min_k", "t_mid_k", "t_max_k", "constant_cp"])
 
 
 def constant_property_gas(heat_capacity_ratio: float = 1.4, gas_constant_j_kgk: float = 287.05,
@@ -71,7 +73,8 @@ def constant_property_gas(heat_capacity_ratio: float = 1.4, gas_constant_j_kgk: 
     zero = jnp.zeros_like(cp_over_r)
     coefficients = jnp.stack([cp_over_r, zero, zero, zero, zero,
                               -cp_over_r * t_ref, -cp_over_r * jnp.log(t_ref)], axis=-1)
-    return IdealGas(jnp.asarray(gas_constant_j_kgk, dtype=float), coefficients, coefficients, name)
+    return IdealGas(jnp.asarray(gas_constant_j_kgk, dtype=float), coefficients, coefficients, name,
+                    constant_cp=True)
 
 
 @cache
@@ -216,7 +219,9 @@ def temperature_k(gas: IdealGas, mass_kg, pressure_pa, volume_m3):
 
 
 # ---- isentropic end temperature (Newton, exact in one step for constant properties) ----------
-_NEWTON_STEPS = 8  # converges to round-off in 4 steps over 200-3500 K and volume ratios 1/50-50
+# Newton in ln T converges to round-off in 4 steps over 200-3500 K and volume ratios 1/50-50;
+# with constant cp the residual is linear in ln T and one step is exact.
+_NEWTON_STEPS = 8
 
 
 def _isentropic(gas: IdealGas, temperature_k, log_ratio, given_volume: bool):
@@ -232,7 +237,7 @@ def _isentropic(gas: IdealGas, temperature_k, log_ratio, given_volume: bool):
     def step(_, log_t):
         t = jnp.clip(jnp.exp(log_t), t_low, t_high)
         return log_t - (_s0_over_r(gas, t) - c * jnp.log(t) - target) / (_cp_over_r(gas, t) - c)
-    t2 = jnp.exp(jax.lax.fori_loop(0, _NEWTON_STEPS, step, jnp.log(t1)))
+    t2 = jnp.exp(jax.lax.fori_loop(0, 1 if gas.constant_cp else _NEWTON_STEPS, step, jnp.log(t1)))
     return jnp.where((t2 >= gas.t_min_k) & (t2 <= gas.t_max_k), t2, jnp.nan)
 
 
