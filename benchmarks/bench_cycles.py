@@ -7,10 +7,9 @@ import math
 
 import jax
 import numpy as np
+from harness import Measurement, best_seconds
 
 from enginelab import cycles as C
-
-from harness import Measurement, best_seconds
 
 N_VECTOR = 1_000_000
 N_LOOP = 20_000
@@ -36,8 +35,7 @@ def _seiliger_loop(eps, chi, rho, kappa=1.4, r=287.05, p1=1e5, t1=300.0, v1=5e-4
 def run() -> list[Measurement]:
     rng = np.random.default_rng(0)
     eps, chi, rho = rng.uniform(8, 22, N_VECTOR), rng.uniform(1.0, 2.5, N_VECTOR), rng.uniform(1.0, 2.5, N_VECTOR)
-    full = lambda v: np.full(N_VECTOR, v)
-    batch = C.SeiligerParams(full(1e5), full(300.0), full(5e-4), full(1.4), full(287.05), eps, chi, rho)
+    batch = C.SeiligerParams(*(np.full(N_VECTOR, v) for v in (1e5, 300.0, 5e-4, 1.4, 287.05)), eps, chi, rho)
     chain = C.cycle_function("seiliger")
     evaluate = jax.jit(jax.vmap(lambda p: chain(p)[0].thermal_eff))
     eta = evaluate(batch).block_until_ready()

@@ -165,16 +165,16 @@ def _report(results, fmt: OutputFormat, out: Optional[Path], stem: str):
 
 
 # ---- the cycle verb ------------------------------------------------------------------------------
-def _cycle_values(config: Optional[Path], sets: list[str], shortcuts: dict[str, Optional[float]]) -> dict:
+def _cycle_values(config: Optional[Path], sets: Optional[list[str]], shortcuts: dict[str, Optional[float]]) -> dict:
     """Parameters from the file, then the shortcut options, then the --set overrides."""
     values = dict(load_mapping(config)) if config else {}
     values.update({k: v for k, v in shortcuts.items() if v is not None})
-    values.update(parse_overrides(sets))
+    values.update(parse_overrides(sets or []))
     return values
 
 
 ConfigOption = Annotated[Optional[Path], typer.Option("--config", help="TOML or YAML file of parameters.")]
-SetOption = Annotated[list[str], typer.Option("--set", help="Override a parameter: key=value, e.g. "
+SetOption = Annotated[Optional[list[str]], typer.Option("--set", help="Override a parameter: key=value, e.g. "
                                                              "initial_pressure_pa='0.9 bar'. Repeatable.")]
 PropertiesOption = Annotated[Properties, typer.Option(help="Gas model: the air standard with constant κ, or "
                                                            "air with cp(T) from NASA polynomials.")]
@@ -193,7 +193,7 @@ def _make_cycle_command(name: str):
                 pressure_ratio: RatioOption("χ or π, the pressure ratio (Otto, Seiliger, Brayton, steam).") = None,
                 t_hot_k: RatioOption("Hot temperature in K (Carnot, Brayton, Stirling).") = None,
                 isothermal_ratio: RatioOption("V2/V1 of the isothermal expansion (Carnot).") = None,
-                config: ConfigOption = None, set_: SetOption = [],
+                config: ConfigOption = None, set_: SetOption = None,
                 properties: PropertiesOption = Properties.constant,
                 out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
         from .cycles import evaluate
@@ -235,7 +235,7 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
                   cutoff_ratio: RatioOption("ρ for every cycle that has one.") = None,
                   pressure_ratio: RatioOption("χ or π for every cycle that has one.") = None,
                   t_hot_k: RatioOption("Hot temperature in K for every cycle that has one.") = None,
-                  set_: SetOption = [], properties: PropertiesOption = Properties.constant,
+                  set_: SetOption = None, properties: PropertiesOption = Properties.constant,
                   out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
     """Overlay several cycles (default: Otto, Diesel, Seiliger) and plot η over ε (Figure 2.13).
 
@@ -248,7 +248,7 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
         known = sorted({f for spec in specs for f in spec.params.field_names()})
         values = {k: v for k, v in dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
                                         pressure_ratio=pressure_ratio, t_hot_k=t_hot_k).items() if v is not None}
-        values.update(parse_overrides(set_))
+        values.update(parse_overrides(set_ or []))
         unknown = [unknown_key(k, v, known) for k, v in values.items() if k not in known]
         if unknown:
             raise ParameterError(unknown)

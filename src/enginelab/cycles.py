@@ -238,7 +238,8 @@ class CycleResult:
             line = path(gas, process_kind, states[index[a]], states[index[b]], points)
             out.append({"pressure_pa": np.asarray(line.pressure_pa), "volume_m3": np.asarray(line.volume_m3),
                         "temperature_k": np.asarray(line.temperature_k),
-                        "entropy_j_kgk": np.asarray(g.entropy_j_kgk(gas, line.temperature_k, line.pressure_pa) - s_ref)})
+                        "entropy_j_kgk": np.asarray(g.entropy_j_kgk(gas, line.temperature_k, line.pressure_pa)
+                                                    - s_ref)})
         return out
 
     def summary(self) -> dict[str, float]:
@@ -266,7 +267,8 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
         if np.isfinite(t) and not gas.t_min_k <= t <= gas.t_max_k:
             raise ParameterError(Problem(f"state {state} temperature_k", float(t),
                                          f"outside {gas.t_min_k:g}-{gas.t_max_k:g} K, the range of the "
-                                         f"{gas.name} properties; change the cycle parameters or use constant properties"))
+                                         f"{gas.name} properties; change the cycle parameters or use "
+                                         "constant properties"))
     for where, names, fields in (("state", cycle.state_names, ("pressure_pa", "volume_m3", "temperature_k")),
                                  ("process", cycle.process_names, ("work_j", "heat_j"))):
         for field in fields:

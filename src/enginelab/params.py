@@ -43,13 +43,16 @@ def bounds_text(meta: dict) -> str:
     return "must be a finite number" + (" " + " and ".join(parts) if parts else "")
 
 
+# bound -> the comparison that violates it
+_VIOLATIONS = {"gt": np.less_equal, "ge": np.less, "lt": np.greater_equal, "le": np.greater}
+
+
 def _violates(values: np.ndarray, meta: dict) -> np.ndarray:
     bad = ~np.isfinite(values)
     with np.errstate(invalid="ignore"):
-        for key, failed in (("gt", values <= (meta["gt"] or 0)), ("ge", values < (meta["ge"] or 0)),
-                            ("lt", values >= (meta["lt"] or 0)), ("le", values > (meta["le"] or 0))):
+        for key, violation in _VIOLATIONS.items():
             if meta[key] is not None:
-                bad |= failed
+                bad |= violation(values, meta[key])
     return bad
 
 
@@ -61,20 +64,29 @@ def _is_concrete(value: object) -> bool:
 
 
 class Params:
-    """Base of every parameter set. Subclasses become frozen dataclasses and JAX pytrees."""
+    """Base of every parameter set. Subclasses become frozen dataclasses and JAX pytrees.
+
+    A field is either a number declared with :func:`param` (its name carries the unit suffix) or a
+    nested parameter set, declared with an instance of another Params class as its default; nested
+    values are addressed by dotted key paths (``manifold.volume_m3``) in files and overrides.
+    """
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         dataclasses.dataclass(frozen=True)(cls)
+        for f in dataclasses.fields(cls):
+            if not _is_nested(f):
+                unit_of(f.name)  # a name without a unit suffix fails when the class is defined
         names = [f.name for f in dataclasses.fields(cls)]
         jax.tree_util.register_dataclass(cls, data_fields=names, meta_fields=[])
 
     def __post_init__(self):
-        if not all(_is_concrete(getattr(self, f.name)) for f in dataclasses.fields(self)):
+        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}
+        if not all(_is_concrete(v) for v in values.values()):
             return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
-        for f in dataclasses.fields(self):  # 11 and 11.0 are one parameter set (and one compilation)
-            if isinstance(getattr(self, f.name), int) and not isinstance(getattr(self, f.name), bool):
-                object.__setattr__(self, f.name, float(getattr(self, f.name)))
+        for name, value in values.items():  # 11 and 11.0 are one parameter set (and one compilation)
+            if isinstance(value, int) and not isinstance(value, bool):
+                object.__setattr__(self, name, float(value))
         problems = self._bound_problems()
         if not problems:
             problems = self.check()
@@ -84,6 +96,8 @@ class Params:
     def _bound_problems(self) -> list[Problem]:
         problems = []
         for f in dataclasses.fields(self):
+            if _is_nested(f):
+                continue
             value = getattr(self, f.name)
             try:
                 array = np.asarray(value, dtype=float)
@@ -108,20 +122,34 @@ class Params:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Self:
-        """Build from a mapping of field name to value (number, or string such as ``"1 bar"``).
+        """Build from a mapping of field name to value (a number, or a string such as ``"1 bar"``);
+        nested sets take a mapping or dotted keys (``{"manifold.volume_m3": 2e-3}``).
 
-        Unknown keys, unparsable values and out-of-range values are all reported at once.
+        Unknown keys, unparsable values and out-of-range values are all reported at once, each with
+        its full key path.
         """
-        known = cls.field_names()
-        problems, values = [], {}
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        known = list(fields)
+        problems, values, nested = [], {}, {}
         for key, raw in data.items():
-            if key not in known:
+            head, _, rest = key.partition(".")
+            if head not in fields or (rest and not _is_nested(fields[head])):
                 problems.append(unknown_key(key, raw, known))
-                continue
+            elif _is_nested(fields[head]):
+                if not rest and not isinstance(raw, dict):
+                    problems.append(Problem(key, raw, "must be a table of parameters"))
+                else:
+                    nested.setdefault(head, {}).update({rest: raw} if rest else raw)
+            else:
+                try:
+                    values[key] = _to_float(raw, unit_of(key))
+                except ValueError as exc:
+                    problems.append(Problem(key, raw, str(exc)))
+        for head, mapping in nested.items():
             try:
-                values[key] = _to_float(raw, unit_of(key))
-            except ValueError as exc:
-                problems.append(Problem(key, raw, str(exc)))
+                values[head] = type(fields[head].default).from_dict(mapping)
+            except ParameterError as exc:
+                problems += [Problem(f"{head}.{p.path}", p.value, p.allowed) for p in exc.problems]
         if problems:
             try:
                 cls(**values)
@@ -139,8 +167,14 @@ class Params:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
-    def to_dict(self) -> dict[str, float]:
-        return {name: getattr(self, name) for name in self.field_names()}
+    def to_dict(self) -> dict[str, Any]:
+        """Field values by name; nested sets as nested dicts."""
+        return {name: value.to_dict() if isinstance(value, Params) else value
+                for name, value in ((n, getattr(self, n)) for n in self.field_names())}
+
+
+def _is_nested(f: dataclasses.Field) -> bool:
+    return isinstance(f.default, Params)
 
 
 def _to_float(raw: Any, si_unit: str) -> float:
@@ -154,7 +188,7 @@ def _to_float(raw: Any, si_unit: str) -> float:
 
 
 def load_mapping(path: str | Path) -> dict[str, Any]:
-    """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a flat dict."""
+    """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a dict (nested tables stay nested)."""
     path = Path(path)
     if not path.is_file():
         raise ParameterError(Problem("--config", str(path), "file not found"))

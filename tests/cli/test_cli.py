@@ -60,7 +60,8 @@ def test_compare_overlays_and_plots_figure_2_13(tmp_path):
 @pytest.mark.parametrize("args, message", [
     (["cycle", "otto", "--compression-ratio", "1"], "compression_ratio = 1.0: must be a finite number > 1"),
     (["cycle", "carnot", "--t-hot-k", "250"], "t_hot_k = 250.0: must be > 300.0 K"),
-    (["cycle", "diesel", "--set", "initial_pressure_pa=-1 bar"], "initial_pressure_pa = -100000.0: must be a finite number > 0"),
+    (["cycle", "diesel", "--set", "initial_pressure_pa=-1 bar"],
+     "initial_pressure_pa = -100000.0: must be a finite number > 0"),
     (["cycle", "otto", "--set", "compresion_ratio=9"], "did you mean 'compression_ratio'"),
     (["cycle", "compare", "otto", "sterling"], "did you mean 'stirling'"),
     (["cycle", "otto", "--config", "missing.toml"], "file not found"),

@@ -6,7 +6,7 @@ import pytest
 
 from enginelab.errors import ParameterError
 from enginelab.physics import gas as g
-from enginelab.physics.fuels import fuel
+from enginelab.physics.fuels import burned_gas, fuel
 
 TEMPERATURES_K = np.array([200.0, 300.0, 600.0, 999.0, 1001.0, 1500.0, 2500.0, 3500.0])
 
@@ -36,7 +36,7 @@ def test_air_cp_is_textbook_value_and_rises_with_temperature():
 
 
 def test_polynomials_are_continuous_at_the_mid_temperature():
-    for gas in (g.air(), g.burned_gas(**_formula("gasoline"))):
+    for gas in (g.air(), burned_gas("gasoline")):
         for prop in (g.cp_j_kgk, g.enthalpy_j_kg):
             below, above = prop(gas, 1000.0 - 1e-9), prop(gas, 1000.0 + 1e-9)
             assert float(above) == pytest.approx(float(below), rel=2e-4)
@@ -105,7 +105,7 @@ def _h300(solution, x):
 
 
 def test_burned_gas_against_cantera():
-    gas = g.burned_gas(**_formula("gasoline"))
+    gas = burned_gas("gasoline")
     f = _formula("gasoline")
     o2 = f["carbon_atoms"] + f["hydrogen_atoms"] / 4
     air_moles = o2 / g.DRY_AIR_MOLE_FRAC["O2"]

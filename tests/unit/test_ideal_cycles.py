@@ -85,7 +85,8 @@ def test_diesel_efficiency_falls_with_load_and_tends_to_otto():
 def test_recuperation_beats_the_simple_brayton_only_at_low_pressure_ratio():
     """Eq. 2.82 vs 2.79: both equal when ϑ4 = ϑ2, i.e. ϑ3/ϑ1 = π^(2(κ-1)/κ)."""
     pi_equal = (1400.0 / 300.0) ** (1.4 / 0.8)
-    simple, recuperated = ic.brayton_efficiency(pi_equal, 1.4), ic.brayton_recuperated_efficiency(pi_equal, 1400.0, 300.0, 1.4)
+    simple = ic.brayton_efficiency(pi_equal, 1.4)
+    recuperated = ic.brayton_recuperated_efficiency(pi_equal, 1400.0, 300.0, 1.4)
     assert float(simple) == pytest.approx(float(recuperated), rel=1e-12)
     assert ic.brayton_recuperated_efficiency(4.0, 1400.0, 300.0, 1.4) > ic.brayton_efficiency(4.0, 1.4)
 
@@ -108,7 +109,8 @@ def test_vmap_over_parameter_sets_matches_single_evaluations():
 
 def test_efficiency_gradient_by_autodiff():
     """dη/dε = (κ-1) ε^(-κ) for Otto, from the process chain by AD."""
-    f = lambda eps: C.cycle_function("otto")(C.OttoParams().replace(compression_ratio=eps))[0].thermal_eff
+    def f(eps):
+        return C.cycle_function("otto")(C.OttoParams().replace(compression_ratio=eps))[0].thermal_eff
     assert float(jax.grad(f)(10.0)) == pytest.approx(0.4 * 10.0 ** -1.4, rel=1e-10)
 
 

@@ -106,3 +106,42 @@ def test_files_round_trip_through_the_parser(tmp_path_factory, ratio, pressure_k
     p = EngineParams.from_file(path)
     assert p.compression_ratio == pytest.approx(ratio, rel=1e-15)
     assert p.intake_pressure_pa == pytest.approx(pressure_kpa * 1e3, rel=1e-15)
+
+
+class ManifoldParams(Params):
+    volume_m3: float = param(2.0e-3, doc="plenum volume", gt=0.0)
+    temperature_k: float = param(300.0, doc="gas temperature", gt=0.0)
+
+
+class IntakeParams(Params):
+    manifold: ManifoldParams = ManifoldParams()
+    ambient_pressure_pa: float = param(1.0e5, doc="ambient pressure", gt=0.0)
+
+
+def test_nested_sets_take_dotted_keys_and_tables(tmp_path):
+    p = IntakeParams.from_dict({"manifold.volume_m3": "2.5 L", "ambient_pressure_pa": 9.5e4})
+    assert p.manifold.volume_m3 == pytest.approx(2.5e-3) and p.manifold.temperature_k == 300.0
+    config = tmp_path / "intake.toml"
+    config.write_text("[manifold]\nvolume_m3 = 3e-3\n")
+    q = IntakeParams.from_file(config, ["manifold.temperature_k=320"])
+    assert (q.manifold.volume_m3, q.manifold.temperature_k) == (3e-3, 320.0)
+    assert q.to_dict() == {"manifold": {"volume_m3": 3e-3, "temperature_k": 320.0}, "ambient_pressure_pa": 1e5}
+
+
+def test_nested_problems_carry_the_full_key_path():
+    with pytest.raises(ParameterError) as info:
+        IntakeParams.from_dict({"manifold.volum_m3": 1.0, "manifold.temperature_k": -5, "ambient.x": 1})
+    paths = [p.path for p in info.value.problems]
+    assert paths == ["ambient.x", "manifold.volum_m3", "manifold.temperature_k"]
+    assert "did you mean 'volume_m3'" in str(info.value)
+
+
+def test_nested_sets_are_pytrees():
+    leaves = jax.tree_util.tree_leaves(IntakeParams())
+    assert leaves == [2.0e-3, 300.0, 1.0e5]
+
+
+def test_a_field_without_a_unit_suffix_is_refused_at_definition():
+    with pytest.raises(ValueError, match="no unit suffix"):
+        class Broken(Params):  # noqa: F841
+            volume: float = param(1.0, doc="no unit")

@@ -130,9 +130,11 @@ def test_first_law_and_ideal_gas_law_hold_for_every_process(gas_is_air, p1, v1, 
         assert float(m1) == pytest.approx(float(m0), rel=1e-12), name  # closed system
         # dh = du + d(pV) (eq. 2.9)
         d_pv = float(p.end.pressure_pa * p.end.volume_m3 - p.start.pressure_pa * p.start.volume_m3)
-        assert float(p.enthalpy_change_j - p.internal_energy_change_j) == pytest.approx(d_pv, rel=1e-9, abs=1e-12 * scale)
+        dh_minus_du = float(p.enthalpy_change_j - p.internal_energy_change_j)
+        assert dh_minus_du == pytest.approx(d_pv, rel=1e-9, abs=1e-12 * scale)
         if name == "isentropic":
             assert abs(float(p.entropy_change_j_k)) < 1e-12 * scale / t1
         if name in ("isothermal", "isobaric", "isochoric"):
             # reversible heat at constant T, or ∫ dq/T: entropy rises exactly when heat comes in
-            assert np.sign(float(p.entropy_change_j_k)) == np.sign(float(p.heat_j)) or abs(float(p.heat_j)) < 1e-9 * scale
+            heat = float(p.heat_j)
+            assert np.sign(float(p.entropy_change_j_k)) == np.sign(heat) or abs(heat) < 1e-9 * scale

@@ -14,7 +14,8 @@ from importlib import resources
 import yaml
 
 from ..errors import ParameterError, unknown_choice
-from .gas import ATOMIC_MASS_KG_MOL, DRY_AIR_MOLE_FRAC, molar_mass_kg_mol
+from . import gas
+from .gas import ATOMIC_MASS_KG_MOL, DRY_AIR_MOLE_FRAC, IdealGas, molar_mass_kg_mol, species_molar_mass_kg_mol
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,9 +48,14 @@ def fuel(name: str) -> Fuel:
 
 def air_oxygen_mass_frac() -> float:
     """Mass fraction of O2 in dry air (composition of :data:`~enginelab.physics.gas.DRY_AIR_MOLE_FRAC`)."""
-    masses = {"N2": {"N": 2}, "O2": {"O": 2}, "Ar": {"Ar": 1}, "CO2": {"C": 1, "O": 2}}
-    total = sum(x * molar_mass_kg_mol(masses[k]) for k, x in DRY_AIR_MOLE_FRAC.items())
-    return DRY_AIR_MOLE_FRAC["O2"] * molar_mass_kg_mol(masses["O2"]) / total
+    total = sum(x * species_molar_mass_kg_mol(k) for k, x in DRY_AIR_MOLE_FRAC.items())
+    return DRY_AIR_MOLE_FRAC["O2"] * species_molar_mass_kg_mol("O2") / total
+
+
+def burned_gas(name: str) -> IdealGas:
+    """Stoichiometric combustion products of a bundled fuel, with cp(T) (see :func:`.gas.burned_gas`)."""
+    formula = fuel(name).formula
+    return gas.burned_gas(formula.get("C", 0.0), formula.get("H", 0.0), formula.get("O", 0.0))
 
 
 def stoichiometric_afr_from_formula(formula: dict[str, float]) -> float:

@@ -88,6 +88,11 @@ def molar_mass_kg_mol(composition: dict[str, float]) -> float:
     return sum(ATOMIC_MASS_KG_MOL[element] * count for element, count in composition.items())
 
 
+def species_molar_mass_kg_mol(species: str) -> float:
+    """Molar mass of one species of the NASA table ("N2", "O2", "Ar", "CO2", "H2O")."""
+    return molar_mass_kg_mol(_species_table()["species"][species]["composition"])
+
+
 def mixture(mole_fractions: dict[str, float], name: str) -> IdealGas:
     """Ideal-gas mixture of NASA-7 species (McBride et al. 1993) with the given mole fractions.
 
@@ -100,7 +105,7 @@ def mixture(mole_fractions: dict[str, float], name: str) -> IdealGas:
         raise ParameterError(Problem("species", unknown, f"known species: {sorted(table['species'])}"))
     total = sum(mole_fractions.values())
     x = {k: v / total for k, v in mole_fractions.items() if v > 0.0}
-    molar_mass = sum(xi * molar_mass_kg_mol(table["species"][k]["composition"]) for k, xi in x.items())
+    molar_mass = sum(xi * species_molar_mass_kg_mol(k) for k, xi in x.items())
     mixing = -sum(xi * np.log(xi) for xi in x.values())
     low = sum(xi * np.asarray(table["species"][k]["low"]) for k, xi in x.items())
     high = sum(xi * np.asarray(table["species"][k]["high"]) for k, xi in x.items())
@@ -144,7 +149,8 @@ def _cp_over_r(gas, t):
 
 def _h_over_r(gas, t):
     a = _coefficients(gas, t)
-    return t * (a[..., 0] + t * (a[..., 1] / 2 + t * (a[..., 2] / 3 + t * (a[..., 3] / 4 + t * a[..., 4] / 5)))) + a[..., 5]
+    return (t * (a[..., 0] + t * (a[..., 1] / 2 + t * (a[..., 2] / 3 + t * (a[..., 3] / 4 + t * a[..., 4] / 5))))
+            + a[..., 5])
 
 
 def _s0_over_r(gas, t):

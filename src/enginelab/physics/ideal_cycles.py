@@ -23,8 +23,17 @@ import jax.numpy as jnp
 
 from . import gas as g
 from .gas import IdealGas
-from .processes import GasState, Process, isentropic, isentropic_to_pressure, isentropic_to_temperature
-from .processes import isobaric, isochoric, isothermal, state_mass_kg
+from .processes import (
+    GasState,
+    Process,
+    isentropic,
+    isentropic_to_pressure,
+    isentropic_to_temperature,
+    isobaric,
+    isochoric,
+    isothermal,
+    state_mass_kg,
+)
 
 
 # ---- closed forms (constant κ) --------------------------------------------------------------
@@ -140,19 +149,24 @@ jax.tree_util.register_dataclass(
 
 def _assemble(gas: IdealGas, initial: GasState, states: dict[str, GasState],
               processes: list[tuple[str, str, Process, bool]]) -> Cycle:
+    def stack(attr):
+        return jnp.stack([jnp.asarray(getattr(s, attr), float) for s in states.values()], -1)
+
+    def per_process(attr):
+        return jnp.stack([getattr(p, attr) for _, _, p, _ in processes], -1)
+
     names = tuple(states)
-    stack = lambda attr: jnp.stack([jnp.asarray(getattr(s, attr), float) for s in states.values()], -1)
     pressure, volume, temperature = stack("pressure_pa"), stack("volume_m3"), stack("temperature_k")
     entropy = (g.entropy_j_kgk(gas, temperature, pressure)
                - g.entropy_j_kgk(gas, initial.temperature_k, initial.pressure_pa)[..., None])
-    proc = lambda attr: jnp.stack([getattr(p, attr) for _, _, p, _ in processes], -1)
     first, last = processes[0][2].start, processes[-1][2].end
     closure = jnp.max(jnp.stack([jnp.abs(getattr(last, a) / getattr(first, a) - 1.0)
                                  for a in ("pressure_pa", "volume_m3", "temperature_k")]), axis=0)
     return Cycle(names, tuple(n for n, *_ in processes), tuple(k for _, k, _, _ in processes),
                  tuple(r for *_, r in processes), pressure, volume, temperature, entropy,
-                 proc("work_j"), proc("heat_j"), proc("internal_energy_change_j"),
-                 proc("enthalpy_change_j"), proc("entropy_change_j_k"), state_mass_kg(gas, initial), closure)
+                 per_process("work_j"), per_process("heat_j"), per_process("internal_energy_change_j"),
+                 per_process("enthalpy_change_j"), per_process("entropy_change_j_k"), state_mass_kg(gas, initial),
+                 closure)
 
 
 def _named(processes: list[tuple[str, str, Process, bool]], first: str) -> dict[str, GasState]:
