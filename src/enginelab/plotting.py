@@ -58,18 +58,21 @@ def cycle_diagrams(results, out_dir: str | Path, stem: str = "cycle") -> list[Pa
     return [_save(fig_pv, out_dir / f"{stem}-pv.png"), _save(fig_ts, out_dir / f"{stem}-ts.png")]
 
 
-def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: np.ndarray,
-                              out_path: str | Path) -> Path:
-    """η_th over ε for Otto, Diesel and Seiliger at several loads (Kiencke & Nielsen Figure 2.13)."""
+def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: np.ndarray, out_path: str | Path,
+                              title: str = "Ideal-cycle efficiency (κ const, eq. 2.71, 2.73, 2.75)") -> Path:
+    """η_th over ε, one line per labelled curve (Kiencke & Nielsen Figure 2.13).
+
+    Curves labelled "… ρ=…" share a colour per load ρ (the others are then black); "Diesel …" lines
+    are dashed, "Seiliger …" dotted.
+    """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 5))
     loads = sorted({label.split("ρ=")[1] for label in curves if "ρ=" in label}, key=float)
     for label, eta in curves.items():
-        colour = "black" if "ρ=" not in label else f"C{loads.index(label.split('ρ=')[1])}"
-        style = "-" if label.startswith("Otto") else "--" if label.startswith("Diesel") else ":"
+        colour = f"C{loads.index(label.split('ρ=')[1])}" if "ρ=" in label else "black" if loads else None
+        style = "--" if label.startswith("Diesel") else ":" if label.startswith("Seiliger") else "-"
         ax.plot(compression_ratio, eta, style, color=colour, label=label)
-    ax.set(xlabel="compression ratio ε [-]", ylabel="thermal efficiency η_th [-]",
-           title="Ideal-cycle efficiency (κ const, eq. 2.71, 2.73, 2.75)")
+    ax.set(xlabel="compression ratio ε [-]", ylabel="thermal efficiency η_th [-]", title=title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     return _save(fig, Path(out_path))

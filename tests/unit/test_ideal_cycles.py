@@ -147,3 +147,31 @@ def test_a_non_finite_result_names_the_quantity_and_the_state():
     # valid by bounds, but ϑ3 = χ ϑ2 overflows float64 to infinity
     with pytest.raises(SimulationError, match="is not finite at state"):
         C.evaluate("otto", C.OttoParams(compression_ratio=1e308 ** 0.5, pressure_ratio=1e300))
+
+
+def _random_batch(name, n=256, seed=0):
+    """Random valid parameter sets over wide ranges (κ 1.2-1.67, p, T and V of the initial state)."""
+    rng = np.random.default_rng(seed)
+    u = lambda lo, hi: rng.uniform(lo, hi, n)  # noqa: E731
+    common = dict(initial_pressure_pa=u(0.5e5, 3e5), initial_temperature_k=u(250.0, 400.0),
+                  initial_volume_m3=u(1e-4, 2e-3), heat_capacity_ratio=u(1.2, 1.67), gas_constant_j_kgk=u(200, 4000))
+    eps = u(5.0, 25.0)
+    specific = {
+        "carnot": dict(t_hot_k=u(500.0, 3000.0), isothermal_ratio=u(1.1, 10.0)),
+        "otto": dict(compression_ratio=u(1.5, 25.0), pressure_ratio=u(1.1, 5.0)),
+        "diesel": dict(compression_ratio=eps, cutoff_ratio=u(1.1, 4.0)),
+        "seiliger": dict(compression_ratio=eps, pressure_ratio=u(1.0, 3.0), cutoff_ratio=u(1.0, 3.0)),
+        "brayton": dict(pressure_ratio=u(2.0, 30.0), t_hot_k=u(3000.0, 4000.0)),
+        "brayton-recuperated": dict(pressure_ratio=u(1.5, 6.0), t_hot_k=u(2500.0, 4000.0)),
+        "stirling": dict(t_hot_k=u(500.0, 2000.0), compression_ratio=u(1.5, 10.0)),
+        "steam": dict(compression_ratio=eps, cutoff_ratio=1.1 + u(0.0, 1.0) * (eps - 1.2), pressure_ratio=u(1.1, 12.0)),
+    }[name]
+    return C.kind(name).params(**common, **specific)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_closed_form_equals_process_sum_over_random_parameter_sets(name):
+    cycles, closed = jax.vmap(C.cycle_function(name))(_random_batch(name))
+    np.testing.assert_allclose(cycles.thermal_eff, closed, rtol=0, atol=1e-10)
+    assert np.all(cycles.closure_ratio < 1e-11)
+    assert np.all((cycles.thermal_eff > 0) & (cycles.thermal_eff < 1))
