@@ -83,3 +83,8 @@ def test_help_lists_every_parameter_with_its_range():
     for field in ("initial_pressure_pa", "compression_ratio", "pressure_ratio", "cutoff_ratio"):
         assert field in done.stdout
     assert "≥ 1" in done.stdout
+
+
+def test_version():
+    done = run("--version")
+    assert done.returncode == 0 and done.stdout.startswith("enginelab ")
