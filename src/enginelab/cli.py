@@ -47,11 +47,16 @@ class Properties(str, Enum):
     temperature_dependent = "temperature-dependent"
 
 
-@app.callback()
-def main(version: Annotated[bool, typer.Option("--version", help="Print the version and exit.")] = False):
-    if version:
+def _print_version(value: bool):
+    if value:
         console.print(f"enginelab {__version__}")
         raise typer.Exit()
+
+
+@app.callback()
+def main(version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
+                                               help="Print the version and exit.")] = False):
+    """enginelab: engines, powertrains and vehicles from physics."""
 
 
 def run_guarded(action):
