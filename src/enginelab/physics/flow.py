@@ -1,0 +1,130 @@
+"""Flow through the throttle: plate open area and compressible orifice flow.
+
+Arifin et al., *State-space formulation for a CNG converted diesel engine*, eq. 1-11 (after
+Heywood 1988, section 7.2), and the empirical throttle of Crossley & Cook (1991).
+
+Sign convention: a mass flow is positive from side 1 (upstream when p1 > p2) to side 2; when
+p2 > p1 the same function gives the reverse flow, negative, with side 2's temperature.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+#: Default start of the laminar branch: for p_low/p_high above this the flow function is
+#: continued linearly to zero at pressure ratio 1, so flow and derivative stay finite.
+LAMINAR_PRESSURE_RATIO = 0.99
+
+
+# ---- throttle plate open area --------------------------------------------------------------
+@jax.custom_jvp
+def _strip_area(half_width_ratio):
+    """Area of the strip |y| ≤ u of the unit disk, S(u) = 2(u√(1-u²) + asin u), 0 ≤ u ≤ 1."""
+    u = half_width_ratio
+    return 2.0 * (u * jnp.sqrt(1.0 - u * u) + jnp.arcsin(u))
+
+
+@_strip_area.defjvp
+def _strip_area_jvp(primals, tangents):
+    (u,), (du,) = primals, tangents
+    return _strip_area(u), 4.0 * jnp.sqrt(jnp.clip(1.0 - u * u, 0.0, None)) * du  # S'(u) = 4√(1-u²)
+
+
+def throttle_open_area_m2(angle_rad, bore_m, shaft_m, closed_angle_rad=0.0):
+    """Open area of a butterfly throttle (Arifin eq. 1 and 2, after Heywood 1988, section 7.2).
+
+    The plate closes the bore (diameter D) at ``closed_angle_rad`` ψ0, angles measured from the
+    plane normal to the bore axis; the shaft (diameter d) blocks a strip across the bore. Seen
+    along the axis, the plate at angle ψ is an ellipse of semi-axes R and R c, c = cos ψ/cos ψ0:
+
+        A = π R² (1 - c) - R² [S(a) - c S(a/c)],   a = d/D,   c ≥ a,
+
+    with S the strip area of the unit disk; once c < a the plate hides behind the shaft and the
+    area stays at its maximum π R² - R² S(a). The formula printed in the seed is damaged; this
+    one is derived from the geometry and checked against a numerical area in the tests.
+    """
+    radius = 0.5 * bore_m
+    a = shaft_m / bore_m
+    c = jnp.maximum(jnp.cos(angle_rad) / jnp.cos(closed_angle_rad), a)
+    return radius ** 2 * (jnp.pi * (1.0 - c) - _strip_area(a) + c * _strip_area(a / c))
+
+
+# ---- compressible orifice flow ------------------------------------------------------------------
+def critical_pressure_ratio(heat_capacity_ratio):
+    """(p/p0)* = (2/(γ+1))^(γ/(γ-1)), below which the throat is choked (Arifin eq. 5)."""
+    g = heat_capacity_ratio
+    return (2.0 / (g + 1.0)) ** (g / (g - 1.0))
+
+
+def choked_flow_function(heat_capacity_ratio):
+    """Ψ* = √γ (2/(γ+1))^((γ+1)/(2(γ-1))), the flow function at the critical ratio.
+
+    Arifin's eq. 6 prints {γ (2γ/(γ-1))^((γ+1)/(γ-1))}^½, which is not the limit of eq. 4; this is
+    (0.6847 for γ = 1.4).
+    """
+    g = heat_capacity_ratio
+    return jnp.sqrt(g) * (2.0 / (g + 1.0)) ** ((g + 1.0) / (2.0 * (g - 1.0)))
+
+
+def _isentropic_flow_function(pressure_ratio, g):
+    """Ψ(Π) = {2γ/(γ-1) [Π^(2/γ) - Π^((γ+1)/γ)]}^½ (Arifin eq. 4 and 10)."""
+    return jnp.sqrt(2.0 * g / (g - 1.0) * (pressure_ratio ** (2.0 / g) - pressure_ratio ** ((g + 1.0) / g)))
+
+
+def flow_function(pressure_ratio, heat_capacity_ratio, laminar_pressure_ratio=LAMINAR_PRESSURE_RATIO):
+    """Flow function Ψ(Π) of an orifice, Π = p_downstream/p_upstream in [0, 1].
+
+    Choked (constant Ψ*, eq. 5-6) below the critical ratio, isentropic (eq. 4) above it, and,
+    for Π > ``laminar_pressure_ratio``, linear in (1 - Π) down to Ψ(1) = 0: the laminar branch
+    that keeps dΨ/dΠ finite at Π = 1, where eq. 4 has an infinite slope.
+    """
+    g = heat_capacity_ratio
+    ratio = jnp.clip(pressure_ratio, critical_pressure_ratio(g), 1.0)
+    turbulent = _isentropic_flow_function(jnp.minimum(ratio, laminar_pressure_ratio), g)
+    at_switch = _isentropic_flow_function(laminar_pressure_ratio, g)
+    laminar = at_switch * (1.0 - ratio) / (1.0 - laminar_pressure_ratio)
+    return jnp.where(ratio > laminar_pressure_ratio, laminar, turbulent)
+
+
+def orifice_mass_flow_kg_s(area_m2, discharge_coefficient_ratio, pressure_1_pa, temperature_1_k, pressure_2_pa,
+                           temperature_2_k, gas_constant_j_kgk, heat_capacity_ratio,
+                           laminar_pressure_ratio=LAMINAR_PRESSURE_RATIO):
+    """ṁ = C_D A p0/√(R ϑ0) Ψ(p/p0) (Arifin eq. 8-11) from side 1 to side 2, negative if p2 > p1.
+
+    p0, ϑ0 are the stagnation state of whichever side has the higher pressure.
+    """
+    forward = pressure_1_pa >= pressure_2_pa
+    p_up = jnp.where(forward, pressure_1_pa, pressure_2_pa)
+    p_down = jnp.where(forward, pressure_2_pa, pressure_1_pa)
+    t_up = jnp.where(forward, temperature_1_k, temperature_2_k)
+    psi = flow_function(p_down / p_up, heat_capacity_ratio, laminar_pressure_ratio)
+    flow = discharge_coefficient_ratio * area_m2 * p_up / jnp.sqrt(gas_constant_j_kgk * t_up) * psi
+    return jnp.where(forward, flow, -flow)
+
+
+# ---- Crossley & Cook's empirical throttle ---------------------------------------------------------
+def crossley_cook_angle_factor_kg_s(angle_rad):
+    """f(θ) = 2.821 - 0.05231 θ + 0.10299 θ² - 0.00063 θ³ g/s with θ in degrees (Crossley & Cook 1991).
+
+    The cubic coefficient is -0.00063, as in the Simulink and Modelica versions of the model; the
+    paper prints -0.0063.
+    """
+    theta = jnp.degrees(angle_rad)
+    return 1e-3 * (2.821 - 0.05231 * theta + 0.10299 * theta ** 2 - 0.00063 * theta ** 3)
+
+
+def crossley_cook_pressure_factor(manifold_pressure_pa, ambient_pressure_pa=1.0e5):
+    """g(p_m) of Crossley & Cook (1991): 1 for p_m ≤ p0/2, 2√(r - r²) with r = p_m/p0 up to p0, and
+    the mirror image -2√(r' - r'²), r' = p0/p_m, for reverse flow up to 2 p0 (then -1)."""
+    r = manifold_pressure_pa / ambient_pressure_pa
+    forward = 2.0 * jnp.sqrt(jnp.clip(r - r * r, 1e-300, None))
+    inverse = 1.0 / r
+    reverse = -2.0 * jnp.sqrt(jnp.clip(inverse - inverse * inverse, 1e-300, None))
+    return jnp.where(r <= 0.5, 1.0, jnp.where(r <= 1.0, forward, jnp.where(r <= 2.0, reverse, -1.0)))
+
+
+def crossley_cook_throttle_flow_kg_s(angle_rad, manifold_pressure_pa, ambient_pressure_pa=1.0e5):
+    """ṁ_ai = f(θ) g(p_m) (Crossley & Cook 1991), kg/s."""
+    return crossley_cook_angle_factor_kg_s(angle_rad) * crossley_cook_pressure_factor(manifold_pressure_pa,
+                                                                                        ambient_pressure_pa)

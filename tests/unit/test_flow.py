@@ -1,0 +1,112 @@
+"""Throttle area and compressible orifice flow (Arifin et al. eq. 1-11; Crossley & Cook 1991)."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from enginelab.physics import flow
+
+GAMMA = 1.4
+
+
+def _numerical_open_area(angle, bore, shaft, closed_angle, n=2001):
+    """Bore disk minus the projected plate (ellipse) and shaft (strip), counted on a fine grid."""
+    r = bore / 2
+    x, y = np.meshgrid(np.linspace(-r, r, n), np.linspace(-r, r, n))
+    c = np.cos(angle) / np.cos(closed_angle)
+    inside = x ** 2 + y ** 2 <= r ** 2
+    plate = x ** 2 / r ** 2 + y ** 2 / (r * c) ** 2 <= 1.0
+    shaft_strip = np.abs(y) <= shaft / 2
+    return np.count_nonzero(inside & ~plate & ~shaft_strip) * (2 * r / (n - 1)) ** 2
+
+
+@pytest.mark.parametrize("angle_deg", [10.0, 20.0, 35.0, 60.0, 80.0, 88.0])
+def test_throttle_area_matches_the_geometry(angle_deg):
+    bore, shaft, closed = 0.06, 0.008, np.radians(7.0)
+    exact = float(flow.throttle_open_area_m2(np.radians(angle_deg), bore, shaft, closed))
+    assert exact == pytest.approx(_numerical_open_area(np.radians(angle_deg), bore, shaft, closed), rel=4e-3, abs=2e-6)
+
+
+def test_throttle_area_is_zero_closed_and_maximal_open():
+    bore, shaft, closed = 0.06, 0.008, np.radians(7.0)
+    assert float(flow.throttle_open_area_m2(closed, bore, shaft, closed)) == pytest.approx(0.0, abs=1e-15)
+    a = shaft / bore
+    strip = 2 * (a * np.sqrt(1 - a * a) + np.arcsin(a)) * (bore / 2) ** 2
+    full = np.pi * bore ** 2 / 4 - strip
+    assert float(flow.throttle_open_area_m2(np.pi / 2, bore, shaft, closed)) == pytest.approx(full, rel=1e-12)
+    angles = jnp.radians(jnp.linspace(7.0, 90.0, 200))
+    areas = np.asarray(flow.throttle_open_area_m2(angles, bore, shaft, closed))
+    assert np.all(np.diff(areas) >= -1e-15)
+
+
+def test_throttle_area_gradient_is_finite_everywhere():
+    grad = jax.vmap(jax.grad(lambda t: flow.throttle_open_area_m2(t, 0.06, 0.008, np.radians(7.0))))
+    slopes = np.asarray(grad(jnp.radians(jnp.linspace(7.0, 90.0, 500))))
+    assert np.all(np.isfinite(slopes)) and np.all(slopes >= -1e-12)
+
+
+def test_choked_flow_function_is_the_limit_of_eq_4():
+    """Ψ* = 0.6847 for γ = 1.4; Arifin's printed eq. 6 {γ(2γ/(γ-1))^((γ+1)/(γ-1))}^½ gives 286, not a limit."""
+    critical = float(flow.critical_pressure_ratio(GAMMA))
+    assert critical == pytest.approx(0.5283, abs=1e-4)
+    psi_star = float(flow.choked_flow_function(GAMMA))
+    assert psi_star == pytest.approx(0.6847, abs=1e-4)
+    assert float(flow._isentropic_flow_function(critical, GAMMA)) == pytest.approx(psi_star, rel=1e-12)
+    printed_eq_6 = np.sqrt(GAMMA * (2 * GAMMA / (GAMMA - 1)) ** ((GAMMA + 1) / (GAMMA - 1)))
+    assert printed_eq_6 > 100 * psi_star
+
+
+def test_flow_function_is_continuous_and_peaks_at_the_choke_point():
+    ratios = jnp.linspace(0.0, 1.0, 20001)
+    psi = np.asarray(flow.flow_function(ratios, GAMMA))
+    assert np.max(np.abs(np.diff(psi))) < 2e-3  # no jumps on a 5e-5 grid
+    assert psi[-1] == 0.0 and np.all(psi <= float(flow.choked_flow_function(GAMMA)) + 1e-15)
+    critical = float(flow.critical_pressure_ratio(GAMMA))
+    assert np.all(psi[np.asarray(ratios) < critical] == pytest.approx(float(flow.choked_flow_function(GAMMA))))
+
+
+def test_flow_function_slope_is_finite_at_pressure_ratio_one():
+    slope = jax.grad(lambda r: flow.flow_function(r, GAMMA))
+    for r in (0.3, 0.6, 0.989, 0.991, 0.999999, 1.0):
+        assert np.isfinite(float(slope(r)))
+    # the laminar branch: Ψ = Ψ(Π_lin) (1 - Π)/(1 - Π_lin)
+    assert float(flow.flow_function(0.995, GAMMA)) == pytest.approx(
+        float(flow._isentropic_flow_function(0.99, GAMMA)) * 0.5, rel=1e-12)
+
+
+def test_mass_flow_is_heywood_orifice_equation_and_reverses():
+    area, cd, p0, t0, r = 5e-4, 0.8, 1.0e5, 298.0, 287.05
+    choked = float(flow.orifice_mass_flow_kg_s(area, cd, p0, t0, 0.3e5, 320.0, r, GAMMA))
+    assert choked == pytest.approx(cd * area * p0 / np.sqrt(r * t0) * 0.68473, rel=1e-4)  # eq. 11
+    forward = float(flow.orifice_mass_flow_kg_s(area, cd, p0, t0, 0.8e5, 320.0, r, GAMMA))
+    backward = float(flow.orifice_mass_flow_kg_s(area, cd, 0.8e5, 320.0, p0, t0, r, GAMMA))
+    assert backward == pytest.approx(-forward, rel=1e-14)
+    assert float(flow.orifice_mass_flow_kg_s(area, cd, p0, t0, p0, t0, r, GAMMA)) == 0.0
+
+
+def test_mass_flow_derivative_is_continuous_through_pressure_ratio_one():
+    """Reverse flow near p_m = p_0: the flow and its slope change smoothly through zero."""
+    def mass_flow(p_manifold):
+        return flow.orifice_mass_flow_kg_s(5e-4, 0.8, 1.0e5, 298.0, p_manifold, 298.0, 287.05, GAMMA)
+    slopes = [float(jax.grad(mass_flow)(p)) for p in (0.9999e5, 1.0e5, 1.0001e5)]
+    assert all(np.isfinite(slopes)) and all(s < 0 for s in slopes)
+    assert slopes[0] == pytest.approx(slopes[2], rel=0.02)
+
+
+@pytest.mark.parametrize("angle_deg, expected_g_s", [(0.0, 2.821), (10.0, 2.821 - 0.5231 + 10.299 - 0.63),
+                                                     (8.97, 2.821 - 0.05231 * 8.97 + 0.10299 * 8.97 ** 2
+                                                      - 0.00063 * 8.97 ** 3)])
+def test_crossley_cook_angle_factor(angle_deg, expected_g_s):
+    assert float(flow.crossley_cook_angle_factor_kg_s(np.radians(angle_deg))) * 1e3 == pytest.approx(expected_g_s)
+
+
+def test_crossley_cook_pressure_factor_is_continuous_and_signed():
+    r = np.array([0.2, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0])
+    g = np.asarray(flow.crossley_cook_pressure_factor(r * 1e5))
+    expected = [1.0, 1.0, 2 * np.sqrt(0.75 - 0.5625), 0.0, -2 * np.sqrt(2 / 3 - 4 / 9), -1.0, -1.0]
+    np.testing.assert_allclose(g, expected, atol=1e-12)
+    for branch_point in (0.5, 1.0, 2.0):  # continuous where the branches meet
+        below, above = np.asarray(flow.crossley_cook_pressure_factor(np.array([branch_point - 1e-10,
+                                                                              branch_point + 1e-10]) * 1e5))
+        assert below == pytest.approx(above, abs=5e-5)
