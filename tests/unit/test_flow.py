@@ -92,21 +92,3 @@ def test_mass_flow_derivative_is_continuous_through_pressure_ratio_one():
     slopes = [float(jax.grad(mass_flow)(p)) for p in (0.9999e5, 1.0e5, 1.0001e5)]
     assert all(np.isfinite(slopes)) and all(s < 0 for s in slopes)
     assert slopes[0] == pytest.approx(slopes[2], rel=0.02)
-
-
-@pytest.mark.parametrize("angle_deg, expected_g_s", [(0.0, 2.821), (10.0, 2.821 - 0.5231 + 10.299 - 0.63),
-                                                     (8.97, 2.821 - 0.05231 * 8.97 + 0.10299 * 8.97 ** 2
-                                                      - 0.00063 * 8.97 ** 3)])
-def test_crossley_cook_angle_factor(angle_deg, expected_g_s):
-    assert float(flow.crossley_cook_angle_factor_kg_s(np.radians(angle_deg))) * 1e3 == pytest.approx(expected_g_s)
-
-
-def test_crossley_cook_pressure_factor_is_continuous_and_signed():
-    r = np.array([0.2, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0])
-    g = np.asarray(flow.crossley_cook_pressure_factor(r * 1e5))
-    expected = [1.0, 1.0, 2 * np.sqrt(0.75 - 0.5625), 0.0, -2 * np.sqrt(2 / 3 - 4 / 9), -1.0, -1.0]
-    np.testing.assert_allclose(g, expected, atol=1e-12)
-    for branch_point in (0.5, 1.0, 2.0):  # continuous where the branches meet
-        below, above = np.asarray(flow.crossley_cook_pressure_factor(np.array([branch_point - 1e-10,
-                                                                              branch_point + 1e-10]) * 1e5))
-        assert below == pytest.approx(above, abs=5e-5)

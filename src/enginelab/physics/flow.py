@@ -1,7 +1,7 @@
 """Flow through the throttle: plate open area and compressible orifice flow.
 
 Arifin et al., *State-space formulation for a CNG converted diesel engine*, eq. 1-11 (after
-Heywood 1988, section 7.2), and the empirical throttle of Crossley & Cook (1991).
+Heywood 1988, section 7.2). Crossley & Cook's empirical throttle is in :mod:`.crossley_cook`.
 
 Sign convention: a mass flow is positive from side 1 (upstream when p1 > p2) to side 2; when
 p2 > p1 the same function gives the reverse flow, negative, with side 2's temperature.
@@ -101,30 +101,3 @@ def orifice_mass_flow_kg_s(area_m2, discharge_coefficient_ratio, pressure_1_pa, 
     psi = flow_function(p_down / p_up, heat_capacity_ratio, laminar_pressure_ratio)
     flow = discharge_coefficient_ratio * area_m2 * p_up / jnp.sqrt(gas_constant_j_kgk * t_up) * psi
     return jnp.where(forward, flow, -flow)
-
-
-# ---- Crossley & Cook's empirical throttle ---------------------------------------------------------
-def crossley_cook_angle_factor_kg_s(angle_rad):
-    """f(θ) = 2.821 - 0.05231 θ + 0.10299 θ² - 0.00063 θ³ g/s with θ in degrees (Crossley & Cook 1991).
-
-    The cubic coefficient is -0.00063, as in the Simulink and Modelica versions of the model; the
-    paper prints -0.0063.
-    """
-    theta = jnp.degrees(angle_rad)
-    return 1e-3 * (2.821 - 0.05231 * theta + 0.10299 * theta ** 2 - 0.00063 * theta ** 3)
-
-
-def crossley_cook_pressure_factor(manifold_pressure_pa, ambient_pressure_pa=1.0e5):
-    """g(p_m) of Crossley & Cook (1991): 1 for p_m ≤ p0/2, 2√(r - r²) with r = p_m/p0 up to p0, and
-    the mirror image -2√(r' - r'²), r' = p0/p_m, for reverse flow up to 2 p0 (then -1)."""
-    r = manifold_pressure_pa / ambient_pressure_pa
-    forward = 2.0 * jnp.sqrt(jnp.clip(r - r * r, 1e-300, None))
-    inverse = 1.0 / r
-    reverse = -2.0 * jnp.sqrt(jnp.clip(inverse - inverse * inverse, 1e-300, None))
-    return jnp.where(r <= 0.5, 1.0, jnp.where(r <= 1.0, forward, jnp.where(r <= 2.0, reverse, -1.0)))
-
-
-def crossley_cook_throttle_flow_kg_s(angle_rad, manifold_pressure_pa, ambient_pressure_pa=1.0e5):
-    """ṁ_ai = f(θ) g(p_m) (Crossley & Cook 1991), kg/s."""
-    return crossley_cook_angle_factor_kg_s(angle_rad) * crossley_cook_pressure_factor(manifold_pressure_pa,
-                                                                                        ambient_pressure_pa)

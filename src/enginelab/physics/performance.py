@@ -32,3 +32,13 @@ def specific_power_w_m3(specific_work_j_m3, mean_piston_speed_m_s, stroke_m, str
 def mean_effective_pressure_pa(work_j, displacement_m3):
     """mep = W / V_d; numerically equal to the specific work w_e in J/m³."""
     return work_j / displacement_m3
+
+
+def work_per_cycle_j(power_w, speed_rad_s, revolutions_per_cycle=2):
+    """W = P n_R / n with n = ω/2π (Arifin eq. 95-96; n_R = 2 for a four-stroke engine)."""
+    return power_w * revolutions_per_cycle / _revolutions_per_s(speed_rad_s)
+
+
+def mean_effective_pressure_from_torque_pa(torque_nm, displacement_m3, revolutions_per_cycle=2):
+    """mep = 2π n_R T / V_d (Arifin eq. 98; the paper's 6.28 is 2π): 4π T/V_d for a four-stroke."""
+    return 2.0 * math.pi * revolutions_per_cycle * torque_nm / displacement_m3

@@ -1,0 +1,29 @@
+"""Air into the cylinders: speed-density flow and air mass per cycle.
+
+Arifin et al. eq. 14, ṁ = η_v V_d N p_m / (120 R ϑ_m) with N in rpm — here with ω in rad/s,
+N/120 = ω/(4π) for a four-stroke engine (one intake stroke per cylinder every two revolutions) —
+and the air mass per combustion cycle of Kiencke & Nielsen section 3.2.5, m_a = η_v V_d ρ_m
+(eq. 3.37 with the volumetric efficiency standing for f0).
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+
+def speed_density_flow_kg_s(manifold_pressure_pa, manifold_temperature_k, speed_rad_s, displacement_m3,
+                            volumetric_eff, gas_constant_j_kgk):
+    """ṁ_cyl = η_v V_d (ω/4π) p_m/(R ϑ_m) (Arifin eq. 14, four-stroke), kg/s."""
+    density = manifold_pressure_pa / (gas_constant_j_kgk * manifold_temperature_k)
+    return volumetric_eff * displacement_m3 * speed_rad_s / (4.0 * jnp.pi) * density
+
+
+def air_mass_per_cycle_kg(manifold_pressure_pa, manifold_temperature_k, displacement_m3, volumetric_eff,
+                          gas_constant_j_kgk):
+    """Air trapped per engine cycle (all cylinders), m_a = η_v V_d p_m/(R ϑ_m) (Kiencke & Nielsen eq. 3.37)."""
+    return volumetric_eff * displacement_m3 * manifold_pressure_pa / (gas_constant_j_kgk * manifold_temperature_k)
+
+
+def flow_from_mass_per_cycle_kg_s(mass_per_cycle_kg, speed_rad_s):
+    """ṁ = m_cycle ω / (4π): a four-stroke engine completes one cycle every two revolutions."""
+    return mass_per_cycle_kg * speed_rad_s / (4.0 * jnp.pi)

@@ -1,0 +1,42 @@
+"""Filling and emptying of an intake manifold (mean-value, lumped volume).
+
+Isothermal form: Arifin et al. eq. 13, dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out).
+Adiabatic form: the energy balance of Kiencke & Nielsen eq. 3.42-3.46, d(m u)/dt = Σ ṁ_in h_in -
+ṁ_out h_out for an ideal gas with constant cp, cv, solved for the two states p_m and ϑ_m:
+
+    dp_m/dt = κ R / V_m (Σ ṁ_in ϑ_in - ṁ_out ϑ_m)
+    dϑ_m/dt = R ϑ_m / (p_m V_m) [Σ ṁ_in (κ ϑ_in - ϑ_m) - (κ - 1) ṁ_out ϑ_m]
+
+Several inflows (throttle air, EGR) are passed as arrays along the last axis.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+
+def isothermal_pressure_rate_pa_s(inflow_kg_s, outflow_kg_s, temperature_k, volume_m3, gas_constant_j_kgk):
+    """dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out) (Arifin eq. 13); inflows summed over the last axis."""
+    total_in = jnp.sum(jnp.atleast_1d(inflow_kg_s), axis=-1)
+    return gas_constant_j_kgk * temperature_k / volume_m3 * (total_in - outflow_kg_s)
+
+
+def adiabatic_rates(inflow_kg_s, inflow_temperature_k, outflow_kg_s, pressure_pa, temperature_k, volume_m3,
+                    gas_constant_j_kgk, heat_capacity_ratio):
+    """(dp_m/dt in Pa/s, dϑ_m/dt in K/s) of the adiabatic manifold (Kiencke & Nielsen eq. 3.42-3.46)."""
+    k, r = heat_capacity_ratio, gas_constant_j_kgk
+    flows, temps = jnp.atleast_1d(inflow_kg_s), jnp.atleast_1d(inflow_temperature_k)
+    enthalpy_in = jnp.sum(flows * temps, axis=-1)
+    pressure_rate = k * r / volume_m3 * (enthalpy_in - outflow_kg_s * temperature_k)
+    temperature_rate = r * temperature_k / (pressure_pa * volume_m3) * (
+        jnp.sum(flows * (k * temps - temperature_k), axis=-1) - (k - 1.0) * outflow_kg_s * temperature_k)
+    return pressure_rate, temperature_rate
+
+
+def filling_time_constant_s(volume_m3, volumetric_eff, displacement_m3, speed_rad_s):
+    """τ = V_m / (η_v V_d ω/(4π)) of the linearised isothermal manifold with a speed-density outflow.
+
+    From eq. 13 and 14: dp_m/dt = R ϑ/V_m ṁ_in - η_v V_d ω/(4π V_m) p_m, so small pressure changes
+    settle with τ = 4π V_m / (η_v V_d ω) (the issue's V_m/(η_v V_d N/120) with N in rpm).
+    """
+    return 4.0 * jnp.pi * volume_m3 / (volumetric_eff * displacement_m3 * speed_rad_s)

@@ -1,0 +1,86 @@
+"""Manifold filling and emptying, speed-density charge, crankshaft and mep (Arifin eq. 13-14,
+86-98, 131; Kiencke & Nielsen eq. 3.37, 3.42-3.46)."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from enginelab.physics import crankshaft, cylinder_charge, manifold, performance
+
+R, KAPPA, VOLUME, T_AMB = 287.05, 1.4, 2.0e-3, 298.0
+
+
+def test_isothermal_manifold_mass_integral_matches_in_minus_out():
+    inflow = lambda t: 5e-3 + 2e-3 * np.sin(3 * t)  # noqa: E731
+    outflow = lambda t: 4e-3 * (1 + 0.5 * t)  # noqa: E731
+    rhs = lambda t, p: [float(manifold.isothermal_pressure_rate_pa_s(inflow(t), outflow(t), T_AMB, VOLUME, R))]  # noqa: E731
+    solution = solve_ivp(rhs, (0.0, 2.0), [0.5e5], rtol=1e-11, atol=1e-6)
+    mass = solution.y[0] * VOLUME / (R * T_AMB)
+    added = 5e-3 * 2.0 + 2e-3 * (1 - np.cos(6.0)) / 3 - 4e-3 * (2.0 + 0.25 * 4.0)
+    assert mass[-1] - mass[0] == pytest.approx(added, rel=1e-8)
+
+
+def test_several_inflows_add():
+    one = manifold.isothermal_pressure_rate_pa_s(np.array([3e-3, 1e-3]), 2e-3, T_AMB, VOLUME, R)
+    assert float(one) == pytest.approx(R * T_AMB / VOLUME * 2e-3)
+
+
+def test_adiabatic_manifold_conserves_mass_and_energy():
+    """Filling a closed volume from a reservoir at ϑ_in: mass and internal energy gain equal
+    ∫ṁ dt and ∫ṁ cp ϑ_in dt (Kiencke & Nielsen eq. 3.42 with no outflow)."""
+    cv = R / (KAPPA - 1)
+    flow, t_in = 4e-3, 350.0
+
+    def rhs(t, x):
+        return list(manifold.adiabatic_rates(flow, t_in, 0.0, x[0], x[1], VOLUME, R, KAPPA))
+    solution = solve_ivp(rhs, (0.0, 1.0), [0.4e5, 290.0], rtol=1e-11, atol=1e-9)
+    p, t = solution.y
+    mass = p * VOLUME / (R * t)
+    assert mass[-1] - mass[0] == pytest.approx(flow * 1.0, rel=1e-7)
+    energy = mass * cv * t
+    assert energy[-1] - energy[0] == pytest.approx(flow * cv * KAPPA * t_in, rel=1e-7)
+    assert t[-1] > t_in  # flow work heats the gas above the reservoir temperature
+
+
+def test_adiabatic_manifold_at_steady_state_with_equal_flows_and_temperatures():
+    dp, dt = manifold.adiabatic_rates(np.array([3e-3, 1e-3]), np.array([300.0, 300.0]), 4e-3, 0.6e5, 300.0,
+                                      VOLUME, R, KAPPA)
+    assert abs(float(dp)) < 1e-9 and abs(float(dt)) < 1e-12
+
+
+def test_speed_density_flow_equals_mass_per_cycle_times_cycle_rate():
+    omega = 2 * np.pi * 3000 / 60
+    flow = cylinder_charge.speed_density_flow_kg_s(0.8e5, 310.0, omega, 2.0e-3, 0.85, R)
+    per_cycle = cylinder_charge.air_mass_per_cycle_kg(0.8e5, 310.0, 2.0e-3, 0.85, R)
+    assert float(flow) == pytest.approx(float(cylinder_charge.flow_from_mass_per_cycle_kg_s(per_cycle, omega)))
+    # Arifin eq. 14 in rpm: η_v V_d N p_m / (120 R ϑ_m)
+    assert float(flow) == pytest.approx(0.85 * 2.0e-3 * 3000 * 0.8e5 / (120 * R * 310.0), rel=1e-12)
+
+
+def test_manifold_time_constant_of_a_pressure_step():
+    """Linear isothermal manifold with speed-density outflow: 63 % of a step after τ = 4πV_m/(η_v V_d ω)."""
+    omega, eta_v, v_d = 2 * np.pi * 2000 / 60, 0.8, 2.0e-3
+    tau = float(manifold.filling_time_constant_s(VOLUME, eta_v, v_d, omega))
+    inflow = 6e-3
+
+    def rhs(t, p):
+        out = cylinder_charge.speed_density_flow_kg_s(p[0], T_AMB, omega, v_d, eta_v, R)
+        return [float(manifold.isothermal_pressure_rate_pa_s(inflow, out, T_AMB, VOLUME, R))]
+    p_final = inflow * 4 * np.pi * R * T_AMB / (eta_v * v_d * omega)
+    solution = solve_ivp(rhs, (0.0, tau), [0.0], rtol=1e-10, atol=1e-6)
+    assert solution.y[0, -1] / p_final == pytest.approx(1 - np.exp(-1), rel=1e-6)
+    assert tau == pytest.approx(VOLUME / (eta_v * v_d * 2000 / 120), rel=1e-12)
+
+
+def test_crankshaft_speed_rate_and_power():
+    assert crankshaft.speed_rate_rad_s2(120.0, 100.0, 200.0, 0.2, friction_nm_s=0.05) == pytest.approx(50.0)
+    assert crankshaft.power_w(100.0, 300.0) == 3.0e4
+
+
+def test_mep_from_power_and_from_torque_agree():
+    """Arifin eq. 95-98: 100 kW at 3000 rpm in a 2.0 L four-stroke is 4000 J per cycle, mep 20 bar."""
+    omega = 2 * np.pi * 3000 / 60
+    work = performance.work_per_cycle_j(1.0e5, omega)
+    assert work == pytest.approx(4000.0)
+    assert performance.mean_effective_pressure_pa(work, 2.0e-3) == pytest.approx(20e5)
+    assert performance.mean_effective_pressure_from_torque_pa(1.0e5 / omega, 2.0e-3) == pytest.approx(20e5)
