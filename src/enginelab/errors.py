@@ -58,3 +58,7 @@ class SimulationError(EngineLabError, RuntimeError):
     def __init__(self, quantity: str, where: str, detail: str):
         self.quantity, self.where = quantity, where
         super().__init__(f"{quantity} {detail} at {where}")
+
+
+class WiringError(EngineLabError, ValueError):
+    """A System is wired wrongly: an unknown or unconnected signal, a unit mismatch, an algebraic loop."""

@@ -1,0 +1,71 @@
+"""Component: one model part with named states, inputs and outputs.
+
+A component adds no physics: its methods call functions of :mod:`enginelab.physics` and wire
+them to named signals. Everything it needs comes in as arguments (time, states, inputs,
+parameters), so one component object serves every parameter set and every run.
+
+Names are local ("pressure_pa"); inside a :class:`~enginelab.system.System` they become dotted
+("manifold.pressure_pa"). Every name carries a unit suffix (see :mod:`enginelab.units`).
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from ..errors import WiringError
+from ..params import Params
+from ..units import unit_of
+
+Signals = dict[str, object]  # name -> scalar (jax.Array); a pytree
+
+
+class Component:
+    """Base class. Subclasses set ``Params`` and the name tuples and override what they use.
+
+    ``states`` are integrated in time (``rhs`` gives their derivatives); ``discrete_states`` change
+    only in ``update``, which runs between integration steps (sampling, counters, mode switches)
+    and may also reset continuous states. ``feedthrough`` says whether ``output`` reads inputs,
+    which fixes the order in which a System evaluates its components.
+    """
+
+    Params: ClassVar[type[Params]]
+    states: ClassVar[tuple[str, ...]] = ()
+    discrete_states: ClassVar[tuple[str, ...]] = ()
+    inputs: ClassVar[tuple[str, ...]] = ()
+    outputs: ClassVar[tuple[str, ...]] = ()
+    feedthrough: ClassVar[bool] = True
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        for kind in ("states", "discrete_states", "inputs", "outputs"):
+            for name in getattr(cls, kind):
+                try:
+                    unit_of(name)
+                except ValueError as exc:
+                    raise WiringError(f"{cls.__name__}.{kind}: {exc}") from None
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r})"
+
+    def initial_state(self, params: Params) -> Signals:
+        """Continuous states at t = 0."""
+        return {}
+
+    def initial_discrete_state(self, params: Params) -> Signals:
+        """Discrete states at t = 0."""
+        return {}
+
+    def rhs(self, time_s, states: Signals, inputs: Signals, params: Params) -> Signals:
+        """Time derivatives of the continuous states."""
+        return {}
+
+    def output(self, time_s, states: Signals, inputs: Signals, params: Params) -> Signals:
+        """Outputs; ``states`` holds continuous and discrete states together."""
+        return {}
+
+    def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: Params):
+        """Between steps: return the new (continuous, discrete) states. Default: no change."""
+        return states, discrete

@@ -1,0 +1,170 @@
+"""System: components wired together by dotted signal names.
+
+``System([throttle, manifold, ...], connections={"manifold.inflow_kg_s": "throttle.mass_flow_kg_s"},
+inputs=["throttle.angle_rad"])`` connects every component input either to another component's
+output or to an external input of the system. Wiring is checked when the system is built:
+unknown names, unconnected inputs and mismatched unit suffixes raise
+:class:`~enginelab.errors.WiringError`, and so does an algebraic loop (a cycle of components whose
+outputs read their inputs directly), naming the components in the loop.
+
+The parameters of a system are a dict of component name to that component's Params (a pytree);
+:meth:`System.params_from_dict` builds them from a nested mapping or dotted keys, reporting every
+problem with its full key path. A System is itself a Component: it has dotted states, inputs and
+outputs, ``rhs``, ``output`` and ``update``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from .components.base import Component, Signals
+from .errors import ParameterError, Problem, WiringError, unknown_choice
+from .units import unit_of
+
+SystemParams = dict[str, Any]  # component name -> Params
+
+
+class System(Component):
+    """A set of connected components; see the module docstring."""
+
+    def __init__(self, components: Iterable[Component], connections: Mapping[str, str] | None = None,
+                 inputs: Iterable[str] = (), name: str = "system"):
+        super().__init__(name)
+        self.components = {c.name: c for c in components}
+        self.connections = dict(connections or {})
+        self.inputs = tuple(inputs)
+        self.states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.states)
+        self.discrete_states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.discrete_states)
+        self.outputs = tuple(f"{c.name}.{o}" for c in self.components.values() for o in c.outputs)
+        self._check_wiring()
+        self.order = self._evaluation_order()
+
+    # ---- wiring ----------------------------------------------------------------------------
+    def _check_wiring(self):
+        problems = []
+        all_inputs = {f"{c.name}.{i}" for c in self.components.values() for i in c.inputs}
+        for target, source in self.connections.items():
+            if target not in all_inputs:
+                problems.append(f"connection target {target!r} is not a component input")
+            if source not in self.outputs:
+                problems.append(f"connection source {source!r} is not a component output")
+            elif target in all_inputs and unit_of(target) != unit_of(source):
+                problems.append(f"{source} [{unit_of(source)}] cannot feed {target} [{unit_of(target)}]")
+        for name in self.inputs:
+            if name not in all_inputs:
+                problems.append(f"external input {name!r} is not a component input")
+            elif name in self.connections:
+                problems.append(f"{name!r} is both an external input and connected to {self.connections[name]!r}")
+        unconnected = sorted(all_inputs - set(self.connections) - set(self.inputs))
+        if unconnected:
+            problems.append(f"unconnected inputs: {', '.join(unconnected)}")
+        if problems:
+            raise WiringError(f"system {self.name!r}: " + "; ".join(problems))
+
+    def _evaluation_order(self) -> list[str]:
+        """Components in an order where every direct-feedthrough input is computed first."""
+        needs = {name: {self.connections[f"{name}.{i}"].split(".")[0] for i in c.inputs
+                        if f"{name}.{i}" in self.connections} if c.feedthrough else set()
+                 for name, c in self.components.items()}
+        order, done, visiting = [], set(), []
+
+        def visit(name):
+            if name in done:
+                return
+            if name in visiting:
+                loop = visiting[visiting.index(name):] + [name]
+                raise WiringError(f"system {self.name!r} has an algebraic loop: {' -> '.join(loop)}")
+            visiting.append(name)
+            for dependency in sorted(needs[name]):
+                visit(dependency)
+            visiting.pop()
+            done.add(name)
+            order.append(name)
+        for name in self.components:
+            visit(name)
+        return order
+
+    # ---- parameters --------------------------------------------------------------------------
+    def default_params(self) -> SystemParams:
+        return {name: c.Params() for name, c in self.components.items()}
+
+    def params_from_dict(self, data: Mapping[str, Any], base: SystemParams | None = None) -> SystemParams:
+        """Parameters from ``{"manifold": {"volume_m3": 2e-3}}`` or ``{"manifold.volume_m3": 2e-3}``,
+        on top of ``base`` (defaults if None). All problems are reported at once, with key paths."""
+        grouped: dict[str, dict[str, Any]] = {}
+        problems = []
+        for key, value in data.items():
+            head, _, rest = key.partition(".")
+            if head not in self.components:
+                problems.append(unknown_choice("component", head, list(self.components)))
+            elif rest:
+                grouped.setdefault(head, {})[rest] = value
+            elif isinstance(value, Mapping):
+                grouped.setdefault(head, {}).update(value)
+            else:
+                problems.append(Problem(key, value, "must be a table of the component's parameters"))
+        params = dict(base or self.default_params())
+        for head, values in grouped.items():
+            try:
+                params[head] = type(params[head]).from_dict({**params[head].to_dict(), **values})
+            except ParameterError as exc:
+                problems += [Problem(f"{head}.{p.path}", p.value, p.allowed) for p in exc.problems]
+        if problems:
+            raise ParameterError(problems)
+        return params
+
+    # ---- the Component interface, on dotted names -------------------------------------------------
+    def _local(self, signals: Signals, component: str) -> Signals:
+        prefix = component + "."
+        return {k[len(prefix):]: v for k, v in signals.items() if k.startswith(prefix)}
+
+    def _inputs_of(self, name: str, values: Signals) -> Signals:
+        component = self.components[name]
+        return {i: values[self.connections.get(f"{name}.{i}", f"{name}.{i}")] for i in component.inputs}
+
+    def initial_state(self, params: SystemParams) -> Signals:
+        return {f"{n}.{k}": v for n, c in self.components.items() for k, v in c.initial_state(params[n]).items()}
+
+    def initial_discrete_state(self, params: SystemParams) -> Signals:
+        return {f"{n}.{k}": v for n, c in self.components.items()
+                for k, v in c.initial_discrete_state(params[n]).items()}
+
+    def output(self, time_s, states: Signals, inputs: Signals, params: SystemParams) -> Signals:
+        """Every component output (dotted), evaluated in dependency order; ``states`` holds
+        continuous and discrete states, ``inputs`` the external inputs."""
+        values = dict(inputs)
+        for name in self.order:
+            component = self.components[name]
+            inputs_now = self._inputs_of(name, values) if component.feedthrough else {}  # may not exist yet
+            out = component.output(time_s, self._local(states, name), inputs_now, params[name])
+            values.update({f"{name}.{k}": v for k, v in out.items()})
+        return {k: values[k] for k in self.outputs}
+
+    def _signals(self, time_s, states, inputs, params) -> Signals:
+        return {**inputs, **self.output(time_s, states, inputs, params)}
+
+    def rhs(self, time_s, states: Signals, inputs: Signals, params: SystemParams) -> Signals:
+        values = self._signals(time_s, states, inputs, params)
+        derivatives = {}
+        for name, component in self.components.items():
+            if component.states:
+                d = component.rhs(time_s, self._local(states, name), self._inputs_of(name, values), params[name])
+                derivatives.update({f"{name}.{k}": v for k, v in d.items()})
+        return derivatives
+
+    def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: SystemParams):
+        values = self._signals(time_s, {**states, **discrete}, inputs, params)
+        new_states, new_discrete = dict(states), dict(discrete)
+        for name, component in self.components.items():
+            if component.discrete_states:
+                x, d = component.update(time_s, self._local(states, name), self._local(discrete, name),
+                                        self._inputs_of(name, values), params[name])
+                new_states.update({f"{name}.{k}": v for k, v in x.items()})
+                new_discrete.update({f"{name}.{k}": v for k, v in d.items()})
+        return new_states, new_discrete
+
+    def connection_table(self) -> list[tuple[str, str]]:
+        """(input, source) for every component input: another output or "external"."""
+        return [(f"{n}.{i}", self.connections.get(f"{n}.{i}", "external"))
+                for n, c in self.components.items() for i in c.inputs]

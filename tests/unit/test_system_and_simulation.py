@@ -1,0 +1,126 @@
+"""System wiring checks and the fixed-step simulation (RK4 in lax.scan)."""
+
+import numpy as np
+import pytest
+
+from enginelab.components.base import Component
+from enginelab.components.crankshaft import Crankshaft
+from enginelab.errors import ParameterError, SimulationError, WiringError
+from enginelab.params import Params, param
+from enginelab.simulation import Simulation
+from enginelab.system import System
+
+
+class DecayParams(Params):
+    rate_ratio: float = param(2.0, doc="decay rate a in dx/dt = -a x + u (per second)")
+    initial_pressure_pa: float = param(1.0, doc="x(0)")
+
+
+class Decay(Component):
+    """dx/dt = -a x + u: exact solution known."""
+
+    Params = DecayParams
+    states = ("pressure_pa",)
+    inputs = ("source_pa",)
+    outputs = ("pressure_pa",)
+    feedthrough = False
+
+    def initial_state(self, p):
+        return {"pressure_pa": p.initial_pressure_pa}
+
+    def rhs(self, t, x, u, p):
+        return {"pressure_pa": -p.rate_ratio * x["pressure_pa"] + u["source_pa"]}
+
+    def output(self, t, x, u, p):
+        return {"pressure_pa": x["pressure_pa"]}
+
+
+class Gain(Component):
+    Params = DecayParams
+    inputs = ("signal_pa",)
+    outputs = ("signal_pa",)
+
+    def output(self, t, x, u, p):
+        return {"signal_pa": 2.0 * u["signal_pa"]}
+
+
+class TorqueSource(Component):
+    Params = DecayParams
+    inputs = ("speed_rad_s",)
+    outputs = ("torque_nm",)
+
+    def output(self, t, x, u, p):
+        return {"torque_nm": 10.0 - 0.1 * u["speed_rad_s"]}
+
+
+def test_rk4_is_fourth_order_against_the_exact_solution():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    errors = []
+    for step in (0.1, 0.05):
+        result = Simulation(system, step, 2.0).run(inputs={"tank.source_pa": 0.0})
+        errors.append(abs(result["tank.pressure_pa"][-1] - np.exp(-4.0)))
+    assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)
+    assert errors[1] < 1e-6
+
+
+def test_time_varying_input_as_an_array():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    sim = Simulation(system, 1e-3, 5.0)
+    result = sim.run(inputs={"tank.source_pa": np.where(sim.time_s >= 1.0, 4.0, 0.0)})
+    exact = 2.0 + (np.exp(-2.0) - 2.0) * np.exp(-8.0)  # the step at t = 1 s, then u/a = 2 approached
+    assert result["tank.pressure_pa"][-1] == pytest.approx(exact, rel=1e-9)
+    assert result["tank.pressure_pa"][999] == pytest.approx(np.exp(-2.0 * 0.999), rel=1e-9)
+
+
+def test_divergence_names_the_state_and_the_time():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    params = {"tank": DecayParams(rate_ratio=-2000.0)}
+    with pytest.raises(SimulationError, match=r"state tank.pressure_pa diverged \(not finite\) at t = 0.3"):
+        Simulation(system, 1e-3, 1.0).run(params, inputs={"tank.source_pa": 0.0})
+
+
+def test_missing_and_unknown_inputs_are_named():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    with pytest.raises(ParameterError) as info:
+        Simulation(system, 0.1, 1.0).run(inputs={"tank.sourc_pa": 1.0})
+    assert [p.path for p in info.value.problems] == ["tank.source_pa", "tank.sourc_pa"]
+
+
+def test_wiring_errors_are_reported_together():
+    with pytest.raises(WiringError) as info:
+        System([Decay("tank"), Crankshaft("shaft")],
+               connections={"shaft.engine_torque_nm": "tank.pressure_pa", "shaft.missing_nm": "tank.pressure_pa"})
+    text = str(info.value)
+    assert "tank.pressure_pa [Pa] cannot feed shaft.engine_torque_nm [N·m]" in text
+    assert "'shaft.missing_nm' is not a component input" in text
+    assert "unconnected inputs: shaft.load_torque_nm, tank.source_pa" in text
+
+
+def test_algebraic_loop_is_named():
+    with pytest.raises(WiringError, match="algebraic loop: a -> b -> a"):
+        System([Gain("a"), Gain("b")], connections={"a.signal_pa": "b.signal_pa", "b.signal_pa": "a.signal_pa"})
+
+
+def test_a_state_breaks_the_loop():
+    engine = System([TorqueSource("engine"), Crankshaft("shaft")],
+                    connections={"engine.speed_rad_s": "shaft.speed_rad_s", "shaft.engine_torque_nm": "engine.torque_nm"},
+                    inputs=["shaft.load_torque_nm"])
+    assert engine.order == ["shaft", "engine"]
+    result = Simulation(engine, 1e-2, 30.0).run(
+        {"engine": DecayParams(), "shaft": engine.default_params()["shaft"].replace(initial_speed_rad_s=10.0)},
+        inputs={"shaft.load_torque_nm": 4.0})
+    assert result["shaft.speed_rad_s"][-1] == pytest.approx(60.0, rel=1e-6)  # 10 - 0.1 ω = 4
+
+
+def test_component_names_need_unit_suffixes():
+    with pytest.raises(WiringError, match="no unit suffix"):
+        class Bad(Component):  # noqa: F841
+            states = ("pressure",)
+
+
+def test_system_parameters_report_full_key_paths():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    with pytest.raises(ParameterError) as info:
+        system.params_from_dict({"tank.rate_ratio": "fast", "tnk.initial_pressure_pa": 1.0})
+    text = str(info.value)
+    assert "did you mean 'tank'" in text and "tank.rate_ratio = 'fast'" in text
