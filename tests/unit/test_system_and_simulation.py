@@ -103,7 +103,8 @@ def test_algebraic_loop_is_named():
 
 def test_a_state_breaks_the_loop():
     engine = System([TorqueSource("engine"), Crankshaft("shaft")],
-                    connections={"engine.speed_rad_s": "shaft.speed_rad_s", "shaft.engine_torque_nm": "engine.torque_nm"},
+                    connections={"engine.speed_rad_s": "shaft.speed_rad_s",
+                                 "shaft.engine_torque_nm": "engine.torque_nm"},
                     inputs=["shaft.load_torque_nm"])
     assert engine.order == ["shaft", "engine"]
     result = Simulation(engine, 1e-2, 30.0).run(
