@@ -1,8 +1,8 @@
 """Simulation: compile a System once, run it for many parameter sets and inputs.
 
 The whole run is one ``jax.jit``-compiled ``lax.scan`` of fixed steps of classical fourth-order
-Runge-Kutta (the default integrator, DESIGN §3). External inputs are held constant over each step
-(zero-order hold at the step's start). After every step the components' ``update`` runs (discrete
+Runge-Kutta. External inputs are given at the step times and interpolated linearly within a step
+(a step input therefore ramps over one step). After every step the components' ``update`` runs (discrete
 states: sampling, events, mode switches). Parameters, initial states and inputs are arguments of
 the compiled function, so new values re-use the compilation.
 
@@ -45,13 +45,19 @@ class Result:
         return {k: float(v[-1]) for k, v in self.signals.items()}
 
 
-def _rk4_step(system: System, time_s, states, discrete, inputs, params, step_s):
-    def derivative(t, x):
-        return system.rhs(t, {**x, **discrete}, inputs, params)
-    k1 = derivative(time_s, states)
-    k2 = derivative(time_s + step_s / 2, jax.tree.map(lambda x, k: x + step_s / 2 * k, states, k1))
-    k3 = derivative(time_s + step_s / 2, jax.tree.map(lambda x, k: x + step_s / 2 * k, states, k2))
-    k4 = derivative(time_s + step_s, jax.tree.map(lambda x, k: x + step_s * k, states, k3))
+def _rk4_step(system: System, time_s, states, discrete, inputs, next_inputs, params, step_s):
+    """One classical RK4 step; the inputs go linearly from ``inputs`` to ``next_inputs`` over it."""
+    midpoint = jax.tree.map(lambda a, b: 0.5 * (a + b), inputs, next_inputs)
+
+    def derivative(t, x, u):
+        return system.rhs(t, {**x, **discrete}, u, params)
+
+    def move(x, k, h):
+        return jax.tree.map(lambda xi, ki: xi + h * ki, x, k)
+    k1 = derivative(time_s, states, inputs)
+    k2 = derivative(time_s + step_s / 2, move(states, k1, step_s / 2), midpoint)
+    k3 = derivative(time_s + step_s / 2, move(states, k2, step_s / 2), midpoint)
+    k4 = derivative(time_s + step_s, move(states, k3, step_s), next_inputs)
     return jax.tree.map(lambda x, a, b, c, d: x + step_s / 6 * (a + 2 * b + 2 * c + d), states, k1, k2, k3, k4)
 
 
@@ -77,13 +83,13 @@ class Simulation:
 
         def step(carry, xs):
             x, d = carry
-            t, u = xs
-            outputs = system.output(t, {**x, **d}, u, params)
-            x = _rk4_step(system, t, x, d, u, params, dt)
-            x, d = system.update(t + dt, x, d, u, params)
-            return (x, d), {**x, **d, **outputs}
+            t, u, u_next = xs
+            record = {**x, **d, **system.output(t, {**x, **d}, u, params)}  # everything at t
+            x = _rk4_step(system, t, x, d, u, u_next, params, dt)
+            return system.update(t + dt, x, d, u_next, params), record
         times = jnp.asarray(self.time_s)
-        (x, d), history = jax.lax.scan(step, (states, discrete), (times, inputs))
+        next_inputs = jax.tree.map(lambda v: jnp.append(v[1:], v[-1:]), inputs)  # the last value is held
+        (x, d), history = jax.lax.scan(step, (states, discrete), (times, inputs, next_inputs))
         last_inputs = jax.tree.map(lambda v: v[-1], inputs)
         final_outputs = system.output(times[-1] + dt, {**x, **d}, last_inputs, params)
         return history, {**x, **d, **final_outputs}

@@ -64,12 +64,13 @@ def test_rk4_is_fourth_order_against_the_exact_solution():
 
 
 def test_time_varying_input_as_an_array():
+    """dx/dt = -2x + sin t, x(0) = 1: x = 1.2 e^(-2t) + (2 sin t - cos t)/5; inputs are interpolated
+    linearly within a step, so the error is second order in the step."""
     system = System([Decay("tank")], inputs=["tank.source_pa"])
     sim = Simulation(system, 1e-3, 5.0)
-    result = sim.run(inputs={"tank.source_pa": np.where(sim.time_s >= 1.0, 4.0, 0.0)})
-    exact = 2.0 + (np.exp(-2.0) - 2.0) * np.exp(-8.0)  # the step at t = 1 s, then u/a = 2 approached
-    assert result["tank.pressure_pa"][-1] == pytest.approx(exact, rel=1e-9)
-    assert result["tank.pressure_pa"][999] == pytest.approx(np.exp(-2.0 * 0.999), rel=1e-9)
+    result = sim.run(inputs={"tank.source_pa": np.sin(sim.time_s)})
+    exact = 1.2 * np.exp(-2 * result.time_s) + (2 * np.sin(result.time_s) - np.cos(result.time_s)) / 5
+    np.testing.assert_allclose(result["tank.pressure_pa"], exact, atol=1e-7)
 
 
 def test_divergence_names_the_state_and_the_time():

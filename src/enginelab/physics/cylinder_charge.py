@@ -27,3 +27,9 @@ def air_mass_per_cycle_kg(manifold_pressure_pa, manifold_temperature_k, displace
 def flow_from_mass_per_cycle_kg_s(mass_per_cycle_kg, speed_rad_s):
     """ṁ = m_cycle ω / (4π): a four-stroke engine completes one cycle every two revolutions."""
     return mass_per_cycle_kg * speed_rad_s / (4.0 * jnp.pi)
+
+
+def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):
+    """η_v(ω) = η_peak - droop ((ω - ω_peak)/ω_peak)²: a parabola in speed, the formula form of the
+    volumetric efficiency of Arifin eq. 14 (a map over speed and pressure is the other form)."""
+    return peak_eff - droop_ratio * ((speed_rad_s - peak_speed_rad_s) / peak_speed_rad_s) ** 2
