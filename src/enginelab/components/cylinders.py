@@ -38,7 +38,8 @@ class Cylinders(Component):
         air_per_cycle = cylinder_charge.air_mass_per_cycle_kg(pressure, u["manifold_temperature_k"],
                                                               p.displacement_m3, eta_v, p.gas_constant_j_kgk)
         fuel_per_cycle = air_per_cycle / (p.lambda_ratio * p.stoichiometric_afr_ratio)
-        burnt_per_cycle = air_per_cycle / (jnp.maximum(p.lambda_ratio, 1.0) * p.stoichiometric_afr_ratio)  # rich: air-limited
+        # when rich, the air limits the fuel that burns
+        burnt_per_cycle = air_per_cycle / (jnp.maximum(p.lambda_ratio, 1.0) * p.stoichiometric_afr_ratio)
         losses = torque.friction_mep_pa(speed) + torque.pumping_mep_pa(p.exhaust_pressure_pa, pressure)
         brake = (torque.indicated_torque_nm(burnt_per_cycle, p.lower_heating_value_j_kg, p.indicated_eff)
                  - torque.torque_from_mep_nm(losses, p.displacement_m3))
