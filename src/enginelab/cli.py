@@ -23,7 +23,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from . import __version__
-from .errors import DataError, EngineLabError, ParameterError, SimulationError, unknown_key
+from .errors import DataError, EngineLabError, ParameterError, SimulationError, unknown_choice, unknown_key
 from .io import atomic_write
 from .params import bounds_text, load_mapping, parse_overrides
 
@@ -270,3 +270,67 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
                                       [[r.kind.title, r.thermal_eff, r.closed_form_eff,
                                         r.summary()["mean_effective_pressure_pa"] / 1e5] for r in results]))
     run_guarded(act)
+
+
+# ---- the engine verb ------------------------------------------------------------------------------
+ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", 30.0 / np.pi), ("torque [N·m]", "torque_nm", 1.0),
+               ("power [kW]", "power_w", 1e-3), ("λ [-]", "lambda_ratio", 1.0),
+               ("air flow [g/s]", "air_flow_kg_s", 1e3), ("fuel flow [g/s]", "fuel_flow_kg_s", 1e3),
+               ("BSFC [g/kWh]", "bsfc_kg_j", 3.6e9), ("manifold pressure [bar]", "manifold_pressure_pa", 1e-5)]
+
+
+@app.command("engine")
+def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or crossley-cook.")] = "si-2l",
+           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, or a TOML/YAML scenario file.")]
+           = "steady",
+           duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
+           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+           format: FormatOption = OutputFormat.table):
+    """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
+    from . import presets, scenarios
+    from .physics.fuels import fuel
+    from .results import engine_kpis
+    from .simulation import Simulation
+
+    def act():
+        chosen = presets.preset(preset_name)
+        params = chosen.system.params_from_dict({**(load_mapping(config) if config else {}),
+                                                 **parse_overrides(set_ or [])}, base=chosen.params)
+        if scenario in scenarios.BUILT_IN:
+            plan = scenarios.built_in(scenario, chosen.operating_point, duration_s)
+        elif Path(scenario).suffix in (".toml", ".yaml", ".yml"):
+            plan = scenarios.from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point,
+                                          Path(scenario).stem)
+        else:
+            raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
+        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s)
+        result = simulation.run(params, plan.input_arrays(simulation.time_s))
+        kpis = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio)
+        _engine_report(chosen, plan, result, kpis, format, out)
+    run_guarded(act)
+
+
+def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[Path]):
+    from .plotting import time_series
+
+    rows = [[label, kpis[key] * scale] for label, key, scale in ENGINE_KPIS]
+    record = {"preset": chosen.name, "scenario": plan.name, "kpis": kpis, "metadata": chosen.metadata,
+              "versions": {"enginelab": __version__, "jax": jax.__version__}}
+    if fmt is OutputFormat.json:
+        sys.stdout.write(json.dumps(record, indent=2, default=str) + "\n")
+    elif fmt is OutputFormat.csv:
+        sys.stdout.write(_csv_text(["quantity", "value"], rows))
+    else:
+        note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
+        console.print(_rich_table(f"{chosen.name}, {plan.name}{note}: last 0.5 s",
+                                  ["quantity", "value"], rows))
+    if out is not None:
+        stem = f"{chosen.name}-{plan.name}"
+        result.to_csv(out / f"{stem}.csv")
+        atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
+        s = chosen.signals
+        panels = [("manifold p [bar]", s["manifold_pressure"], 1e-5), ("speed [rpm]", s["speed"], 30 / np.pi),
+                  ("torque [N·m]", s["torque"], 1.0), ("air flow [g/s]", s["air_flow"], 1e3)]
+        time_series(result, panels, out / f"{stem}.png", f"{chosen.name}: {plan.name}")
+        if fmt is OutputFormat.table:
+            console.print(f"wrote the time series, key figures and a plot to {out}/")

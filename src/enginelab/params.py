@@ -187,22 +187,23 @@ def _to_float(raw: Any, si_unit: str) -> float:
     raise ValueError(f"must be a number, got {type(raw).__name__}")
 
 
-def load_mapping(path: str | Path) -> dict[str, Any]:
-    """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a dict (nested tables stay nested)."""
+def load_mapping(path: str | Path, field: str = "--config") -> dict[str, Any]:
+    """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a dict (nested tables stay nested).
+    Problems name ``field``, the option or key that gave the path."""
     path = Path(path)
     if not path.is_file():
-        raise ParameterError(Problem("--config", str(path), "file not found"))
+        raise ParameterError(Problem(field, str(path), "file not found"))
     try:
         if path.suffix == ".toml":
             data = tomllib.loads(path.read_text())
         elif path.suffix in (".yaml", ".yml"):
             data = yaml.safe_load(path.read_text()) or {}
         else:
-            raise ParameterError(Problem("--config", str(path), "must end in .toml, .yaml or .yml"))
+            raise ParameterError(Problem(field, str(path), "must end in .toml, .yaml or .yml"))
     except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
-        raise ParameterError(Problem("--config", str(path), f"cannot be parsed: {exc}")) from None
+        raise ParameterError(Problem(field, str(path), f"cannot be parsed: {exc}")) from None
     if not isinstance(data, dict):
-        raise ParameterError(Problem("--config", str(path), "must hold a mapping of keys to values"))
+        raise ParameterError(Problem(field, str(path), "must hold a mapping of keys to values"))
     return data
 
 

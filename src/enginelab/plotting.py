@@ -76,3 +76,17 @@ def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: 
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     return _save(fig, Path(out_path))
+
+
+def time_series(result, panels: list[tuple[str, str, float]], out_path: str | Path, title: str = "") -> Path:
+    """One panel per (label with unit, signal name, scale factor to the label's unit), over time."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 1.6 * len(panels) + 0.8), sharex=True)
+    for ax, (label, name, scale) in zip(np.atleast_1d(axes), panels):
+        ax.plot(result.time_s, result[name] * scale)
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    return _save(fig, Path(out_path))

@@ -7,6 +7,7 @@ file, which states source, licence and whether the numbers are illustrative) and
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from functools import cache
 from importlib import resources
@@ -41,6 +42,7 @@ def crossley_cook_engine() -> System:
             "induction.mass_flow_kg_s": "ports.mass_flow_kg_s",
             "torque.charge_kg": "induction.charge_kg",
             "torque.speed_rad_s": "crankshaft.speed_rad_s",
+            "torque.air_flow_kg_s": "ports.mass_flow_kg_s",
             "crankshaft.engine_torque_nm": "torque.torque_nm",
         },
         inputs=["throttle.angle_rad", "crankshaft.load_torque_nm"],
@@ -73,10 +75,16 @@ def si_engine(on_dynamometer: bool = False) -> System:
 
 @dataclasses.dataclass(frozen=True)
 class Preset:
+    """An engine ready to run: its system, parameters, provenance, the signals that report its
+    key figures and a default operating point (external input values)."""
+
     name: str
     system: System
     params: SystemParams
     metadata: dict
+    signals: dict[str, str]
+    operating_point: dict[str, float]
+    fuel: str
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,13 +92,27 @@ class _Entry:
     build: Callable[[], System]
     data_file: str | None
     metadata: dict
+    signals: dict[str, str]
+    operating_point: dict[str, float]
+    fuel: str = "gasoline"
 
 
 _PUBLISHED = {"source": "Crossley & Cook (1991), IEE Control 91, pp. 921-925; coefficients as published "
                         "(cubic throttle term -0.00063)", "illustrative": False,
               "licence": "published coefficients, cited as facts"}
-_ENTRIES = {"crossley-cook": _Entry(crossley_cook_engine, None, _PUBLISHED),
-            "si-2l": _Entry(si_engine, "si-2l.yaml", {})}
+_ENTRIES = {
+    "crossley-cook": _Entry(
+        crossley_cook_engine, None, _PUBLISHED,
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "torque.torque_nm", "air_flow": "ports.mass_flow_kg_s",
+                 "fuel_flow": "torque.fuel_flow_kg_s", "manifold_pressure": "manifold.pressure_pa"},
+        operating_point={"throttle.angle_rad": math.radians(8.97), "crankshaft.load_torque_nm": 25.0}),
+    "si-2l": _Entry(
+        si_engine, "si-2l.yaml", {},
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "cylinders.torque_nm",
+                 "air_flow": "cylinders.air_flow_kg_s", "fuel_flow": "cylinders.fuel_flow_kg_s",
+                 "manifold_pressure": "manifold.pressure_pa"},
+        operating_point={"throttle.angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0}),
+}
 
 
 def names() -> list[str]:
@@ -109,7 +131,9 @@ def preset(name: str) -> Preset:
     entry = _ENTRIES[name]
     system = entry.build()
     if entry.data_file is None:
-        return Preset(name, system, system.default_params(), dict(entry.metadata))
-    data = _preset_file(entry.data_file)
-    metadata = {k: v for k, v in data.items() if k != "parameters"}
-    return Preset(name, system, system.params_from_dict(data["parameters"]), metadata)
+        params, metadata = system.default_params(), dict(entry.metadata)
+    else:
+        data = _preset_file(entry.data_file)
+        params = system.params_from_dict(data["parameters"])
+        metadata = {k: v for k, v in data.items() if k != "parameters"}
+    return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel)

@@ -12,7 +12,6 @@ first such state and the time.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 
 import jax
@@ -20,29 +19,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
+from .results import Result
 from .system import System, SystemParams
-
-
-@dataclasses.dataclass(frozen=True)
-class Result:
-    """Signals of one run by dotted name (numpy arrays over ``time_s``) and what produced them."""
-
-    time_s: np.ndarray
-    signals: dict[str, np.ndarray]
-    metadata: dict
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name not in self.signals:
-            raise KeyError(unknown_choice("signal", name, sorted(self.signals)).allowed)
-        return self.signals[name]
-
-    @property
-    def names(self) -> list[str]:
-        return list(self.signals)
-
-    def final(self) -> dict[str, float]:
-        """Every signal's last value."""
-        return {k: float(v[-1]) for k, v in self.signals.items()}
 
 
 def _rk4_step(system: System, time_s, states, discrete, inputs, next_inputs, params, step_s):

@@ -36,6 +36,7 @@ SUFFIXES: dict[str, str] = {
     "w_m3": "W/m³",
     "j_m3": "J/m³",
     "kg_mol": "kg/mol",
+    "kg_j": "kg/J",
 }
 
 #: Suffixes of dimensionless names.
@@ -104,6 +105,11 @@ def w_to_kw(watts: float) -> float:
 
 def m3_to_dm3(cubic_metres: float) -> float:
     return cubic_metres * 1.0e3
+
+
+def kg_j_to_g_kwh(kg_per_joule: float) -> float:
+    """Specific fuel consumption from kg/J to g/kWh."""
+    return kg_per_joule * 3.6e9
 
 
 # Engineering units accepted in files and on the command line: token -> (SI unit, factor, offset),

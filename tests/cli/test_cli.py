@@ -88,3 +88,37 @@ def test_help_lists_every_parameter_with_its_range():
 def test_version():
     done = run("--version")
     assert done.returncode == 0 and done.stdout.startswith("enginelab ")
+
+
+def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
+    done = run("engine", "--preset", "si-2l", "--scenario", "steady", "--duration-s", "4", "--out", str(tmp_path),
+               "--format", "json")
+    assert done.returncode == 0, done.stderr
+    kpis = json.loads(done.stdout)["kpis"]
+    assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-6)  # steady: engine torque = load
+    assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert kpis["power_w"] == pytest.approx(kpis["speed_rad_s"] * 40.0, rel=1e-6)
+    assert 200 < kpis["bsfc_kg_j"] * 3.6e9 < 600  # g/kWh at part load
+    for name in ("si-2l-steady.csv", "si-2l-steady.png", "si-2l-steady-kpis.json"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_engine_with_a_scenario_file_and_overrides(tmp_path):
+    plan = tmp_path / "plan.toml"
+    plan.write_text('duration_s = 2.0\n[inputs]\n"throttle.angle_rad" = [[0.0, "9 deg"], [1.0, "11 deg"]]\n')
+    done = run("engine", "--preset", "crossley-cook", "--scenario", str(plan), "--set", "crankshaft.inertia_kg_m2=0.2",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert "speed [rpm]" in done.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["engine", "--preset", "si2l"], "did you mean 'si-2l'"),
+    (["engine", "--set", "manifold.volume_m3=-1"], "manifold.volume_m3 = -1.0: must be a finite number > 0"),
+    (["engine", "--set", "manfold.volume_m3=1"], "did you mean 'manifold'"),
+    (["engine", "--scenario", "tipin"], "did you mean 'tip-in'"),
+])
+def test_engine_bad_input_exits_2(tmp_path, args, message):
+    done = run(*args, "--out", str(tmp_path))
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert message in done.stderr

@@ -124,11 +124,12 @@ class TorqueParams(Params):
 
 
 class Torque(Component):
-    """Brake torque regression T(m_a, AFR, σ, N)."""
+    """Brake torque regression T(m_a, AFR, σ, N); the fuel flow follows from the air flow and AFR."""
 
     Params = TorqueParams
-    inputs = ("charge_kg", "speed_rad_s")
-    outputs = ("torque_nm",)
+    inputs = ("charge_kg", "speed_rad_s", "air_flow_kg_s")
+    outputs = ("torque_nm", "fuel_flow_kg_s")
 
     def output(self, time_s, x, u, p):
-        return {"torque_nm": cc.torque_nm(u["charge_kg"], p.air_fuel_ratio, p.spark_advance_rad, u["speed_rad_s"])}
+        return {"torque_nm": cc.torque_nm(u["charge_kg"], p.air_fuel_ratio, p.spark_advance_rad, u["speed_rad_s"]),
+                "fuel_flow_kg_s": u["air_flow_kg_s"] / p.air_fuel_ratio}

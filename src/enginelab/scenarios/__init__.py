@@ -1,0 +1,104 @@
+"""Scenarios: what the outside world does to a model over time (input schedules).
+
+A :class:`Scenario` gives each external input a piecewise-constant schedule of (time, value)
+changes, a duration and an integration step. Built-in scenarios start from a preset's operating
+point: ``steady``, ``tip-in`` (throttle +10° at 1 s) and ``load-step`` (+20 N·m at 1 s). A TOML or
+YAML file describes any other (see :func:`from_mapping`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..errors import ParameterError, Problem, unknown_choice
+from ..units import parse_quantity, unit_of
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    name: str
+    duration_s: float
+    step_s: float
+    schedules: dict[str, list[tuple[float, float]]]  # input -> [(from time, value), ...], sorted by time
+
+    def input_arrays(self, time_s: np.ndarray) -> dict[str, np.ndarray]:
+        """Each input's value at the given times (the latest change at or before each time)."""
+        out = {}
+        for name, schedule in self.schedules.items():
+            times, values = np.array([t for t, _ in schedule]), np.array([v for _, v in schedule])
+            index = np.clip(np.searchsorted(times, time_s, side="right") - 1, 0, None)
+            out[name] = values[index]
+        return out
+
+
+BUILT_IN = ("steady", "tip-in", "load-step")
+_CHANGE_AT_S = 1.0
+
+
+def built_in(name: str, operating_point: Mapping[str, float], duration_s: float = 6.0,
+             step_s: float = 1e-3) -> Scenario:
+    """One of :data:`BUILT_IN` around ``operating_point`` (external input name -> value)."""
+    if name not in BUILT_IN:
+        raise ParameterError(unknown_choice("scenario", name, list(BUILT_IN) + ["FILE.toml", "FILE.yaml"]))
+    schedules = {k: [(0.0, float(v))] for k, v in operating_point.items()}
+    step_input = {"tip-in": ("angle_rad", math.radians(10.0)), "load-step": ("load_torque_nm", 20.0)}.get(name)
+    if step_input is not None:
+        suffix, change = step_input
+        target = next((k for k in schedules if k.endswith("." + suffix)), None)
+        if target is None:
+            raise ParameterError(Problem("scenario", name, f"needs an external input ending in {suffix!r}; "
+                                         f"this model has {', '.join(operating_point)}"))
+        schedules[target].append((_CHANGE_AT_S, schedules[target][0][1] + change))
+    return Scenario(name, duration_s, step_s, schedules)
+
+
+def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str = "file") -> Scenario:
+    """A scenario from a file's contents::
+
+        duration_s = 5.0
+        step_s = 1e-3
+        [inputs]
+        "throttle.angle_rad" = [[0.0, "10 deg"], [1.0, "25 deg"]]   # (time_s, value) changes
+        "crankshaft.load_torque_nm" = 40.0                          # constant
+
+    Inputs not named keep the operating-point value. Every problem is reported at once.
+    """
+    problems = []
+    known = {"duration_s", "step_s", "inputs"}
+    problems += [Problem(k, data[k], f"unknown key; allowed: {', '.join(sorted(known))}")
+                 for k in data if k not in known]
+    schedules = {k: [(0.0, float(v))] for k, v in operating_point.items()}
+    for key, value in dict(data.get("inputs", {})).items():
+        if key not in schedules:
+            problems.append(unknown_choice("inputs", key, list(schedules)))
+            continue
+        try:
+            schedules[key] = _schedule(key, value)
+        except ValueError as exc:
+            problems.append(Problem(f"inputs.{key}", value, str(exc)))
+    duration, step = data.get("duration_s", 6.0), data.get("step_s", 1e-3)
+    for key, value in (("duration_s", duration), ("step_s", step)):
+        if not isinstance(value, (int, float)) or not value > 0:
+            problems.append(Problem(key, value, "must be a number > 0"))
+    if problems:
+        raise ParameterError(problems)
+    return Scenario(name, float(duration), float(step), schedules)
+
+
+def _schedule(name: str, value) -> list[tuple[float, float]]:
+    """A constant, or a list of (time_s, value) changes; values may carry units ("25 deg")."""
+    unit = unit_of(name)
+
+    def number(v):
+        return parse_quantity(v, unit) if isinstance(v, str) else float(v)
+    if isinstance(value, (int, float, str)):
+        return [(0.0, number(value))]
+    points = [(float(t), number(v)) for t, v in value]
+    times = [t for t, _ in points]
+    if times != sorted(times) or len(set(times)) != len(times):
+        raise ValueError("the times of the changes must increase strictly")
+    return points

@@ -1,0 +1,41 @@
+"""Scenario schedules: built-in ones around an operating point, and files."""
+
+import numpy as np
+import pytest
+
+from enginelab import scenarios
+from enginelab.errors import ParameterError
+
+POINT = {"throttle.angle_rad": np.radians(15.0), "crankshaft.load_torque_nm": 40.0}
+
+
+def test_tip_in_steps_the_throttle_by_ten_degrees_at_one_second():
+    plan = scenarios.built_in("tip-in", POINT)
+    values = plan.input_arrays(np.array([0.0, 0.999, 1.0, 5.0]))
+    np.testing.assert_allclose(np.degrees(values["throttle.angle_rad"]), [15, 15, 25, 25])
+    np.testing.assert_allclose(values["crankshaft.load_torque_nm"], 40.0)
+
+
+def test_load_step_and_steady():
+    values = scenarios.built_in("load-step", POINT).input_arrays(np.array([0.5, 2.0]))
+    np.testing.assert_allclose(values["crankshaft.load_torque_nm"], [40.0, 60.0])
+    assert scenarios.built_in("steady", POINT).schedules["crankshaft.load_torque_nm"] == [(0.0, 40.0)]
+
+
+def test_a_file_gives_schedules_with_units():
+    plan = scenarios.from_mapping({"duration_s": 3.0, "inputs": {"throttle.angle_rad": [[0.0, "10 deg"],
+                                                                                        [1.5, "30 deg"]]}}, POINT)
+    values = plan.input_arrays(np.array([1.0, 2.0]))
+    np.testing.assert_allclose(np.degrees(values["throttle.angle_rad"]), [10.0, 30.0])
+    assert plan.duration_s == 3.0 and plan.step_s == 1e-3
+
+
+def test_bad_scenarios_report_every_problem():
+    with pytest.raises(ParameterError) as info:
+        scenarios.from_mapping({"duraton_s": 3, "step_s": -1, "inputs": {"throttle.angle_rad": [[1.0, 5], [0.5, 6]],
+                                                                          "throtle.angle_rad": 3}}, POINT)
+    paths = [p.path for p in info.value.problems]
+    assert paths == ["duraton_s", "inputs.throttle.angle_rad", "inputs", "step_s"]
+    assert "did you mean 'throttle.angle_rad'" in str(info.value)
+    with pytest.raises(ParameterError, match="did you mean 'tip-in'"):
+        scenarios.built_in("tipin", POINT)
