@@ -45,16 +45,25 @@ class Simulation:
     ``run(params, inputs)`` takes inputs as scalars (constant) or arrays of one value per step
     (``simulation.time_s`` gives the step times), and returns a :class:`Result` with every state
     and output at every step time and at the end.
+
+    By default the parameters are arguments of the compiled run, so any parameter set reuses one
+    compilation (sweeps, calibration, gradients). ``fixed_params`` instead compiles one parameter
+    set in as constants: XLA then folds everything that depends on parameters alone, and a step
+    runs many times faster (see BENCHMARKS.md), at the price of a compilation per parameter set.
     """
 
-    def __init__(self, system: System, step_s: float, duration_s: float):
+    def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
         self.system, self.step_s = system, float(step_s)
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
-        self._run = jax.jit(self._integrate)
+        self.fixed_params = fixed_params
+        if fixed_params is None:
+            self._run = jax.jit(self._integrate)
+        else:
+            self._run = jax.jit(lambda _, *args: self._integrate(fixed_params, *args))
 
     def _integrate(self, params, states, discrete, inputs):
         system, dt = self.system, self.step_s
@@ -89,6 +98,11 @@ class Simulation:
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
             initial_state: Mapping[str, float] | None = None) -> Result:
         system = self.system
+        if self.fixed_params is not None:
+            if params is not None and params is not self.fixed_params:
+                raise ParameterError(Problem("params", "given", "this Simulation was compiled for fixed_params; "
+                                             "build one without fixed_params to vary the parameters"))
+            params = self.fixed_params
         params = system.default_params() if params is None else params
         states = system.initial_state(params)
         unknown = [k for k in (initial_state or {}) if k not in states]

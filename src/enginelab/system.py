@@ -154,6 +154,8 @@ class System(Component):
         return derivatives
 
     def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: SystemParams):
+        if not self.discrete_states:
+            return states, discrete
         values = self._signals(time_s, {**states, **discrete}, inputs, params)
         new_states, new_discrete = dict(states), dict(discrete)
         for name, component in self.components.items():

@@ -126,3 +126,14 @@ def test_system_parameters_report_full_key_paths():
         system.params_from_dict({"tank.rate_ratio": "fast", "tnk.initial_pressure_pa": 1.0})
     text = str(info.value)
     assert "did you mean 'tank'" in text and "tank.rate_ratio = 'fast'" in text
+
+
+def test_fixed_params_give_the_same_run_and_refuse_others():
+    system = System([Decay("tank")], inputs=["tank.source_pa"])
+    params = {"tank": DecayParams(rate_ratio=3.0)}
+    free = Simulation(system, 1e-2, 1.0).run(params, inputs={"tank.source_pa": 1.0})
+    fixed = Simulation(system, 1e-2, 1.0, fixed_params=params)
+    np.testing.assert_allclose(fixed.run(inputs={"tank.source_pa": 1.0})["tank.pressure_pa"], free["tank.pressure_pa"],
+                               rtol=1e-13)
+    with pytest.raises(ParameterError, match="compiled for fixed_params"):
+        fixed.run({"tank": DecayParams(rate_ratio=4.0)}, inputs={"tank.source_pa": 1.0})
