@@ -7,9 +7,10 @@ import math
 
 import jax
 import numpy as np
-from harness import Measurement, best_seconds
 
 from enginelab import cycles as C
+
+from harness import Measurement, best_seconds
 
 N_VECTOR = 1_000_000
 N_LOOP = 20_000
