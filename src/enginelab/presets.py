@@ -16,8 +16,10 @@ import yaml
 
 from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
-from .components.cylinders import Cylinders
+from .components.cylinders import Combustion, CylinderAir
 from .components.dynamometer import Dynamometer
+from .components.ecu import FuelControl
+from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.manifold import IsothermalManifold
 from .components.throttle import Throttle
 from .errors import ParameterError, unknown_choice
@@ -50,27 +52,44 @@ def crossley_cook_engine() -> System:
 
 
 def si_engine(on_dynamometer: bool = False) -> System:
-    """Mean-value SI engine: orifice throttle, isothermal manifold, speed-density cylinders and a
-    crankshaft (inputs ``throttle.angle_rad``, ``crankshaft.load_torque_nm``), or, with
-    ``on_dynamometer``, a dynamometer that imposes the speed (input ``dynamometer.set_speed_rad_s``)."""
-    speed_source = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
-    shaft = Dynamometer("dynamometer") if on_dynamometer else Crankshaft("crankshaft")
+    """Mean-value port-injected SI engine: orifice throttle, isothermal manifold, speed-density air
+    flow, injectors with x–τ wall film, combustion torque, exhaust λ sensor and an ECU with PI λ
+    control and transient fuel compensation, on a crankshaft (inputs ``throttle.angle_rad``,
+    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``) or, with ``on_dynamometer``, held
+    at the speed ``dynamometer.set_speed_rad_s``."""
+    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     connections = {
         "throttle.manifold_pressure_pa": "manifold.pressure_pa",
         "throttle.manifold_temperature_k": "manifold.temperature_k",
         "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
-        "manifold.outflow_kg_s": "cylinders.air_flow_kg_s",
-        "cylinders.speed_rad_s": speed_source,
-        "cylinders.manifold_pressure_pa": "manifold.pressure_pa",
-        "cylinders.manifold_temperature_k": "manifold.temperature_k",
+        "manifold.outflow_kg_s": "air.air_flow_kg_s",
+        "air.speed_rad_s": speed,
+        "air.manifold_pressure_pa": "manifold.pressure_pa",
+        "air.manifold_temperature_k": "manifold.temperature_k",
+        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
+        "ecu.speed_rad_s": speed,
+        "ecu.battery_voltage_v": "injectors.battery_voltage_v",
+        "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
+        "injectors.injection_time_s": "ecu.injection_time_s",
+        "injectors.speed_rad_s": speed,
+        "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
+        "combustion.air_flow_kg_s": "air.air_flow_kg_s",
+        "combustion.fuel_flow_kg_s": "film.cylinder_fuel_flow_kg_s",
+        "combustion.speed_rad_s": speed,
+        "combustion.manifold_pressure_pa": "manifold.pressure_pa",
+        "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
     }
+    parts = [Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"), FuelControl("ecu"),
+             Injectors("injectors"), FuelFilm("film"), Combustion("combustion"), LambdaSensor("lambda_sensor")]
+    inputs = ["throttle.angle_rad", "injectors.battery_voltage_v"]
     if on_dynamometer:
-        inputs = ["throttle.angle_rad", "dynamometer.set_speed_rad_s"]
+        parts.append(Dynamometer("dynamometer"))
+        inputs.append("dynamometer.set_speed_rad_s")
     else:
-        connections["crankshaft.engine_torque_nm"] = "cylinders.torque_nm"
-        inputs = ["throttle.angle_rad", "crankshaft.load_torque_nm"]
-    return System([Throttle("throttle"), IsothermalManifold("manifold"), Cylinders("cylinders"), shaft],
-                  connections=connections, inputs=inputs, name="si-engine")
+        parts.append(Crankshaft("crankshaft"))
+        connections["crankshaft.engine_torque_nm"] = "combustion.torque_nm"
+        inputs.append("crankshaft.load_torque_nm")
+    return System(parts, connections=connections, inputs=inputs, name="si-engine")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,10 +127,11 @@ _ENTRIES = {
         operating_point={"throttle.angle_rad": math.radians(8.97), "crankshaft.load_torque_nm": 25.0}),
     "si-2l": _Entry(
         si_engine, "si-2l.yaml", {},
-        signals={"speed": "crankshaft.speed_rad_s", "torque": "cylinders.torque_nm",
-                 "air_flow": "cylinders.air_flow_kg_s", "fuel_flow": "cylinders.fuel_flow_kg_s",
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
+                 "air_flow": "air.air_flow_kg_s", "fuel_flow": "film.cylinder_fuel_flow_kg_s",
                  "manifold_pressure": "manifold.pressure_pa"},
-        operating_point={"throttle.angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0}),
+        operating_point={"throttle.angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
+                         "injectors.battery_voltage_v": 14.0}),
 }
 
 

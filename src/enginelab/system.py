@@ -2,8 +2,9 @@
 
 ``System([throttle, manifold, ...], connections={"manifold.inflow_kg_s": "throttle.mass_flow_kg_s"},
 inputs=["throttle.angle_rad"])`` connects every component input either to another component's
-output or to an external input of the system. Wiring is checked when the system is built:
-unknown names, unconnected inputs and mismatched unit suffixes raise
+output or to an external input of the system; an external input can also feed further component
+inputs through ``connections`` (one battery voltage for the injectors and the ECU). Wiring is
+checked when the system is built: unknown names, unconnected inputs and mismatched unit suffixes raise
 :class:`~enginelab.errors.WiringError`, and so does an algebraic loop (a cycle of components whose
 outputs read their inputs directly), naming the components in the loop.
 
@@ -47,8 +48,8 @@ class System(Component):
         for target, source in self.connections.items():
             if target not in all_inputs:
                 problems.append(f"connection target {target!r} is not a component input")
-            if source not in self.outputs:
-                problems.append(f"connection source {source!r} is not a component output")
+            if source not in self.outputs and source not in self.inputs:
+                problems.append(f"connection source {source!r} is neither a component output nor an external input")
             elif target in all_inputs and unit_of(target) != unit_of(source):
                 problems.append(f"{source} [{unit_of(source)}] cannot feed {target} [{unit_of(target)}]")
         for name in self.inputs:
@@ -65,7 +66,7 @@ class System(Component):
     def _evaluation_order(self) -> list[str]:
         """Components in an order where every direct-feedthrough input is computed first."""
         needs = {name: {self.connections[f"{name}.{i}"].split(".")[0] for i in c.inputs
-                        if f"{name}.{i}" in self.connections} if c.feedthrough else set()
+                        if self.connections.get(f"{name}.{i}") in self.outputs} if c.feedthrough else set()
                  for name, c in self.components.items()}
         order, done, visiting = [], set(), []
 

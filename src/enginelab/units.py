@@ -2,8 +2,9 @@
 
 Inside enginelab every quantity is SI and every dimensional name ends in one of the
 suffixes of :data:`SUFFIXES` (``volume_m3``, ``speed_rad_s``). Dimensionless names end
-in ``_ratio``, ``_frac`` or ``_eff``. Engineering units (rpm, degrees, bar, kW, g/kWh)
-appear only in files, the CLI, tables and plots; the helpers below convert them.
+in ``_ratio``, ``_frac``, ``_eff`` or ``_count`` (a number of things, such as cylinders).
+Engineering units (rpm, degrees, bar, kW, g/kWh) appear only in files, the CLI, tables and
+plots; the helpers below convert them.
 """
 
 from __future__ import annotations
@@ -37,10 +38,11 @@ SUFFIXES: dict[str, str] = {
     "j_m3": "J/m³",
     "kg_mol": "kg/mol",
     "kg_j": "kg/J",
+    "v": "V",
 }
 
 #: Suffixes of dimensionless names.
-DIMENSIONLESS_SUFFIXES: tuple[str, ...] = ("ratio", "frac", "eff")
+DIMENSIONLESS_SUFFIXES: tuple[str, ...] = ("ratio", "frac", "eff", "count")
 
 #: Molar gas constant R_u, J/(mol·K) (CODATA 2018, exact in the 2019 SI).
 MOLAR_GAS_CONSTANT_J_MOLK = 8.314462618
@@ -125,7 +127,8 @@ _EDGE_UNITS: dict[str, tuple[str, float, float]] = {
     "deg": ("rad", math.pi / 180.0, 0.0), "rad": ("rad", 1.0, 0.0),
     "w": ("W", 1.0, 0.0), "kw": ("W", 1.0e3, 0.0),
     "j": ("J", 1.0, 0.0), "kj": ("J", 1.0e3, 0.0),
-    "kg": ("kg", 1.0, 0.0), "g": ("kg", 1.0e-3, 0.0), "s": ("s", 1.0, 0.0),
+    "kg": ("kg", 1.0, 0.0), "g": ("kg", 1.0e-3, 0.0), "s": ("s", 1.0, 0.0), "ms": ("s", 1.0e-3, 0.0),
+    "v": ("V", 1.0, 0.0),
 }
 
 

@@ -1,0 +1,85 @@
+"""Fuel path of the si-2l engine on a dynamometer: wall film and its compensation, closed-loop λ,
+battery-voltage dead-time correction."""
+
+import numpy as np
+import pytest
+
+from enginelab import presets
+from enginelab.simulation import Simulation
+
+SPEED = 2000 * np.pi / 30
+
+
+@pytest.fixture(scope="module")
+def bench():
+    engine = presets.preset("si-2l")
+    system = presets.si_engine(on_dynamometer=True)
+    params = {**{k: v for k, v in engine.params.items() if k in system.components},
+              "dynamometer": system.default_params()["dynamometer"]}
+    return Simulation(system, step_s=5e-4, duration_s=3.0), params
+
+
+def _run(bench, tip_in=True, voltage=14.0, **ecu_changes):
+    simulation, params = bench
+    angle = np.where(simulation.time_s >= 1.0, np.radians(20.0 if tip_in else 10.0), np.radians(10.0))
+    warm = _warm_start(bench)
+    run_params = {**warm, "ecu": warm["ecu"].replace(**ecu_changes)}
+    return simulation.run(run_params, inputs={"throttle.angle_rad": angle, "dynamometer.set_speed_rad_s": SPEED,
+                                              "injectors.battery_voltage_v": voltage})
+
+
+def _warm_start(bench):
+    """Start the film at its steady mass for the initial fuel flow, so that only the tip-in disturbs λ."""
+    simulation, params = bench
+    first = simulation.run(params, inputs={"throttle.angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
+                                           "injectors.battery_voltage_v": 14.0})
+    manifold = params["manifold"].replace(initial_pressure_pa=first["manifold.pressure_pa"][-1])
+    film = params["film"].replace(initial_film_mass_kg=first["film.film_mass_kg"][-1])
+    ecu = params["ecu"].replace(initial_film_estimate_kg=first["ecu.film_estimate_kg"][-1])
+    return {**params, "manifold": manifold, "film": film, "ecu": ecu}
+
+
+def test_steady_film_holds_x_tau_times_the_flow(bench):
+    simulation, params = bench
+    result = simulation.run(params, inputs={"throttle.angle_rad": np.radians(10.0),
+                                            "dynamometer.set_speed_rad_s": SPEED, "injectors.battery_voltage_v": 14.0})
+    film = params["film"]
+    assert result["film.film_mass_kg"][-1] == pytest.approx(
+        film.deposit_frac * film.evaporation_time_s * result["injectors.injected_flow_kg_s"][-1], rel=1e-3)
+
+
+def test_tip_in_lambda_excursion_without_and_with_film_compensation(bench):
+    """Open loop (k_p = 0): without compensation the wall film soaks up fuel and the mixture goes
+    lean after the tip-in; with a perfect film model the excursion vanishes; with a 30 % wrong
+    estimate of X it is still far smaller."""
+    window = slice(None)
+    off = _run(bench, proportional_gain_ratio=0.0, film_compensation_frac=0.0)["combustion.lambda_ratio"][window]
+    on = _run(bench, proportional_gain_ratio=0.0, film_compensation_frac=1.0)["combustion.lambda_ratio"][window]
+    rough = _run(bench, proportional_gain_ratio=0.0, film_compensation_frac=1.0,
+                 film_deposit_frac=0.21)["combustion.lambda_ratio"][window]
+    assert np.max(off) > 1.05  # lean spike of several percent
+    assert np.max(np.abs(on - 1.0)) < 1e-3
+    assert np.max(np.abs(rough - 1.0)) < 0.5 * np.max(np.abs(off - 1.0))
+
+
+def test_closed_loop_lambda_converges_to_one_despite_an_injector_error(bench):
+    """The injectors flow 5 % more than the ECU believes: open loop λ = 1/1.05; the PI loop brings it to 1."""
+    _, params = bench
+    simulation = Simulation(presets.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
+    bigger = {**params, "injectors": params["injectors"].replace(effective_area_m2=1.05 * 1.4e-7)}
+    inputs = {"throttle.angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
+              "injectors.battery_voltage_v": 14.0}
+    open_loop = simulation.run({**bigger, "ecu": bigger["ecu"].replace(proportional_gain_ratio=0.0)}, inputs)
+    closed = simulation.run(bigger, inputs)
+    assert open_loop["combustion.lambda_ratio"][-1] == pytest.approx(1 / 1.05, rel=2e-3)
+    assert closed["combustion.lambda_ratio"][-1] == pytest.approx(1.0, abs=2e-3)
+    assert closed["ecu.correction_ratio"][-1] == pytest.approx(1 / 1.05, rel=3e-3)
+
+
+def test_battery_voltage_dead_time_is_compensated(bench):
+    """At 11 V the injector opens later (Δt × 14/11); the ECU adds the same Δt (eq. 3.36), so λ holds."""
+    low = _run(bench, tip_in=False, voltage=11.0)
+    nominal = _run(bench, tip_in=False, voltage=14.0)
+    assert low["ecu.injection_time_s"][-1] - nominal["ecu.injection_time_s"][-1] == pytest.approx(1e-3 * (14 / 11 - 1),
+                                                                                                  rel=1e-6)
+    assert low["combustion.lambda_ratio"][-1] == pytest.approx(1.0, abs=1e-6)
