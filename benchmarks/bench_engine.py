@@ -1,6 +1,7 @@
-"""Mean-value SI engine (si-2l: throttle, manifold, cylinders, crankshaft; 2 states) at 1 ms
-steps: enginelab's compiled RK4 scan against real time and against scipy's solve_ivp (RK45,
-1 ms output, the same compiled right-hand side called from Python)."""
+"""Mean-value SI engine (si-2l: throttle, manifold, air, fuel film, λ sensor, ECU with PI λ
+control and film compensation, crankshaft; 7 states) at 1 ms steps: enginelab's compiled RK4
+scan against real time and against scipy's solve_ivp (RK45, 1 ms output, the same compiled
+right-hand side called from Python)."""
 
 from __future__ import annotations
 
@@ -15,17 +16,17 @@ from enginelab.simulation import Simulation
 from harness import Measurement, best_seconds
 
 DURATION_S = 10.0
-INPUTS = {"throttle.angle_rad": np.radians(15.0), "crankshaft.load_torque_nm": 40.0}
 
 
 def run() -> list[Measurement]:
     engine = presets.preset("si-2l")
+    inputs = engine.operating_point
     simulation = Simulation(engine.system, 1e-3, DURATION_S)
-    result = simulation.run(engine.params, INPUTS)
-    scan_s = best_seconds(lambda: simulation.run(engine.params, INPUTS), repeats=3)
+    result = simulation.run(engine.params, inputs)
+    scan_s = best_seconds(lambda: simulation.run(engine.params, inputs), repeats=3)
 
     names = engine.system.states
-    inputs = {k: jnp.asarray(v) for k, v in INPUTS.items()}
+    inputs = {k: jnp.asarray(v) for k, v in inputs.items()}
     rhs = jax.jit(lambda t, x: jnp.stack([engine.system.rhs(t, dict(zip(names, x)), inputs, engine.params)[n]
                                           for n in names]))
     x0 = np.array([float(engine.system.initial_state(engine.params)[n]) for n in names])
@@ -39,9 +40,9 @@ def run() -> list[Measurement]:
     assert abs(reference.y[speed, -1] - result["crankshaft.speed_rad_s"][-2]) < 1e-3 * reference.y[speed, -1]
     scipy_s = best_seconds(scipy_run, repeats=1)
     fixed = Simulation(engine.system, 1e-3, DURATION_S, fixed_params=engine.params)
-    fixed_result = fixed.run(inputs=INPUTS)
+    fixed_result = fixed.run(inputs=inputs)
     assert np.allclose(fixed_result["crankshaft.speed_rad_s"], result["crankshaft.speed_rad_s"], rtol=1e-9)
-    fixed_s = best_seconds(lambda: fixed.run(inputs=INPUTS), repeats=3)
+    fixed_s = best_seconds(lambda: fixed.run(inputs=inputs), repeats=3)
     baseline = f"scipy solve_ivp RK45 on the same compiled rhs, {scipy_s * 1e3:.0f} ms"
     return [Measurement("si-2l mean-value engine, 10 s at 1 ms steps, parameters as arguments",
                         f"{DURATION_S / scan_s:.0f}× real time ({scan_s * 1e3:.0f} ms)", baseline, scipy_s / scan_s),
