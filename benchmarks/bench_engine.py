@@ -26,8 +26,8 @@ def run() -> list[Measurement]:
     scan_s = best_seconds(lambda: simulation.run(engine.params, inputs), repeats=3)
 
     names = engine.system.states
-    inputs = {k: jnp.asarray(v) for k, v in inputs.items()}
-    rhs = jax.jit(lambda t, x: jnp.stack([engine.system.rhs(t, dict(zip(names, x)), inputs, engine.params)[n]
+    constant_inputs = {k: jnp.asarray(v) for k, v in inputs.items()}
+    rhs = jax.jit(lambda t, x: jnp.stack([engine.system.rhs(t, dict(zip(names, x)), constant_inputs, engine.params)[n]
                                           for n in names]))
     x0 = np.array([float(engine.system.initial_state(engine.params)[n]) for n in names])
     t_eval = np.arange(0.0, DURATION_S, 1e-3)
