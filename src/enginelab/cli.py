@@ -23,7 +23,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from . import __version__
-from .errors import DataError, EngineLabError, ParameterError, SimulationError, unknown_choice, unknown_key
+from .errors import DataError, EngineLabError, ParameterError, Problem, SimulationError, unknown_choice, unknown_key
 from .io import atomic_write
 from .params import bounds_text, load_mapping, parse_overrides
 
@@ -281,7 +281,7 @@ ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", 30.0 / np.pi), ("torque [N·m]", "
 
 @app.command("engine")
 def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or crossley-cook.")] = "si-2l",
-           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, or a TOML/YAML scenario file.")]
+           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file.")]
            = "steady",
            duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
@@ -296,8 +296,11 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or c
         chosen = presets.preset(preset_name)
         params = chosen.system.params_from_dict({**(load_mapping(config) if config else {}),
                                                  **parse_overrides(set_ or [])}, base=chosen.params)
+        if scenario == "idle" and chosen.idle_point is None:
+            raise ParameterError(Problem("--scenario", scenario, f"preset {chosen.name!r} has no idle-speed control"))
         if scenario in scenarios.BUILT_IN:
-            plan = scenarios.built_in(scenario, chosen.operating_point, duration_s)
+            point = chosen.idle_point if scenario == "idle" else chosen.operating_point
+            plan = scenarios.built_in(scenario, point, duration_s)
         elif Path(scenario).suffix in (".toml", ".yaml", ".yml"):
             plan = scenarios.from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point,
                                           Path(scenario).stem)

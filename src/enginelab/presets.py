@@ -18,7 +18,7 @@ from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
 from .components.cylinders import Combustion, CylinderAir
 from .components.dynamometer import Dynamometer
-from .components.ecu import FuelControl
+from .components.ecu import FuelControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.manifold import IsothermalManifold
 from .components.throttle import Throttle
@@ -52,13 +52,16 @@ def crossley_cook_engine() -> System:
 
 
 def si_engine(on_dynamometer: bool = False) -> System:
-    """Mean-value port-injected SI engine: orifice throttle, isothermal manifold, speed-density air
-    flow, injectors with x–τ wall film, combustion torque, exhaust λ sensor and an ECU with PI λ
-    control and transient fuel compensation, on a crankshaft (inputs ``throttle.angle_rad``,
-    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``) or, with ``on_dynamometer``, held
-    at the speed ``dynamometer.set_speed_rad_s``."""
+    """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
+    throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
+    torque, exhaust λ sensor and an ECU with PI λ control, transient fuel compensation and fuel
+    cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
+    ``injectors.battery_voltage_v``) or, with ``on_dynamometer``, held at the speed
+    ``dynamometer.set_speed_rad_s``."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     connections = {
+        "idle.speed_rad_s": speed,
+        "throttle.angle_rad": "idle.throttle_angle_rad",
         "throttle.manifold_pressure_pa": "manifold.pressure_pa",
         "throttle.manifold_temperature_k": "manifold.temperature_k",
         "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
@@ -70,6 +73,7 @@ def si_engine(on_dynamometer: bool = False) -> System:
         "ecu.speed_rad_s": speed,
         "ecu.battery_voltage_v": "injectors.battery_voltage_v",
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
+        "ecu.throttle_angle_rad": "idle.throttle_angle_rad",
         "injectors.injection_time_s": "ecu.injection_time_s",
         "injectors.speed_rad_s": speed,
         "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
@@ -79,9 +83,10 @@ def si_engine(on_dynamometer: bool = False) -> System:
         "combustion.manifold_pressure_pa": "manifold.pressure_pa",
         "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
     }
-    parts = [Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"), FuelControl("ecu"),
-             Injectors("injectors"), FuelFilm("film"), Combustion("combustion"), LambdaSensor("lambda_sensor")]
-    inputs = ["throttle.angle_rad", "injectors.battery_voltage_v"]
+    parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
+             FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), Combustion("combustion"),
+             LambdaSensor("lambda_sensor")]
+    inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v"]
     if on_dynamometer:
         parts.append(Dynamometer("dynamometer"))
         inputs.append("dynamometer.set_speed_rad_s")
@@ -104,6 +109,7 @@ class Preset:
     signals: dict[str, str]
     operating_point: dict[str, float]
     fuel: str
+    idle_point: dict[str, float] | None  # pedal released, light load; None without idle control
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,6 +120,7 @@ class _Entry:
     signals: dict[str, str]
     operating_point: dict[str, float]
     fuel: str = "gasoline"
+    idle_point: dict[str, float] | None = None
 
 
 _PUBLISHED = {"source": "Crossley & Cook (1991), IEE Control 91, pp. 921-925; coefficients as published "
@@ -130,8 +137,10 @@ _ENTRIES = {
         signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
                  "air_flow": "air.air_flow_kg_s", "fuel_flow": "film.cylinder_fuel_flow_kg_s",
                  "manifold_pressure": "manifold.pressure_pa"},
-        operating_point={"throttle.angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
-                         "injectors.battery_voltage_v": 14.0}),
+        operating_point={"idle.pedal_angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
+                         "injectors.battery_voltage_v": 14.0},
+        idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
+                    "injectors.battery_voltage_v": 14.0}),
 }
 
 
@@ -156,4 +165,5 @@ def preset(name: str) -> Preset:
         data = _preset_file(entry.data_file)
         params = system.params_from_dict(data["parameters"])
         metadata = {k: v for k, v in data.items() if k != "parameters"}
-    return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel)
+    return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel,
+                  entry.idle_point)

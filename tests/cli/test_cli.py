@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 # share the suite's persistent JAX compilation cache with the subprocesses
@@ -122,3 +123,13 @@ def test_engine_bad_input_exits_2(tmp_path, args, message):
     done = run(*args, "--out", str(tmp_path))
     assert done.returncode == 2, done.stdout + done.stderr
     assert message in done.stderr
+
+
+def test_engine_idle_scenario_holds_the_idle_speed(tmp_path):
+    done = run("engine", "--scenario", "idle", "--duration-s", "8", "--format", "json", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    kpis = json.loads(done.stdout)["kpis"]
+    assert kpis["speed_rad_s"] * 30 / np.pi == pytest.approx(800.0, rel=0.01)
+    assert kpis["torque_nm"] == pytest.approx(20.0, rel=0.01)  # 5 N·m plus the 15 N·m step
+    refused = run("engine", "--preset", "crossley-cook", "--scenario", "idle", "--out", str(tmp_path))
+    assert refused.returncode == 2 and "no idle-speed control" in refused.stderr

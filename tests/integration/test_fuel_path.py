@@ -24,15 +24,15 @@ def _run(bench, tip_in=True, voltage=14.0, **ecu_changes):
     angle = np.where(simulation.time_s >= 1.0, np.radians(20.0 if tip_in else 10.0), np.radians(10.0))
     warm = _warm_start(bench)
     run_params = {**warm, "ecu": warm["ecu"].replace(**ecu_changes)}
-    return simulation.run(run_params, inputs={"throttle.angle_rad": angle, "dynamometer.set_speed_rad_s": SPEED,
+    return simulation.run(run_params, inputs={"idle.pedal_angle_rad": angle, "dynamometer.set_speed_rad_s": SPEED,
                                               "injectors.battery_voltage_v": voltage})
 
 
 def _warm_start(bench):
     """Start the film at its steady mass for the initial fuel flow, so that only the tip-in disturbs λ."""
     simulation, params = bench
-    first = simulation.run(params, inputs={"throttle.angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
-                                           "injectors.battery_voltage_v": 14.0})
+    first = simulation.run(params, inputs={"idle.pedal_angle_rad": np.radians(10.0),
+                                           "dynamometer.set_speed_rad_s": SPEED, "injectors.battery_voltage_v": 14.0})
     manifold = params["manifold"].replace(initial_pressure_pa=first["manifold.pressure_pa"][-1])
     film = params["film"].replace(initial_film_mass_kg=first["film.film_mass_kg"][-1])
     ecu = params["ecu"].replace(initial_film_estimate_kg=first["ecu.film_estimate_kg"][-1])
@@ -41,7 +41,7 @@ def _warm_start(bench):
 
 def test_steady_film_holds_x_tau_times_the_flow(bench):
     simulation, params = bench
-    result = simulation.run(params, inputs={"throttle.angle_rad": np.radians(10.0),
+    result = simulation.run(params, inputs={"idle.pedal_angle_rad": np.radians(10.0),
                                             "dynamometer.set_speed_rad_s": SPEED, "injectors.battery_voltage_v": 14.0})
     film = params["film"]
     assert result["film.film_mass_kg"][-1] == pytest.approx(
@@ -67,7 +67,7 @@ def test_closed_loop_lambda_converges_to_one_despite_an_injector_error(bench):
     _, params = bench
     simulation = Simulation(presets.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
     bigger = {**params, "injectors": params["injectors"].replace(effective_area_m2=1.05 * 1.4e-7)}
-    inputs = {"throttle.angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
+    inputs = {"idle.pedal_angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
               "injectors.battery_voltage_v": 14.0}
     open_loop = simulation.run({**bigger, "ecu": bigger["ecu"].replace(proportional_gain_ratio=0.0)}, inputs)
     closed = simulation.run(bigger, inputs)

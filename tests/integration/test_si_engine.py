@@ -22,7 +22,7 @@ def bench():
 
 
 def _bench_inputs(angle, speed=SPEED):
-    return {"throttle.angle_rad": angle, "dynamometer.set_speed_rad_s": speed, "injectors.battery_voltage_v": 14.0}
+    return {"idle.pedal_angle_rad": angle, "dynamometer.set_speed_rad_s": speed, "injectors.battery_voltage_v": 14.0}
 
 
 def test_preset_states_that_it_is_illustrative():

@@ -39,3 +39,9 @@ def test_bad_scenarios_report_every_problem():
     assert "did you mean 'throttle.angle_rad'" in str(info.value)
     with pytest.raises(ParameterError, match="did you mean 'tip-in'"):
         scenarios.built_in("tipin", POINT)
+
+
+def test_tip_in_finds_a_pedal_angle_input():
+    point = {"idle.pedal_angle_rad": np.radians(15.0), "crankshaft.load_torque_nm": 40.0}
+    plan = scenarios.built_in("tip-in", point)
+    assert plan.schedules["idle.pedal_angle_rad"][1] == (1.0, pytest.approx(np.radians(25.0)))

@@ -22,7 +22,14 @@ class FuelControlParams(Params):
                                            "loop)", ge=0.0)
     integral_time_s: float = param(0.3, doc="closed-loop λ: integral time T_i of the PI correction", gt=0.0)
     correction_limit_frac: float = param(0.25, doc="largest fuel correction either way", gt=0.0, lt=1.0)
+    closed_loop_window_ratio: float = param(0.3, doc="λ control acts only while the measured λ is this close to "
+                                            "the target (not after cut-off, not with a saturated sensor)", gt=0.0)
     initial_film_estimate_kg: float = param(0.0, doc="the ECU's film estimate at t = 0", ge=0.0)
+    speed_limit_rad_s: float = param(680.0, doc="fuel is cut above this speed (about 6500 rpm)", gt=0.0)
+    coasting_cutoff_speed_rad_s: float = param(160.0, doc="with the throttle closed, fuel is cut above this "
+                                               "speed (coasting; about 1530 rpm)", gt=0.0)
+    cutoff_hysteresis_rad_s: float = param(20.0, doc="fuel returns this far below a cut-off speed", ge=0.0)
+    closed_throttle_angle_rad: float = param(0.1396, doc="throttle angles up to this count as closed (8°)", ge=0.0)
 
 
 class FuelControl(Component):
@@ -32,19 +39,37 @@ class FuelControl(Component):
         ṁ_f,desired = ṁ_a/(L_st λ_target) · (1 + k_p (e + ∫e dt/T_i)),  e = λ_measured - λ_target
         ṁ_inj = (ṁ_f,desired - m̂_film/τ̂)/(1 - X̂)  (compensation on), t_inj = m_f/ṁ_open + Δt(U_B)
 
-    The film estimate m̂_film is the ECU's own copy of the x–τ model, driven by its commands.
+    The film estimate m̂_film is the ECU's own copy of the x–τ model, driven by its commands. The λ
+    loop acts only while the measured λ is plausible (within ``closed_loop_window_ratio`` of the
+    target) and is held during fuel cut-off, so that neither winds it up.
     """
 
     Params = FuelControlParams
     states = ("film_estimate_kg", "lambda_error_integral_s")
-    inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v", "measured_lambda_ratio")
-    outputs = ("injection_time_s", "commanded_flow_kg_s", "correction_ratio")
+    discrete_states = ("fuel_cut_frac",)
+    inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v", "measured_lambda_ratio", "throttle_angle_rad")
+    outputs = ("injection_time_s", "commanded_flow_kg_s", "correction_ratio", "fuel_cut_frac")
 
     def initial_state(self, p):
         return {"film_estimate_kg": p.initial_film_estimate_kg, "lambda_error_integral_s": 0.0}
 
+    def initial_discrete_state(self, p):
+        return {"fuel_cut_frac": 0.0}
+
+    def update(self, time_s, x, d, u, p):
+        """Fuel cut-off (section 3.2.2): above the speed limit, and when coasting (throttle closed
+        above the coasting cut-off speed); fuel returns once the speed has fallen by the hysteresis
+        (or the throttle opens)."""
+        speed, closed = u["speed_rad_s"], u["throttle_angle_rad"] <= p.closed_throttle_angle_rad
+        want_cut = (speed > p.speed_limit_rad_s) | (closed & (speed > p.coasting_cutoff_speed_rad_s))
+        release = ((speed < p.speed_limit_rad_s - p.cutoff_hysteresis_rad_s)
+                   & (~closed | (speed < p.coasting_cutoff_speed_rad_s - p.cutoff_hysteresis_rad_s)))
+        cut = jnp.where(want_cut, 1.0, jnp.where(release, 0.0, d["fuel_cut_frac"]))
+        return x, {"fuel_cut_frac": cut}
+
     def _command(self, x, u, p):
-        error = u["measured_lambda_ratio"] - p.target_lambda_ratio
+        raw_error = u["measured_lambda_ratio"] - p.target_lambda_ratio
+        error = jnp.where(jnp.abs(raw_error) < p.closed_loop_window_ratio, raw_error, 0.0)  # open loop outside
         pi = p.proportional_gain_ratio * (error + x["lambda_error_integral_s"] / p.integral_time_s)
         correction = jnp.clip(1.0 + pi, 1.0 - p.correction_limit_frac, 1.0 + p.correction_limit_frac)
         desired = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * p.target_lambda_ratio) * correction
@@ -52,13 +77,13 @@ class FuelControl(Component):
                                                            p.film_evaporation_time_s)
         command = jnp.maximum(p.film_compensation_frac * compensated + (1.0 - p.film_compensation_frac) * desired,
                               0.0)
-        return error, correction, command
+        return error, correction, command * (1.0 - x["fuel_cut_frac"])
 
     def rhs(self, time_s, x, u, p):
         error, _, command = self._command(x, u, p)
         return {"film_estimate_kg": fuel_film.film_mass_rate_kg_s(command, x["film_estimate_kg"], p.film_deposit_frac,
                                                                   p.film_evaporation_time_s),
-                "lambda_error_integral_s": error}
+                "lambda_error_integral_s": error * (1.0 - x["fuel_cut_frac"])}  # held while the fuel is cut
 
     def output(self, time_s, x, u, p):
         _, correction, command = self._command(x, u, p)
@@ -67,5 +92,45 @@ class FuelControl(Component):
                                                  inj.pressure_difference_pa)
         dead = injection.dead_time_s(u["battery_voltage_v"], inj.nominal_dead_time_s, inj.nominal_voltage_v)
         per_injection = command / injection.injections_per_s(u["speed_rad_s"], inj.cylinder_count)
-        return {"injection_time_s": injection.injection_time_s(per_injection, open_flow, dead),
-                "commanded_flow_kg_s": command, "correction_ratio": correction}
+        time = jnp.where(command > 0.0, injection.injection_time_s(per_injection, open_flow, dead), 0.0)
+        return {"injection_time_s": time, "commanded_flow_kg_s": command, "correction_ratio": correction,
+                "fuel_cut_frac": x["fuel_cut_frac"]}
+
+
+class IdleSpeedControlParams(Params):
+    idle_speed_rad_s: float = param(83.8, doc="idle speed set point (800 rpm)", gt=0.0)
+    closed_angle_rad: float = param(0.1222, doc="throttle angle of the closed plate (7°)", ge=0.0)
+    proportional_gain_s: float = param(0.004, doc="throttle opening per unit speed error (rad per rad/s; 0: off)",
+                                       ge=0.0)
+    integral_time_s: float = param(0.5, doc="integral time T_i of the PI idle controller", gt=0.0)
+    max_opening_rad: float = param(0.1745, doc="largest idle opening beyond the closed angle (10°)", gt=0.0)
+
+
+class IdleSpeedControl(Component):
+    """Idle-speed control through the electronic throttle (section 3.2.2): the plate opens to
+    max(pedal, closed + PI(ω_idle - ω)), so the engine holds its idle speed under load steps while
+    the driver's pedal is released. The integrator runs only while the idle demand governs."""
+
+    Params = IdleSpeedControlParams
+    states = ("speed_error_integral_rad",)
+    inputs = ("pedal_angle_rad", "speed_rad_s")
+    outputs = ("throttle_angle_rad", "idle_opening_rad")
+
+    def initial_state(self, p):
+        return {"speed_error_integral_rad": 0.0}
+
+    def _opening(self, x, u, p):
+        error = p.idle_speed_rad_s - u["speed_rad_s"]
+        demand = p.proportional_gain_s * (error + x["speed_error_integral_rad"] / p.integral_time_s)
+        return error, jnp.clip(demand, 0.0, p.max_opening_rad)
+
+    def rhs(self, time_s, x, u, p):
+        error, opening = self._opening(x, u, p)
+        governs = u["pedal_angle_rad"] < p.closed_angle_rad + opening
+        winding_up = ((opening >= p.max_opening_rad) & (error > 0.0)) | ((opening <= 0.0) & (error < 0.0))
+        return {"speed_error_integral_rad": jnp.where(governs & ~winding_up, error, 0.0)}
+
+    def output(self, time_s, x, u, p):
+        _, opening = self._opening(x, u, p)
+        return {"throttle_angle_rad": jnp.maximum(u["pedal_angle_rad"], p.closed_angle_rad + opening),
+                "idle_opening_rad": opening}

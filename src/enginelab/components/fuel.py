@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import jax.numpy as jnp
+
 from ..params import Params, param
 from ..physics import fuel_film, injection
 from .base import Component
@@ -63,6 +65,8 @@ class LambdaSensorParams(Params):
     transport_delay_s: float = param(0.05, doc="gas transport time from the cylinders to the sensor", gt=0.0)
     sensor_time_s: float = param(0.1, doc="time constant of the sensor's first-order response", gt=0.0)
     initial_lambda_ratio: float = param(1.0, doc="λ seen by the sensor at t = 0", gt=0.0)
+    max_lambda_ratio: float = param(4.0, doc="largest λ the sensor reads (it saturates in lean exhaust, e.g. "
+                                    "during fuel cut-off)", gt=1.0)
 
 
 class LambdaSensor(Component):
@@ -80,8 +84,9 @@ class LambdaSensor(Component):
 
     def rhs(self, time_s, x, u, p):
         # Padé: z' = (2/T)(u - z), delayed = 2 z - u
-        delayed = 2.0 * x["transport_lambda_ratio"] - u["lambda_ratio"]
-        return {"transport_lambda_ratio": 2.0 / p.transport_delay_s * (u["lambda_ratio"] - x["transport_lambda_ratio"]),
+        seen = jnp.minimum(u["lambda_ratio"], p.max_lambda_ratio)
+        delayed = 2.0 * x["transport_lambda_ratio"] - seen
+        return {"transport_lambda_ratio": 2.0 / p.transport_delay_s * (seen - x["transport_lambda_ratio"]),
                 "measured_lambda_ratio": (delayed - x["measured_lambda_ratio"]) / p.sensor_time_s}
 
     def output(self, time_s, x, u, p):

@@ -2,7 +2,8 @@
 
 A :class:`Scenario` gives each external input a piecewise-constant schedule of (time, value)
 changes, a duration and an integration step. Built-in scenarios start from a preset's operating
-point: ``steady``, ``tip-in`` (throttle +10° at 1 s) and ``load-step`` (+20 N·m at 1 s). A TOML or
+point: ``steady``, ``tip-in`` (throttle +10° at 1 s) and ``load-step`` (+20 N·m at 1 s); ``idle``
+starts from its idle point (pedal released) and adds 15 N·m of load at 1 s. A TOML or
 YAML file describes any other (see :func:`from_mapping`).
 """
 
@@ -35,20 +36,22 @@ class Scenario:
         return out
 
 
-BUILT_IN = ("steady", "tip-in", "load-step")
+BUILT_IN = ("steady", "tip-in", "load-step", "idle")
 _CHANGE_AT_S = 1.0
 
 
 def built_in(name: str, operating_point: Mapping[str, float], duration_s: float = 6.0,
              step_s: float = 1e-3) -> Scenario:
-    """One of :data:`BUILT_IN` around ``operating_point`` (external input name -> value)."""
+    """One of :data:`BUILT_IN` around ``operating_point`` (external input name -> value; for
+    ``idle``, the model's idle point)."""
     if name not in BUILT_IN:
         raise ParameterError(unknown_choice("scenario", name, list(BUILT_IN) + ["FILE.toml", "FILE.yaml"]))
     schedules = {k: [(0.0, float(v))] for k, v in operating_point.items()}
-    step_input = {"tip-in": ("angle_rad", math.radians(10.0)), "load-step": ("load_torque_nm", 20.0)}.get(name)
+    step_input = {"tip-in": ("angle_rad", math.radians(10.0)), "load-step": ("load_torque_nm", 20.0),
+                  "idle": ("load_torque_nm", 15.0)}.get(name)
     if step_input is not None:
         suffix, change = step_input
-        target = next((k for k in schedules if k.endswith("." + suffix)), None)
+        target = next((k for k in schedules if k.rsplit(".", 1)[-1].endswith(suffix)), None)
         if target is None:
             raise ParameterError(Problem("scenario", name, f"needs an external input ending in {suffix!r}; "
                                          f"this model has {', '.join(operating_point)}"))

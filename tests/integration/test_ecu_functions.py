@@ -1,0 +1,64 @@
+"""ECU functions of the si-2l engine: fuel cut-off when coasting and at the speed limit, and
+idle-speed control holding the speed under a load step."""
+
+import numpy as np
+import pytest
+
+from enginelab import presets
+from enginelab.simulation import Simulation
+
+CLOSED = np.radians(7.0)
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return presets.preset("si-2l")
+
+
+def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):
+    system = presets.si_engine(on_dynamometer=True)
+    params = {**{k: v for k, v in engine.params.items() if k in system.components},
+              "dynamometer": system.default_params()["dynamometer"]}
+    simulation = Simulation(system, 1e-3, 3.0)
+    pedal = np.where((simulation.time_s >= 1.0) & (simulation.time_s < 2.0), CLOSED, np.radians(15.0))
+    result = simulation.run(params, {"idle.pedal_angle_rad": pedal, "dynamometer.set_speed_rad_s": 3000 * np.pi / 30,
+                                     "injectors.battery_voltage_v": 14.0})
+    t = result.time_s
+    coasting = (t > 1.01) & (t < 2.0)
+    assert np.all(result["ecu.fuel_cut_frac"][coasting] == 1.0)
+    assert np.all(result["ecu.injection_time_s"][coasting] == 0.0)
+    assert result["film.cylinder_fuel_flow_kg_s"][np.searchsorted(t, 1.99)] < 0.02 * result[
+        "film.cylinder_fuel_flow_kg_s"][np.searchsorted(t, 0.99)]  # the film has evaporated
+    assert result["combustion.torque_nm"][np.searchsorted(t, 1.9)] < 0.0  # the engine drags
+    assert result["lambda_sensor.measured_lambda_ratio"][coasting].max() <= 4.0  # sensor saturates
+    assert result["ecu.fuel_cut_frac"][-1] == 0.0 and result["combustion.lambda_ratio"][-1] == pytest.approx(1.0,
+                                                                                                              abs=0.02)
+
+
+def test_fuel_cut_holds_the_speed_limit(engine):
+    params = {**engine.params, "ecu": engine.params["ecu"].replace(speed_limit_rad_s=400.0)}
+    simulation = Simulation(engine.system, 1e-3, 6.0)
+    result = simulation.run(params, {"idle.pedal_angle_rad": np.radians(60.0), "crankshaft.load_torque_nm": 20.0,
+                                     "injectors.battery_voltage_v": 14.0})
+    late = result.time_s > 3.0
+    speed = result["crankshaft.speed_rad_s"][late]
+    assert speed.max() < 400.0 + 15.0 and speed.min() > 400.0 - 20.0 - 15.0  # within the hysteresis band
+    assert 0.0 < result["ecu.fuel_cut_frac"][late].mean() < 1.0  # fuel cycles off and on
+
+
+def test_idle_control_holds_the_speed_under_a_load_step(engine):
+    """Pedal released: the idle controller opens the throttle to hold 800 rpm; a load step from 5 to
+    20 N·m at 4 s dips the speed briefly, then the integral action restores it."""
+    idle = engine.params["idle"]
+    shaft = engine.params["crankshaft"].replace(initial_speed_rad_s=idle.idle_speed_rad_s)
+    params = {**engine.params, "crankshaft": shaft,
+              "manifold": engine.params["manifold"].replace(initial_pressure_pa=0.3e5)}
+    simulation = Simulation(engine.system, 1e-3, 10.0)
+    load = np.where(simulation.time_s >= 4.0, 20.0, 5.0)
+    result = simulation.run(params, {"idle.pedal_angle_rad": CLOSED, "crankshaft.load_torque_nm": load,
+                                     "injectors.battery_voltage_v": 14.0})
+    speed, t = result["crankshaft.speed_rad_s"], result.time_s
+    assert speed[np.searchsorted(t, 3.9)] == pytest.approx(idle.idle_speed_rad_s, rel=0.01)
+    assert speed[t > 4.0].min() < 0.98 * idle.idle_speed_rad_s  # the load step is felt
+    assert speed[-1] == pytest.approx(idle.idle_speed_rad_s, rel=0.01)
+    assert result["idle.idle_opening_rad"][-1] > result["idle.idle_opening_rad"][np.searchsorted(t, 3.9)]
