@@ -54,9 +54,9 @@ def crossley_cook_engine() -> System:
 def si_engine(on_dynamometer: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
-    torque, exhaust λ sensor and an ECU with PI λ control, transient fuel compensation and fuel
-    cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
-    ``injectors.battery_voltage_v``) or, with ``on_dynamometer``, held at the speed
+    torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
+    compensation and fuel cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
+    ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or, with ``on_dynamometer``, held at the speed
     ``dynamometer.set_speed_rad_s``."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     connections = {
@@ -86,7 +86,7 @@ def si_engine(on_dynamometer: bool = False) -> System:
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), Combustion("combustion"),
              LambdaSensor("lambda_sensor")]
-    inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v"]
+    inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v", "ecu.coolant_temperature_k"]
     if on_dynamometer:
         parts.append(Dynamometer("dynamometer"))
         inputs.append("dynamometer.set_speed_rad_s")
@@ -138,9 +138,9 @@ _ENTRIES = {
                  "air_flow": "air.air_flow_kg_s", "fuel_flow": "film.cylinder_fuel_flow_kg_s",
                  "manifold_pressure": "manifold.pressure_pa"},
         operating_point={"idle.pedal_angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
-                         "injectors.battery_voltage_v": 14.0},
+                         "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
-                    "injectors.battery_voltage_v": 14.0}),
+                    "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0}),
 }
 
 

@@ -22,7 +22,7 @@ def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):
     simulation = Simulation(system, 1e-3, 3.0)
     pedal = np.where((simulation.time_s >= 1.0) & (simulation.time_s < 2.0), CLOSED, np.radians(15.0))
     result = simulation.run(params, {"idle.pedal_angle_rad": pedal, "dynamometer.set_speed_rad_s": 3000 * np.pi / 30,
-                                     "injectors.battery_voltage_v": 14.0})
+                                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
     t = result.time_s
     coasting = (t > 1.01) & (t < 2.0)
     assert np.all(result["ecu.fuel_cut_frac"][coasting] == 1.0)
@@ -39,7 +39,7 @@ def test_fuel_cut_holds_the_speed_limit(engine):
     params = {**engine.params, "ecu": engine.params["ecu"].replace(speed_limit_rad_s=400.0)}
     simulation = Simulation(engine.system, 1e-3, 6.0)
     result = simulation.run(params, {"idle.pedal_angle_rad": np.radians(60.0), "crankshaft.load_torque_nm": 20.0,
-                                     "injectors.battery_voltage_v": 14.0})
+                                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
     late = result.time_s > 3.0
     speed = result["crankshaft.speed_rad_s"][late]
     assert speed.max() < 400.0 + 15.0 and speed.min() > 400.0 - 20.0 - 15.0  # within the hysteresis band
@@ -56,7 +56,7 @@ def test_idle_control_holds_the_speed_under_a_load_step(engine):
     simulation = Simulation(engine.system, 1e-3, 10.0)
     load = np.where(simulation.time_s >= 4.0, 20.0, 5.0)
     result = simulation.run(params, {"idle.pedal_angle_rad": CLOSED, "crankshaft.load_torque_nm": load,
-                                     "injectors.battery_voltage_v": 14.0})
+                                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
     speed, t = result["crankshaft.speed_rad_s"], result.time_s
     assert speed[np.searchsorted(t, 3.9)] == pytest.approx(idle.idle_speed_rad_s, rel=0.01)
     assert speed[t > 4.0].min() < 0.98 * idle.idle_speed_rad_s  # the load step is felt

@@ -10,6 +10,11 @@ from enginelab.simulation import Simulation
 SPEED = 2000 * np.pi / 30
 
 
+def _inputs(pedal_rad, voltage_v=14.0, coolant_k=363.0):
+    return {"idle.pedal_angle_rad": pedal_rad, "dynamometer.set_speed_rad_s": SPEED,
+            "injectors.battery_voltage_v": voltage_v, "ecu.coolant_temperature_k": coolant_k}
+
+
 @pytest.fixture(scope="module")
 def bench():
     engine = presets.preset("si-2l")
@@ -24,15 +29,13 @@ def _run(bench, tip_in=True, voltage=14.0, **ecu_changes):
     angle = np.where(simulation.time_s >= 1.0, np.radians(20.0 if tip_in else 10.0), np.radians(10.0))
     warm = _warm_start(bench)
     run_params = {**warm, "ecu": warm["ecu"].replace(**ecu_changes)}
-    return simulation.run(run_params, inputs={"idle.pedal_angle_rad": angle, "dynamometer.set_speed_rad_s": SPEED,
-                                              "injectors.battery_voltage_v": voltage})
+    return simulation.run(run_params, inputs=_inputs(angle, voltage))
 
 
 def _warm_start(bench):
     """Start the film at its steady mass for the initial fuel flow, so that only the tip-in disturbs λ."""
     simulation, params = bench
-    first = simulation.run(params, inputs={"idle.pedal_angle_rad": np.radians(10.0),
-                                           "dynamometer.set_speed_rad_s": SPEED, "injectors.battery_voltage_v": 14.0})
+    first = simulation.run(params, inputs=_inputs(np.radians(10.0)))
     manifold = params["manifold"].replace(initial_pressure_pa=first["manifold.pressure_pa"][-1])
     film = params["film"].replace(initial_film_mass_kg=first["film.film_mass_kg"][-1])
     ecu = params["ecu"].replace(initial_film_estimate_kg=first["ecu.film_estimate_kg"][-1])
@@ -41,8 +44,7 @@ def _warm_start(bench):
 
 def test_steady_film_holds_x_tau_times_the_flow(bench):
     simulation, params = bench
-    result = simulation.run(params, inputs={"idle.pedal_angle_rad": np.radians(10.0),
-                                            "dynamometer.set_speed_rad_s": SPEED, "injectors.battery_voltage_v": 14.0})
+    result = simulation.run(params, inputs=_inputs(np.radians(10.0)))
     film = params["film"]
     assert result["film.film_mass_kg"][-1] == pytest.approx(
         film.deposit_frac * film.evaporation_time_s * result["injectors.injected_flow_kg_s"][-1], rel=1e-3)
@@ -67,8 +69,7 @@ def test_closed_loop_lambda_converges_to_one_despite_an_injector_error(bench):
     _, params = bench
     simulation = Simulation(presets.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
     bigger = {**params, "injectors": params["injectors"].replace(effective_area_m2=1.05 * 1.4e-7)}
-    inputs = {"idle.pedal_angle_rad": np.radians(10.0), "dynamometer.set_speed_rad_s": SPEED,
-              "injectors.battery_voltage_v": 14.0}
+    inputs = _inputs(np.radians(10.0))
     open_loop = simulation.run({**bigger, "ecu": bigger["ecu"].replace(proportional_gain_ratio=0.0)}, inputs)
     closed = simulation.run(bigger, inputs)
     assert open_loop["combustion.lambda_ratio"][-1] == pytest.approx(1 / 1.05, rel=2e-3)
@@ -83,3 +84,14 @@ def test_battery_voltage_dead_time_is_compensated(bench):
     assert low["ecu.injection_time_s"][-1] - nominal["ecu.injection_time_s"][-1] == pytest.approx(1e-3 * (14 / 11 - 1),
                                                                                                   rel=1e-6)
     assert low["combustion.lambda_ratio"][-1] == pytest.approx(1.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("coolant_k, enrichment", [(363.0, 0.0), (293.0, 0.18), (233.0, 0.3)])
+def test_warm_up_enrichment_runs_the_cold_engine_rich(bench, coolant_k, enrichment):
+    """30 % extra fuel at -20 °C falling to none at 80 °C: at 20 °C, 18 % and λ = 1/1.18 = 0.847
+    (open loop, so that λ shows the enrichment alone)."""
+    simulation, params = bench
+    open_loop = {**params, "ecu": params["ecu"].replace(proportional_gain_ratio=0.0)}
+    result = simulation.run(open_loop, _inputs(np.radians(10.0), coolant_k=coolant_k))
+    assert result["ecu.enrichment_frac"][-1] == pytest.approx(enrichment)
+    assert result["combustion.lambda_ratio"][-1] == pytest.approx(1.0 / (1.0 + enrichment), rel=2e-3)

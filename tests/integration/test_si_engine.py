@@ -22,7 +22,8 @@ def bench():
 
 
 def _bench_inputs(angle, speed=SPEED):
-    return {"idle.pedal_angle_rad": angle, "dynamometer.set_speed_rad_s": speed, "injectors.battery_voltage_v": 14.0}
+    return {"idle.pedal_angle_rad": angle, "dynamometer.set_speed_rad_s": speed, "injectors.battery_voltage_v": 14.0,
+            "ecu.coolant_temperature_k": 363.0}
 
 
 def test_preset_states_that_it_is_illustrative():

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import jax.numpy as jnp
+import numpy as np
 
-from ..params import Params, param
+from ..params import Params, param, problems_where
 from ..physics import fuel_film, injection
 from .base import Component
 from .fuel import InjectorsParams
@@ -30,13 +31,24 @@ class FuelControlParams(Params):
                                                "speed (coasting; about 1530 rpm)", gt=0.0)
     cutoff_hysteresis_rad_s: float = param(20.0, doc="fuel returns this far below a cut-off speed", ge=0.0)
     closed_throttle_angle_rad: float = param(0.1396, doc="throttle angles up to this count as closed (8°)", ge=0.0)
+    warm_temperature_k: float = param(353.0, doc="coolant temperature from which no warm-up enrichment is "
+                                      "needed (80 °C)", gt=0.0)
+    cold_temperature_k: float = param(253.0, doc="coolant temperature of the full enrichment (-20 °C)", gt=0.0)
+    cold_enrichment_frac: float = param(0.3, doc="extra fuel at the cold temperature (0: no enrichment)", ge=0.0,
+                                        lt=1.0)
+
+    def check(self):
+        return problems_where("cold_temperature_k", self.cold_temperature_k,
+                              np.asarray(self.cold_temperature_k) >= np.asarray(self.warm_temperature_k),
+                              "must be below warm_temperature_k = {limit:g} K", self.warm_temperature_k)
 
 
 class FuelControl(Component):
-    """Injection time from the air flow and the desired λ (eq. 3.31-3.36) with a PI λ correction
-    and x–τ transient fuel compensation:
+    """Injection time from the air flow and the desired λ (eq. 3.31-3.36) with warm-up enrichment,
+    a PI λ correction and x–τ transient fuel compensation:
 
-        ṁ_f,desired = ṁ_a/(L_st λ_target) · (1 + k_p (e + ∫e dt/T_i)),  e = λ_measured - λ_target
+        λ_t = λ_target/(1 + enrichment(ϑ_coolant)),  e = λ_measured - λ_t
+        ṁ_f,desired = ṁ_a/(L_st λ_t) · (1 + k_p (e + ∫e dt/T_i))
         ṁ_inj = (ṁ_f,desired - m̂_film/τ̂)/(1 - X̂)  (compensation on), t_inj = m_f/ṁ_open + Δt(U_B)
 
     The film estimate m̂_film is the ECU's own copy of the x–τ model, driven by its commands. The λ
@@ -47,8 +59,9 @@ class FuelControl(Component):
     Params = FuelControlParams
     states = ("film_estimate_kg", "lambda_error_integral_s")
     discrete_states = ("fuel_cut_frac",)
-    inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v", "measured_lambda_ratio", "throttle_angle_rad")
-    outputs = ("injection_time_s", "commanded_flow_kg_s", "correction_ratio", "fuel_cut_frac")
+    inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v", "measured_lambda_ratio", "throttle_angle_rad",
+              "coolant_temperature_k")
+    outputs = ("injection_time_s", "commanded_flow_kg_s", "correction_ratio", "fuel_cut_frac", "enrichment_frac")
 
     def initial_state(self, p):
         return {"film_estimate_kg": p.initial_film_estimate_kg, "lambda_error_integral_s": 0.0}
@@ -67,12 +80,19 @@ class FuelControl(Component):
         cut = jnp.where(want_cut, 1.0, jnp.where(release, 0.0, d["fuel_cut_frac"]))
         return x, {"fuel_cut_frac": cut}
 
+    def _enrichment(self, u, p):
+        """Warm-up enrichment: extra fuel falling linearly from cold to warm coolant temperature."""
+        coldness = (p.warm_temperature_k - u["coolant_temperature_k"]) / (p.warm_temperature_k - p.cold_temperature_k)
+        return p.cold_enrichment_frac * jnp.clip(coldness, 0.0, 1.0)
+
     def _command(self, x, u, p):
-        raw_error = u["measured_lambda_ratio"] - p.target_lambda_ratio
+        enrichment = self._enrichment(u, p)
+        target = p.target_lambda_ratio / (1.0 + enrichment)
+        raw_error = u["measured_lambda_ratio"] - target
         error = jnp.where(jnp.abs(raw_error) < p.closed_loop_window_ratio, raw_error, 0.0)  # open loop outside
         pi = p.proportional_gain_ratio * (error + x["lambda_error_integral_s"] / p.integral_time_s)
         correction = jnp.clip(1.0 + pi, 1.0 - p.correction_limit_frac, 1.0 + p.correction_limit_frac)
-        desired = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * p.target_lambda_ratio) * correction
+        desired = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * target) * correction
         compensated = fuel_film.compensated_injection_kg_s(desired, x["film_estimate_kg"], p.film_deposit_frac,
                                                            p.film_evaporation_time_s)
         command = jnp.maximum(p.film_compensation_frac * compensated + (1.0 - p.film_compensation_frac) * desired,
@@ -94,7 +114,7 @@ class FuelControl(Component):
         per_injection = command / injection.injections_per_s(u["speed_rad_s"], inj.cylinder_count)
         time = jnp.where(command > 0.0, injection.injection_time_s(per_injection, open_flow, dead), 0.0)
         return {"injection_time_s": time, "commanded_flow_kg_s": command, "correction_ratio": correction,
-                "fuel_cut_frac": x["fuel_cut_frac"]}
+                "fuel_cut_frac": x["fuel_cut_frac"], "enrichment_frac": self._enrichment(u, p)}
 
 
 class IdleSpeedControlParams(Params):
