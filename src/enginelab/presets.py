@@ -22,7 +22,7 @@ from .components.ecu import FuelControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.manifold import IsothermalManifold
 from .components.throttle import Throttle
-from .errors import ParameterError, unknown_choice
+from .errors import ParameterError, Problem, unknown_choice
 from .system import System, SystemParams
 
 
@@ -121,6 +121,7 @@ class _Entry:
     operating_point: dict[str, float]
     fuel: str = "gasoline"
     idle_point: dict[str, float] | None = None
+    on_dynamometer: Callable[[], System] | None = None
 
 
 _PUBLISHED = {"source": "Crossley & Cook (1991), IEE Control 91, pp. 921-925; coefficients as published "
@@ -140,7 +141,8 @@ _ENTRIES = {
         operating_point={"idle.pedal_angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
                          "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
-                    "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0}),
+                    "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
+        on_dynamometer=lambda: si_engine(on_dynamometer=True)),
 }
 
 
@@ -167,3 +169,19 @@ def preset(name: str) -> Preset:
         metadata = {k: v for k, v in data.items() if k != "parameters"}
     return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel,
                   entry.idle_point)
+
+
+def on_dynamometer(chosen: Preset, speed_rad_s: float) -> Preset:
+    """The same engine on a test bench: a dynamometer holds ``speed_rad_s`` in place of the
+    crankshaft and its load (input ``dynamometer.set_speed_rad_s``)."""
+    build = _ENTRIES[chosen.name].on_dynamometer
+    if build is None:
+        raise ParameterError(Problem("preset", chosen.name, "has no dynamometer variant"))
+    system = build()
+    params = {**{k: v for k, v in chosen.params.items() if k in system.components},
+              "dynamometer": system.default_params()["dynamometer"]}
+    point = {**{k: v for k, v in chosen.operating_point.items() if k in system.inputs},
+             "dynamometer.set_speed_rad_s": float(speed_rad_s)}
+    signals = {**chosen.signals, "speed": "dynamometer.speed_rad_s"}
+    return dataclasses.replace(chosen, system=system, params=params, signals=signals, operating_point=point,
+                               idle_point=None)

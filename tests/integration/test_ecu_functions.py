@@ -16,10 +16,8 @@ def engine():
 
 
 def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):
-    system = presets.si_engine(on_dynamometer=True)
-    params = {**{k: v for k, v in engine.params.items() if k in system.components},
-              "dynamometer": system.default_params()["dynamometer"]}
-    simulation = Simulation(system, 1e-3, 3.0)
+    bench = presets.on_dynamometer(engine, 3000 * np.pi / 30)
+    simulation, params = Simulation(bench.system, 1e-3, 3.0), bench.params
     pedal = np.where((simulation.time_s >= 1.0) & (simulation.time_s < 2.0), CLOSED, np.radians(15.0))
     result = simulation.run(params, {"idle.pedal_angle_rad": pedal, "dynamometer.set_speed_rad_s": 3000 * np.pi / 30,
                                      "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})

@@ -17,11 +17,9 @@ def _inputs(pedal_rad, voltage_v=14.0, coolant_k=363.0):
 
 @pytest.fixture(scope="module")
 def bench():
-    engine = presets.preset("si-2l")
-    system = presets.si_engine(on_dynamometer=True)
-    params = {**{k: v for k, v in engine.params.items() if k in system.components},
-              "dynamometer": system.default_params()["dynamometer"]}
-    return Simulation(system, step_s=5e-4, duration_s=3.0), params
+    """The si-2l engine held at 2000 rpm on a dynamometer."""
+    engine = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    return Simulation(engine.system, step_s=5e-4, duration_s=3.0), engine.params
 
 
 def _run(bench, tip_in=True, voltage=14.0, **ecu_changes):

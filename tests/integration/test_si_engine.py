@@ -14,11 +14,8 @@ SPEED = 2000 * np.pi / 30
 @pytest.fixture(scope="module")
 def bench():
     """The si-2l engine held at 2000 rpm on a dynamometer."""
-    engine = presets.preset("si-2l")
-    system = presets.si_engine(on_dynamometer=True)
-    params = {**{k: v for k, v in engine.params.items() if k in system.components},
-              "dynamometer": system.default_params()["dynamometer"]}
-    return Simulation(system, step_s=1e-4, duration_s=0.6), params
+    engine = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    return Simulation(engine.system, step_s=1e-4, duration_s=0.6), engine.params
 
 
 def _bench_inputs(angle, speed=SPEED):
@@ -76,3 +73,11 @@ def test_reverse_flow_when_the_manifold_is_above_ambient(bench):
     flow = result["throttle.mass_flow_kg_s"]
     assert flow[0] < 0.0 and flow[-1] > 0.0  # out through the throttle, then in again
     assert np.all(np.isfinite(flow)) and result["manifold.pressure_pa"][-1] < 1.0e5
+
+
+def test_dynamometer_variant_replaces_crankshaft_and_load():
+    bench = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    assert "crankshaft" not in bench.system.components and "crankshaft.load_torque_nm" not in bench.operating_point
+    assert bench.operating_point["dynamometer.set_speed_rad_s"] == SPEED
+    with pytest.raises(ParameterError, match="has no dynamometer variant"):
+        presets.on_dynamometer(presets.preset("crossley-cook"), SPEED)
