@@ -185,7 +185,7 @@ PropertiesOption = Annotated[Properties, typer.Option(help="Gas model: the air s
                                                            "air with cp(T) from NASA polynomials.")]
 OutOption = Annotated[Optional[Path], typer.Option("--out", help="Folder for plots and data files.")]
 FormatOption = Annotated[OutputFormat, typer.Option("--format", help="Output on the terminal.")]
-RatioOption = lambda text: Annotated[Optional[float], typer.Option(help=text)]  # noqa: E731
+NumberOption = lambda text: Annotated[Optional[float], typer.Option(help=text)]  # noqa: E731
 
 
 def _make_cycle_command(name: str):
@@ -193,11 +193,11 @@ def _make_cycle_command(name: str):
 
     spec = KINDS[name]
 
-    def command(compression_ratio: RatioOption("ε (Otto, Diesel, Seiliger, Stirling, steam).") = None,
-                cutoff_ratio: RatioOption("ρ, the injection / cut-off ratio (Diesel, Seiliger, steam).") = None,
-                pressure_ratio: RatioOption("χ or π, the pressure ratio (Otto, Seiliger, Brayton, steam).") = None,
-                t_hot_k: RatioOption("Hot temperature in K (Carnot, Brayton, Stirling).") = None,
-                isothermal_ratio: RatioOption("V2/V1 of the isothermal expansion (Carnot).") = None,
+    def command(compression_ratio: NumberOption("ε (Otto, Diesel, Seiliger, Stirling, steam).") = None,
+                cutoff_ratio: NumberOption("ρ, the injection / cut-off ratio (Diesel, Seiliger, steam).") = None,
+                pressure_ratio: NumberOption("χ or π, the pressure ratio (Otto, Seiliger, Brayton, steam).") = None,
+                t_hot_k: NumberOption("Hot temperature in K (Carnot, Brayton, Stirling).") = None,
+                isothermal_ratio: NumberOption("V2/V1 of the isothermal expansion (Carnot).") = None,
                 config: ConfigOption = None, set_: SetOption = None,
                 properties: PropertiesOption = Properties.constant,
                 out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
@@ -236,10 +236,10 @@ _register_cycle_commands()
 
 @cycle_app.command("compare")
 def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cycles to overlay.")] = None,
-                  compression_ratio: RatioOption("ε for every cycle that has one.") = None,
-                  cutoff_ratio: RatioOption("ρ for every cycle that has one.") = None,
-                  pressure_ratio: RatioOption("χ or π for every cycle that has one.") = None,
-                  t_hot_k: RatioOption("Hot temperature in K for every cycle that has one.") = None,
+                  compression_ratio: NumberOption("ε for every cycle that has one.") = None,
+                  cutoff_ratio: NumberOption("ρ for every cycle that has one.") = None,
+                  pressure_ratio: NumberOption("χ or π for every cycle that has one.") = None,
+                  t_hot_k: NumberOption("Hot temperature in K for every cycle that has one.") = None,
                   set_: SetOption = None, properties: PropertiesOption = Properties.constant,
                   out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
     """Overlay several cycles (default: Otto, Diesel, Seiliger) and plot η over ε (Figure 2.13).
