@@ -22,7 +22,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import __version__
+from . import __version__, units
 from .errors import DataError, EngineLabError, ParameterError, Problem, SimulationError, unknown_choice, unknown_key
 from .io import atomic_write
 from .params import bounds_text, load_mapping, parse_overrides
@@ -273,10 +273,16 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
 
 
 # ---- the engine verb ------------------------------------------------------------------------------
-ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", 30.0 / np.pi), ("torque [N·m]", "torque_nm", 1.0),
-               ("power [kW]", "power_w", 1e-3), ("λ [-]", "lambda_ratio", 1.0),
-               ("air flow [g/s]", "air_flow_kg_s", 1e3), ("fuel flow [g/s]", "fuel_flow_kg_s", 1e3),
-               ("BSFC [g/kWh]", "bsfc_kg_j", 3.6e9), ("manifold pressure [bar]", "manifold_pressure_pa", 1e-5)]
+def _same(value):
+    return value
+
+
+ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", units.rad_s_to_rpm), ("torque [N·m]", "torque_nm", _same),
+               ("power [kW]", "power_w", units.w_to_kw), ("λ [-]", "lambda_ratio", _same),
+               ("air flow [g/s]", "air_flow_kg_s", units.kg_s_to_g_s),
+               ("fuel flow [g/s]", "fuel_flow_kg_s", units.kg_s_to_g_s),
+               ("BSFC [g/kWh]", "bsfc_kg_j", units.kg_j_to_g_kwh),
+               ("manifold pressure [bar]", "manifold_pressure_pa", units.pa_to_bar)]
 
 
 @app.command("engine")
@@ -316,7 +322,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or c
 def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[Path]):
     from .plotting import time_series
 
-    rows = [[label, kpis[key] * scale] for label, key, scale in ENGINE_KPIS]
+    rows = [[label, convert(kpis[key])] for label, key, convert in ENGINE_KPIS]
     record = {"preset": chosen.name, "scenario": plan.name, "kpis": kpis, "metadata": chosen.metadata,
               "versions": {"enginelab": __version__, "jax": jax.__version__}}
     if fmt is OutputFormat.json:
@@ -332,8 +338,9 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
         result.to_csv(out / f"{stem}.csv")
         atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
         s = chosen.signals
-        panels = [("manifold p [bar]", s["manifold_pressure"], 1e-5), ("speed [rpm]", s["speed"], 30 / np.pi),
-                  ("torque [N·m]", s["torque"], 1.0), ("air flow [g/s]", s["air_flow"], 1e3)]
+        panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
+                  ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)), ("torque [N·m]", s["torque"], 1.0),
+                  ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
         time_series(result, panels, out / f"{stem}.png", f"{chosen.name}: {plan.name}")
         if fmt is OutputFormat.table:
             console.print(f"wrote the time series, key figures and a plot to {out}/")

@@ -89,10 +89,6 @@ def celsius_to_k(celsius: float) -> float:
     return celsius + _CELSIUS_OFFSET_K
 
 
-def k_to_celsius(kelvin: float) -> float:
-    return kelvin - _CELSIUS_OFFSET_K
-
-
 def deg_to_rad(deg: float) -> float:
     return deg * (math.pi / 180.0)
 
@@ -105,8 +101,8 @@ def w_to_kw(watts: float) -> float:
     return watts / 1.0e3
 
 
-def m3_to_dm3(cubic_metres: float) -> float:
-    return cubic_metres * 1.0e3
+def kg_s_to_g_s(kg_per_s: float) -> float:
+    return kg_per_s * 1.0e3
 
 
 def kg_j_to_g_kwh(kg_per_joule: float) -> float:
