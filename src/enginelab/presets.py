@@ -22,6 +22,7 @@ from .components.ecu import FuelControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.manifold import IsothermalManifold
 from .components.throttle import Throttle
+from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Turbine, TurboShaft
 from .errors import ParameterError, Problem, unknown_choice
 from .system import System, SystemParams
 
@@ -97,6 +98,48 @@ def si_engine(on_dynamometer: bool = False) -> System:
     return System(parts, connections=connections, inputs=inputs, name="si-engine")
 
 
+def turbo_diesel(on_dynamometer: bool = False) -> System:
+    """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
+    intercooled (isothermal) intake manifold, speed-density air flow, combustion torque, exhaust
+    manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
+    ``crankshaft.load_torque_nm``) or a dynamometer (``dynamometer.set_speed_rad_s``)."""
+    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    connections = {
+        "compressor.shaft_speed_rad_s": "turbo.speed_rad_s",
+        "compressor.boost_pressure_pa": "intake.pressure_pa",
+        "intake.inflow_kg_s": "compressor.mass_flow_kg_s",
+        "intake.outflow_kg_s": "air.air_flow_kg_s",
+        "air.speed_rad_s": speed,
+        "air.manifold_pressure_pa": "intake.pressure_pa",
+        "air.manifold_temperature_k": "intake.temperature_k",
+        "fueling.speed_rad_s": speed,
+        "fueling.air_flow_kg_s": "air.air_flow_kg_s",
+        "combustion.air_flow_kg_s": "air.air_flow_kg_s",
+        "combustion.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
+        "combustion.speed_rad_s": speed,
+        "combustion.manifold_pressure_pa": "intake.pressure_pa",
+        "exhaust.air_flow_kg_s": "air.air_flow_kg_s",
+        "exhaust.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
+        "exhaust.outflow_kg_s": "turbine.mass_flow_kg_s",
+        "exhaust.intake_temperature_k": "intake.temperature_k",
+        "turbine.exhaust_pressure_pa": "exhaust.pressure_pa",
+        "turbine.exhaust_temperature_k": "exhaust.temperature_k",
+        "turbo.turbine_power_w": "turbine.power_w",
+        "turbo.compressor_power_w": "compressor.power_w",
+    }
+    parts = [DieselFueling("fueling"), Compressor("compressor"), IsothermalManifold("intake"), CylinderAir("air"),
+             Combustion("combustion"), ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
+    inputs = ["fueling.pedal_frac"]
+    if on_dynamometer:
+        parts.append(Dynamometer("dynamometer"))
+        inputs.append("dynamometer.set_speed_rad_s")
+    else:
+        parts.append(Crankshaft("crankshaft"))
+        connections["crankshaft.engine_torque_nm"] = "combustion.torque_nm"
+        inputs.append("crankshaft.load_torque_nm")
+    return System(parts, connections=connections, inputs=inputs, name="turbo-diesel")
+
+
 @dataclasses.dataclass(frozen=True)
 class Preset:
     """An engine ready to run: its system, parameters, provenance, the signals that report its
@@ -143,6 +186,13 @@ _ENTRIES = {
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
         on_dynamometer=lambda: si_engine(on_dynamometer=True)),
+    "turbo-diesel-bf6m1015": _Entry(
+        turbo_diesel, "turbo-diesel-bf6m1015.yaml", {},
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
+                 "air_flow": "air.air_flow_kg_s", "fuel_flow": "fueling.fuel_flow_kg_s",
+                 "manifold_pressure": "intake.pressure_pa"},
+        operating_point={"fueling.pedal_frac": 0.6, "crankshaft.load_torque_nm": 600.0},
+        fuel="diesel", on_dynamometer=lambda: turbo_diesel(on_dynamometer=True)),
 }
 
 

@@ -2,7 +2,8 @@
 
 A :class:`Scenario` gives each external input a piecewise-constant schedule of (time, value)
 changes, a duration and an integration step. Built-in scenarios start from a preset's operating
-point: ``steady``, ``tip-in`` (throttle +10° at 1 s) and ``load-step`` (+20 N·m at 1 s); ``idle``
+point: ``steady``, ``tip-in`` (throttle +10°, or diesel pedal +0.3, at 1 s) and ``load-step``
+(+20 N·m at 1 s); ``idle``
 starts from its idle point (pedal released) and adds 15 N·m of load at 1 s. A TOML or
 YAML file describes any other (see :func:`from_mapping`).
 """
@@ -47,15 +48,20 @@ def built_in(name: str, operating_point: Mapping[str, float], duration_s: float 
     if name not in BUILT_IN:
         raise ParameterError(unknown_choice("scenario", name, list(BUILT_IN) + ["FILE.toml", "FILE.yaml"]))
     schedules = {k: [(0.0, float(v))] for k, v in operating_point.items()}
-    step_input = {"tip-in": ("angle_rad", math.radians(10.0)), "load-step": ("load_torque_nm", 20.0),
-                  "idle": ("load_torque_nm", 15.0)}.get(name)
-    if step_input is not None:
-        suffix, change = step_input
+    steps = {"tip-in": [("angle_rad", math.radians(10.0)), ("pedal_frac", 0.3)],
+             "load-step": [("load_torque_nm", 20.0)], "idle": [("load_torque_nm", 15.0)]}.get(name, [])
+    for suffix, change in steps:
         target = next((k for k in schedules if k.rsplit(".", 1)[-1].endswith(suffix)), None)
-        if target is None:
-            raise ParameterError(Problem("scenario", name, f"needs an external input ending in {suffix!r}; "
+        if target is not None:
+            start = schedules[target][0][1]
+            after = min(start + change, 1.0) if suffix.endswith("_frac") else start + change
+            schedules[target].append((_CHANGE_AT_S, after))
+            break
+    else:
+        if steps:
+            wanted = " or ".join(repr(s) for s, _ in steps)
+            raise ParameterError(Problem("scenario", name, f"needs an external input ending in {wanted}; "
                                          f"this model has {', '.join(operating_point)}"))
-        schedules[target].append((_CHANGE_AT_S, schedules[target][0][1] + change))
     return Scenario(name, duration_s, step_s, schedules)
 
 

@@ -1,0 +1,43 @@
+name: turbo-diesel-bf6m1015
+description: Six-cylinder turbocharged, intercooled diesel after the DEUTZ BF6M1015CP of Luo et al. (bore 132 mm, stroke 145 mm, compression ratio 17.5, 300 kW at 2100 rpm) as a mean-value model.
+illustrative: true
+source: Geometry, rated point and rotor inertia (0.00085 kg m2) from Luo et al., Analysis of vehicle powertrain dynamic performance (Table 1 and section 3); the turbocharger, volumetric-efficiency, efficiency and exhaust parameters are illustrative, chosen by the enginelab developers to reach about 300 kW at 2100 rpm with 2 bar boost; not measured data.
+citation: Luo et al.; Arifin et al. eq. 8-14 for the flows.
+licence: MIT (part of enginelab); the cited figures are facts from the paper.
+parameters:
+  fueling:
+    full_load_fuel_kg: 0.95 g
+    smoke_limit_lambda_ratio: 1.3
+  compressor:
+    compressor_eff: 0.75
+    wheel_radius_m: 0.04
+    head_coefficient_ratio: 1.0
+    reference_flow_kg_s: 0.71
+    reference_speed_rad_s: 11250
+  intake:
+    volume_m3: 12 L
+    initial_pressure_pa: 1.2 bar
+    initial_temperature_k: 330.0
+  air:
+    displacement_m3: 11.9 L
+    peak_volumetric_eff: 0.92
+    peak_volumetric_speed_rad_s: 1500 rpm
+    volumetric_droop_ratio: 0.15
+  combustion:
+    displacement_m3: 11.9 L
+    stoichiometric_afr_ratio: 14.5
+    lower_heating_value_j_kg: 42.78e+6
+    indicated_eff: 0.46
+    exhaust_pressure_pa: 1.6 bar
+  exhaust:
+    volume_m3: 8 L
+    exhaust_energy_frac: 0.35
+  turbine:
+    effective_area_m2: 1.7e-3
+    turbine_eff: 0.7
+  turbo:
+    inertia_kg_m2: 0.00085
+    initial_speed_rad_s: 4000
+  crankshaft:
+    inertia_kg_m2: 3.0
+    initial_speed_rad_s: 1500 rpm

@@ -1,0 +1,75 @@
+"""Mean-value turbo-diesel (turbo-diesel-bf6m1015): rated point, turbo balances, and Luo et al.'s
+qualitative effects of rotor inertia and intake temperature."""
+
+import numpy as np
+import pytest
+
+from enginelab import presets
+from enginelab.simulation import Simulation
+
+RATED = 2100 * np.pi / 30
+PART = 1500 * np.pi / 30
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return presets.preset("turbo-diesel-bf6m1015")
+
+
+def _bench_run(engine, speed, pedal, duration_s, **changes):
+    bench = presets.on_dynamometer(engine, speed)
+    params = bench.system.params_from_dict(changes, base=bench.params)
+    simulation = Simulation(bench.system, 1e-3, duration_s)
+    pedal = pedal(simulation.time_s) if callable(pedal) else pedal
+    return simulation.run(params, {"fueling.pedal_frac": pedal, "dynamometer.set_speed_rad_s": speed})
+
+
+@pytest.fixture(scope="module")
+def rated(engine):
+    return _bench_run(engine, RATED, 1.0, 15.0)
+
+
+def test_rated_point_is_about_300_kw_at_2100_rpm_with_2_bar_boost(engine, rated):
+    """Luo et al. Table 1: 300 kW at 2100 rpm; the illustrative turbocharger gives about 2 bar boost."""
+    final = rated.final()
+    assert final["combustion.torque_nm"] * RATED == pytest.approx(300e3, rel=0.1)
+    assert 1.8e5 < final["intake.pressure_pa"] < 2.6e5 and final["combustion.lambda_ratio"] > 1.3
+    assert engine.metadata["illustrative"] is True
+    assert engine.params["air"].displacement_m3 == pytest.approx(6 * np.pi / 4 * 0.132 ** 2 * 0.145, rel=2e-3)
+
+
+def test_turbo_and_manifolds_balance_at_steady_state(rated):
+    final = rated.final()
+    assert final["turbine.power_w"] == pytest.approx(final["compressor.power_w"], rel=1e-3)  # shaft steady
+    assert final["compressor.mass_flow_kg_s"] == pytest.approx(final["air.air_flow_kg_s"], rel=1e-4)
+    exhaust_in = final["air.air_flow_kg_s"] + final["fueling.fuel_flow_kg_s"]
+    assert final["turbine.mass_flow_kg_s"] == pytest.approx(exhaust_in, rel=1e-3)
+
+
+def test_lower_rotor_inertia_gives_faster_boost_after_a_load_step(engine):
+    """Luo et al.: the rotor inertia 0.0005 instead of 0.00085 kg·m² speeds up the boost rise."""
+    def time_to(result, boost_pa):
+        t, p = result.time_s, result["intake.pressure_pa"]
+        return t[np.argmax((t > 1.0) & (p >= boost_pa))] - 1.0
+
+    def pedal(t):
+        return np.where(t >= 1.0, 1.0, 0.2)
+    original = _bench_run(engine, PART, pedal, 8.0, **{"turbo.inertia_kg_m2": 0.00085})
+    lighter = _bench_run(engine, PART, pedal, 8.0, **{"turbo.inertia_kg_m2": 0.0005})
+    assert time_to(lighter, 1.25e5) < 0.8 * time_to(original, 1.25e5)
+    assert lighter["intake.pressure_pa"][3000] > original["intake.pressure_pa"][3000]
+    assert lighter["combustion.torque_nm"][3000] > original["combustion.torque_nm"][3000]  # smoke limit lifts sooner
+
+
+def test_hotter_intake_air_lowers_air_flow_and_lambda(engine):
+    """Luo et al.: intake air at 370 K instead of 330 K lowers the air flow and λ."""
+    cool = _bench_run(engine, PART, 0.8, 6.0, **{"intake.initial_temperature_k": 330.0}).final()
+    hot = _bench_run(engine, PART, 0.8, 6.0, **{"intake.initial_temperature_k": 370.0}).final()
+    assert hot["air.air_flow_kg_s"] < 0.92 * cool["air.air_flow_kg_s"]
+    assert hot["combustion.lambda_ratio"] < cool["combustion.lambda_ratio"]
+
+
+def test_governor_holds_the_speed_below_high_idle(engine):
+    simulation = Simulation(engine.system, 1e-3, 10.0)
+    result = simulation.run(engine.params, {"fueling.pedal_frac": 1.0, "crankshaft.load_torque_nm": 300.0})
+    assert result["crankshaft.speed_rad_s"].max() < engine.params["fueling"].high_idle_speed_rad_s
