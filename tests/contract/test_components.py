@@ -1,0 +1,95 @@
+"""One contract for every component: names, shapes, finiteness at defaults, pickling, file
+round-trip of the parameters, and the autodiff Jacobian of rhs against finite differences."""
+
+import dataclasses
+import importlib
+import pickle
+import pkgutil
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import enginelab.components
+from enginelab.components.base import Component
+from enginelab.params import Params
+from enginelab.system import System
+from enginelab.units import unit_of
+
+
+def _all_components():
+    for module in pkgutil.iter_modules(enginelab.components.__path__):
+        importlib.import_module(f"enginelab.components.{module.name}")
+    found, stack = [], list(Component.__subclasses__())
+    while stack:
+        cls = stack.pop()
+        stack.extend(cls.__subclasses__())
+        if cls is not System and hasattr(cls, "Params"):
+            found.append(cls)
+    return sorted(found, key=lambda c: f"{c.__module__}.{c.__name__}")
+
+
+COMPONENTS = _all_components()
+
+# a plausible value for a signal, by its unit (pressures, temperatures, speeds, flows ...)
+TYPICAL = {"Pa": 0.8e5, "K": 320.0, "rad/s": 200.0, "kg/s": 0.02, "rad": 0.3, "N·m": 50.0, "1": 0.9, "V": 14.0,
+           "s": 2e-3, "kg": 1e-4, "W": 1e4}
+
+
+def _typical(names):
+    return {n: jnp.asarray(TYPICAL[unit_of(n)]) for n in names}
+
+
+def _states(component, params):
+    return {**component.initial_state(params), **component.initial_discrete_state(params)}
+
+
+@pytest.mark.parametrize("cls", COMPONENTS, ids=lambda c: c.__name__)
+def test_declared_names_match_what_the_methods_return(cls):
+    component, params = cls("part"), cls.Params()
+    states = _states(component, params)
+    assert set(component.initial_state(params)) == set(cls.states)
+    assert set(component.initial_discrete_state(params)) == set(cls.discrete_states)
+    inputs = _typical(cls.inputs)
+    outputs = component.output(0.0, states, inputs if cls.feedthrough else {}, params)
+    assert set(outputs) == set(cls.outputs)
+    assert all(np.all(np.isfinite(np.asarray(v))) and np.ndim(v) == 0 for v in outputs.values())
+    derivatives = component.rhs(0.0, states, inputs, params)
+    assert set(derivatives) == set(cls.states)
+    assert all(np.isfinite(float(v)) for v in derivatives.values())
+    x, d = component.update(0.0, component.initial_state(params), component.initial_discrete_state(params),
+                            inputs, params)
+    assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states)
+
+
+@pytest.mark.parametrize("cls", COMPONENTS, ids=lambda c: c.__name__)
+def test_components_and_parameters_pickle_and_round_trip_through_a_mapping(cls):
+    component, params = cls("part"), cls.Params()
+    assert type(pickle.loads(pickle.dumps(component))) is cls
+    assert pickle.loads(pickle.dumps(params)) == params
+    assert cls.Params.from_dict(params.to_dict()) == params
+    for field in dataclasses.fields(cls.Params):
+        assert field.metadata.get("doc") or isinstance(field.default, Params), field.name
+
+
+@pytest.mark.parametrize("cls", [c for c in COMPONENTS if c.states], ids=lambda c: c.__name__)
+def test_autodiff_jacobian_of_rhs_matches_finite_differences(cls):
+    component, params = cls("part"), cls.Params()
+    inputs = _typical(cls.inputs)
+    discrete = component.initial_discrete_state(params)
+    names = list(cls.states)
+    start = np.array([float(component.initial_state(params)[n]) for n in names]) + 0.01  # off any kink at 0
+
+    def f(x):
+        d = component.rhs(0.0, {**dict(zip(names, x)), **discrete}, inputs, params)
+        return jnp.stack([jnp.asarray(d[n], dtype=float) for n in names])
+    jac = np.asarray(jax.jacfwd(f)(jnp.asarray(start)))
+    assert np.all(np.isfinite(jac))
+    for j in range(len(names)):
+        h = 1e-6 * max(abs(start[j]), 1.0)
+        up, down = start.copy(), start.copy()
+        up[j] += h
+        down[j] -= h
+        fd = (np.asarray(f(jnp.asarray(up))) - np.asarray(f(jnp.asarray(down)))) / (2 * h)
+        np.testing.assert_allclose(jac[:, j], fd, rtol=1e-5, atol=1e-6 * np.max(np.abs(fd)) + 1e-12)
