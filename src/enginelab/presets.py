@@ -52,6 +52,18 @@ def crossley_cook_engine() -> System:
         name="crossley-cook")
 
 
+def _on_shaft(parts, connections, inputs, on_dynamometer: bool, name: str) -> System:
+    """Finish an engine whose speed signal comes from ``crankshaft`` or ``dynamometer``: a crankshaft
+    driven by ``combustion.torque_nm`` against ``crankshaft.load_torque_nm``, or a dynamometer that
+    imposes ``dynamometer.set_speed_rad_s``."""
+    if on_dynamometer:
+        parts, inputs = [*parts, Dynamometer("dynamometer")], [*inputs, "dynamometer.set_speed_rad_s"]
+    else:
+        parts, inputs = [*parts, Crankshaft("crankshaft")], [*inputs, "crankshaft.load_torque_nm"]
+        connections = {**connections, "crankshaft.engine_torque_nm": "combustion.torque_nm"}
+    return System(parts, connections=connections, inputs=inputs, name=name)
+
+
 def si_engine(on_dynamometer: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
@@ -88,14 +100,7 @@ def si_engine(on_dynamometer: bool = False) -> System:
              FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), Combustion("combustion"),
              LambdaSensor("lambda_sensor")]
     inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v", "ecu.coolant_temperature_k"]
-    if on_dynamometer:
-        parts.append(Dynamometer("dynamometer"))
-        inputs.append("dynamometer.set_speed_rad_s")
-    else:
-        parts.append(Crankshaft("crankshaft"))
-        connections["crankshaft.engine_torque_nm"] = "combustion.torque_nm"
-        inputs.append("crankshaft.load_torque_nm")
-    return System(parts, connections=connections, inputs=inputs, name="si-engine")
+    return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine")
 
 
 def turbo_diesel(on_dynamometer: bool = False) -> System:
@@ -130,14 +135,7 @@ def turbo_diesel(on_dynamometer: bool = False) -> System:
     parts = [DieselFueling("fueling"), Compressor("compressor"), IsothermalManifold("intake"), CylinderAir("air"),
              Combustion("combustion"), ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
     inputs = ["fueling.pedal_frac"]
-    if on_dynamometer:
-        parts.append(Dynamometer("dynamometer"))
-        inputs.append("dynamometer.set_speed_rad_s")
-    else:
-        parts.append(Crankshaft("crankshaft"))
-        connections["crankshaft.engine_torque_nm"] = "combustion.torque_nm"
-        inputs.append("crankshaft.load_torque_nm")
-    return System(parts, connections=connections, inputs=inputs, name="turbo-diesel")
+    return _on_shaft(parts, connections, inputs, on_dynamometer, "turbo-diesel")
 
 
 @dataclasses.dataclass(frozen=True)
