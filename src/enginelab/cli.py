@@ -110,7 +110,8 @@ def _fmt(value, scale: float = 0.0) -> str:
 def _rich_table(title: str, header: list[str], rows: list[list]) -> Table:
     table = Table(title=escape(title), title_justify="left")
     for i, column in enumerate(header):
-        table.add_column(escape(column), justify="left" if i == 0 else "right")
+        numeric = bool(rows) and isinstance(rows[0][i], (int, float, np.number))
+        table.add_column(escape(column), justify="right" if numeric else "left")
     scales = [max((abs(r[i]) for r in rows if isinstance(r[i], (float, np.floating))), default=0.0)
               for i in range(len(header))]
     for row in rows:
@@ -344,3 +345,24 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
         time_series(result, panels, out / f"{stem}.png", f"{chosen.name}: {plan.name}")
         if fmt is OutputFormat.table:
             console.print(f"wrote the time series, key figures and a plot to {out}/")
+
+
+@app.command("presets")
+def list_presets(format: FormatOption = OutputFormat.table):
+    """The bundled engine presets with their source, licence and whether the numbers are illustrative."""
+    from . import presets
+
+    def act():
+        rows = []
+        for name in presets.names():
+            chosen = presets.preset(name)
+            rows.append([name, "yes" if chosen.metadata.get("illustrative") else "no",
+                         chosen.metadata.get("source", ""), chosen.metadata.get("licence", "")])
+        header = ["preset", "illustrative", "source", "licence"]
+        if format is OutputFormat.json:
+            sys.stdout.write(json.dumps([dict(zip(header, row)) for row in rows], indent=2) + "\n")
+        elif format is OutputFormat.csv:
+            sys.stdout.write(_csv_text(header, rows))
+        else:
+            console.print(_rich_table("engine presets", header, rows))
+    run_guarded(act)

@@ -133,3 +133,12 @@ def test_engine_idle_scenario_holds_the_idle_speed(tmp_path):
     assert kpis["torque_nm"] == pytest.approx(20.0, rel=0.01)  # 5 N·m plus the 15 N·m step
     refused = run("engine", "--preset", "crossley-cook", "--scenario", "idle", "--out", str(tmp_path))
     assert refused.returncode == 2 and "no idle-speed control" in refused.stderr
+
+
+def test_presets_lists_sources_and_licences():
+    done = run("presets", "--format", "json")
+    assert done.returncode == 0, done.stderr
+    listed = {row["preset"]: row for row in json.loads(done.stdout)}
+    assert set(listed) == {"crossley-cook", "si-2l", "turbo-diesel-bf6m1015"}
+    assert listed["si-2l"]["illustrative"] == "yes" and listed["crossley-cook"]["illustrative"] == "no"
+    assert all(row["source"] and row["licence"] for row in listed.values())
