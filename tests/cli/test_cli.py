@@ -142,3 +142,11 @@ def test_presets_lists_sources_and_licences():
     assert set(listed) == {"crossley-cook", "si-2l", "turbo-diesel-bf6m1015"}
     assert listed["si-2l"]["illustrative"] == "yes" and listed["crossley-cook"]["illustrative"] == "no"
     assert all(row["source"] and row["licence"] for row in listed.values())
+
+
+def test_a_diverging_run_exits_1_naming_the_state_and_time(tmp_path):
+    """A crankshaft inertia of 1e-7 kg·m² makes the 1 ms RK4 step unstable."""
+    done = run("engine", "--preset", "crossley-cook", "--set", "crankshaft.inertia_kg_m2=1e-7", "--duration-s", "1",
+               "--out", str(tmp_path))
+    assert done.returncode == 1
+    assert "diverged (not finite) at t = " in done.stderr and "state " in done.stderr
