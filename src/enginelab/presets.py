@@ -18,8 +18,9 @@ from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
 from .components.cylinders import Combustion, CylinderAir
 from .components.dynamometer import Dynamometer
-from .components.ecu import FuelControl, IdleSpeedControl
+from .components.ecu import FuelControl, GasControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
+from .components.gas import Backflow, GasInjectors
 from .components.manifold import IsothermalManifold
 from .components.throttle import Throttle
 from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Turbine, TurboShaft
@@ -103,6 +104,43 @@ def si_engine(on_dynamometer: bool = False) -> System:
     return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine")
 
 
+def cng_engine(on_dynamometer: bool = False) -> System:
+    """Mean-value CNG-converted engine (Arifin et al.): electronic throttle with idle control,
+    orifice throttle, isothermal manifold, speed-density air flow, charge backflow, gas injectors fed
+    from the regulator, combustion torque, λ sensor and a gas controller with PI λ loop (inputs
+    ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``, or ``dynamometer.set_speed_rad_s``)."""
+    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    connections = {
+        "idle.speed_rad_s": speed,
+        "throttle.angle_rad": "idle.throttle_angle_rad",
+        "throttle.manifold_pressure_pa": "manifold.pressure_pa",
+        "throttle.manifold_temperature_k": "manifold.temperature_k",
+        "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
+        "manifold.outflow_kg_s": "backflow.trapped_air_kg_s",
+        "air.speed_rad_s": speed,
+        "air.manifold_pressure_pa": "manifold.pressure_pa",
+        "air.manifold_temperature_k": "manifold.temperature_k",
+        "backflow.air_flow_kg_s": "air.air_flow_kg_s",
+        "backflow.gas_flow_kg_s": "gas_injectors.gas_flow_kg_s",
+        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
+        "ecu.speed_rad_s": speed,
+        "ecu.manifold_pressure_pa": "manifold.pressure_pa",
+        "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
+        "gas_injectors.injection_time_s": "ecu.injection_time_s",
+        "gas_injectors.speed_rad_s": speed,
+        "gas_injectors.manifold_pressure_pa": "manifold.pressure_pa",
+        "combustion.air_flow_kg_s": "backflow.trapped_air_kg_s",
+        "combustion.fuel_flow_kg_s": "gas_injectors.gas_flow_kg_s",
+        "combustion.speed_rad_s": speed,
+        "combustion.manifold_pressure_pa": "manifold.pressure_pa",
+        "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
+    }
+    parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
+             Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), Combustion("combustion"),
+             LambdaSensor("lambda_sensor")]
+    return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], on_dynamometer, "cng-engine")
+
+
 def turbo_diesel(on_dynamometer: bool = False) -> System:
     """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
     intercooled (isothermal) intake manifold, speed-density air flow, combustion torque, exhaust
@@ -184,6 +222,15 @@ _ENTRIES = {
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
         on_dynamometer=lambda: si_engine(on_dynamometer=True)),
+    "cng-4hf1": _Entry(
+        cng_engine, "cng-4hf1.yaml", {},
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
+                 "air_flow": "backflow.trapped_air_kg_s", "fuel_flow": "gas_injectors.gas_flow_kg_s",
+                 "manifold_pressure": "manifold.pressure_pa"},
+        operating_point={"idle.pedal_angle_rad": math.radians(20.0), "crankshaft.load_torque_nm": 120.0},
+        fuel="natural_gas",
+        idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 10.0},
+        on_dynamometer=lambda: cng_engine(on_dynamometer=True)),
     "turbo-diesel-bf6m1015": _Entry(
         turbo_diesel, "turbo-diesel-bf6m1015.yaml", {},
         signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",

@@ -6,25 +6,39 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..params import Params, param, problems_where
-from ..physics import fuel_film, injection
+from ..physics import fuel_film, gas_injection, injection
 from .base import Component
 from .fuel import InjectorsParams
+from .gas import GasInjectorsParams, gas_open_flow_kg_s
 
 
-class FuelControlParams(Params):
+class LambdaLoopParams(Params):
+    """The closed λ loop shared by the liquid- and the gaseous-fuel controllers."""
+
     target_lambda_ratio: float = param(1.0, doc="λ the controller aims for", gt=0.3, lt=3.0)
-    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
-    injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
-    film_deposit_frac: float = param(0.3, doc="the ECU's estimate X̂ of the wall-film fraction", ge=0.0, lt=1.0)
-    film_evaporation_time_s: float = param(0.25, doc="the ECU's estimate τ̂ of the film time constant", gt=0.0)
-    film_compensation_frac: float = param(1.0, doc="share of the transient film compensation used (0: off)",
-                                          ge=0.0, le=1.0)
     proportional_gain_ratio: float = param(0.3, doc="closed-loop λ: fuel correction per unit λ error (0: open "
                                            "loop)", ge=0.0)
     integral_time_s: float = param(0.3, doc="closed-loop λ: integral time T_i of the PI correction", gt=0.0)
     correction_limit_frac: float = param(0.25, doc="largest fuel correction either way", gt=0.0, lt=1.0)
     closed_loop_window_ratio: float = param(0.3, doc="λ control acts only while the measured λ is this close to "
                                             "the target (not after cut-off, not with a saturated sensor)", gt=0.0)
+
+
+def _lambda_correction(measured, target, integral, p: LambdaLoopParams):
+    """(error used by the loop, fuel correction factor) of the PI λ loop with its plausibility window."""
+    raw_error = measured - target
+    error = jnp.where(jnp.abs(raw_error) < p.closed_loop_window_ratio, raw_error, 0.0)  # open loop outside
+    pi = p.proportional_gain_ratio * (error + integral / p.integral_time_s)
+    return error, jnp.clip(1.0 + pi, 1.0 - p.correction_limit_frac, 1.0 + p.correction_limit_frac)
+
+
+class FuelControlParams(LambdaLoopParams):
+    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
+    injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
+    film_deposit_frac: float = param(0.3, doc="the ECU's estimate X̂ of the wall-film fraction", ge=0.0, lt=1.0)
+    film_evaporation_time_s: float = param(0.25, doc="the ECU's estimate τ̂ of the film time constant", gt=0.0)
+    film_compensation_frac: float = param(1.0, doc="share of the transient film compensation used (0: off)",
+                                          ge=0.0, le=1.0)
     initial_film_estimate_kg: float = param(0.0, doc="the ECU's film estimate at t = 0", ge=0.0)
     speed_limit_rad_s: float = param(680.0, doc="fuel is cut above this speed (about 6500 rpm)", gt=0.0)
     coasting_cutoff_speed_rad_s: float = param(160.0, doc="with the throttle closed, fuel is cut above this "
@@ -88,10 +102,7 @@ class FuelControl(Component):
     def _command(self, x, u, p):
         enrichment = self._enrichment(u, p)
         target = p.target_lambda_ratio / (1.0 + enrichment)
-        raw_error = u["measured_lambda_ratio"] - target
-        error = jnp.where(jnp.abs(raw_error) < p.closed_loop_window_ratio, raw_error, 0.0)  # open loop outside
-        pi = p.proportional_gain_ratio * (error + x["lambda_error_integral_s"] / p.integral_time_s)
-        correction = jnp.clip(1.0 + pi, 1.0 - p.correction_limit_frac, 1.0 + p.correction_limit_frac)
+        error, correction = _lambda_correction(u["measured_lambda_ratio"], target, x["lambda_error_integral_s"], p)
         desired = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * target) * correction
         compensated = fuel_film.compensated_injection_kg_s(desired, x["film_estimate_kg"], p.film_deposit_frac,
                                                            p.film_evaporation_time_s)
@@ -154,3 +165,37 @@ class IdleSpeedControl(Component):
         _, opening = self._opening(x, u, p)
         return {"throttle_angle_rad": jnp.maximum(u["pedal_angle_rad"], p.closed_angle_rad + opening),
                 "idle_opening_rad": opening}
+
+
+class GasControlParams(LambdaLoopParams):
+    stoichiometric_afr_ratio: float = param(17.24, doc="L_SR of the gas (methane)", gt=0.0)
+    injector: GasInjectorsParams = GasInjectorsParams()  # what the ECU believes about its gas injectors
+
+
+class GasControl(Component):
+    """Gas injection time for the desired λ (Arifin eq. 23 and 47, or the choked nozzle) with the
+    PI λ loop: t_c = m_cng / ṁ_open(p_m) + Δt. A gas has no wall film."""
+
+    Params = GasControlParams
+    states = ("lambda_error_integral_s",)
+    inputs = ("air_flow_kg_s", "speed_rad_s", "manifold_pressure_pa", "measured_lambda_ratio")
+    outputs = ("injection_time_s", "correction_ratio")
+
+    def initial_state(self, p):
+        return {"lambda_error_integral_s": 0.0}
+
+    def rhs(self, time_s, x, u, p):
+        error, _ = _lambda_correction(u["measured_lambda_ratio"], p.target_lambda_ratio,
+                                      x["lambda_error_integral_s"], p)
+        return {"lambda_error_integral_s": error}
+
+    def output(self, time_s, x, u, p):
+        _, correction = _lambda_correction(u["measured_lambda_ratio"], p.target_lambda_ratio,
+                                           x["lambda_error_integral_s"], p)
+        inj = p.injector
+        per_injection = correction * gas_injection.gas_per_injection_kg(
+            u["air_flow_kg_s"], u["speed_rad_s"], inj.cylinder_count, p.target_lambda_ratio,
+            p.stoichiometric_afr_ratio)
+        open_flow = gas_open_flow_kg_s(inj, u["manifold_pressure_pa"])
+        return {"injection_time_s": injection.injection_time_s(per_injection, open_flow, inj.dead_time_s),
+                "correction_ratio": correction}

@@ -1,0 +1,40 @@
+name: cng-4hf1
+description: The CNG-converted HICOM/Isuzu 4HF1 (4.3 L, four cylinders) of Arifin et al. as a mean-value SI engine with gas injection from a pressure regulator and charge backflow.
+illustrative: true
+source: Displacement (4,300 cc), regulator 3-5 bar above the manifold and the structure from Arifin et al., State-space formulation for a CNG converted diesel engine (Fig. 1, eq. 23-58); throttle, volumetric efficiency, efficiency, injector and controller numbers are illustrative, chosen by the enginelab developers; not measured data.
+citation: Arifin et al.; Kiencke & Nielsen section 3.2.2 for the λ loop.
+licence: MIT (part of enginelab); the cited figures are facts from the paper.
+parameters:
+  throttle:
+    bore_m: 0.070
+    shaft_m: 0.009
+    closed_angle_rad: 7 deg
+    leakage_area_m2: 6.0e-6
+  manifold:
+    volume_m3: 4.0 L
+    initial_pressure_pa: 0.5 bar
+  air:
+    displacement_m3: 4.3 L
+    peak_volumetric_eff: 0.85
+    peak_volumetric_speed_rad_s: 2000 rpm
+    volumetric_droop_ratio: 0.25
+  backflow:
+    backflow_frac: 0.03
+  gas_injectors:
+    cylinder_count: 4
+    nozzle_area_m2: 5.0e-6
+    regulator_offset_pa: 4 bar
+  combustion:
+    displacement_m3: 4.3 L
+    stoichiometric_afr_ratio: 17.24
+    lower_heating_value_j_kg: 47.13e+6
+    indicated_eff: 0.36
+  ecu:
+    stoichiometric_afr_ratio: 17.24
+    injector:
+      cylinder_count: 4
+      nozzle_area_m2: 5.0e-6
+      regulator_offset_pa: 4 bar
+  crankshaft:
+    inertia_kg_m2: 0.6
+    initial_speed_rad_s: 1500 rpm
