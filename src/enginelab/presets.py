@@ -65,24 +65,37 @@ def _on_shaft(parts, connections, inputs, on_dynamometer: bool, name: str) -> Sy
     return System(parts, connections=connections, inputs=inputs, name=name)
 
 
-def si_engine(on_dynamometer: bool = False) -> System:
-    """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
-    throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
-    torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
-    compensation and fuel cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
-    ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or, with ``on_dynamometer``, held at the speed
-    ``dynamometer.set_speed_rad_s``."""
-    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
-    connections = {
+def _throttled_engine(speed: str, trapped_air: str, fuel: str) -> dict[str, str]:
+    """Connections every throttled SI engine shares: idle control → throttle → manifold → cylinder
+    air, and the combustion of the trapped air with the fuel that reaches it, seen by a λ sensor."""
+    return {
         "idle.speed_rad_s": speed,
         "throttle.angle_rad": "idle.throttle_angle_rad",
         "throttle.manifold_pressure_pa": "manifold.pressure_pa",
         "throttle.manifold_temperature_k": "manifold.temperature_k",
         "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
-        "manifold.outflow_kg_s": "air.air_flow_kg_s",
+        "manifold.outflow_kg_s": trapped_air,
         "air.speed_rad_s": speed,
         "air.manifold_pressure_pa": "manifold.pressure_pa",
         "air.manifold_temperature_k": "manifold.temperature_k",
+        "combustion.air_flow_kg_s": trapped_air,
+        "combustion.fuel_flow_kg_s": fuel,
+        "combustion.speed_rad_s": speed,
+        "combustion.manifold_pressure_pa": "manifold.pressure_pa",
+        "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
+    }
+
+
+def si_engine(on_dynamometer: bool = False) -> System:
+    """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
+    throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
+    torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
+    compensation and fuel cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``,
+    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or,
+    with ``on_dynamometer``, held at the speed ``dynamometer.set_speed_rad_s``."""
+    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    connections = {
+        **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
         "ecu.air_flow_kg_s": "air.air_flow_kg_s",
         "ecu.speed_rad_s": speed,
         "ecu.battery_voltage_v": "injectors.battery_voltage_v",
@@ -91,11 +104,6 @@ def si_engine(on_dynamometer: bool = False) -> System:
         "injectors.injection_time_s": "ecu.injection_time_s",
         "injectors.speed_rad_s": speed,
         "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
-        "combustion.air_flow_kg_s": "air.air_flow_kg_s",
-        "combustion.fuel_flow_kg_s": "film.cylinder_fuel_flow_kg_s",
-        "combustion.speed_rad_s": speed,
-        "combustion.manifold_pressure_pa": "manifold.pressure_pa",
-        "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), Combustion("combustion"),
@@ -111,15 +119,8 @@ def cng_engine(on_dynamometer: bool = False) -> System:
     ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``, or ``dynamometer.set_speed_rad_s``)."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     connections = {
-        "idle.speed_rad_s": speed,
-        "throttle.angle_rad": "idle.throttle_angle_rad",
-        "throttle.manifold_pressure_pa": "manifold.pressure_pa",
-        "throttle.manifold_temperature_k": "manifold.temperature_k",
-        "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
-        "manifold.outflow_kg_s": "backflow.trapped_air_kg_s",
-        "air.speed_rad_s": speed,
-        "air.manifold_pressure_pa": "manifold.pressure_pa",
-        "air.manifold_temperature_k": "manifold.temperature_k",
+        **_throttled_engine(speed, trapped_air="backflow.trapped_air_kg_s",
+                            fuel="gas_injectors.gas_flow_kg_s"),
         "backflow.air_flow_kg_s": "air.air_flow_kg_s",
         "backflow.gas_flow_kg_s": "gas_injectors.gas_flow_kg_s",
         "ecu.air_flow_kg_s": "air.air_flow_kg_s",
@@ -129,11 +130,6 @@ def cng_engine(on_dynamometer: bool = False) -> System:
         "gas_injectors.injection_time_s": "ecu.injection_time_s",
         "gas_injectors.speed_rad_s": speed,
         "gas_injectors.manifold_pressure_pa": "manifold.pressure_pa",
-        "combustion.air_flow_kg_s": "backflow.trapped_air_kg_s",
-        "combustion.fuel_flow_kg_s": "gas_injectors.gas_flow_kg_s",
-        "combustion.speed_rad_s": speed,
-        "combustion.manifold_pressure_pa": "manifold.pressure_pa",
-        "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), Combustion("combustion"),
