@@ -23,20 +23,20 @@ from .results import Result
 from .system import System, SystemParams
 
 
-def _rk4_step(system: System, time_s, states, discrete, inputs, next_inputs, params, step_s):
-    """One classical RK4 step; the inputs go linearly from ``inputs`` to ``next_inputs`` over it."""
+def _vector(scalars: list) -> jax.Array:
+    return jnp.asarray(scalars, dtype=float).reshape(len(scalars))
+
+
+def _rk4_step(derivative, time_s, x, inputs, next_inputs, step_s):
+    """One classical RK4 step of ``x' = derivative(t, x, u)`` on a state vector; the inputs go
+    linearly from ``inputs`` to ``next_inputs`` over the step."""
     midpoint = jax.tree.map(lambda a, b: 0.5 * (a + b), inputs, next_inputs)
-
-    def derivative(t, x, u):
-        return system.rhs(t, {**x, **discrete}, u, params)
-
-    def move(x, k, h):
-        return jax.tree.map(lambda xi, ki: xi + h * ki, x, k)
-    k1 = derivative(time_s, states, inputs)
-    k2 = derivative(time_s + step_s / 2, move(states, k1, step_s / 2), midpoint)
-    k3 = derivative(time_s + step_s / 2, move(states, k2, step_s / 2), midpoint)
-    k4 = derivative(time_s + step_s, move(states, k3, step_s), next_inputs)
-    return jax.tree.map(lambda x, a, b, c, d: x + step_s / 6 * (a + 2 * b + 2 * c + d), states, k1, k2, k3, k4)
+    half = step_s / 2
+    k1 = derivative(time_s, x, inputs)
+    k2 = derivative(time_s + half, x + half * k1, midpoint)
+    k3 = derivative(time_s + half, x + half * k2, midpoint)
+    k4 = derivative(time_s + step_s, x + step_s * k3, next_inputs)
+    return x + step_s / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 class Simulation:
@@ -65,21 +65,40 @@ class Simulation:
         else:
             self._run = jax.jit(lambda _, *args: self._integrate(fixed_params, *args))
 
-    def _integrate(self, params, states, discrete, inputs):
-        system, dt = self.system, self.step_s
+    def _unpack(self, vector) -> dict:
+        """States and discrete states by name from the packed vector the scan carries."""
+        return dict(zip(self.system.states + self.system.discrete_states, vector))
 
-        def step(carry, xs):
-            x, d = carry
+    def _pack(self, states, discrete) -> jax.Array:
+        system = self.system
+        return _vector([states[k] for k in system.states] + [discrete[k] for k in system.discrete_states])
+
+    def _integrate(self, params, initial, inputs):
+        """The compiled run. The scan carries one vector of all states and records only that;
+        the outputs at every step are then evaluated in one vectorised pass over the history.
+        (XLA fuses a step on one vector into a few kernels; a step that builds many separate
+        signals costs one kernel each, and on a CPU that launch overhead is the run time.)"""
+        system, dt, count = self.system, self.step_s, len(self.system.states)
+
+        def derivative(t, x, u, discrete):
+            rates = system.rhs(t, {**dict(zip(system.states, x)), **discrete}, u, params)
+            return _vector([rates[k] for k in system.states])
+
+        def step(vector, xs):
             t, u, u_next = xs
-            record = {**x, **d, **system.output(t, {**x, **d}, u, params)}  # everything at t
-            x = _rk4_step(system, t, x, d, u, u_next, params, dt)
-            return system.update(t + dt, x, d, u_next, params), record
+            discrete = dict(zip(system.discrete_states, vector[count:]))
+            x = _rk4_step(lambda *a: derivative(*a, discrete), t, vector[:count], u, u_next, dt)
+            x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params)
+            return self._pack(x, discrete), vector
+
+        def outputs(t, vector, u):
+            all_states = self._unpack(vector)
+            return {**all_states, **system.output(t, all_states, u, params)}
         times = jnp.asarray(self.time_s)
         next_inputs = jax.tree.map(lambda v: jnp.append(v[1:], v[-1:]), inputs)  # the last value is held
-        (x, d), history = jax.lax.scan(step, (states, discrete), (times, inputs, next_inputs))
-        last_inputs = jax.tree.map(lambda v: v[-1], inputs)
-        final_outputs = system.output(times[-1] + dt, {**x, **d}, last_inputs, params)
-        return history, {**x, **d, **final_outputs}
+        last, history = jax.lax.scan(step, initial, (times, inputs, next_inputs))
+        end = times[-1] + dt, last, jax.tree.map(lambda v: v[-1], inputs)
+        return jax.vmap(outputs)(times, history, inputs), outputs(*end)
 
     def _input_arrays(self, inputs: Mapping[str, object]) -> dict[str, jax.Array]:
         problems = [Problem(name, "missing", "external input of the system; give a value or an array")
@@ -89,7 +108,7 @@ class Simulation:
         arrays = {}
         for name in self.system.inputs:
             if name in inputs:
-                value = jnp.broadcast_to(jnp.asarray(inputs[name], dtype=float), (self.steps,))
+                value = np.broadcast_to(np.asarray(inputs[name], dtype=float), (self.steps,))
                 arrays[name] = value
         if problems:
             raise ParameterError(problems)
@@ -108,9 +127,9 @@ class Simulation:
         unknown = [k for k in (initial_state or {}) if k not in states]
         if unknown:
             raise ParameterError([unknown_choice("initial_state", k, list(states)) for k in unknown])
-        states = {k: jnp.asarray(v, dtype=float) for k, v in {**states, **(initial_state or {})}.items()}
-        discrete = {k: jnp.asarray(v, dtype=float) for k, v in system.initial_discrete_state(params).items()}
-        history, final = self._run(params, states, discrete, self._input_arrays(inputs or {}))
+        values = {**states, **(initial_state or {}), **system.initial_discrete_state(params)}
+        initial = np.array([float(values[k]) for k in system.states + system.discrete_states])
+        history, final = self._run(params, initial, self._input_arrays(inputs or {}))
         time_s = np.append(self.time_s, self.time_s[-1] + self.step_s)
         signals = {k: np.append(np.asarray(history[k]), np.asarray(final[k])) for k in history}
         _check_finite(signals, time_s, system.states)
