@@ -68,8 +68,10 @@ def choked_flow_function(heat_capacity_ratio):
 
 
 def _isentropic_flow_function(pressure_ratio, g):
-    """Ψ(Π) = {2γ/(γ-1) [Π^(2/γ) - Π^((γ+1)/γ)]}^½ (Arifin eq. 4 and 10)."""
-    return jnp.sqrt(2.0 * g / (g - 1.0) * (pressure_ratio ** (2.0 / g) - pressure_ratio ** ((g + 1.0) / g)))
+    """Ψ(Π) = {2γ/(γ-1) [Π^(2/γ) - Π^((γ+1)/γ)]}^½ (Arifin eq. 4 and 10), written with the one
+    power a = Π^(1/γ) as {2γ/(γ-1) a (a - Π)}^½."""
+    a = pressure_ratio ** (1.0 / g)
+    return jnp.sqrt(2.0 * g / (g - 1.0) * a * (a - pressure_ratio))
 
 
 def flow_function(pressure_ratio, heat_capacity_ratio, laminar_pressure_ratio=LAMINAR_PRESSURE_RATIO):
