@@ -16,7 +16,7 @@ import yaml
 
 from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
-from .components.cylinders import Combustion, CylinderAir
+from .components.cylinders import Combustion, CylinderAir, SparkCombustion
 from .components.dynamometer import Dynamometer
 from .components.ecu import FuelControl, GasControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
@@ -67,7 +67,8 @@ def _on_shaft(parts, connections, inputs, on_dynamometer: bool, name: str) -> Sy
 
 def _throttled_engine(speed: str, trapped_air: str, fuel: str) -> dict[str, str]:
     """Connections every throttled SI engine shares: idle control → throttle → manifold → cylinder
-    air, and the combustion of the trapped air with the fuel that reaches it, seen by a λ sensor."""
+    air, and the combustion of the trapped air with the fuel that reaches it (spark timed by the idle
+    control), seen by a λ sensor."""
     return {
         "idle.speed_rad_s": speed,
         "throttle.angle_rad": "idle.throttle_angle_rad",
@@ -82,6 +83,7 @@ def _throttled_engine(speed: str, trapped_air: str, fuel: str) -> dict[str, str]
         "combustion.fuel_flow_kg_s": fuel,
         "combustion.speed_rad_s": speed,
         "combustion.manifold_pressure_pa": "manifold.pressure_pa",
+        "combustion.spark_retard_rad": "idle.spark_retard_rad",
         "lambda_sensor.lambda_ratio": "combustion.lambda_ratio",
     }
 
@@ -106,7 +108,7 @@ def si_engine(on_dynamometer: bool = False) -> System:
         "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
-             FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), Combustion("combustion"),
+             FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), SparkCombustion("combustion"),
              LambdaSensor("lambda_sensor")]
     inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v", "ecu.coolant_temperature_k"]
     return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine")
@@ -132,7 +134,7 @@ def cng_engine(on_dynamometer: bool = False) -> System:
         "gas_injectors.manifold_pressure_pa": "manifold.pressure_pa",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
-             Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), Combustion("combustion"),
+             Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), SparkCombustion("combustion"),
              LambdaSensor("lambda_sensor")]
     return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], on_dynamometer, "cng-engine")
 

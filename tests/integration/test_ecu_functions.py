@@ -44,19 +44,44 @@ def test_fuel_cut_holds_the_speed_limit(engine):
     assert 0.0 < result["ecu.fuel_cut_frac"][late].mean() < 1.0  # fuel cycles off and on
 
 
-def test_idle_control_holds_the_speed_under_a_load_step(engine):
-    """Pedal released: the idle controller opens the throttle to hold 800 rpm; a load step from 5 to
-    20 N·m at 4 s dips the speed briefly, then the integral action restores it."""
-    idle = engine.params["idle"]
+def _idle_load_step(engine, **idle_changes):
+    """Pedal released at 800 rpm; the load steps from 5 to 20 N·m at 4 s."""
+    idle = engine.params["idle"].replace(**idle_changes)
     shaft = engine.params["crankshaft"].replace(initial_speed_rad_s=idle.idle_speed_rad_s)
-    params = {**engine.params, "crankshaft": shaft,
+    params = {**engine.params, "idle": idle, "crankshaft": shaft,
               "manifold": engine.params["manifold"].replace(initial_pressure_pa=0.3e5)}
     simulation = Simulation(engine.system, 1e-3, 10.0)
     load = np.where(simulation.time_s >= 4.0, 20.0, 5.0)
-    result = simulation.run(params, {"idle.pedal_angle_rad": CLOSED, "crankshaft.load_torque_nm": load,
-                                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
+    return simulation.run(params, {"idle.pedal_angle_rad": CLOSED, "crankshaft.load_torque_nm": load,
+                                   "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
+
+
+def test_idle_control_holds_the_speed_under_a_load_step(engine):
+    """The idle controller opens the throttle to hold 800 rpm; the load step dips the speed briefly,
+    then the integral action restores it."""
+    target = engine.params["idle"].idle_speed_rad_s
+    result = _idle_load_step(engine)
     speed, t = result["crankshaft.speed_rad_s"], result.time_s
-    assert speed[np.searchsorted(t, 3.9)] == pytest.approx(idle.idle_speed_rad_s, rel=0.01)
-    assert speed[t > 4.0].min() < 0.98 * idle.idle_speed_rad_s  # the load step is felt
-    assert speed[-1] == pytest.approx(idle.idle_speed_rad_s, rel=0.01)
+    assert speed[np.searchsorted(t, 3.9)] == pytest.approx(target, rel=0.01)
+    assert speed[t > 4.0].min() < 0.98 * target  # the load step is felt
+    assert speed[-1] == pytest.approx(target, rel=0.01)
     assert result["idle.idle_opening_rad"][-1] > result["idle.idle_opening_rad"][np.searchsorted(t, 3.9)]
+    assert np.all(result["idle.spark_retard_rad"] == 0.0)  # spark path off: MBT
+
+
+def test_idle_spark_reserve_catches_a_load_step_faster_than_the_throttle(engine):
+    """With 20° of spark reserve, advancing the spark gives torque within the step, so the speed dip
+    is smaller than with the throttle alone; the reserve costs fuel at idle (lower efficiency)."""
+    target, reserve = engine.params["idle"].idle_speed_rad_s, np.radians(20.0)
+    throttle_only = _idle_load_step(engine)
+    with_spark = _idle_load_step(engine, spark_reserve_rad=reserve, spark_gain_s=0.05)
+    t, before = with_spark.time_s, np.searchsorted(with_spark.time_s, 3.9)
+    assert with_spark["idle.spark_retard_rad"][before] == pytest.approx(reserve, rel=0.02)  # at idle speed
+    after = t > 4.0
+    assert with_spark["idle.spark_retard_rad"][after].min() < 0.5 * reserve  # advanced at once
+    dip_spark = target - with_spark["crankshaft.speed_rad_s"][after].min()
+    dip_throttle = target - throttle_only["crankshaft.speed_rad_s"][after].min()
+    assert dip_spark < 0.8 * dip_throttle
+    assert with_spark["crankshaft.speed_rad_s"][-1] == pytest.approx(target, rel=0.01)
+    fuel = "film.cylinder_fuel_flow_kg_s"
+    assert with_spark[fuel][before] > 1.01 * throttle_only[fuel][before]

@@ -135,17 +135,24 @@ class IdleSpeedControlParams(Params):
                                        ge=0.0)
     integral_time_s: float = param(0.5, doc="integral time T_i of the PI idle controller", gt=0.0)
     max_opening_rad: float = param(0.1745, doc="largest idle opening beyond the closed angle (10°)", gt=0.0)
+    spark_reserve_rad: float = param(0.0, doc="spark retard from MBT held while idling, the torque reserve "
+                                     "(0: spark path off)", ge=0.0)
+    spark_gain_s: float = param(0.0, doc="spark advance per unit speed error (rad per rad/s); the retard "
+                                "stays within 0 … 2 × reserve", ge=0.0)
 
 
 class IdleSpeedControl(Component):
-    """Idle-speed control through the electronic throttle (section 3.2.2): the plate opens to
-    max(pedal, closed + PI(ω_idle - ω)), so the engine holds its idle speed under load steps while
-    the driver's pedal is released. The integrator runs only while the idle demand governs."""
+    """Idle-speed control (section 3.2.2) by two paths. Slow: the electronic throttle opens to
+    max(pedal, closed + PI(ω_idle - ω)); the integrator runs only while the idle demand governs.
+    Fast: while idling, the spark is retarded from MBT by a reserve, and advanced in proportion to a
+    speed drop, σ_retard = clip(reserve - k_σ(ω_idle - ω), 0, 2 reserve) — a torque change within
+    the next combustion, where the throttle acts only after the manifold has filled. Off idle the
+    spark is at MBT."""
 
     Params = IdleSpeedControlParams
     states = ("speed_error_integral_rad",)
     inputs = ("pedal_angle_rad", "speed_rad_s")
-    outputs = ("throttle_angle_rad", "idle_opening_rad")
+    outputs = ("throttle_angle_rad", "idle_opening_rad", "spark_retard_rad")
 
     def initial_state(self, p):
         return {"speed_error_integral_rad": 0.0}
@@ -157,14 +164,19 @@ class IdleSpeedControl(Component):
 
     def rhs(self, time_s, x, u, p):
         error, opening = self._opening(x, u, p)
-        governs = u["pedal_angle_rad"] < p.closed_angle_rad + opening
+        governs = self._governs(opening, u, p)
         winding_up = ((opening >= p.max_opening_rad) & (error > 0.0)) | ((opening <= 0.0) & (error < 0.0))
         return {"speed_error_integral_rad": jnp.where(governs & ~winding_up, error, 0.0)}
 
+    def _governs(self, opening, u, p):
+        return u["pedal_angle_rad"] < p.closed_angle_rad + opening
+
     def output(self, time_s, x, u, p):
-        _, opening = self._opening(x, u, p)
+        error, opening = self._opening(x, u, p)
+        retard = jnp.clip(p.spark_reserve_rad - p.spark_gain_s * error, 0.0, 2.0 * p.spark_reserve_rad)
         return {"throttle_angle_rad": jnp.maximum(u["pedal_angle_rad"], p.closed_angle_rad + opening),
-                "idle_opening_rad": opening}
+                "idle_opening_rad": opening,
+                "spark_retard_rad": jnp.where(self._governs(opening, u, p), retard, 0.0)}
 
 
 class GasControlParams(LambdaLoopParams):

@@ -25,6 +25,11 @@ parameters:
   combustion:
     displacement_m3: 2.0 L
     indicated_eff: 0.36
+    best_lambda_ratio: 1.05
+    lambda_width_ratio: 1.5
+    best_speed_rad_s: 3000 rpm
+    speed_width_rad_s: 1500
+    spark_width_rad: 50 deg
   injectors:
     cylinder_count: 4
     effective_area_m2: 1.4e-7
