@@ -26,11 +26,13 @@ from .errors import ParameterError, Problem, unknown_key
 from .units import parse_quantity, unit_of
 
 
-def param(default: float, *, doc: str, gt: float | None = None, ge: float | None = None,
+def param(default: float | tuple, *, doc: str, gt: float | None = None, ge: float | None = None,
           lt: float | None = None, le: float | None = None) -> Any:
     """Declare a Params field: its default, a one-line doc and its bounds (gt/ge/lt/le).
 
-    The unit is read from the field name's suffix (see :mod:`enginelab.units`).
+    The unit is read from the field name's suffix (see :mod:`enginelab.units`). A tuple default
+    (nested for two dimensions) declares a table — a map's axis or its values — whose every entry
+    must keep the bounds; files give it as a list.
     """
     return dataclasses.field(default=default,
                              metadata={"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le})
@@ -57,10 +59,22 @@ def _violates(values: np.ndarray, meta: dict) -> np.ndarray:
 
 
 def _is_concrete(value: object) -> bool:
-    """True for the values a user passes (numbers, strings, arrays), False inside JAX transforms."""
+    """True for the values a user passes (numbers, strings, arrays, tables of them), False inside
+    JAX transforms."""
+    if isinstance(value, (tuple, list)):
+        return all(_is_concrete(v) for v in value)
     if isinstance(value, jax.core.Tracer):
         return False
     return isinstance(value, (int, float, str, np.ndarray, np.number, jax.Array))
+
+
+def _normalised(value):
+    """11 and 11.0 are one parameter set (and one compilation); a table is a tuple of tuples."""
+    if isinstance(value, (tuple, list)):
+        return tuple(_normalised(v) for v in value)
+    if isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    return value
 
 
 class Params:
@@ -84,9 +98,8 @@ class Params:
         values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}
         if not all(_is_concrete(v) for v in values.values()):
             return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
-        for name, value in values.items():  # 11 and 11.0 are one parameter set (and one compilation)
-            if isinstance(value, int) and not isinstance(value, bool):
-                object.__setattr__(self, name, float(value))
+        for name, value in values.items():
+            object.__setattr__(self, name, _normalised(value))
         problems = self._bound_problems()
         if not problems:
             problems = self.check()
@@ -102,7 +115,8 @@ class Params:
             try:
                 array = np.asarray(value, dtype=float)
             except (TypeError, ValueError):
-                problems.append(Problem(f.name, value, bounds_text(f.metadata)))
+                table = "must be a rectangular table; each entry " if isinstance(value, tuple) else ""
+                problems.append(Problem(f.name, value, table + bounds_text(f.metadata)))
                 continue
             bad = _violates(array, f.metadata)
             if bad.any():
@@ -177,7 +191,9 @@ def _is_nested(f: dataclasses.Field) -> bool:
     return isinstance(f.default, Params)
 
 
-def _to_float(raw: Any, si_unit: str) -> float:
+def _to_float(raw: Any, si_unit: str) -> float | tuple:
+    if isinstance(raw, (list, tuple)):
+        return tuple(_to_float(item, si_unit) for item in raw)
     if isinstance(raw, bool):
         raise ValueError("must be a number, not a boolean")
     if isinstance(raw, (int, float)):

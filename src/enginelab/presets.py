@@ -16,13 +16,13 @@ import yaml
 
 from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
-from .components.cylinders import Combustion, CylinderAir, SparkCombustion
+from .components.cylinders import Combustion, CylinderAir, MappedCylinderAir, SparkCombustion
 from .components.dynamometer import Dynamometer
-from .components.ecu import FuelControl, GasControl, IdleSpeedControl
+from .components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.gas import Backflow, GasInjectors
 from .components.manifold import IsothermalManifold
-from .components.throttle import Throttle
+from .components.throttle import LinearThrottle, Throttle
 from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Turbine, TurboShaft
 from .errors import ParameterError, Problem, unknown_choice
 from .system import System, SystemParams
@@ -139,6 +139,31 @@ def cng_engine(on_dynamometer: bool = False) -> System:
     return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], on_dynamometer, "cng-engine")
 
 
+def idle_engine() -> System:
+    """Four-state mean-value SI engine for idle-speed work, after Guzzella & Onder: idle-speed
+    control (throttle PI and spark), a throttle of linear open area, isothermal manifold, cylinder
+    air from a speed map with the residual-gas factor, feed-forward injection, x–τ wall film,
+    combustion torque and the crankshaft. States: idle integral, manifold pressure, film mass,
+    speed. Inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
+    ``injectors.battery_voltage_v``."""
+    speed = "crankshaft.speed_rad_s"
+    connections = {
+        **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
+        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
+        "ecu.speed_rad_s": speed,
+        "ecu.battery_voltage_v": "injectors.battery_voltage_v",
+        "injectors.injection_time_s": "ecu.injection_time_s",
+        "injectors.speed_rad_s": speed,
+        "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
+    }
+    del connections["lambda_sensor.lambda_ratio"]
+    parts = [IdleSpeedControl("idle"), LinearThrottle("throttle"), IsothermalManifold("manifold"),
+             MappedCylinderAir("air"), FeedforwardFuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
+             SparkCombustion("combustion")]
+    return _on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], False,
+                     "idle-engine")
+
+
 def turbo_diesel(on_dynamometer: bool = False) -> System:
     """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
     intercooled (isothermal) intake manifold, speed-density air flow, combustion torque, exhaust
@@ -229,6 +254,15 @@ _ENTRIES = {
         fuel="natural_gas",
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 10.0},
         on_dynamometer=lambda: cng_engine(on_dynamometer=True)),
+    "idle-4": _Entry(
+        idle_engine, "idle-4.yaml", {},
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
+                 "air_flow": "air.air_flow_kg_s", "fuel_flow": "film.cylinder_fuel_flow_kg_s",
+                 "manifold_pressure": "manifold.pressure_pa"},
+        operating_point={"idle.pedal_angle_rad": 0.0, "crankshaft.load_torque_nm": 10.0,
+                         "injectors.battery_voltage_v": 14.0},
+        idle_point={"idle.pedal_angle_rad": 0.0, "crankshaft.load_torque_nm": 10.0,
+                    "injectors.battery_voltage_v": 14.0}),
     "turbo-diesel-bf6m1015": _Entry(
         turbo_diesel, "turbo-diesel-bf6m1015.yaml", {},
         signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",

@@ -1,10 +1,12 @@
 """Simulation: compile a System once, run it for many parameter sets and inputs.
 
-The whole run is one ``jax.jit``-compiled ``lax.scan`` of fixed steps of classical fourth-order
-Runge-Kutta. External inputs are given at the step times and interpolated linearly within a step
-(a step input therefore ramps over one step). After every step the components' ``update`` runs (discrete
-states: sampling, events, mode switches). Parameters, initial states and inputs are arguments of
-the compiled function, so new values re-use the compilation.
+The whole run is one ``jax.jit``-compiled ``lax.scan`` of fixed steps of an explicit Runge-Kutta
+method: classical fourth order by default, Heun's second order or Euler's first (Simulink's ode4,
+ode2, ode1) for models whose time constants are long against the step. External inputs are given
+at the step times and interpolated linearly within a step (a step input therefore ramps over one
+step). After every step the components' ``update`` runs (discrete states: sampling, events, mode
+switches). Parameters, initial states and inputs are arguments of the compiled function, so new
+values re-use the compilation.
 
 A run whose states stop being finite raises :class:`~enginelab.errors.SimulationError` naming the
 first such state and the time.
@@ -27,20 +29,29 @@ def _vector(scalars: list) -> jax.Array:
     return jnp.asarray(scalars, dtype=float).reshape(len(scalars))
 
 
-def _rk4_step(derivative, time_s, x, inputs, next_inputs, step_s):
-    """One classical RK4 step of ``x' = derivative(t, x, u)`` on a state vector; the inputs go
-    linearly from ``inputs`` to ``next_inputs`` over the step."""
-    midpoint = jax.tree.map(lambda a, b: 0.5 * (a + b), inputs, next_inputs)
-    half = step_s / 2
-    k1 = derivative(time_s, x, inputs)
-    k2 = derivative(time_s + half, x + half * k1, midpoint)
-    k3 = derivative(time_s + half, x + half * k2, midpoint)
-    k4 = derivative(time_s + step_s, x + step_s * k3, next_inputs)
-    return x + step_s / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+#: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
+#: Simulink's ode1, ode2 and ode4.
+METHODS = {
+    "euler": ((0.0,), ((),), (1.0,)),
+    "heun": ((0.0, 1.0), ((), (1.0,)), (0.5, 0.5)),
+    "rk4": ((0.0, 0.5, 0.5, 1.0), ((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1 / 6, 1 / 3, 1 / 3, 1 / 6)),
+}
+
+
+def _runge_kutta_step(method: str, derivative, time_s, x, inputs, next_inputs, step_s):
+    """One step of an explicit Runge-Kutta method of :data:`METHODS` for ``x' = derivative(t, x, u)``
+    on a state vector; the inputs go linearly from ``inputs`` to ``next_inputs`` over the step."""
+    nodes, matrix, weights = METHODS[method]
+    rates = []
+    for c, row in zip(nodes, matrix):
+        u = jax.tree.map(lambda a, b, c=c: a + c * (b - a), inputs, next_inputs) if c else inputs
+        stage = x + step_s * sum(a * k for a, k in zip(row, rates) if a) if any(row) else x
+        rates.append(derivative(time_s + c * step_s, stage, u))
+    return x + step_s * sum(b * k for b, k in zip(weights, rates))
 
 
 class Simulation:
-    """A System integrated with fixed RK4 steps of ``step_s`` for ``duration_s``.
+    """A System integrated with fixed steps of ``step_s`` (``method`` of :data:`METHODS`) for ``duration_s``.
 
     ``run(params, inputs)`` takes inputs as scalars (constant) or arrays of one value per step
     (``simulation.time_s`` gives the step times), and returns a :class:`Result` with every state
@@ -52,11 +63,14 @@ class Simulation:
     runs many times faster (see BENCHMARKS.md), at the price of a compilation per parameter set.
     """
 
-    def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None):
+    def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
+                 method: str = "rk4"):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
-        self.system, self.step_s = system, float(step_s)
+        if method not in METHODS:
+            raise ParameterError(unknown_choice("method", method, list(METHODS)))
+        self.system, self.step_s, self.method = system, float(step_s), method
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
@@ -87,7 +101,7 @@ class Simulation:
         def step(vector, xs):
             t, u, u_next = xs
             discrete = dict(zip(system.discrete_states, vector[count:]))
-            x = _rk4_step(lambda *a: derivative(*a, discrete), t, vector[:count], u, u_next, dt)
+            x = _runge_kutta_step(self.method, lambda *a: derivative(*a, discrete), t, vector[:count], u, u_next, dt)
             x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params)
             return self._pack(x, discrete), vector
 
@@ -133,7 +147,7 @@ class Simulation:
         time_s = np.append(self.time_s, self.time_s[-1] + self.step_s)
         signals = {k: np.append(np.asarray(history[k]), np.asarray(final[k])) for k in history}
         _check_finite(signals, time_s, system.states)
-        return Result(time_s, signals, {"integrator": "rk4", "step_s": self.step_s, "system": system.name})
+        return Result(time_s, signals, {"integrator": self.method, "step_s": self.step_s, "system": system.name})
 
 
 def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...]):

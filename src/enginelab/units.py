@@ -38,6 +38,8 @@ SUFFIXES: dict[str, str] = {
     "j_m3": "J/m³",
     "kg_mol": "kg/mol",
     "kg_j": "kg/J",
+    "s_rad": "s/rad",
+    "m2_rad": "m²/rad",
     "v": "V",
 }
 

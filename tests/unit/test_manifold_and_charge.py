@@ -4,6 +4,7 @@
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.interpolate import RegularGridInterpolator
 
 from enginelab.physics import crankshaft, cylinder_charge, manifold, performance
 
@@ -84,3 +85,25 @@ def test_mep_from_power_and_from_torque_agree():
     assert work == pytest.approx(4000.0)
     assert performance.mean_effective_pressure_pa(work, 2.0e-3) == pytest.approx(20e5)
     assert performance.mean_effective_pressure_from_torque_pa(1.0e5 / omega, 2.0e-3) == pytest.approx(20e5)
+
+
+def test_volumetric_map_interpolates_bilinearly_and_holds_its_edges():
+    speeds, pressures, table = (100.0, 300.0, 600.0), (0.2e5, 0.6e5, 1.0e5), np.arange(9.0).reshape(3, 3)
+
+    def eta(speed, pressure):
+        return float(cylinder_charge.mapped_volumetric_efficiency(speed, pressure, speeds, pressures, table))
+    assert eta(300.0, 0.6e5) == 4.0  # a node
+    assert eta(200.0, 0.4e5) == pytest.approx((0 + 1 + 3 + 4) / 4, rel=1e-12)  # a cell's centre
+    assert eta(450.0, 0.3e5) == pytest.approx(0.5 * (3 + 6) + 0.25 * 1, rel=1e-12)  # linear along each axis
+    assert eta(50.0, 0.1e5) == 0.0 and eta(900.0, 2e5) == 8.0  # held outside the map
+    reference = RegularGridInterpolator((speeds, pressures), table)
+    rng = np.random.default_rng(1)
+    for speed, pressure in zip(rng.uniform(100, 600, 20), rng.uniform(0.2e5, 1e5, 20)):
+        assert eta(speed, pressure) == pytest.approx(float(reference([speed, pressure])[0]), rel=1e-12)
+
+
+def test_residual_gas_factor_is_guzzella_onder_and_one_without_clearance():
+    factor = cylinder_charge.residual_gas_factor(0.35e5, 1.0e5, 0.1, 1.35)
+    assert factor == pytest.approx(1.1 - 0.1 * (1.0 / 0.35) ** (1 / 1.35), rel=1e-12)
+    assert cylinder_charge.residual_gas_factor(0.35e5, 1.0e5, 0.0, 1.35) == 1.0
+    assert cylinder_charge.residual_gas_factor(1.0e5, 1.0e5, 0.1, 1.35) == 1.0  # nothing to expand

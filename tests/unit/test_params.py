@@ -1,4 +1,5 @@
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -145,3 +146,23 @@ def test_a_field_without_a_unit_suffix_is_refused_at_definition():
     with pytest.raises(ValueError, match="no unit suffix"):
         class Broken(Params):  # noqa: F841
             volume: float = param(1.0, doc="no unit")
+
+
+class _Map(Params):
+    axis_pa: tuple = param((1.0e4, 5.0e4), doc="an axis", gt=0.0)
+    table_eff: tuple = param(((0.5, 0.6), (0.7, 0.8)), doc="a table", gt=0.0, le=1.5)
+
+
+def test_tables_come_from_lists_with_units_and_every_entry_is_checked():
+    loaded = _Map.from_dict({"axis_pa": ["0.1 bar", "0.5 bar"], "table_eff": [[1, 1.2], [0.9, 1]]})
+    assert loaded.axis_pa == (1.0e4, 5.0e4) and loaded.table_eff == ((1.0, 1.2), (0.9, 1.0))
+    assert _Map.from_dict(loaded.to_dict()) == loaded
+    with pytest.raises(ParameterError, match=r"table_eff = 2.0: must be a finite number > 0 and ≤ 1.5"):
+        _Map(table_eff=((0.5, 2.0), (0.7, 0.8)))
+    with pytest.raises(ParameterError, match="axis_pa .* rectangular table"):
+        _Map(axis_pa=((1.0,), (2.0, 3.0)))
+
+
+def test_tables_are_pytree_leaves_for_jit():
+    total = jax.jit(lambda p: jnp.sum(jnp.asarray(p.table_eff)) + jnp.sum(jnp.asarray(p.axis_pa)))(_Map())
+    assert float(total) == pytest.approx(2.6 + 6.0e4)

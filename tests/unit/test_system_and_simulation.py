@@ -53,14 +53,20 @@ class TorqueSource(Component):
         return {"torque_nm": 10.0 - 0.1 * u["speed_rad_s"]}
 
 
-def test_rk4_is_fourth_order_against_the_exact_solution():
+@pytest.mark.parametrize("method, order", [("rk4", 4), ("heun", 2), ("euler", 1)])
+def test_each_method_converges_at_its_order_to_the_exact_solution(method, order):
     system = System([Decay("tank")], inputs=["tank.source_pa"])
     errors = []
-    for step in (0.1, 0.05):
-        result = Simulation(system, step, 2.0).run(inputs={"tank.source_pa": 0.0})
+    for step in (0.02, 0.01):
+        result = Simulation(system, step, 2.0, method=method).run(inputs={"tank.source_pa": 0.0})
         errors.append(abs(result["tank.pressure_pa"][-1] - np.exp(-4.0)))
-    assert errors[0] / errors[1] == pytest.approx(16.0, rel=0.1)
-    assert errors[1] < 1e-6
+        assert result.metadata["integrator"] == method
+    assert errors[0] / errors[1] == pytest.approx(2.0 ** order, rel=0.05)
+
+
+def test_an_unknown_method_is_refused_with_the_choices():
+    with pytest.raises(ParameterError, match="method = 'rk45'.*rk4"):
+        Simulation(System([Decay("tank")], inputs=["tank.source_pa"]), 0.01, 1.0, method="rk45")
 
 
 def test_time_varying_input_as_an_array():

@@ -23,12 +23,12 @@ def _inputs(**changes):
 
 
 def test_indicated_torque_is_fuel_energy_times_efficiency_per_two_revolutions():
-    p = Combustion.Params(best_lambda_ratio=1.0, best_speed_rad_s=300.0)
+    p = Combustion.Params(best_lambda_ratio=1.0, efficiency_slope_s_rad=-3e-4)  # Guzzella & Onder's η_1
     u = _inputs()
     out = Combustion("c").output(0.0, {}, u, p)
     fuel_per_cycle = u["fuel_flow_kg_s"] * 4.0 * np.pi / u["speed_rad_s"]
     losses = torque.friction_mep_pa(300.0) + (p.exhaust_pressure_pa - 0.8e5)
-    energy = p.indicated_eff * fuel_per_cycle * p.lower_heating_value_j_kg
+    energy = (p.indicated_eff - 3e-4 * 300.0) * fuel_per_cycle * p.lower_heating_value_j_kg
     expected = (energy - losses * p.displacement_m3) / (4 * np.pi)
     assert out["torque_nm"] == pytest.approx(expected, rel=1e-12)
     assert out["lambda_ratio"] == pytest.approx(1.0, rel=1e-12)
@@ -52,3 +52,9 @@ def test_spark_retard_costs_torque_by_the_spark_factor_and_mbt_changes_nothing()
     factor = 1.0 - (20 * DEG / p.spark_width_rad) ** 2
     assert retarded - losses == pytest.approx(factor * float(base - losses), rel=1e-12)  # indicated part scaled
     assert losses < 0.0  # no indicated torque left: friction and pumping drag
+
+
+def test_friction_defaults_are_barnes_moss():
+    speed = 3000 * np.pi / 30
+    assert torque.friction_mep_pa(speed) == pytest.approx((0.97 + 0.15 * 3 + 0.05 * 9) * 1e5, rel=1e-12)
+    assert torque.friction_mep_pa(speed, 35e3, 0.0, 0.0) == 35e3  # a constant friction torque

@@ -32,6 +32,34 @@ def _lambda_correction(measured, target, integral, p: LambdaLoopParams):
     return error, jnp.clip(1.0 + pi, 1.0 - p.correction_limit_frac, 1.0 + p.correction_limit_frac)
 
 
+def _injection_time_s(command_kg_s, u, inj: InjectorsParams):
+    """Injection time for a fuel flow command (Kiencke eq. 3.31-3.36 with the battery-voltage dead
+    time); no injection for no fuel."""
+    open_flow = injection.injector_flow_kg_s(inj.effective_area_m2, inj.fuel_density_kg_m3, inj.pressure_difference_pa)
+    dead = injection.dead_time_s(u["battery_voltage_v"], inj.nominal_dead_time_s, inj.nominal_voltage_v)
+    per_injection = command_kg_s / injection.injections_per_s(u["speed_rad_s"], inj.cylinder_count)
+    return jnp.where(command_kg_s > 0.0, injection.injection_time_s(per_injection, open_flow, dead), 0.0)
+
+
+class FeedforwardFuelControlParams(Params):
+    target_lambda_ratio: float = param(1.0, doc="λ the injection aims for", gt=0.3, lt=3.0)
+    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
+    injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
+
+
+class FeedforwardFuelControl(Component):
+    """The injection-time calculation alone (Kiencke eq. 3.31-3.36): ṁ_f = ṁ_a/(L_st λ_target),
+    t_inj = m_f/ṁ_open + Δt(U_B) — no λ feedback, no film compensation, no cut-off."""
+
+    Params = FeedforwardFuelControlParams
+    inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v")
+    outputs = ("injection_time_s", "commanded_flow_kg_s")
+
+    def output(self, time_s, x, u, p):
+        command = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * p.target_lambda_ratio)
+        return {"injection_time_s": _injection_time_s(command, u, p.injector), "commanded_flow_kg_s": command}
+
+
 class FuelControlParams(LambdaLoopParams):
     stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
     injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
@@ -118,14 +146,9 @@ class FuelControl(Component):
 
     def output(self, time_s, x, u, p):
         _, correction, command = self._command(x, u, p)
-        inj = p.injector
-        open_flow = injection.injector_flow_kg_s(inj.effective_area_m2, inj.fuel_density_kg_m3,
-                                                 inj.pressure_difference_pa)
-        dead = injection.dead_time_s(u["battery_voltage_v"], inj.nominal_dead_time_s, inj.nominal_voltage_v)
-        per_injection = command / injection.injections_per_s(u["speed_rad_s"], inj.cylinder_count)
-        time = jnp.where(command > 0.0, injection.injection_time_s(per_injection, open_flow, dead), 0.0)
-        return {"injection_time_s": time, "commanded_flow_kg_s": command, "correction_ratio": correction,
-                "fuel_cut_frac": x["fuel_cut_frac"], "enrichment_frac": self._enrichment(u, p)}
+        return {"injection_time_s": _injection_time_s(command, u, p.injector), "commanded_flow_kg_s": command,
+                "correction_ratio": correction, "fuel_cut_frac": x["fuel_cut_frac"],
+                "enrichment_frac": self._enrichment(u, p)}
 
 
 class IdleSpeedControlParams(Params):

@@ -3,7 +3,9 @@
 Arifin et al. eq. 14, ṁ = η_v V_d N p_m / (120 R ϑ_m) with N in rpm — here with ω in rad/s,
 N/120 = ω/(4π) for a four-stroke engine (one intake stroke per cylinder every two revolutions) —
 and the air mass per combustion cycle of Kiencke & Nielsen section 3.2.5, m_a = η_v V_d ρ_m
-(eq. 3.37 with the volumetric efficiency standing for f0).
+(eq. 3.37 with the volumetric efficiency standing for f0). The volumetric efficiency is a formula
+in speed, a map over speed and manifold pressure, and the residual-gas factor of Guzzella & Onder
+(2010, ch. 2).
 """
 
 from __future__ import annotations
@@ -33,3 +35,31 @@ def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):
     """η_v(ω) = η_peak - droop ((ω - ω_peak)/ω_peak)²: a parabola in speed, the formula form of the
     volumetric efficiency of Arifin eq. 14 (a map over speed and pressure is the other form)."""
     return peak_eff - droop_ratio * ((speed_rad_s - peak_speed_rad_s) / peak_speed_rad_s) ** 2
+
+
+def _hat_weights(value, nodes):
+    """Weights of linear interpolation at ``value`` (held at the ends) on increasing ``nodes``:
+    the hat functions w_i, 1 at node i and 0 from its neighbours on, summing to 1. Written as
+    element-wise operations so that, inside a compiled step, a map costs no lookup kernel."""
+    nodes = jnp.asarray(nodes)
+    x = jnp.clip(value, nodes[0], nodes[-1])
+    previous = jnp.concatenate([nodes[:1] - 1.0, nodes[:-1]])
+    following = jnp.concatenate([nodes[1:], nodes[-1:] + 1.0])
+    rising = jnp.clip((x - previous) / (nodes - previous), 0.0, 1.0)
+    falling = jnp.clip((following - x) / (following - nodes), 0.0, 1.0)
+    return rising * falling
+
+
+def mapped_volumetric_efficiency(speed_rad_s, manifold_pressure_pa, speeds_rad_s, pressures_pa, table_eff):
+    """η_v(ω, p_m) interpolated bilinearly in a map over speed (rows) and manifold pressure
+    (columns), held at the map's edges outside it (the map form of Arifin eq. 14 and 17)."""
+    by_speed, by_pressure = _hat_weights(speed_rad_s, speeds_rad_s), _hat_weights(manifold_pressure_pa, pressures_pa)
+    return jnp.sum(by_speed[:, None] * jnp.asarray(table_eff) * by_pressure[None, :])
+
+
+def residual_gas_factor(manifold_pressure_pa, exhaust_pressure_pa, clearance_ratio, heat_capacity_ratio):
+    """λ_lp = (V_c + V_d)/V_d - (V_c/V_d)(p_e/p_m)^(1/κ): the share of the displacement left for
+    fresh charge once the residual gas in the clearance volume V_c has expanded from the exhaust
+    pressure to the manifold pressure (Guzzella & Onder 2010, ch. 2); 1 for V_c = 0."""
+    expansion = (exhaust_pressure_pa / manifold_pressure_pa) ** (1.0 / heat_capacity_ratio)
+    return 1.0 + clearance_ratio * (1.0 - expansion)

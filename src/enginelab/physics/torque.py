@@ -2,13 +2,13 @@
 
 Indicated torque from the fuel burnt per cycle, T_i = η_i m_f H_l / (4π) — Arifin et al. eq. 85
 in its fuel-mass form, with one cycle every two revolutions (eq. 95-98: mep = 4π T / V_d). The
-efficiency is a peak value times factors for λ, spark timing and speed,
-η_i = η_peak η_λ η_σ η_ω, each a parabola 1 - (deviation/width)² that is 1 at the best point and
-reaches 0 at ``width`` from it (Guzzella & Onder 2010, ch. 2 on torque generation, model the spark influence so;
-the λ factor follows the shape of Kiencke & Nielsen Figure 3.4).
-Losses as mean effective pressures: friction by the Barnes-Moss correlation for SI engines
-(Heywood 1988, ch. 13: fmep = 0.97 + 0.15 N' + 0.05 N'² bar, N' = N/1000 rpm) and pumping
-pmep = p_exhaust - p_intake; brake torque T_b = T_i - (fmep + pmep) V_d / (4π).
+efficiency is η_i = (η_0 + η_1 ω) η_λ η_σ: linear in speed, as Guzzella & Onder's (2010, ch. 2)
+η_e(ω), and the λ and spark factors parabolas 1 - (deviation/width)², 1 at the best point and 0
+at ``width`` from it (the spark parabola is Guzzella & Onder's; the λ factor follows the shape of
+Kiencke & Nielsen Figure 3.4). Losses as mean effective pressures: friction
+fmep = c_0 + c_1 N' + c_2 N'² (N' = N/1000 rpm) with the Barnes-Moss coefficients for SI engines
+as defaults (Heywood 1988, ch. 13: 0.97, 0.15, 0.05 bar) and pumping pmep = p_exhaust - p_intake;
+brake torque T_b = T_i - (fmep + pmep) V_d / (4π).
 """
 
 from __future__ import annotations
@@ -25,15 +25,16 @@ def parabolic_eff(deviation, width):
     """Efficiency factor max(1 - (deviation/width)², 0): 1 at zero deviation, 0 from ``width`` on.
 
     With deviation = spark retard from MBT it is the spark efficiency η_σ (Guzzella & Onder 2010,
-    ch. 2); with λ - λ_best, the λ efficiency η_λ; with ω - ω_best, the speed factor η_ω.
+    ch. 2); with λ - λ_best, the λ efficiency η_λ.
     """
     return jnp.maximum(1.0 - (deviation / width) ** 2, 0.0)
 
 
-def friction_mep_pa(speed_rad_s):
-    """Barnes-Moss SI-engine friction mep, (0.97 + 0.15 N' + 0.05 N'²) bar with N' = N/1000 rpm (Heywood 1988)."""
+def friction_mep_pa(speed_rad_s, constant_pa=0.97e5, linear_pa=0.15e5, quadratic_pa=0.05e5):
+    """fmep = c_0 + c_1 N' + c_2 N'², N' = N/1000 rpm; the defaults are the Barnes-Moss SI-engine
+    correlation, (0.97 + 0.15 N' + 0.05 N'²) bar (Heywood 1988, ch. 13)."""
     n = speed_rad_s * 60.0 / (2.0 * jnp.pi) / 1000.0
-    return (0.97 + 0.15 * n + 0.05 * n * n) * 1e5
+    return constant_pa + linear_pa * n + quadratic_pa * n * n
 
 
 def pumping_mep_pa(exhaust_pressure_pa, intake_pressure_pa):

@@ -27,8 +27,6 @@ parameters:
     indicated_eff: 0.36
     best_lambda_ratio: 1.05
     lambda_width_ratio: 1.5
-    best_speed_rad_s: 3000 rpm
-    speed_width_rad_s: 1500
     spark_width_rad: 50 deg
   injectors:
     cylinder_count: 4
