@@ -1,9 +1,11 @@
-"""Mean-value SI engine (si-2l: electronic throttle with idle control, manifold, air, fuel film,
-λ sensor, ECU with PI λ control and film compensation, crankshaft; 8 states) for 10 s at 1 ms
-steps: enginelab's compiled RK4 scan against real time, against scipy's solve_ivp (RK45, 1 ms
-output) and against python-control's input_output_response, both on the same compiled
-right-hand side called from Python. The ECU's discrete fuel cut-off is held at its initial value
-for the two baselines (it does not act in this run)."""
+"""Mean-value engines for 10 s at 1 ms steps against real time and against the same model
+integrated by scipy's solve_ivp (RK45, 1 ms output) and by python-control's input_output_response,
+both calling the same compiled right-hand side from Python.
+
+The main model is idle-4, the four-state engine with ECU (idle-speed control, feed-forward
+injection; states idle integral, manifold pressure, wall film, speed) under a load step from 10 to
+20 N·m at 5 s. Euler's method at 1 ms stays within 0.5 % of RK4 on it (tests/integration), since
+its time constants are ≥ 0.1 s. si-2l (eight states, full ECU) is timed for comparison."""
 
 from __future__ import annotations
 
@@ -18,49 +20,75 @@ from enginelab.simulation import Simulation
 
 from harness import Measurement, best_seconds
 
-DURATION_S = 10.0
+DURATION_S, STEP_S = 10.0, 1e-3
+LOAD = "crankshaft.load_torque_nm"
 
 
-def run() -> list[Measurement]:
-    engine = presets.preset("si-2l")
-    system, params, inputs = engine.system, engine.params, engine.operating_point
-    simulation = Simulation(system, 1e-3, DURATION_S)
-    result = simulation.run(params, inputs)
-    scan_s = best_seconds(lambda: simulation.run(params, inputs), repeats=3)
-    fixed = Simulation(system, 1e-3, DURATION_S, fixed_params=params)
-    assert np.allclose(fixed.run(inputs=inputs)["crankshaft.speed_rad_s"], result["crankshaft.speed_rad_s"], rtol=1e-9)
-    fixed_s = best_seconds(lambda: fixed.run(inputs=inputs), repeats=3)
+def _figure(seconds: float) -> str:
+    return f"{DURATION_S / seconds:.0f}× real time ({seconds * 1e3:.1f} ms)"
 
+
+def _baselines(engine, inputs, reference_speed):
+    """Seconds for solve_ivp and for python-control on the model's compiled rhs (the load as input)."""
+    system, params = engine.system, engine.params
     names = system.states
-    held = {**{k: jnp.asarray(v) for k, v in inputs.items()}}
+    held = {k: jnp.asarray(v, float) for k, v in inputs.items() if k != LOAD}
     discrete = {k: jnp.asarray(v, float) for k, v in system.initial_discrete_state(params).items()}
-    rhs = jax.jit(lambda t, x: jnp.stack([system.rhs(t, {**dict(zip(names, x)), **discrete}, held, params)[n]
-                                          for n in names]))
+    rhs = jax.jit(lambda t, x, load: jnp.stack(
+        [system.rhs(t, {**dict(zip(names, x)), **discrete}, {**held, LOAD: load}, params)[n] for n in names]))
     x0 = np.array([float(system.initial_state(params)[n]) for n in names])
-    t_eval = np.arange(0.0, DURATION_S, 1e-3)
+    t_eval = np.arange(0.0, DURATION_S, STEP_S)
+    load = np.broadcast_to(np.asarray(inputs[LOAD], float), t_eval.shape)
     speed = names.index("crankshaft.speed_rad_s")
 
     def scipy_run():
-        return solve_ivp(lambda t, x: np.asarray(rhs(t, x)), (0.0, DURATION_S), x0, t_eval=t_eval,
-                         rtol=1e-8, atol=1e-8)
-    assert abs(scipy_run().y[speed, -1] / result["crankshaft.speed_rad_s"][-2] - 1.0) < 1e-3
-    scipy_s = best_seconds(scipy_run, repeats=1)
+        return solve_ivp(lambda t, x: np.asarray(rhs(t, x, np.interp(t, t_eval, load))), (0.0, t_eval[-1]), x0,
+                         t_eval=t_eval, rtol=1e-8, atol=1e-8).y[speed, -1]
 
-    plant = control.nlsys(lambda t, x, u, p: np.asarray(rhs(t, x)), None, states=len(names), inputs=0,
-                          outputs=len(names), name="si-2l")
+    plant = control.nlsys(lambda t, x, u, p: np.asarray(rhs(t, x, u[0])), None, states=len(names), inputs=1,
+                          outputs=len(names), name=engine.name)
 
     def control_run():
-        return control.input_output_response(plant, t_eval, 0.0, x0)
-    assert abs(control_run().outputs[speed, -1] / result["crankshaft.speed_rad_s"][-2] - 1.0) < 1e-3
-    control_s = best_seconds(control_run, repeats=1)
+        return control.input_output_response(plant, t_eval, load[None, :], x0).outputs[speed, -1]
+    for run in (scipy_run, control_run):
+        assert abs(run() / reference_speed - 1.0) < 1e-3
+    return best_seconds(scipy_run, repeats=1), best_seconds(control_run, repeats=1)
 
-    def figure(seconds):
-        return f"{DURATION_S / seconds:.0f}× real time ({seconds * 1e3:.0f} ms)"
+
+def _seconds(engine, inputs, method="rk4", fixed=True):
+    simulation = Simulation(engine.system, STEP_S, DURATION_S, fixed_params=engine.params if fixed else None,
+                            method=method)
+    params = None if fixed else engine.params
+    result = simulation.run(params, inputs)
+    return best_seconds(lambda: simulation.run(params, inputs), repeats=5), result
+
+
+def run() -> list[Measurement]:
+    idle = presets.preset("idle-4")
+    step = np.where(np.arange(int(DURATION_S / STEP_S)) * STEP_S >= 5.0, 20.0, 10.0)
+    inputs = {**idle.operating_point, LOAD: step}
+    rk4_s, result = _seconds(idle, inputs)
+    euler_s, _ = _seconds(idle, inputs, method="euler")
+    arguments_s, _ = _seconds(idle, inputs, fixed=False)
+    scipy_s, control_s = _baselines(idle, inputs, result["crankshaft.speed_rad_s"][-2])
+
+    si = presets.preset("si-2l")
+    si_s, si_result = _seconds(si, si.operating_point)
+    si_scipy_s, si_control_s = _baselines(si, si.operating_point, si_result["crankshaft.speed_rad_s"][-2])
+
+    name = "idle-4 (4 states, ECU), 10 s at 1 ms, load step"
     return [
-        Measurement("si-2l engine, 10 s at 1 ms, parameters as arguments, vs scipy", figure(scan_s),
-                    f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms", scipy_s / scan_s),
-        Measurement("si-2l engine, 10 s at 1 ms, parameters as arguments, vs python-control", figure(scan_s),
-                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / scan_s),
-        Measurement("si-2l engine, 10 s at 1 ms, parameters compiled in (fixed_params), vs scipy", figure(fixed_s),
-                    f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms", scipy_s / fixed_s),
+        Measurement(f"{name}, RK4, parameters compiled in, vs python-control", _figure(rk4_s),
+                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / rk4_s),
+        Measurement(f"{name}, RK4, parameters compiled in, vs scipy", _figure(rk4_s),
+                    f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms", scipy_s / rk4_s),
+        Measurement(f"{name}, Euler, parameters compiled in, vs python-control", _figure(euler_s),
+                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / euler_s),
+        Measurement(f"{name}, RK4, parameters as arguments, vs python-control", _figure(arguments_s),
+                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / arguments_s),
+        Measurement("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, parameters compiled in, vs python-control",
+                    _figure(si_s), f"control.input_output_response, {si_control_s * 1e3:.0f} ms",
+                    si_control_s / si_s),
+        Measurement("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, parameters compiled in, vs scipy",
+                    _figure(si_s), f"solve_ivp RK45, {si_scipy_s * 1e3:.0f} ms", si_scipy_s / si_s),
     ]

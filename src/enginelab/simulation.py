@@ -74,6 +74,8 @@ class Simulation:
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
+        #: names of the recorded signals: every state and every output
+        self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + system.outputs))
         if fixed_params is None:
             self._run = jax.jit(self._integrate)
         else:
@@ -112,7 +114,8 @@ class Simulation:
         next_inputs = jax.tree.map(lambda v: jnp.append(v[1:], v[-1:]), inputs)  # the last value is held
         last, history = jax.lax.scan(step, initial, (times, inputs, next_inputs))
         end = times[-1] + dt, last, jax.tree.map(lambda v: v[-1], inputs)
-        return jax.vmap(outputs)(times, history, inputs), outputs(*end)
+        signals, final = jax.vmap(outputs)(times, history, inputs), outputs(*end)
+        return jnp.stack([jnp.append(signals[k], final[k]) for k in self.signal_names])  # one transfer
 
     def _input_arrays(self, inputs: Mapping[str, object]) -> dict[str, jax.Array]:
         problems = [Problem(name, "missing", "external input of the system; give a value or an array")
@@ -143,9 +146,9 @@ class Simulation:
             raise ParameterError([unknown_choice("initial_state", k, list(states)) for k in unknown])
         values = {**states, **(initial_state or {}), **system.initial_discrete_state(params)}
         initial = np.array([float(values[k]) for k in system.states + system.discrete_states])
-        history, final = self._run(params, initial, self._input_arrays(inputs or {}))
+        table = np.asarray(self._run(params, initial, self._input_arrays(inputs or {})))
         time_s = np.append(self.time_s, self.time_s[-1] + self.step_s)
-        signals = {k: np.append(np.asarray(history[k]), np.asarray(final[k])) for k in history}
+        signals = dict(zip(self.signal_names, table))
         _check_finite(signals, time_s, system.states)
         return Result(time_s, signals, {"integrator": self.method, "step_s": self.step_s, "system": system.name})
 

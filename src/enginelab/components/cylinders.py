@@ -118,14 +118,16 @@ class Combustion(Component):
     def output(self, time_s, x, u, p):
         air, fuel, speed = u["air_flow_kg_s"], u["fuel_flow_kg_s"], u["speed_rad_s"]
         burnt_per_cycle = jnp.minimum(fuel, air / p.stoichiometric_afr_ratio) * 4.0 * jnp.pi / speed
-        lambda_ratio = air / (p.stoichiometric_afr_ratio * jnp.maximum(fuel, 1e-12))  # finite at fuel cut-off
+        stoichiometric_air_kg_s = p.stoichiometric_afr_ratio * jnp.maximum(fuel, 1e-12)  # finite at fuel cut-off
+        # λ is computed twice in two forms on purpose: a division with several users splits the
+        # compiled step into separate XLA:CPU kernels, which made whole runs 2.4x slower
+        efficiency = self._efficiency(air * (1.0 / stoichiometric_air_kg_s), u, p)
         friction = torque.friction_mep_pa(speed, p.friction_constant_pa, p.friction_linear_pa,
                                           p.friction_quadratic_pa)
         losses = friction + torque.pumping_mep_pa(p.exhaust_pressure_pa, u["manifold_pressure_pa"])
-        brake = (torque.indicated_torque_nm(burnt_per_cycle, p.lower_heating_value_j_kg,
-                                            self._efficiency(lambda_ratio, u, p))
+        brake = (torque.indicated_torque_nm(burnt_per_cycle, p.lower_heating_value_j_kg, efficiency)
                  - torque.torque_from_mep_nm(losses, p.displacement_m3))
-        return {"lambda_ratio": lambda_ratio, "torque_nm": brake}
+        return {"lambda_ratio": air / stoichiometric_air_kg_s, "torque_nm": brake}
 
 
 class SparkCombustionParams(CombustionParams):

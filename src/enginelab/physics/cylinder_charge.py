@@ -37,24 +37,25 @@ def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):
     return peak_eff - droop_ratio * ((speed_rad_s - peak_speed_rad_s) / peak_speed_rad_s) ** 2
 
 
-def _hat_weights(value, nodes):
+def _hat_weights(value, nodes) -> list:
     """Weights of linear interpolation at ``value`` (held at the ends) on increasing ``nodes``:
-    the hat functions w_i, 1 at node i and 0 from its neighbours on, summing to 1. Written as
-    element-wise operations so that, inside a compiled step, a map costs no lookup kernel."""
-    nodes = jnp.asarray(nodes)
+    the hat functions w_i, 1 at node i and 0 from its neighbours on, summing to 1. Scalar
+    arithmetic over the (static) nodes, so that inside a compiled step a map adds no lookup,
+    gather or reduction kernel."""
     x = jnp.clip(value, nodes[0], nodes[-1])
-    previous = jnp.concatenate([nodes[:1] - 1.0, nodes[:-1]])
-    following = jnp.concatenate([nodes[1:], nodes[-1:] + 1.0])
-    rising = jnp.clip((x - previous) / (nodes - previous), 0.0, 1.0)
-    falling = jnp.clip((following - x) / (following - nodes), 0.0, 1.0)
-    return rising * falling
+    weights = []
+    for i, node in enumerate(nodes):
+        rising = jnp.clip((x - nodes[i - 1]) / (node - nodes[i - 1]), 0.0, 1.0) if i > 0 else 1.0
+        falling = jnp.clip((nodes[i + 1] - x) / (nodes[i + 1] - node), 0.0, 1.0) if i + 1 < len(nodes) else 1.0
+        weights.append(rising * falling)
+    return weights
 
 
 def mapped_volumetric_efficiency(speed_rad_s, manifold_pressure_pa, speeds_rad_s, pressures_pa, table_eff):
     """η_v(ω, p_m) interpolated bilinearly in a map over speed (rows) and manifold pressure
     (columns), held at the map's edges outside it (the map form of Arifin eq. 14 and 17)."""
     by_speed, by_pressure = _hat_weights(speed_rad_s, speeds_rad_s), _hat_weights(manifold_pressure_pa, pressures_pa)
-    return jnp.sum(by_speed[:, None] * jnp.asarray(table_eff) * by_pressure[None, :])
+    return sum(ws * wp * value for ws, row in zip(by_speed, table_eff) for wp, value in zip(by_pressure, row))
 
 
 def residual_gas_factor(manifold_pressure_pa, exhaust_pressure_pa, clearance_ratio, heat_capacity_ratio):
