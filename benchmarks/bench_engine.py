@@ -5,7 +5,8 @@ both calling the same compiled right-hand side from Python.
 The main model is idle-4, the four-state engine with ECU (idle-speed control, feed-forward
 injection; states idle integral, manifold pressure, wall film, speed) under a load step from 10 to
 20 N·m at 5 s. Euler's method at 1 ms stays within 0.5 % of RK4 on it (tests/integration), since
-its time constants are ≥ 0.1 s. si-2l (eight states, full ECU) is timed for comparison."""
+its time constants are ≥ 0.1 s. Every run records all states and outputs unless it says otherwise.
+si-2l (eight states, full ECU) is timed for comparison."""
 
 from __future__ import annotations
 
@@ -55,9 +56,9 @@ def _baselines(engine, inputs, reference_speed):
     return best_seconds(scipy_run, repeats=1), best_seconds(control_run, repeats=1)
 
 
-def _seconds(engine, inputs, method="rk4", fixed=True):
+def _seconds(engine, inputs, method="rk4", fixed=True, record=None):
     simulation = Simulation(engine.system, STEP_S, DURATION_S, fixed_params=engine.params if fixed else None,
-                            method=method)
+                            method=method, record=record)
     params = None if fixed else engine.params
     result = simulation.run(params, inputs)
     return best_seconds(lambda: simulation.run(params, inputs), repeats=5), result
@@ -69,6 +70,7 @@ def run() -> list[Measurement]:
     inputs = {**idle.operating_point, LOAD: step}
     rk4_s, result = _seconds(idle, inputs)
     euler_s, _ = _seconds(idle, inputs, method="euler")
+    narrow_s, _ = _seconds(idle, inputs, method="euler", record=["combustion.torque_nm", "combustion.lambda_ratio"])
     arguments_s, _ = _seconds(idle, inputs, fixed=False)
     scipy_s, control_s = _baselines(idle, inputs, result["crankshaft.speed_rad_s"][-2])
 
@@ -84,6 +86,8 @@ def run() -> list[Measurement]:
                     f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms", scipy_s / rk4_s),
         Measurement(f"{name}, Euler, parameters compiled in, vs python-control", _figure(euler_s),
                     f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / euler_s),
+        Measurement(f"{name}, Euler, states + torque and λ recorded, vs python-control", _figure(narrow_s),
+                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / narrow_s),
         Measurement(f"{name}, RK4, parameters as arguments, vs python-control", _figure(arguments_s),
                     f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / arguments_s),
         Measurement("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, parameters compiled in, vs python-control",

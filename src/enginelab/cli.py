@@ -287,10 +287,12 @@ ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", units.rad_s_to_rpm), ("torque [N·
 
 
 @app.command("engine")
-def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or crossley-cook.")] = "si-2l",
+def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine; `enginelab presets` lists them.")]
+           = "si-2l",
            scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file.")]
            = "steady",
            duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
+           method: Annotated[str, typer.Option(help="Fixed-step integrator: rk4, heun or euler.")] = "rk4",
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
            format: FormatOption = OutputFormat.table):
     """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
@@ -313,7 +315,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="si-2l or c
                                           Path(scenario).stem)
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
-        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s)
+        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, method=method)
         result = simulation.run(params, plan.input_arrays(simulation.time_s))
         kpis = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio)
         _engine_report(chosen, plan, result, kpis, format, out)

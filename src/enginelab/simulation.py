@@ -14,7 +14,7 @@ first such state and the time.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 
 import jax
 import jax.numpy as jnp
@@ -55,7 +55,8 @@ class Simulation:
 
     ``run(params, inputs)`` takes inputs as scalars (constant) or arrays of one value per step
     (``simulation.time_s`` gives the step times), and returns a :class:`Result` with every state
-    and output at every step time and at the end.
+    and output at every step time and at the end; ``record`` narrows the outputs to those named
+    (the others are then not evaluated at all).
 
     By default the parameters are arguments of the compiled run, so any parameter set reuses one
     compilation (sweeps, calibration, gradients). ``fixed_params`` instead compiles one parameter
@@ -64,7 +65,7 @@ class Simulation:
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
-                 method: str = "rk4"):
+                 method: str = "rk4", record: Iterable[str] | None = None):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
@@ -74,8 +75,12 @@ class Simulation:
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
-        #: names of the recorded signals: every state and every output
-        self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + system.outputs))
+        #: names of the recorded signals: every state, and the outputs in ``record`` (default: all)
+        outputs = system.outputs if record is None else tuple(record)
+        unknown = [name for name in outputs if name not in system.outputs]
+        if unknown:
+            raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
+        self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
         if fixed_params is None:
             self._run = jax.jit(self._integrate)
         else:

@@ -150,3 +150,12 @@ def test_a_diverging_run_exits_1_naming_the_state_and_time(tmp_path):
                "--out", str(tmp_path))
     assert done.returncode == 1
     assert "diverged (not finite) at t = " in done.stderr and "state " in done.stderr
+
+
+def test_engine_method_option_runs_euler_and_refuses_unknown_methods(tmp_path):
+    done = run("engine", "--preset", "idle-4", "--method", "euler", "--duration-s", "8", "--out", str(tmp_path),
+               "--format", "json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["kpis"]["torque_nm"] == pytest.approx(10.0, rel=1e-2)  # the idle point's load
+    done = run("engine", "--preset", "idle-4", "--method", "rk45", "--out", str(tmp_path))
+    assert done.returncode == 2 and "method = 'rk45'" in done.stderr and "rk4" in done.stderr

@@ -143,3 +143,14 @@ def test_fixed_params_give_the_same_run_and_refuse_others():
                                rtol=1e-13)
     with pytest.raises(ParameterError, match="compiled for fixed_params"):
         fixed.run({"tank": DecayParams(rate_ratio=4.0)}, inputs={"tank.source_pa": 1.0})
+
+
+def test_record_narrows_the_outputs_and_refuses_unknown_names():
+    system = System([Decay("tank"), Gain("gain")], connections={"gain.signal_pa": "tank.pressure_pa"},
+                    inputs=["tank.source_pa"])
+    full = Simulation(system, 0.01, 1.0).run(inputs={"tank.source_pa": 1.0})
+    narrow = Simulation(system, 0.01, 1.0, record=[]).run(inputs={"tank.source_pa": 1.0})
+    assert "gain.signal_pa" in full.signals and "gain.signal_pa" not in narrow.signals
+    np.testing.assert_array_equal(narrow["tank.pressure_pa"], full["tank.pressure_pa"])  # states always
+    with pytest.raises(ParameterError, match="record = 'gain.signal'.*gain.signal_pa"):
+        Simulation(system, 0.01, 1.0, record=["gain.signal"])

@@ -22,7 +22,7 @@ parameters:
   manifold:
     volume_m3: 7.0 L
     gas_constant_j_kgk: 287.0
-    initial_pressure_pa: 0.35 bar
+    initial_pressure_pa: 0.25 bar          # near the idle point
     initial_temperature_k: 298.0
   air:
     displacement_m3: 2.48 L
@@ -35,6 +35,8 @@ parameters:
     gas_constant_j_kgk: 287.0
   ecu:
     stoichiometric_afr_ratio: 14.7
+  film:
+    initial_film_mass_kg: 4.4e-5          # the film of the idle point, X τ ṁ_f
   combustion:
     displacement_m3: 2.48 L
     stoichiometric_afr_ratio: 14.7
