@@ -16,7 +16,7 @@ import yaml
 
 from .components import crossley_cook as cc
 from .components.crankshaft import Crankshaft
-from .components.cylinders import Combustion, CylinderAir, MappedCylinderAir, SparkCombustion
+from .components.cylinders import CoupledCombustion, CylinderAir, MappedCylinderAir, SparkCombustion
 from .components.dynamometer import Dynamometer
 from .components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
@@ -184,6 +184,7 @@ def turbo_diesel(on_dynamometer: bool = False) -> System:
         "combustion.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
         "combustion.speed_rad_s": speed,
         "combustion.manifold_pressure_pa": "intake.pressure_pa",
+        "combustion.exhaust_pressure_pa": "exhaust.pressure_pa",
         "exhaust.air_flow_kg_s": "air.air_flow_kg_s",
         "exhaust.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
         "exhaust.outflow_kg_s": "turbine.mass_flow_kg_s",
@@ -194,7 +195,7 @@ def turbo_diesel(on_dynamometer: bool = False) -> System:
         "turbo.compressor_power_w": "compressor.power_w",
     }
     parts = [DieselFueling("fueling"), Compressor("compressor"), IsothermalManifold("intake"), CylinderAir("air"),
-             Combustion("combustion"), ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
+             CoupledCombustion("combustion"), ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
     inputs = ["fueling.pedal_frac"]
     return _on_shaft(parts, connections, inputs, on_dynamometer, "turbo-diesel")
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from enginelab.components.cylinders import Combustion, SparkCombustion
+from enginelab.components.cylinders import Combustion, CoupledCombustion, SparkCombustion
 from enginelab.physics import torque
 
 DEG = np.pi / 180.0
@@ -58,3 +58,10 @@ def test_friction_defaults_are_barnes_moss():
     speed = 3000 * np.pi / 30
     assert torque.friction_mep_pa(speed) == pytest.approx((0.97 + 0.15 * 3 + 0.05 * 9) * 1e5, rel=1e-12)
     assert torque.friction_mep_pa(speed, 35e3, 0.0, 0.0) == 35e3  # a constant friction torque
+
+
+def test_coupled_combustion_takes_its_back_pressure_from_the_exhaust_manifold():
+    coupled = CoupledCombustion("c").output(0.0, {}, _inputs(exhaust_pressure_pa=1.9e5), CoupledCombustion.Params())
+    fixed = Combustion("c").output(0.0, {}, _inputs(), Combustion.Params(exhaust_pressure_pa=1.9e5))
+    assert coupled["torque_nm"] == pytest.approx(float(fixed["torque_nm"]), rel=1e-12)
+    assert "exhaust_pressure_pa" not in CoupledCombustion.Params.field_names()  # no fixed value to confuse

@@ -87,7 +87,7 @@ class MappedCylinderAir(Component):
         return {"air_flow_kg_s": flow, "volumetric_eff": eta_v}
 
 
-class CombustionParams(Params):
+class CoupledCombustionParams(Params):
     displacement_m3: float = param(2.0e-3, doc="total displacement V_d", gt=0.0)
     stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (gasoline, Kiencke eq. 3.16)", gt=0.0)
     lower_heating_value_j_kg: float = param(43.44e6, doc="lower heating value of the fuel", gt=0.0)
@@ -99,6 +99,9 @@ class CombustionParams(Params):
                                         "(default: Barnes-Moss)", ge=0.0)
     friction_linear_pa: float = param(0.15e5, doc="fmep coefficient c_1 of N'", ge=0.0)
     friction_quadratic_pa: float = param(0.05e5, doc="fmep coefficient c_2 of N'²", ge=0.0)
+
+
+class CombustionParams(CoupledCombustionParams):
     exhaust_pressure_pa: float = param(1.05e5, doc="exhaust back pressure for the pumping loss", gt=0.0)
 
 
@@ -115,6 +118,9 @@ class Combustion(Component):
         by_speed = jnp.maximum(p.indicated_eff + p.efficiency_slope_s_rad * u["speed_rad_s"], 0.0)
         return by_speed * torque.parabolic_eff(lambda_ratio - p.best_lambda_ratio, p.lambda_width_ratio)
 
+    def _exhaust_pressure_pa(self, u, p):
+        return p.exhaust_pressure_pa
+
     def output(self, time_s, x, u, p):
         air, fuel, speed = u["air_flow_kg_s"], u["fuel_flow_kg_s"], u["speed_rad_s"]
         burnt_per_cycle = jnp.minimum(fuel, air / p.stoichiometric_afr_ratio) * 4.0 * jnp.pi / speed
@@ -124,7 +130,7 @@ class Combustion(Component):
         efficiency = self._efficiency(air * (1.0 / stoichiometric_air_kg_s), u, p)
         friction = torque.friction_mep_pa(speed, p.friction_constant_pa, p.friction_linear_pa,
                                           p.friction_quadratic_pa)
-        losses = friction + torque.pumping_mep_pa(p.exhaust_pressure_pa, u["manifold_pressure_pa"])
+        losses = friction + torque.pumping_mep_pa(self._exhaust_pressure_pa(u, p), u["manifold_pressure_pa"])
         brake = (torque.indicated_torque_nm(burnt_per_cycle, p.lower_heating_value_j_kg, efficiency)
                  - torque.torque_from_mep_nm(losses, p.displacement_m3))
         return {"lambda_ratio": air / stoichiometric_air_kg_s, "torque_nm": brake}
@@ -145,3 +151,15 @@ class SparkCombustion(Combustion):
 
     def _efficiency(self, lambda_ratio, u, p):
         return super()._efficiency(lambda_ratio, u, p) * torque.parabolic_eff(u["spark_retard_rad"], p.spark_width_rad)
+
+
+class CoupledCombustion(Combustion):
+    """:class:`Combustion` whose pumping loss pmep = p_exhaust - p_intake takes the exhaust pressure
+    from the exhaust manifold (an input) instead of a fixed back pressure — for a turbocharged engine,
+    where the turbine's back pressure rises with load and boost."""
+
+    Params = CoupledCombustionParams
+    inputs = (*Combustion.inputs, "exhaust_pressure_pa")
+
+    def _exhaust_pressure_pa(self, u, p):
+        return u["exhaust_pressure_pa"]

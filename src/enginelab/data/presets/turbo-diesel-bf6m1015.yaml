@@ -30,7 +30,6 @@ parameters:
     indicated_eff: 0.46
     best_lambda_ratio: 1.8    # lean diesel combustion: efficiency nearly flat over λ 1.3-3
     lambda_width_ratio: 5.0
-    exhaust_pressure_pa: 1.6 bar
   exhaust:
     volume_m3: 8 L
     exhaust_energy_frac: 0.35
