@@ -19,9 +19,10 @@ from .components.crankshaft import Crankshaft
 from .components.cylinders import CoupledCombustion, CylinderAir, MappedCylinderAir, SparkCombustion
 from .components.dynamometer import Dynamometer
 from .components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
+from .components.egr import ChargeDilution, EgrValve
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.gas import Backflow, GasInjectors
-from .components.manifold import IsothermalManifold
+from .components.manifold import EgrManifold, IsothermalManifold
 from .components.throttle import LinearThrottle, Throttle
 from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Turbine, TurboShaft
 from .errors import ParameterError, Problem, unknown_choice
@@ -65,17 +66,17 @@ def _on_shaft(parts, connections, inputs, on_dynamometer: bool, name: str) -> Sy
     return System(parts, connections=connections, inputs=inputs, name=name)
 
 
-def _throttled_engine(speed: str, trapped_air: str, fuel: str) -> dict[str, str]:
+def _throttled_engine(speed: str, trapped_air: str, fuel: str, manifold_outflow: str | None = None) -> dict[str, str]:
     """Connections every throttled SI engine shares: idle control → throttle → manifold → cylinder
     air, and the combustion of the trapped air with the fuel that reaches it (spark timed by the idle
-    control), seen by a λ sensor."""
+    control), seen by a λ sensor. The manifold loses ``manifold_outflow`` (default: the trapped air)."""
     return {
         "idle.speed_rad_s": speed,
         "throttle.angle_rad": "idle.throttle_angle_rad",
         "throttle.manifold_pressure_pa": "manifold.pressure_pa",
         "throttle.manifold_temperature_k": "manifold.temperature_k",
         "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
-        "manifold.outflow_kg_s": trapped_air,
+        "manifold.outflow_kg_s": manifold_outflow or trapped_air,
         "air.speed_rad_s": speed,
         "air.manifold_pressure_pa": "manifold.pressure_pa",
         "air.manifold_temperature_k": "manifold.temperature_k",
@@ -88,17 +89,21 @@ def _throttled_engine(speed: str, trapped_air: str, fuel: str) -> dict[str, str]
     }
 
 
-def si_engine(on_dynamometer: bool = False) -> System:
+def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
     torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
     compensation and fuel cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``,
     ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or,
-    with ``on_dynamometer``, held at the speed ``dynamometer.set_speed_rad_s``."""
+    with ``on_dynamometer``, held at the speed ``dynamometer.set_speed_rad_s``. With ``egr`` the
+    manifold is adiabatic and also fed by an EGR valve (input ``egr.command_frac``); the cylinders
+    then burn the fresh-air share of their charge, which the ECU meters for."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    fresh_air = "dilution.fresh_air_flow_kg_s" if egr else "air.air_flow_kg_s"
     connections = {
-        **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
-        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
+        **_throttled_engine(speed, trapped_air=fresh_air, fuel="film.cylinder_fuel_flow_kg_s",
+                            manifold_outflow="air.air_flow_kg_s"),
+        "ecu.air_flow_kg_s": fresh_air,
         "ecu.speed_rad_s": speed,
         "ecu.battery_voltage_v": "injectors.battery_voltage_v",
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
@@ -111,7 +116,20 @@ def si_engine(on_dynamometer: bool = False) -> System:
              FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), SparkCombustion("combustion"),
              LambdaSensor("lambda_sensor")]
     inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v", "ecu.coolant_temperature_k"]
-    return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine")
+    if egr:
+        connections["manifold.air_inflow_kg_s"] = connections.pop("manifold.inflow_kg_s")
+        connections.update({
+            "manifold.egr_inflow_kg_s": "egr.mass_flow_kg_s",
+            "manifold.egr_temperature_k": "egr.temperature_k",
+            "egr.manifold_pressure_pa": "manifold.pressure_pa",
+            "egr.manifold_temperature_k": "manifold.temperature_k",
+            "dilution.charge_flow_kg_s": "air.air_flow_kg_s",
+            "dilution.egr_frac": "manifold.egr_frac",
+        })
+        parts = [EgrManifold("manifold") if part.name == "manifold" else part for part in parts]
+        parts += [EgrValve("egr"), ChargeDilution("dilution")]
+        inputs.append("egr.command_frac")
+    return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine-egr" if egr else "si-engine")
 
 
 def cng_engine(on_dynamometer: bool = False) -> System:
@@ -246,6 +264,19 @@ _ENTRIES = {
         idle_point={"idle.pedal_angle_rad": math.radians(7.0), "crankshaft.load_torque_nm": 5.0,
                     "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0},
         on_dynamometer=lambda: si_engine(on_dynamometer=True)),
+    "si-2l-egr": _Entry(
+        lambda: si_engine(egr=True), "si-2l.yaml",
+        {"description": "si-2l with an adiabatic intake manifold and a cooled EGR valve from the exhaust; "
+                        "the fresh-air share of the charge burns and the ECU meters for it.",
+         "source": "si-2l's illustrative parameters; the EGR valve's and the manifold's extra numbers are "
+                   "illustrative defaults; not measured data."},
+        signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
+                 "air_flow": "dilution.fresh_air_flow_kg_s", "fuel_flow": "film.cylinder_fuel_flow_kg_s",
+                 "manifold_pressure": "manifold.pressure_pa"},
+        operating_point={"idle.pedal_angle_rad": math.radians(15.0), "crankshaft.load_torque_nm": 40.0,
+                         "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0,
+                         "egr.command_frac": 0.3},
+        on_dynamometer=lambda: si_engine(on_dynamometer=True, egr=True)),
     "cng-4hf1": _Entry(
         cng_engine, "cng-4hf1.yaml", {},
         signals={"speed": "crankshaft.speed_rad_s", "torque": "combustion.torque_nm",
@@ -294,7 +325,7 @@ def preset(name: str) -> Preset:
     else:
         data = _preset_file(entry.data_file)
         params = system.params_from_dict(data["parameters"])
-        metadata = {k: v for k, v in data.items() if k != "parameters"}
+        metadata = {**{k: v for k, v in data.items() if k != "parameters"}, **entry.metadata, "name": name}
     return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel,
                   entry.idle_point)
 

@@ -139,7 +139,7 @@ def test_presets_lists_sources_and_licences():
     done = run("presets", "--format", "json")
     assert done.returncode == 0, done.stderr
     listed = {row["preset"]: row for row in json.loads(done.stdout)}
-    assert set(listed) == {"crossley-cook", "si-2l", "cng-4hf1", "turbo-diesel-bf6m1015", "idle-4"}
+    assert set(listed) == {"crossley-cook", "si-2l", "cng-4hf1", "turbo-diesel-bf6m1015", "idle-4", "si-2l-egr"}
     assert listed["si-2l"]["illustrative"] == "yes" and listed["crossley-cook"]["illustrative"] == "no"
     assert all(row["source"] and row["licence"] for row in listed.values())
 

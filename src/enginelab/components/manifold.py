@@ -68,3 +68,39 @@ class AdiabaticManifold(Component):
     def output(self, time_s, x, u, p):
         return {"pressure_pa": x["pressure_pa"], "temperature_k": x["temperature_k"],
                 "mass_kg": x["pressure_pa"] * p.volume_m3 / (p.gas_constant_j_kgk * x["temperature_k"])}
+
+
+class EgrManifoldParams(AdiabaticManifoldParams):
+    initial_egr_frac: float = param(0.0, doc="mass fraction of recirculated exhaust at t = 0", ge=0.0, lt=1.0)
+
+
+class EgrManifold(Component):
+    """The adiabatic manifold (Kiencke & Nielsen eq. 3.42-3.46) fed by the throttle and an EGR
+    valve, with the EGR mass fraction as a third state (:func:`manifold.egr_fraction_rate`). The
+    burned gas is treated with the air's R and κ."""
+
+    Params = EgrManifoldParams
+    states = ("pressure_pa", "temperature_k", "egr_frac")
+    inputs = ("air_inflow_kg_s", "egr_inflow_kg_s", "egr_temperature_k", "outflow_kg_s")
+    outputs = ("pressure_pa", "temperature_k", "mass_kg", "egr_frac")
+    feedthrough = False
+
+    def initial_state(self, p):
+        return {"pressure_pa": p.initial_pressure_pa, "temperature_k": p.initial_temperature_k,
+                "egr_frac": p.initial_egr_frac}
+
+    def _mass_kg(self, x, p):
+        return x["pressure_pa"] * p.volume_m3 / (p.gas_constant_j_kgk * x["temperature_k"])
+
+    def rhs(self, time_s, x, u, p):
+        air, egr = u["air_inflow_kg_s"], u["egr_inflow_kg_s"]
+        air_temperature_k = jnp.where(air >= 0.0, p.inflow_temperature_k, x["temperature_k"])
+        dp, dt = manifold.adiabatic_rates(jnp.stack([air, egr]), jnp.stack([air_temperature_k, u["egr_temperature_k"]]),
+                                          u["outflow_kg_s"], x["pressure_pa"], x["temperature_k"], p.volume_m3,
+                                          p.gas_constant_j_kgk, p.heat_capacity_ratio)
+        return {"pressure_pa": dp, "temperature_k": dt,
+                "egr_frac": manifold.egr_fraction_rate(air, egr, x["egr_frac"], self._mass_kg(x, p))}
+
+    def output(self, time_s, x, u, p):
+        return {"pressure_pa": x["pressure_pa"], "temperature_k": x["temperature_k"], "mass_kg": self._mass_kg(x, p),
+                "egr_frac": x["egr_frac"]}

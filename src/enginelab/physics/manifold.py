@@ -7,7 +7,10 @@ Adiabatic form: the energy balance of Kiencke & Nielsen eq. 3.42-3.46, d(m u)/dt
     dp_m/dt = κ R / V_m (Σ ṁ_in ϑ_in - ṁ_out ϑ_m)
     dϑ_m/dt = R ϑ_m / (p_m V_m) [Σ ṁ_in (κ ϑ_in - ϑ_m) - (κ - 1) ṁ_out ϑ_m]
 
-Several inflows (throttle air, EGR) are passed as arrays along the last axis.
+Several inflows (throttle air, EGR) are passed as arrays along the last axis. With EGR the
+manifold also carries the mass fraction x of recirculated exhaust (a species balance, the
+mean-value form of Kiencke & Nielsen's remark in section 3.1.2 that recirculated exhaust takes the
+place of fresh air).
 """
 
 from __future__ import annotations
@@ -40,3 +43,11 @@ def filling_time_constant_s(volume_m3, volumetric_eff, displacement_m3, speed_ra
     settle with τ = 4π V_m / (η_v V_d ω) (the issue's V_m/(η_v V_d N/120) with N in rpm).
     """
     return 4.0 * jnp.pi * volume_m3 / (volumetric_eff * displacement_m3 * speed_rad_s)
+
+
+def egr_fraction_rate(air_inflow_kg_s, egr_inflow_kg_s, egr_frac, manifold_mass_kg):
+    """dx/dt = [ṁ_egr (1 - x) - x max(ṁ_air, 0)] / m_m, the EGR mass fraction of a well-mixed
+    manifold (from dm_egr/dt = ṁ_egr - x ṁ_out and dm/dt = ṁ_air + ṁ_egr - ṁ_out; gas that flows
+    back out through the throttle leaves with the manifold's fraction). At steady state
+    x = ṁ_egr/(ṁ_air + ṁ_egr)."""
+    return (egr_inflow_kg_s * (1.0 - egr_frac) - egr_frac * jnp.maximum(air_inflow_kg_s, 0.0)) / manifold_mass_kg
