@@ -61,7 +61,7 @@ def _seconds(engine, inputs, method="rk4", fixed=True, record=None):
                             method=method, record=record)
     params = None if fixed else engine.params
     result = simulation.run(params, inputs)
-    return best_seconds(lambda: simulation.run(params, inputs), repeats=5), result
+    return best_seconds(lambda: simulation.run(params, inputs), repeats=15), result
 
 
 def run() -> list[Measurement]:

@@ -315,8 +315,9 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
                                           Path(scenario).stem)
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
-        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, method=method)
-        result = simulation.run(params, plan.input_arrays(simulation.time_s))
+        # one parameter set: compiled in as constants, which compiles and runs faster
+        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, fixed_params=params, method=method)
+        result = simulation.run(inputs=plan.input_arrays(simulation.time_s))
         kpis = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio)
         _engine_report(chosen, plan, result, kpis, format, out)
     run_guarded(act)
