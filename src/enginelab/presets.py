@@ -22,9 +22,9 @@ from .components.ecu import FeedforwardFuelControl, FuelControl, GasControl, Idl
 from .components.egr import ChargeDilution, EgrValve
 from .components.fuel import FuelFilm, Injectors, LambdaSensor
 from .components.gas import Backflow, GasInjectors
-from .components.manifold import EgrManifold, IsothermalManifold
+from .components.manifold import ChargeAirManifold, EgrManifold, IsothermalManifold
 from .components.throttle import LinearThrottle, Throttle
-from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Turbine, TurboShaft
+from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Intercooler, Turbine, TurboShaft
 from .errors import ParameterError, Problem, unknown_choice
 from .system import System, SystemParams
 
@@ -184,14 +184,16 @@ def idle_engine() -> System:
 
 def turbo_diesel(on_dynamometer: bool = False) -> System:
     """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
-    intercooled (isothermal) intake manifold, speed-density air flow, combustion torque, exhaust
+    intercooler, adiabatic intake manifold, speed-density air flow, combustion torque, exhaust
     manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
     ``crankshaft.load_torque_nm``) or a dynamometer (``dynamometer.set_speed_rad_s``)."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     connections = {
         "compressor.shaft_speed_rad_s": "turbo.speed_rad_s",
         "compressor.boost_pressure_pa": "intake.pressure_pa",
+        "intercooler.inlet_temperature_k": "compressor.outlet_temperature_k",
         "intake.inflow_kg_s": "compressor.mass_flow_kg_s",
+        "intake.inflow_temperature_k": "intercooler.outlet_temperature_k",
         "intake.outflow_kg_s": "air.air_flow_kg_s",
         "air.speed_rad_s": speed,
         "air.manifold_pressure_pa": "intake.pressure_pa",
@@ -212,8 +214,9 @@ def turbo_diesel(on_dynamometer: bool = False) -> System:
         "turbo.turbine_power_w": "turbine.power_w",
         "turbo.compressor_power_w": "compressor.power_w",
     }
-    parts = [DieselFueling("fueling"), Compressor("compressor"), IsothermalManifold("intake"), CylinderAir("air"),
-             CoupledCombustion("combustion"), ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
+    parts = [DieselFueling("fueling"), Compressor("compressor"), Intercooler("intercooler"),
+             ChargeAirManifold("intake"), CylinderAir("air"), CoupledCombustion("combustion"),
+             ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
     inputs = ["fueling.pedal_frac"]
     return _on_shaft(parts, connections, inputs, on_dynamometer, "turbo-diesel")
 

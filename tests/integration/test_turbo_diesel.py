@@ -38,8 +38,12 @@ def test_rated_point_is_about_300_kw_at_2100_rpm_with_2_bar_boost(engine, rated)
     assert engine.params["air"].displacement_m3 == pytest.approx(6 * np.pi / 4 * 0.132 ** 2 * 0.145, rel=2e-3)
 
 
-def test_turbo_and_manifolds_balance_at_steady_state(rated):
+def test_turbo_and_manifolds_balance_at_steady_state(engine, rated):
     final = rated.final()
+    cooler = engine.params["intercooler"]
+    compressed = final["compressor.outlet_temperature_k"]
+    charge_air = compressed - cooler.effectiveness_eff * (compressed - cooler.coolant_temperature_k)
+    assert final["intake.temperature_k"] == pytest.approx(charge_air, rel=1e-4)  # the adiabatic intake settles there
     assert final["turbine.power_w"] == pytest.approx(final["compressor.power_w"], rel=1e-3)  # shaft steady
     assert final["compressor.mass_flow_kg_s"] == pytest.approx(final["air.air_flow_kg_s"], rel=1e-4)
     exhaust_in = final["air.air_flow_kg_s"] + final["fueling.fuel_flow_kg_s"]
@@ -62,9 +66,14 @@ def test_lower_rotor_inertia_gives_faster_boost_after_a_load_step(engine):
 
 
 def test_hotter_intake_air_lowers_air_flow_and_lambda(engine):
-    """Luo et al.: intake air at 370 K instead of 330 K lowers the air flow and λ."""
-    cool = _bench_run(engine, PART, 0.8, 6.0, **{"intake.initial_temperature_k": 330.0}).final()
-    hot = _bench_run(engine, PART, 0.8, 6.0, **{"intake.initial_temperature_k": 370.0}).final()
+    """Luo et al.: intake air at 370 K instead of 330 K lowers the air flow and λ (an ideal
+    intercooler, ε = 1, sets the charge-air temperature to its coolant's)."""
+    def charge_air_at(temperature_k):
+        return _bench_run(engine, PART, 0.8, 6.0, **{"intercooler.effectiveness_eff": 1.0,
+                                                     "intercooler.coolant_temperature_k": temperature_k}).final()
+    cool, hot = charge_air_at(330.0), charge_air_at(370.0)
+    assert cool["intake.temperature_k"] == pytest.approx(330.0, rel=1e-3)
+    assert hot["intake.temperature_k"] == pytest.approx(370.0, rel=1e-3)
     assert hot["air.air_flow_kg_s"] < 0.92 * cool["air.air_flow_kg_s"]
     assert hot["combustion.lambda_ratio"] < cool["combustion.lambda_ratio"]
 

@@ -57,9 +57,12 @@ class AdiabaticManifold(Component):
     def initial_state(self, p):
         return {"pressure_pa": p.initial_pressure_pa, "temperature_k": p.initial_temperature_k}
 
+    def _inflow_temperature_k(self, u, p):
+        return p.inflow_temperature_k
+
     def rhs(self, time_s, x, u, p):
         # back flow through the throttle leaves at the manifold temperature
-        inflow_temperature_k = jnp.where(u["inflow_kg_s"] >= 0.0, p.inflow_temperature_k, x["temperature_k"])
+        inflow_temperature_k = jnp.where(u["inflow_kg_s"] >= 0.0, self._inflow_temperature_k(u, p), x["temperature_k"])
         dp, dt = manifold.adiabatic_rates(u["inflow_kg_s"], inflow_temperature_k, u["outflow_kg_s"],
                                           x["pressure_pa"], x["temperature_k"], p.volume_m3, p.gas_constant_j_kgk,
                                           p.heat_capacity_ratio)
@@ -68,6 +71,17 @@ class AdiabaticManifold(Component):
     def output(self, time_s, x, u, p):
         return {"pressure_pa": x["pressure_pa"], "temperature_k": x["temperature_k"],
                 "mass_kg": x["pressure_pa"] * p.volume_m3 / (p.gas_constant_j_kgk * x["temperature_k"])}
+
+
+class ChargeAirManifold(AdiabaticManifold):
+    """:class:`AdiabaticManifold` fed with gas of a varying temperature (an input): the intake of a
+    turbocharged engine behind its charge-air cooler."""
+
+    Params = ManifoldParams
+    inputs = (*AdiabaticManifold.inputs, "inflow_temperature_k")
+
+    def _inflow_temperature_k(self, u, p):
+        return u["inflow_temperature_k"]
 
 
 class EgrManifoldParams(AdiabaticManifoldParams):

@@ -40,6 +40,24 @@ class Compressor(Component):
                 "outlet_temperature_k": outlet, "pressure_ratio": ratio}
 
 
+class IntercoolerParams(Params):
+    effectiveness_eff: float = param(0.7, doc="effectiveness ε: the share of the largest temperature drop",
+                                     ge=0.0, le=1.0)
+    coolant_temperature_k: float = param(298.0, doc="temperature of the cooling air or water", gt=0.0)
+
+
+class Intercooler(Component):
+    """Charge-air cooler: ϑ_out = ϑ_in - ε (ϑ_in - ϑ_coolant); its pressure drop is neglected."""
+
+    Params = IntercoolerParams
+    inputs = ("inlet_temperature_k",)
+    outputs = ("outlet_temperature_k",)
+
+    def output(self, time_s, x, u, p):
+        return {"outlet_temperature_k": turbocharger.intercooler_outlet_temperature_k(
+            u["inlet_temperature_k"], p.coolant_temperature_k, p.effectiveness_eff)}
+
+
 class ExhaustManifoldParams(Params):
     volume_m3: float = param(8.0e-3, doc="exhaust manifold volume", gt=0.0)
     gas_constant_j_kgk: float = param(287.0, doc="R of the exhaust gas", gt=0.0)

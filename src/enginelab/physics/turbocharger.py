@@ -10,6 +10,7 @@ qualitative behaviour, not its numbers):
   power P_c = ṁ cp (ϑ2 - ϑ1);
 * turbine: an orifice (Arifin eq. 8-11) from the exhaust manifold to ambient, with power
   P_t = η_t ṁ cp,ex ϑ_ex (1 - Π_t^(-(κ_ex-1)/κ_ex)), Π_t = p_ex/p_amb;
+* intercooler: ϑ_out = ϑ_in - ε (ϑ_in - ϑ_coolant), effectiveness ε;
 * shaft: J dω/dt = (P_t - P_c)/ω (Luo et al.: the rotor inertia sets the turbo lag);
 * exhaust temperature: ϑ_ex = ϑ_im + f_ex m_f H_l / ((m_a + m_f) cp,ex), the share f_ex of the
   fuel energy that leaves as exhaust enthalpy.
@@ -39,6 +40,12 @@ def compressor_outlet_temperature_k(pressure_ratio, inlet_temperature_k, heat_ca
     """ϑ2 = ϑ1 (1 + (Π^((κ-1)/κ) - 1)/η_c)."""
     rise = pressure_ratio ** ((heat_capacity_ratio - 1.0) / heat_capacity_ratio) - 1.0
     return inlet_temperature_k * (1.0 + rise / compressor_eff)
+
+
+def intercooler_outlet_temperature_k(inlet_temperature_k, coolant_temperature_k, effectiveness_eff):
+    """ϑ_out = ϑ_in - ε (ϑ_in - ϑ_coolant): a heat exchanger of effectiveness ε (the share of the
+    largest possible temperature drop it achieves; Incropera & DeWitt, ch. 11)."""
+    return inlet_temperature_k - effectiveness_eff * (inlet_temperature_k - coolant_temperature_k)
 
 
 def turbine_power_w(mass_flow_kg_s, inlet_temperature_k, expansion_ratio, cp_j_kgk, heat_capacity_ratio,

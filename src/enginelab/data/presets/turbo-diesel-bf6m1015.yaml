@@ -14,6 +14,9 @@ parameters:
     head_coefficient_ratio: 1.0
     reference_flow_kg_s: 0.71
     reference_speed_rad_s: 11250
+  intercooler:
+    effectiveness_eff: 0.7          # about 330 K charge air at rated boost
+    coolant_temperature_k: 298.0
   intake:
     volume_m3: 12 L
     initial_pressure_pa: 1.2 bar
