@@ -158,6 +158,7 @@ class IdleSpeedControlParams(Params):
                                        ge=0.0)
     integral_time_s: float = param(0.5, doc="integral time T_i of the PI idle controller", gt=0.0)
     max_opening_rad: float = param(0.1745, doc="largest idle opening beyond the closed angle (10°)", gt=0.0)
+    initial_opening_rad: float = param(0.0, doc="idle opening at t = 0 (start at an operating point)", ge=0.0)
     spark_reserve_rad: float = param(0.0, doc="spark retard from MBT held while idling, the torque reserve "
                                      "(0: spark path off)", ge=0.0)
     spark_gain_s: float = param(0.0, doc="spark advance per unit speed error (rad per rad/s); the retard "
@@ -178,7 +179,9 @@ class IdleSpeedControl(Component):
     outputs = ("throttle_angle_rad", "idle_opening_rad", "spark_retard_rad")
 
     def initial_state(self, p):
-        return {"speed_error_integral_rad": 0.0}
+        # the integral that holds initial_opening_rad at zero speed error
+        integral = p.initial_opening_rad * p.integral_time_s / jnp.maximum(p.proportional_gain_s, 1e-300)
+        return {"speed_error_integral_rad": jnp.where(p.proportional_gain_s > 0.0, integral, 0.0)}
 
     def _opening(self, x, u, p):
         error = p.idle_speed_rad_s - u["speed_rad_s"]

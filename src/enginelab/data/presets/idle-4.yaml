@@ -11,6 +11,7 @@ parameters:
     proportional_gain_s: 0.004
     integral_time_s: 0.5
     max_opening_rad: 30 deg
+    initial_opening_rad: 5.72 deg          # the opening of the idle point
   throttle:
     leakage_area_m2: 3.0e-6
     area_slope_m2_rad: 3.4377e-4   # 6e-6 m² per degree
