@@ -27,15 +27,20 @@ from .units import parse_quantity, unit_of
 
 
 def param(default: float | tuple, *, doc: str, gt: float | None = None, ge: float | None = None,
-          lt: float | None = None, le: float | None = None) -> Any:
+          lt: float | None = None, le: float | None = None, tunable: bool = True) -> Any:
     """Declare a Params field: its default, a one-line doc and its bounds (gt/ge/lt/le).
 
     The unit is read from the field name's suffix (see :mod:`enginelab.units`). A tuple default
     (nested for two dimensions) declares a table — a map's axis or its values — whose every entry
     must keep the bounds; files give it as a list.
+
+    A field that is not ``tunable`` (in Simulink's sense) is compiled in as a constant even when
+    the parameters are arguments of a compiled run: a new value compiles anew, and it cannot be
+    batched or differentiated. It suits constants such as a gas's κ that appear as exponents, where
+    a value known to the compiler makes a run several times faster (see BENCHMARKS.md).
     """
     return dataclasses.field(default=default,
-                             metadata={"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le})
+                             metadata={"doc": doc, "gt": gt, "ge": ge, "lt": lt, "le": le, "tunable": tunable})
 
 
 def bounds_text(meta: dict) -> str:
@@ -91,8 +96,9 @@ class Params:
         for f in dataclasses.fields(cls):
             if not _is_nested(f):
                 unit_of(f.name)  # a name without a unit suffix fails when the class is defined
-        names = [f.name for f in dataclasses.fields(cls)]
-        jax.tree_util.register_dataclass(cls, data_fields=names, meta_fields=[])
+        fields = dataclasses.fields(cls)
+        jax.tree_util.register_dataclass(cls, data_fields=[f.name for f in fields if f.metadata.get("tunable", True)],
+                                         meta_fields=[f.name for f in fields if not f.metadata.get("tunable", True)])
 
     def __post_init__(self):
         values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}

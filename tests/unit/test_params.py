@@ -166,3 +166,18 @@ def test_tables_come_from_lists_with_units_and_every_entry_is_checked():
 def test_tables_are_pytree_leaves_for_jit():
     total = jax.jit(lambda p: jnp.sum(jnp.asarray(p.table_eff)) + jnp.sum(jnp.asarray(p.axis_pa)))(_Map())
     assert float(total) == pytest.approx(2.6 + 6.0e4)
+
+
+class _Gas(Params):
+    pressure_pa: float = param(1.0e5, doc="tunable", gt=0.0)
+    heat_capacity_ratio: float = param(1.4, doc="compiled in", gt=1.0, tunable=False)
+
+
+def test_non_tunable_fields_are_compiled_in_and_a_new_value_compiles_anew():
+    assert jax.tree_util.tree_leaves(_Gas()) == [1.0e5]
+    isentropic = jax.jit(lambda p: p.pressure_pa ** (1.0 / p.heat_capacity_ratio))
+    assert float(isentropic(_Gas())) == pytest.approx(1.0e5 ** (1 / 1.4), rel=1e-14)
+    assert float(isentropic(_Gas(heat_capacity_ratio=1.3))) == pytest.approx(1.0e5 ** (1 / 1.3), rel=1e-14)
+    assert float(jax.grad(isentropic)(_Gas()).pressure_pa) == pytest.approx((1 / 1.4) * 1.0e5 ** (1 / 1.4 - 1))
+    with pytest.raises(ParameterError, match="heat_capacity_ratio = 0.9"):
+        _Gas(heat_capacity_ratio=0.9)

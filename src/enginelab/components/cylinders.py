@@ -46,7 +46,7 @@ class MappedCylinderAirParams(Params):
     clearance_ratio: float = param(0.0, doc="V_c/V_d of the residual-gas factor (0: off, as for a measured map)",
                                    ge=0.0)
     exhaust_pressure_pa: float = param(1.0e5, doc="exhaust pressure the residual gas expands from", gt=0.0)
-    heat_capacity_ratio: float = param(1.35, doc="κ of the residual gas expansion", gt=1.0)
+    heat_capacity_ratio: float = param(1.35, doc="κ of the residual gas expansion", gt=1.0, tunable=False)
     gas_constant_j_kgk: float = param(287.05, doc="gas constant R of the charge", gt=0.0)
 
     def check(self):

@@ -17,7 +17,7 @@ class EgrValveParams(Params):
     egr_temperature_k: float = param(400.0, doc="temperature of the recirculated gas at the valve (after "
                                      "the EGR cooler)", gt=0.0)
     gas_constant_j_kgk: float = param(287.05, doc="gas constant R of the exhaust gas", gt=0.0)
-    heat_capacity_ratio: float = param(1.35, doc="κ of the exhaust gas", gt=1.0)
+    heat_capacity_ratio: float = param(1.35, doc="κ of the exhaust gas", gt=1.0, tunable=False)
 
 
 class EgrValve(Component):

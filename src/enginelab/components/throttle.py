@@ -17,9 +17,9 @@ class _OrificeParams(Params):
     ambient_pressure_pa: float = param(1.0e5, doc="pressure upstream of the throttle", gt=0.0)
     ambient_temperature_k: float = param(298.0, doc="temperature upstream of the throttle", gt=0.0)
     gas_constant_j_kgk: float = param(287.05, doc="gas constant R of air", gt=0.0)
-    heat_capacity_ratio: float = param(1.4, doc="κ of air", gt=1.0)
+    heat_capacity_ratio: float = param(1.4, doc="κ of air", gt=1.0, tunable=False)
     laminar_pressure_ratio: float = param(flow.LAMINAR_PRESSURE_RATIO, doc="pressure ratio above which the "
-                                          "flow function is continued linearly to zero", gt=0.53, lt=1.0)
+                                          "flow function is continued linearly to zero", gt=0.53, lt=1.0, tunable=False)
 
 
 class ThrottleParams(_OrificeParams):

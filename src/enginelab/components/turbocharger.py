@@ -13,7 +13,7 @@ class CompressorParams(Params):
     ambient_pressure_pa: float = param(1.0e5, doc="compressor inlet pressure", gt=0.0)
     ambient_temperature_k: float = param(298.0, doc="compressor inlet temperature", gt=0.0)
     cp_j_kgk: float = param(1005.0, doc="cp of air", gt=0.0)
-    heat_capacity_ratio: float = param(1.4, doc="κ of air", gt=1.0)
+    heat_capacity_ratio: float = param(1.4, doc="κ of air", gt=1.0, tunable=False)
     compressor_eff: float = param(0.75, doc="isentropic efficiency η_c", gt=0.0, le=1.0)
     wheel_radius_m: float = param(0.04, doc="impeller tip radius r", gt=0.0)
     head_coefficient_ratio: float = param(1.0, doc="ψ: zero-flow head is ψ (ω r)²/2", gt=0.0)
@@ -100,7 +100,7 @@ class TurbineParams(Params):
     ambient_pressure_pa: float = param(1.0e5, doc="pressure after the turbine", gt=0.0)
     gas_constant_j_kgk: float = param(287.0, doc="R of the exhaust gas", gt=0.0)
     cp_j_kgk: float = param(1150.0, doc="cp of the exhaust gas", gt=0.0)
-    heat_capacity_ratio: float = param(1.35, doc="κ of the exhaust gas", gt=1.0)
+    heat_capacity_ratio: float = param(1.35, doc="κ of the exhaust gas", gt=1.0, tunable=False)
     turbine_eff: float = param(0.7, doc="turbine efficiency η_t (including the mechanical losses)", gt=0.0, le=1.0)
 
 
