@@ -83,8 +83,9 @@ class Simulation:
         self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
         if fixed_params is None:
             self._run = jax.jit(self._integrate)
-        else:
-            self._run = jax.jit(lambda _, *args: self._integrate(fixed_params, *args))
+        else:  # the parameters are not even passed: nothing to flatten per call
+            compiled = jax.jit(lambda *args: self._integrate(fixed_params, *args))
+            self._run = lambda _, *args: compiled(*args)
 
     def _unpack(self, vector) -> dict:
         """States and discrete states by name from the packed vector the scan carries."""
