@@ -1,11 +1,14 @@
 """Manifold filling and emptying, speed-density charge, crankshaft and mep (Arifin eq. 13-14,
 86-98, 131; Kiencke & Nielsen eq. 3.37, 3.42-3.46)."""
 
+import jax
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.interpolate import RegularGridInterpolator
 
+from enginelab.components.cylinders import MappedCylinderAir
+from enginelab.errors import ParameterError
 from enginelab.physics import crankshaft, cylinder_charge, manifold, performance
 
 R, KAPPA, VOLUME, T_AMB = 287.05, 1.4, 2.0e-3, 298.0
@@ -107,3 +110,15 @@ def test_residual_gas_factor_is_guzzella_onder_and_one_without_clearance():
     assert factor == pytest.approx(1.1 - 0.1 * (1.0 / 0.35) ** (1 / 1.35), rel=1e-12)
     assert cylinder_charge.residual_gas_factor(0.35e5, 1.0e5, 0.0, 1.35) == 1.0
     assert cylinder_charge.residual_gas_factor(1.0e5, 1.0e5, 0.1, 1.35) == 1.0  # nothing to expand
+
+
+def test_a_batch_of_volumetric_maps_validates_and_maps_under_vmap():
+    base = MappedCylinderAir.Params()
+    batch = jax.tree.map(lambda leaf: np.array([leaf, leaf]), base)  # two parameter sets ...
+    batch = batch.replace(map_volumetric_eff=jax.tree.map(lambda v: np.array([v, 1.01 * v]),
+                                                          base.map_volumetric_eff))  # ... whose maps differ
+    with pytest.raises(ParameterError, match="map_speed_rad_s .* must increase strictly"):
+        base.replace(map_speed_rad_s=(np.array([100.0, 100.0]), np.array([300.0, 50.0]), np.array([600.0, 600.0])))
+    inputs = {"speed_rad_s": 300.0, "manifold_pressure_pa": 0.6e5, "manifold_temperature_k": 300.0}
+    eta = jax.vmap(lambda p: MappedCylinderAir("air").output(0.0, {}, inputs, p)["volumetric_eff"])(batch)
+    np.testing.assert_allclose(eta, [0.85, 0.85 * 1.01], rtol=1e-12)  # the map's node, scaled in the second set

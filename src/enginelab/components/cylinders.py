@@ -50,17 +50,19 @@ class MappedCylinderAirParams(Params):
     gas_constant_j_kgk: float = param(287.05, doc="gas constant R of the charge", gt=0.0)
 
     def check(self):
+        """Axes of at least 2 strictly increasing values, one table row per speed and one column
+        per pressure; each entry may carry a batch of parameter sets in its trailing axes."""
         problems = []
         for name in ("map_speed_rad_s", "map_pressure_pa"):
             axis = np.asarray(getattr(self, name))
-            if axis.ndim != 1 or axis.size < 2:
+            if axis.ndim == 0 or axis.shape[0] < 2:
                 problems.append(Problem(name, getattr(self, name), "must be a list of at least 2 values"))
             else:
-                problems += problems_where(name, axis[1:], np.diff(axis) <= 0.0, "must increase strictly")
+                problems += problems_where(name, axis[1:], np.diff(axis, axis=0) <= 0.0, "must increase strictly")
         table = np.asarray(self.map_volumetric_eff)
-        shape = (np.size(self.map_speed_rad_s), np.size(self.map_pressure_pa))
-        if table.shape != shape:
-            problems.append(Problem("map_volumetric_eff", f"{' × '.join(map(str, table.shape))} values",
+        shape = (len(self.map_speed_rad_s), len(self.map_pressure_pa))
+        if table.shape[:2] != shape:
+            problems.append(Problem("map_volumetric_eff", f"{' × '.join(map(str, table.shape[:2]))} values",
                                     f"must have one row per speed and one column per pressure "
                                     f"({shape[0]} × {shape[1]})"))
         return problems
