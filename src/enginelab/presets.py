@@ -89,6 +89,19 @@ def _throttled_engine(speed: str, trapped_air: str, fuel: str, manifold_outflow:
     }
 
 
+def _port_injection(speed: str, air: str) -> dict[str, str]:
+    """Connections of port injection: the ECU times the injectors for the air flow ``air``, and
+    the injected fuel passes the wall film."""
+    return {
+        "ecu.air_flow_kg_s": air,
+        "ecu.speed_rad_s": speed,
+        "ecu.battery_voltage_v": "injectors.battery_voltage_v",
+        "injectors.injection_time_s": "ecu.injection_time_s",
+        "injectors.speed_rad_s": speed,
+        "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
+    }
+
+
 def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
@@ -103,14 +116,9 @@ def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
     connections = {
         **_throttled_engine(speed, trapped_air=fresh_air, fuel="film.cylinder_fuel_flow_kg_s",
                             manifold_outflow="air.air_flow_kg_s"),
-        "ecu.air_flow_kg_s": fresh_air,
-        "ecu.speed_rad_s": speed,
-        "ecu.battery_voltage_v": "injectors.battery_voltage_v",
+        **_port_injection(speed, air=fresh_air),
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
         "ecu.throttle_angle_rad": "idle.throttle_angle_rad",
-        "injectors.injection_time_s": "ecu.injection_time_s",
-        "injectors.speed_rad_s": speed,
-        "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), SparkCombustion("combustion"),
@@ -167,14 +175,9 @@ def idle_engine() -> System:
     speed = "crankshaft.speed_rad_s"
     connections = {
         **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
-        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
-        "ecu.speed_rad_s": speed,
-        "ecu.battery_voltage_v": "injectors.battery_voltage_v",
-        "injectors.injection_time_s": "ecu.injection_time_s",
-        "injectors.speed_rad_s": speed,
-        "film.injected_flow_kg_s": "injectors.injected_flow_kg_s",
+        **_port_injection(speed, air="air.air_flow_kg_s"),
     }
-    del connections["lambda_sensor.lambda_ratio"]
+    del connections["lambda_sensor.lambda_ratio"]  # no λ sensor: feed-forward injection
     parts = [IdleSpeedControl("idle"), LinearThrottle("throttle"), IsothermalManifold("manifold"),
              MappedCylinderAir("air"), FeedforwardFuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
              SparkCombustion("combustion")]
