@@ -5,8 +5,8 @@ both calling the same compiled right-hand side from Python.
 The main model is idle-4, the four-state engine with ECU (idle-speed control, feed-forward
 injection; states idle integral, manifold pressure, wall film, speed) under a load step from 10 to
 20 N·m at 5 s. Euler's method at 1 ms stays within 0.5 % of RK4 on it (tests/integration), since
-its time constants are ≥ 0.1 s. Every run records all states and outputs unless it says otherwise.
-si-2l (eight states, full ECU) is timed for comparison."""
+its time constants are ≥ 0.1 s. A run records either the states alone (what the baselines return)
+or every component output as well. si-2l (eight states, full ECU) is timed for comparison."""
 
 from __future__ import annotations
 
@@ -53,7 +53,7 @@ def _baselines(engine, inputs, reference_speed):
         return control.input_output_response(plant, t_eval, load[None, :], x0).outputs[speed, -1]
     for run in (scipy_run, control_run):
         assert abs(run() / reference_speed - 1.0) < 1e-3
-    return best_seconds(scipy_run, repeats=1), best_seconds(control_run, repeats=1)
+    return best_seconds(scipy_run, repeats=3), best_seconds(control_run, repeats=3)
 
 
 def _seconds(engine, inputs, method="rk4", fixed=True, record=None):
@@ -64,35 +64,37 @@ def _seconds(engine, inputs, method="rk4", fixed=True, record=None):
     return best_seconds(lambda: simulation.run(params, inputs), repeats=15), result
 
 
+def _rows(name: str, seconds: float, baselines: tuple[float, float], with_scipy: bool) -> list[Measurement]:
+    scipy_s, control_s = baselines
+    rows = [Measurement(f"{name}, vs python-control", _figure(seconds),
+                        f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / seconds)]
+    if with_scipy:
+        rows.append(Measurement(f"{name}, vs scipy", _figure(seconds), f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms",
+                                scipy_s / seconds))
+    return rows
+
+
+#: idle-4 runs timed: (what is recorded, method, parameters compiled in, outputs recorded). "states"
+#: records what the baselines return; "all outputs" adds every component output.
+IDLE_RUNS = (("states", "euler", True, ()), ("all outputs", "euler", True, None), ("states", "rk4", True, ()),
+             ("all outputs", "rk4", True, None), ("all outputs", "rk4", False, None))
+
+
 def run() -> list[Measurement]:
     idle = presets.preset("idle-4")
     step = np.where(np.arange(int(DURATION_S / STEP_S)) * STEP_S >= 5.0, 20.0, 10.0)
     inputs = {**idle.operating_point, LOAD: step}
-    rk4_s, result = _seconds(idle, inputs)
-    euler_s, _ = _seconds(idle, inputs, method="euler")
-    narrow_s, _ = _seconds(idle, inputs, method="euler", record=["combustion.torque_nm", "combustion.lambda_ratio"])
-    arguments_s, _ = _seconds(idle, inputs, fixed=False)
-    scipy_s, control_s = _baselines(idle, inputs, result["crankshaft.speed_rad_s"][-2])
+    timed = [(recorded, method, fixed, *_seconds(idle, inputs, method, fixed, record))
+             for recorded, method, fixed, record in IDLE_RUNS]
+    baselines = _baselines(idle, inputs, timed[0][4]["crankshaft.speed_rad_s"][-2])
+    rows = []
+    for recorded, method, fixed, seconds, _ in timed:
+        name = (f"idle-4 (4 states, ECU), 10 s at 1 ms, load step, {'RK4' if method == 'rk4' else 'Euler'}, "
+                f"{recorded}, parameters {'compiled in' if fixed else 'as arguments'}")
+        rows += _rows(name, seconds, baselines, with_scipy=recorded == "states")
 
     si = presets.preset("si-2l")
     si_s, si_result = _seconds(si, si.operating_point)
-    si_scipy_s, si_control_s = _baselines(si, si.operating_point, si_result["crankshaft.speed_rad_s"][-2])
-
-    name = "idle-4 (4 states, ECU), 10 s at 1 ms, load step"
-    return [
-        Measurement(f"{name}, RK4, parameters compiled in, vs python-control", _figure(rk4_s),
-                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / rk4_s),
-        Measurement(f"{name}, RK4, parameters compiled in, vs scipy", _figure(rk4_s),
-                    f"solve_ivp RK45, {scipy_s * 1e3:.0f} ms", scipy_s / rk4_s),
-        Measurement(f"{name}, Euler, parameters compiled in, vs python-control", _figure(euler_s),
-                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / euler_s),
-        Measurement(f"{name}, Euler, states + torque and λ recorded, vs python-control", _figure(narrow_s),
-                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / narrow_s),
-        Measurement(f"{name}, RK4, parameters as arguments, vs python-control", _figure(arguments_s),
-                    f"control.input_output_response, {control_s * 1e3:.0f} ms", control_s / arguments_s),
-        Measurement("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, parameters compiled in, vs python-control",
-                    _figure(si_s), f"control.input_output_response, {si_control_s * 1e3:.0f} ms",
-                    si_control_s / si_s),
-        Measurement("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, parameters compiled in, vs scipy",
-                    _figure(si_s), f"solve_ivp RK45, {si_scipy_s * 1e3:.0f} ms", si_scipy_s / si_s),
-    ]
+    si_baselines = _baselines(si, si.operating_point, si_result["crankshaft.speed_rad_s"][-2])
+    return rows + _rows("si-2l (8 states, full ECU), 10 s at 1 ms, RK4, all outputs, parameters compiled in",
+                        si_s, si_baselines, with_scipy=True)

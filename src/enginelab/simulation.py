@@ -86,6 +86,7 @@ class Simulation:
         else:  # the parameters are not even passed: nothing to flatten per call
             compiled = jax.jit(lambda *args: self._integrate(fixed_params, *args))
             self._run = lambda _, *args: compiled(*args)
+            self._fixed_initial = self._initial_values(fixed_params)
 
     def _unpack(self, vector) -> dict:
         """States and discrete states by name from the packed vector the scan carries."""
@@ -137,6 +138,10 @@ class Simulation:
             raise ParameterError(problems)
         return arrays
 
+    def _initial_values(self, params: SystemParams) -> dict[str, float]:
+        values = {**self.system.initial_state(params), **self.system.initial_discrete_state(params)}
+        return {k: float(v) for k, v in values.items()}
+
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
             initial_state: Mapping[str, float] | None = None) -> Result:
         system = self.system
@@ -146,11 +151,11 @@ class Simulation:
                                              "build one without fixed_params to vary the parameters"))
             params = self.fixed_params
         params = system.default_params() if params is None else params
-        states = system.initial_state(params)
-        unknown = [k for k in (initial_state or {}) if k not in states]
+        values = self._fixed_initial if self.fixed_params is not None else self._initial_values(params)
+        unknown = [k for k in (initial_state or {}) if k not in system.states]
         if unknown:
-            raise ParameterError([unknown_choice("initial_state", k, list(states)) for k in unknown])
-        values = {**states, **(initial_state or {}), **system.initial_discrete_state(params)}
+            raise ParameterError([unknown_choice("initial_state", k, list(system.states)) for k in unknown])
+        values = {**values, **(initial_state or {})}
         initial = np.array([float(values[k]) for k in system.states + system.discrete_states])
         table = np.asarray(self._run(params, initial, self._input_arrays(inputs or {})))
         time_s = np.append(self.time_s, self.time_s[-1] + self.step_s)
