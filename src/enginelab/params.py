@@ -96,9 +96,7 @@ class Params:
         for f in dataclasses.fields(cls):
             if not _is_nested(f):
                 unit_of(f.name)  # a name without a unit suffix fails when the class is defined
-        fields = dataclasses.fields(cls)
-        jax.tree_util.register_dataclass(cls, data_fields=[f.name for f in fields if f.metadata.get("tunable", True)],
-                                         meta_fields=[f.name for f in fields if not f.metadata.get("tunable", True)])
+        _register_pytree(cls)
 
     def __post_init__(self):
         values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}
@@ -191,6 +189,29 @@ class Params:
         """Field values by name; nested sets as nested dicts."""
         return {name: value.to_dict() if isinstance(value, Params) else value
                 for name, value in ((n, getattr(self, n)) for n in self.field_names())}
+
+
+def _register_pytree(cls: type[Params]) -> None:
+    """Tunable fields are the pytree's leaves, the others its static data. JAX rebuilds a parameter
+    set without validating it: a cotangent, a tangent or a batch of values is not a user's input
+    (a gradient may well be negative where the value must be positive)."""
+    fields = dataclasses.fields(cls)
+    data = [f.name for f in fields if f.metadata.get("tunable", True)]
+    meta = [f.name for f in fields if not f.metadata.get("tunable", True)]
+
+    def flatten(obj):
+        return [getattr(obj, n) for n in data], tuple(getattr(obj, n) for n in meta)
+
+    def flatten_with_keys(obj):
+        leaves, static = flatten(obj)
+        return [(jax.tree_util.GetAttrKey(n), leaf) for n, leaf in zip(data, leaves)], static
+
+    def unflatten(static, leaves):
+        obj = object.__new__(cls)
+        for name, value in (*zip(meta, static), *zip(data, leaves)):
+            object.__setattr__(obj, name, value)
+        return obj
+    jax.tree_util.register_pytree_with_keys(cls, flatten_with_keys, unflatten, flatten_func=flatten)
 
 
 def _is_nested(f: dataclasses.Field) -> bool:

@@ -6,6 +6,7 @@ import csv
 import dataclasses
 import io
 
+import jax
 import numpy as np
 
 from .errors import unknown_choice
@@ -14,7 +15,10 @@ from .io import atomic_write
 
 @dataclasses.dataclass(frozen=True)
 class Result:
-    """Signals of one run by dotted name (numpy arrays over ``time_s``) and what produced them."""
+    """Signals of one run by dotted name (numpy arrays over ``time_s``) and what produced them.
+
+    A Result is a JAX pytree (the time and the signals are its leaves), so a traced run returns one
+    of JAX arrays through ``jit``, ``grad`` and ``vmap``."""
 
     time_s: np.ndarray
     signals: dict[str, np.ndarray]
@@ -45,6 +49,11 @@ class Result:
         writer.writerow(["time_s", *self.signals])
         writer.writerows(np.column_stack([self.time_s, *self.signals.values()]).tolist())
         atomic_write(path, buffer.getvalue())
+
+
+jax.tree_util.register_pytree_node(
+    Result, lambda r: ((r.time_s, r.signals), tuple(r.metadata.items())),
+    lambda metadata, leaves: Result(*leaves, dict(metadata)))
 
 
 def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_ratio: float,

@@ -4,18 +4,25 @@ The whole run is one ``jax.jit``-compiled ``lax.scan`` of fixed steps of an expl
 method: classical fourth order by default, Heun's second order or Euler's first (Simulink's ode4,
 ode2, ode1) for models whose time constants are long against the step. External inputs are given
 at the step times and interpolated linearly within a step (a step input therefore ramps over one
-step). After every step the components' ``update`` runs (discrete states: sampling, events, mode
-switches). Parameters, initial states and inputs are arguments of the compiled function, so new
-values re-use the compilation.
+step). After a step the components' ``update`` runs (discrete states: sampling, events, mode
+switches) — after every step, or every ``sample_period_s`` of the component (multi-rate control).
+Parameters, initial states and inputs are arguments of the compiled function, so new values re-use
+the compilation.
 
-A run whose states stop being finite raises :class:`~enginelab.errors.SimulationError` naming the
-first such state and the time.
+:meth:`Simulation.solve` is the pure function of a run: it works inside ``jax.jit``, ``grad``,
+``jacfwd``, ``jvp`` and ``vmap`` and returns a :class:`Result` of JAX arrays; a run whose states stop
+being finite fails there with ``equinox.error_if``, naming the state. :meth:`Simulation.run` is the
+same run for concrete values, returning numpy arrays, and its
+:class:`~enginelab.errors.SimulationError` names the first non-finite state and the time.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 from collections.abc import Iterable, Mapping
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -26,7 +33,7 @@ from .system import System, SystemParams
 
 
 def _vector(scalars: list) -> jax.Array:
-    return jnp.asarray(scalars, dtype=float).reshape(len(scalars))
+    return jnp.stack([jnp.asarray(s, dtype=float) for s in scalars]) if scalars else jnp.zeros(0)
 
 
 #: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
@@ -50,22 +57,34 @@ def _runge_kutta_step(method: str, derivative, time_s, x, inputs, next_inputs, s
     return x + step_s * sum(b * k for b, k in zip(weights, rates))
 
 
+def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[int, list[Problem]]:
+    """``value`` as a whole number of steps, or a Problem saying it is not one."""
+    count = round(value / step_s) if value > 0 else 0
+    if count < 1 or not math.isclose(count * step_s, value, rel_tol=1e-9):
+        return 1, [Problem(path, value, f"must be a whole multiple of {of} ({step_s:g} s)")]
+    return count, []
+
+
 class Simulation:
     """A System integrated with fixed steps of ``step_s`` (``method`` of :data:`METHODS`) for ``duration_s``.
 
     ``run(params, inputs)`` takes inputs as scalars (constant) or arrays of one value per step
     (``simulation.time_s`` gives the step times), and returns a :class:`Result` with every state
-    and output at every step time and at the end; ``record`` narrows the outputs to those named
-    (the others are then not evaluated at all).
+    and output at every ``output_step_s`` (default: every step) and at the end; ``record`` narrows
+    the outputs to those named (the others are then not evaluated at all). ``output_step_s =
+    duration_s`` keeps only the start and the end (a final-value run).
 
     By default the parameters are arguments of the compiled run, so any parameter set reuses one
     compilation (sweeps, calibration, gradients). ``fixed_params`` instead compiles one parameter
     set in as constants: XLA then folds everything that depends on parameters alone, and a step
     runs many times faster (see BENCHMARKS.md), at the price of a compilation per parameter set.
+
+    A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
+    applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
-                 method: str = "rk4", record: Iterable[str] | None = None):
+                 method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
@@ -75,18 +94,38 @@ class Simulation:
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
+        self._decimation, problems = (1, []) if output_step_s is None else _whole_multiple(
+            "output_step_s", output_step_s, self.step_s, "step_s")
+        if not problems and self.steps % self._decimation:
+            problems = [Problem("output_step_s", output_step_s, f"must divide duration_s = {duration_s:g} s")]
+        self._periods = {}
+        for name, component in system.components.items():
+            if component.sample_period_s is not None:
+                self._periods[name], more = _whole_multiple(f"{name}.sample_period_s", component.sample_period_s,
+                                                            self.step_s, "step_s")
+                problems += more
+        if problems:
+            raise ParameterError(problems)
+        #: the times of the recorded points: every ``output_step_s`` from 0 to the end
+        self.output_time_s = np.arange(self.steps // self._decimation + 1) * self._decimation * self.step_s
         #: names of the recorded signals: every state, and the outputs in ``record`` (default: all)
         outputs = system.outputs if record is None else tuple(record)
         unknown = [name for name in outputs if name not in system.outputs]
         if unknown:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
         self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
-        if fixed_params is None:
-            self._run = jax.jit(self._integrate)
-        else:  # the parameters are not even passed: nothing to flatten per call
-            compiled = jax.jit(lambda *args: self._integrate(fixed_params, *args))
-            self._run = lambda _, *args: compiled(*args)
-            self._fixed_initial = self._initial_values(fixed_params)
+        self._metadata = {"integrator": self.method, "step_s": self.step_s, "system": system.name}
+        self._compiled = {check: self._compile(check) for check in (False, True)}
+        if fixed_params is not None:
+            self._fixed_initial = system.initial_state(fixed_params) | system.initial_discrete_state(fixed_params)
+
+    def _compile(self, check: bool):
+        """The compiled run ``(params, initial, inputs) -> table``, with or without the finite check.
+        With ``fixed_params`` the parameters are not even passed: nothing to flatten per call."""
+        if self.fixed_params is None:
+            return jax.jit(functools.partial(self._integrate, check=check))
+        compiled = jax.jit(lambda *args: self._integrate(self.fixed_params, *args, check=check))
+        return lambda _, *args: compiled(*args)
 
     def _unpack(self, vector) -> dict:
         """States and discrete states by name from the packed vector the scan carries."""
@@ -96,10 +135,10 @@ class Simulation:
         system = self.system
         return _vector([states[k] for k in system.states] + [discrete[k] for k in system.discrete_states])
 
-    def _integrate(self, params, initial, inputs):
+    def _integrate(self, params, initial, inputs, check: bool):
         """The compiled run. The scan carries one vector of all states and records only that;
-        the outputs at every step are then evaluated in one vectorised pass over the history.
-        (XLA fuses a step on one vector into a few kernels; a step that builds many separate
+        the outputs at the recorded points are then evaluated in one vectorised pass over the
+        history. (XLA fuses a step on one vector into a few kernels; a step that builds many separate
         signals costs one kernel each, and on a CPU that launch overhead is the run time.)"""
         system, dt, count = self.system, self.step_s, len(self.system.states)
 
@@ -108,65 +147,147 @@ class Simulation:
             return _vector([rates[k] for k in system.states])
 
         def step(vector, xs):
-            t, u, u_next = xs
+            index, t, u, u_next = xs
             discrete = dict(zip(system.discrete_states, vector[count:]))
             x = _runge_kutta_step(self.method, lambda *a: derivative(*a, discrete), t, vector[:count], u, u_next, dt)
-            x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params)
-            return self._pack(x, discrete), vector
+            due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
+            x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params, due)
+            return self._pack(x, discrete), None
+
+        def chunk(vector, xs):  # the steps between two recorded points
+            return jax.lax.scan(step, vector, xs)[0], vector
 
         def outputs(t, vector, u):
             all_states = self._unpack(vector)
             return {**all_states, **system.output(t, all_states, u, params)}
         times = jnp.asarray(self.time_s)
-        next_inputs = jax.tree.map(lambda v: jnp.append(v[1:], v[-1:]), inputs)  # the last value is held
-        last, history = jax.lax.scan(step, initial, (times, inputs, next_inputs))
+        next_inputs = jax.tree.map(lambda v: jnp.concatenate([v[1:], v[-1:]]), inputs)  # the last value is held
+        per_chunk = jax.tree.map(lambda v: v.reshape(-1, self._decimation, *v.shape[1:]),
+                                 (jnp.arange(self.steps), times, inputs, next_inputs))
+        last, history = jax.lax.scan(chunk, initial, per_chunk)
+        recorded_inputs = jax.tree.map(lambda v: v[::self._decimation], inputs)
         end = times[-1] + dt, last, jax.tree.map(lambda v: v[-1], inputs)
-        signals, final = jax.vmap(outputs)(times, history, inputs), outputs(*end)
-        return jnp.stack([jnp.append(signals[k], final[k]) for k in self.signal_names])  # one transfer
+        signals, final = jax.vmap(outputs)(times[::self._decimation], history, recorded_inputs), outputs(*end)
+        table = jnp.stack([jnp.concatenate([signals[k], final[k][None]]) for k in self.signal_names])  # one transfer
+        if check:
+            finite = jnp.isfinite(table[:count]).all(axis=1)
+            table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
+                                          [f"state {name} diverged (not finite)" for name in system.states])
+        return table
 
-    def _input_arrays(self, inputs: Mapping[str, object]) -> dict[str, jax.Array]:
+    def _input_arrays(self, inputs: Mapping[str, object], xp=np) -> dict[str, object]:
+        """Each external input as one value per step (``xp``: numpy for concrete runs, jax.numpy
+        for traced ones)."""
         problems = [Problem(name, "missing", "external input of the system; give a value or an array")
                     for name in self.system.inputs if name not in inputs]
         problems += [Problem(name, value, f"not an external input; inputs are: {', '.join(self.system.inputs)}")
                      for name, value in inputs.items() if name not in self.system.inputs]
         arrays = {}
         for name in self.system.inputs:
-            if name in inputs:
-                value = np.broadcast_to(np.asarray(inputs[name], dtype=float), (self.steps,))
-                arrays[name] = value
+            value = xp.asarray(inputs.get(name, 0.0), dtype=float)
+            if value.shape not in ((), (self.steps,)):
+                problems.append(Problem(name, f"an array of shape {value.shape}",
+                                        f"must be a number or one value per step, shape ({self.steps},)"))
+            else:
+                arrays[name] = xp.broadcast_to(value, (self.steps,))
         if problems:
             raise ParameterError(problems)
         return arrays
 
-    def _initial_values(self, params: SystemParams) -> dict[str, float]:
-        values = {**self.system.initial_state(params), **self.system.initial_discrete_state(params)}
-        return {k: float(v) for k, v in values.items()}
-
-    def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
-            initial_state: Mapping[str, float] | None = None) -> Result:
+    def _initial_values(self, params: SystemParams, initial_state: Mapping[str, object] | None) -> list:
+        """Continuous and discrete states at t = 0, in the order of the carried vector."""
         system = self.system
+        unknown = [k for k in (initial_state or {}) if k not in system.states]
+        if unknown:
+            raise ParameterError([unknown_choice("initial_state", k, list(system.states)) for k in unknown])
+        values = self._fixed_initial if self.fixed_params is not None else \
+            system.initial_state(params) | system.initial_discrete_state(params)
+        values = {**values, **(initial_state or {})}
+        return [values[k] for k in system.states + system.discrete_states]
+
+    def _params(self, params: SystemParams | None) -> SystemParams:
         if self.fixed_params is not None:
             if params is not None and params is not self.fixed_params:
                 raise ParameterError(Problem("params", "given", "this Simulation was compiled for fixed_params; "
                                              "build one without fixed_params to vary the parameters"))
-            params = self.fixed_params
-        params = system.default_params() if params is None else params
-        values = self._fixed_initial if self.fixed_params is not None else self._initial_values(params)
-        unknown = [k for k in (initial_state or {}) if k not in system.states]
-        if unknown:
-            raise ParameterError([unknown_choice("initial_state", k, list(system.states)) for k in unknown])
-        values = {**values, **(initial_state or {})}
-        initial = np.array([float(values[k]) for k in system.states + system.discrete_states])
-        table = np.asarray(self._run(params, initial, self._input_arrays(inputs or {})))
-        time_s = np.append(self.time_s, self.time_s[-1] + self.step_s)
+            return self.fixed_params
+        return self.system.default_params() if params is None else params
+
+    def solve(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
+              initial_state: Mapping[str, object] | None = None) -> Result:
+        """The run as a pure JAX function of ``params``, ``inputs`` and ``initial_state``: it may be
+        traced by ``jax.jit``, ``grad``, ``jacfwd``, ``jvp`` and ``vmap``, and its Result holds JAX
+        arrays (index them: ``result["crankshaft.speed_rad_s"][-1]``). A state that stops being
+        finite raises an ``equinox.EquinoxRuntimeError`` naming it."""
+        params = self._params(params)
+        table = self._compiled[True](params, _vector(self._initial_values(params, initial_state)),
+                                     self._input_arrays(inputs or {}, jnp))
+        return Result(jnp.asarray(self.output_time_s), dict(zip(self.signal_names, table)), dict(self._metadata))
+
+    def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
+            initial_state: Mapping[str, float] | None = None) -> Result:
+        """The run for concrete values: a Result of numpy arrays; a state that stops being finite
+        raises :class:`~enginelab.errors.SimulationError` with its name and the time."""
+        params = self._params(params)
+        initial = np.array([float(v) for v in self._initial_values(params, initial_state)])
+        table = np.asarray(self._compiled[False](params, initial, self._input_arrays(inputs or {})))
         signals = dict(zip(self.signal_names, table))
-        _check_finite(signals, time_s, system.states)
-        return Result(time_s, signals, {"integrator": self.method, "step_s": self.step_s, "system": system.name})
+        _check_finite(signals, self.output_time_s, self.system.states)
+        return Result(self.output_time_s, signals, dict(self._metadata))
+
+    def run_batch(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
+                  initial_state: Mapping[str, object] | None = None) -> Result:
+        """B runs in one compiled call. Every parameter, initial state and input is either shared by
+        all members (a number; an input may also be one value per step, shape (steps,)) or given per
+        member: a parameter or an initial state as an array of shape (B,), an input as shape (B, 1)
+        (a constant each) or (B, steps). Signals come back with shape (B, points):
+        ``result[name][i]`` is member i.
+
+        The batch is carried as the last axis of every state (``[states, B]``): each step then works
+        on rows of B contiguous values, which XLA vectorises (BENCHMARKS.md gives the throughput).
+        Components are written element-wise, so that this layout and single runs agree exactly (the
+        contract tests check every component)."""
+        params, inputs = self._params(params), dict(inputs or {})
+        states = self.system.states + self.system.discrete_states
+        values = dict(zip(states, self._initial_values(params, initial_state)))
+        per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items() if np.ndim(v) == 2}
+        size = _batch_size({**{"params" + jax.tree_util.keystr(path, simple=True, separator="."): leaf
+                               for path, leaf in jax.tree_util.tree_leaves_with_path(params)},
+                            **{f"initial_state.{k}": v for k, v in values.items()},
+                            **{k: v[:, 0] for k, v in per_member.items()}})
+        initial = np.stack([np.broadcast_to(np.asarray(values[k], dtype=float), (size,)) for k in states])
+        arrays = self._input_arrays({**inputs, **{k: 0.0 for k in per_member}})
+        for name, value in per_member.items():
+            if value.shape[1] not in (1, self.steps):
+                raise ParameterError(Problem(name, f"an array of shape {value.shape}",
+                                             f"must have shape ({size}, 1) or ({size}, {self.steps})"))
+            arrays[name] = np.broadcast_to(value, (size, self.steps)).T  # the batch last, as in the states
+        table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(0, 2, 1)
+        signals = dict(zip(self.signal_names, table))
+        for member in range(size):
+            _check_finite({k: v[member] for k, v in signals.items()}, self.output_time_s, self.system.states,
+                          f" (batch member {member})")
+        return Result(self.output_time_s, signals, {**self._metadata, "batch_size": size})
 
 
-def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...]):
+def _batch_size(values: Mapping[str, object]) -> int:
+    """The common size B of the values given per member (arrays of shape (B,)); shared values are
+    numbers."""
+    sizes = {name: np.shape(v) for name, v in values.items() if np.ndim(v) > 0}
+    if not sizes:
+        raise ParameterError(Problem("params", "no array", "a batch needs at least one parameter, initial state or "
+                                     "input given per member (an array of shape (B,))"))
+    size = next(iter(sizes.values()))[0]
+    problems = [Problem(name, f"an array of shape {shape}", f"must be a number or an array of shape ({size},), "
+                        "one value per batch member") for name, shape in sizes.items() if shape != (size,)]
+    if problems:
+        raise ParameterError(problems)
+    return size
+
+
+def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...], member: str = ""):
     for name in states:
         finite = np.isfinite(signals[name])
         if not finite.all():
             index = int(np.argmin(finite))
-            raise SimulationError(f"state {name}", f"t = {time_s[index]:.6g} s", "diverged (not finite)")
+            raise SimulationError(f"state {name}{member}", f"t = {time_s[index]:.6g} s", "diverged (not finite)")

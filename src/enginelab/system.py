@@ -19,6 +19,9 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+import jax
+import jax.numpy as jnp
+
 from .components.base import Component, Signals
 from .errors import ParameterError, Problem, WiringError, unknown_choice
 from .units import unit_of
@@ -154,15 +157,21 @@ class System(Component):
                 derivatives.update({f"{name}.{k}": v for k, v in d.items()})
         return derivatives
 
-    def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: SystemParams):
+    def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: SystemParams,
+               due: Mapping[str, object] | None = None):
+        """Every component's update; a component named in ``due`` (name -> boolean, e.g. "its
+        sample period ends now") keeps its states where that is false."""
         if not self.discrete_states:
             return states, discrete
         values = self._signals(time_s, {**states, **discrete}, inputs, params)
         new_states, new_discrete = dict(states), dict(discrete)
         for name, component in self.components.items():
             if component.discrete_states:
-                x, d = component.update(time_s, self._local(states, name), self._local(discrete, name),
-                                        self._inputs_of(name, values), params[name])
+                old_x, old_d = self._local(states, name), self._local(discrete, name)
+                x, d = component.update(time_s, old_x, old_d, self._inputs_of(name, values), params[name])
+                if due and name in due:
+                    x, d = (jax.tree.map(lambda new, old: jnp.where(due[name], new, old), *pair)
+                            for pair in ((x, old_x), (d, old_d)))
                 new_states.update({f"{name}.{k}": v for k, v in x.items()})
                 new_discrete.update({f"{name}.{k}": v for k, v in d.items()})
         return new_states, new_discrete

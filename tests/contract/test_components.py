@@ -93,3 +93,31 @@ def test_autodiff_jacobian_of_rhs_matches_finite_differences(cls):
         down[j] -= h
         fd = (np.asarray(f(jnp.asarray(up))) - np.asarray(f(jnp.asarray(down)))) / (2 * h)
         np.testing.assert_allclose(jac[:, j], fd, rtol=1e-5, atol=1e-6 * np.max(np.abs(fd)) + 1e-12)
+
+
+FACTORS = np.array([0.98, 1.0, 1.03])  # three batch members around the defaults
+
+
+def _member(tree, i):
+    return jax.tree.map(lambda v: v * FACTORS[i], tree)
+
+
+@pytest.mark.parametrize("cls", COMPONENTS, ids=lambda c: c.__name__)
+def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
+    """Simulation.run_batch carries a batch as the last axis of every value: a component must work
+    element-wise (nothing summed or stacked over an axis a batch may occupy)."""
+    component, params = cls("part"), cls.Params()
+    states, inputs = _states(component, params), _typical(cls.inputs)
+    batch = [jax.tree.map(lambda v: jnp.asarray(v, dtype=float) * FACTORS, tree) for tree in (params, states, inputs)]
+    members = [[_member(tree, i) for tree in (params, states, inputs)] for i in range(len(FACTORS))]
+
+    def evaluate(p, x, u):
+        continuous = {k: x[k] for k in cls.states}
+        discrete = {k: x[k] for k in cls.discrete_states}
+        return {"output": component.output(0.0, x, u if cls.feedthrough else {}, p),
+                "rhs": component.rhs(0.0, x, u, p), "update": component.update(0.0, continuous, discrete, u, p)}
+    batched = evaluate(*batch)
+    for i, member in enumerate(members):
+        single = evaluate(*member)
+        jax.tree.map(lambda b, s: np.testing.assert_allclose(np.asarray(b)[..., i], s, rtol=1e-12, atol=1e-300),
+                     batched, single)

@@ -25,7 +25,7 @@ def test_isothermal_manifold_mass_integral_matches_in_minus_out():
 
 
 def test_several_inflows_add():
-    one = manifold.isothermal_pressure_rate_pa_s(np.array([3e-3, 1e-3]), 2e-3, T_AMB, VOLUME, R)
+    one = manifold.isothermal_pressure_rate_pa_s((3e-3, 1e-3), 2e-3, T_AMB, VOLUME, R)
     assert float(one) == pytest.approx(R * T_AMB / VOLUME * 2e-3)
 
 
@@ -47,7 +47,7 @@ def test_adiabatic_manifold_conserves_mass_and_energy():
 
 
 def test_adiabatic_manifold_at_steady_state_with_equal_flows_and_temperatures():
-    dp, dt = manifold.adiabatic_rates(np.array([3e-3, 1e-3]), np.array([300.0, 300.0]), 4e-3, 0.6e5, 300.0,
+    dp, dt = manifold.adiabatic_rates((3e-3, 1e-3), (300.0, 300.0), 4e-3, 0.6e5, 300.0,
                                       VOLUME, R, KAPPA)
     assert abs(float(dp)) < 1e-9 and abs(float(dt)) < 1e-12
 

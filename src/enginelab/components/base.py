@@ -24,7 +24,8 @@ class Component:
 
     ``states`` are integrated in time (``rhs`` gives their derivatives); ``discrete_states`` change
     only in ``update``, which runs between integration steps (sampling, counters, mode switches)
-    and may also reset continuous states. ``feedthrough`` says whether ``output`` reads inputs,
+    and may also reset continuous states; it runs after every step, or every ``sample_period_s``
+    (an ECU task at 10 ms) when the component is built with one. ``feedthrough`` says whether ``output`` reads inputs,
     which fixes the order in which a System evaluates its components.
     """
 
@@ -44,8 +45,10 @@ class Component:
                 except ValueError as exc:
                     raise WiringError(f"{cls.__name__}.{kind}: {exc}") from None
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, sample_period_s: float | None = None):
         self.name = name
+        #: period of ``update`` (a controller task's rate); None: after every integration step
+        self.sample_period_s = sample_period_s
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r})"

@@ -109,7 +109,7 @@ class EgrManifold(Component):
     def rhs(self, time_s, x, u, p):
         air, egr = u["air_inflow_kg_s"], u["egr_inflow_kg_s"]
         air_temperature_k = jnp.where(air >= 0.0, p.inflow_temperature_k, x["temperature_k"])
-        dp, dt = manifold.adiabatic_rates(jnp.stack([air, egr]), jnp.stack([air_temperature_k, u["egr_temperature_k"]]),
+        dp, dt = manifold.adiabatic_rates((air, egr), (air_temperature_k, u["egr_temperature_k"]),
                                           u["outflow_kg_s"], x["pressure_pa"], x["temperature_k"], p.volume_m3,
                                           p.gas_constant_j_kgk, p.heat_capacity_ratio)
         return {"pressure_pa": dp, "temperature_k": dt,

@@ -7,7 +7,9 @@ Adiabatic form: the energy balance of Kiencke & Nielsen eq. 3.42-3.46, d(m u)/dt
     dp_m/dt = κ R / V_m (Σ ṁ_in ϑ_in - ṁ_out ϑ_m)
     dϑ_m/dt = R ϑ_m / (p_m V_m) [Σ ṁ_in (κ ϑ_in - ϑ_m) - (κ - 1) ṁ_out ϑ_m]
 
-Several inflows (throttle air, EGR) are passed as arrays along the last axis. With EGR the
+Several inflows (throttle air, EGR) are passed as a tuple of flows (with a tuple of their
+temperatures); a flow may be an array of any shape (a batch), and nothing is summed over an
+array's axis. With EGR the
 manifold also carries the mass fraction x of recirculated exhaust (a species balance, the
 mean-value form of Kiencke & Nielsen's remark in section 3.1.2 that recirculated exhaust takes the
 place of fresh air).
@@ -18,21 +20,25 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 
+def _inflows(flows) -> tuple:
+    return tuple(flows) if isinstance(flows, (tuple, list)) else (flows,)
+
+
 def isothermal_pressure_rate_pa_s(inflow_kg_s, outflow_kg_s, temperature_k, volume_m3, gas_constant_j_kgk):
-    """dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out) (Arifin eq. 13); inflows summed over the last axis."""
-    total_in = jnp.sum(jnp.atleast_1d(inflow_kg_s), axis=-1)
-    return gas_constant_j_kgk * temperature_k / volume_m3 * (total_in - outflow_kg_s)
+    """dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out) (Arifin eq. 13); ``inflow_kg_s`` one flow or a tuple of flows."""
+    return gas_constant_j_kgk * temperature_k / volume_m3 * (sum(_inflows(inflow_kg_s)) - outflow_kg_s)
 
 
 def adiabatic_rates(inflow_kg_s, inflow_temperature_k, outflow_kg_s, pressure_pa, temperature_k, volume_m3,
                     gas_constant_j_kgk, heat_capacity_ratio):
-    """(dp_m/dt in Pa/s, dϑ_m/dt in K/s) of the adiabatic manifold (Kiencke & Nielsen eq. 3.42-3.46)."""
+    """(dp_m/dt in Pa/s, dϑ_m/dt in K/s) of the adiabatic manifold (Kiencke & Nielsen eq. 3.42-3.46);
+    ``inflow_kg_s`` and ``inflow_temperature_k`` one flow and its temperature, or tuples of them."""
     k, r = heat_capacity_ratio, gas_constant_j_kgk
-    flows, temps = jnp.atleast_1d(inflow_kg_s), jnp.atleast_1d(inflow_temperature_k)
-    enthalpy_in = jnp.sum(flows * temps, axis=-1)
+    inflows = tuple(zip(_inflows(inflow_kg_s), _inflows(inflow_temperature_k), strict=True))
+    enthalpy_in = sum(flow * temp for flow, temp in inflows)
     pressure_rate = k * r / volume_m3 * (enthalpy_in - outflow_kg_s * temperature_k)
     temperature_rate = r * temperature_k / (pressure_pa * volume_m3) * (
-        jnp.sum(flows * (k * temps - temperature_k), axis=-1) - (k - 1.0) * outflow_kg_s * temperature_k)
+        sum(flow * (k * temp - temperature_k) for flow, temp in inflows) - (k - 1.0) * outflow_kg_s * temperature_k)
     return pressure_rate, temperature_rate
 
 

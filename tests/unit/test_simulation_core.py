@@ -1,0 +1,191 @@
+"""The simulation core under JAX transformations, multi-rate discrete updates and decimated recording."""
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from enginelab import presets
+from enginelab.components.base import Component
+from enginelab.errors import ParameterError, SimulationError
+from enginelab.params import Params, param
+from enginelab.simulation import Simulation
+from enginelab.system import System
+
+DURATION_S = 1.0
+
+
+@pytest.fixture(scope="module")
+def si_engine():
+    """si-2l for 1 s after a 5° tip-in at 0.2 s: a smooth run (no cut-off, no limit reached)."""
+    engine = presets.preset("si-2l")
+    simulation = Simulation(engine.system, 1e-3, DURATION_S, record=["combustion.torque_nm"])
+    inputs = {**engine.operating_point,
+              "idle.pedal_angle_rad": np.where(simulation.time_s < 0.2, np.radians(15.0), np.radians(20.0))}
+    return simulation, engine.params, inputs
+
+
+def _with(params, component, **changes):
+    return {**params, component: params[component].replace(**changes)}
+
+
+def _final_speed(simulation, params, inputs, inertia, discharge):
+    params = _with(_with(params, "crankshaft", inertia_kg_m2=inertia), "throttle",
+                   discharge_coefficient_ratio=discharge)
+    return simulation.solve(params, inputs)["crankshaft.speed_rad_s"][-1]
+
+
+def test_solve_under_jit_gives_the_concrete_run(si_engine):
+    simulation, params, inputs = si_engine
+    traced = jax.jit(lambda p: simulation.solve(p, inputs))(params)
+    concrete = simulation.run(params, inputs)
+    assert isinstance(traced["crankshaft.speed_rad_s"], jax.Array)
+    np.testing.assert_array_equal(np.asarray(traced["manifold.pressure_pa"]), concrete["manifold.pressure_pa"])
+
+
+def test_gradient_of_final_speed_matches_central_differences(si_engine):
+    """d ω(1 s) / d(inertia, C_D) by reverse mode, forward mode and jvp, against central differences."""
+    simulation, params, inputs = si_engine
+    inertia, discharge = params["crankshaft"].inertia_kg_m2, params["throttle"].discharge_coefficient_ratio
+
+    def speed(x):
+        return _final_speed(simulation, params, inputs, x[0], x[1])
+    x = jnp.array([inertia, discharge])
+    reverse, forward = jax.grad(speed)(x), jax.jacfwd(speed)(x)
+    _, tangent = jax.jvp(speed, (x,), (jnp.array([1.0, 0.0]),))
+    central = []
+    for i, h in enumerate((1e-5 * inertia, 1e-5 * discharge)):
+        step = np.eye(2)[i] * h
+        central.append((float(speed(x + step)) - float(speed(x - step))) / (2 * h))
+    assert abs(central[0]) > 1.0 and central[1] > 1.0  # a heavier shaft lags, a larger C_D speeds up
+    np.testing.assert_allclose(reverse, central, rtol=1e-6)
+    np.testing.assert_allclose(forward, central, rtol=1e-6)
+    assert float(tangent) == pytest.approx(central[0], rel=1e-6)
+
+
+def test_vmap_over_parameter_sets_gives_the_single_runs(si_engine):
+    simulation, params, inputs = si_engine
+    inertias = jnp.array([0.1, 0.15, 0.2])
+    batched = jax.vmap(lambda i: _final_speed(simulation, params, inputs, i, 0.8))(inertias)
+    single = [simulation.run(_with(params, "crankshaft", inertia_kg_m2=float(i)), inputs)
+              ["crankshaft.speed_rad_s"][-1] for i in inertias]
+    np.testing.assert_allclose(batched, single, rtol=1e-12)
+
+
+class _DecayParams(Params):
+    rate_ratio: float = param(2.0, doc="decay rate a in dx/dt = -a x (per second)")
+
+
+class _Decay(Component):
+    Params = _DecayParams
+    states = ("pressure_pa",)
+    outputs = ("pressure_pa",)
+    feedthrough = False
+
+    def initial_state(self, p):
+        return {"pressure_pa": 1.0}
+
+    def rhs(self, t, x, u, p):
+        return {"pressure_pa": -p.rate_ratio * x["pressure_pa"]}
+
+    def output(self, t, x, u, p):
+        return {"pressure_pa": x["pressure_pa"]}
+
+
+def test_a_diverging_traced_run_fails_naming_the_state():
+    simulation = Simulation(System([_Decay("tank")]), 1e-3, 1.0)
+    with pytest.raises(eqx.EquinoxRuntimeError, match="state tank.pressure_pa diverged"):
+        eqx.filter_jit(lambda p: simulation.solve(p))({"tank": _DecayParams(rate_ratio=-2000.0)})
+
+
+class _SampleParams(Params):
+    pass
+
+
+class _SampleAndHold(Component):
+    """Samples its input in ``update`` (a controller task reading a sensor)."""
+
+    Params = _SampleParams
+    discrete_states = ("held_pa",)
+    inputs = ("signal_pa",)
+    outputs = ("held_pa",)
+
+    def initial_discrete_state(self, p):
+        return {"held_pa": 0.0}
+
+    def output(self, t, x, u, p):
+        return {"held_pa": x["held_pa"]}
+
+    def update(self, t, x, d, u, p):
+        return x, {"held_pa": u["signal_pa"]}
+
+
+def _sampler(period_s):
+    return System([_SampleAndHold("task", sample_period_s=period_s)], inputs=["task.signal_pa"])
+
+
+def test_an_update_with_a_sample_period_runs_only_at_its_period_ends():
+    simulation = Simulation(_sampler(0.01), 1e-3, 0.1)
+    result = simulation.run(inputs={"task.signal_pa": simulation.time_s})  # the input is the time
+    held, time_s = result["task.held_pa"], result.time_s
+    expected = np.floor(time_s / 0.01 + 1e-9) * 0.01  # the time of the last period end
+    np.testing.assert_allclose(held[:-1], expected[:-1], atol=1e-12)
+    assert held[-1] == pytest.approx(0.099)  # at the end, the input holds its last value (t = 0.099 s)
+
+
+def test_a_sample_period_equal_to_the_step_changes_nothing():
+    engine = presets.preset("si-2l")
+    runs = []
+    for period in (None, 1e-3):
+        system = presets.si_engine()
+        system.components["ecu"].sample_period_s = period
+        runs.append(Simulation(system, 1e-3, 0.5).run(engine.params, engine.operating_point))
+    for name in runs[0].names:
+        np.testing.assert_array_equal(runs[0][name], runs[1][name])
+
+
+def test_sample_periods_and_output_steps_must_be_whole_multiples_of_the_step():
+    with pytest.raises(ParameterError, match=r"task.sample_period_s = 0.0025: must be a whole multiple"):
+        Simulation(_sampler(0.0025), 1e-3, 0.1)
+    with pytest.raises(ParameterError, match=r"output_step_s = 0.03: must divide duration_s"):
+        Simulation(_sampler(0.01), 1e-3, 0.1, output_step_s=0.03)
+
+
+def test_decimated_and_final_only_recording_keep_the_same_points():
+    system = System([_Decay("tank")])
+    full = Simulation(system, 1e-3, 1.0).run()
+    every_10 = Simulation(system, 1e-3, 1.0, output_step_s=0.01).run()
+    final_only = Simulation(system, 1e-3, 1.0, output_step_s=1.0).run()
+    np.testing.assert_allclose(every_10.time_s, full.time_s[::10], atol=1e-12)
+    np.testing.assert_array_equal(every_10["tank.pressure_pa"], full["tank.pressure_pa"][::10])
+    np.testing.assert_allclose(final_only.time_s, [0.0, 1.0])
+    assert final_only["tank.pressure_pa"][-1] == full["tank.pressure_pa"][-1]
+    assert final_only["tank.pressure_pa"][-1] == pytest.approx(np.exp(-2.0), rel=1e-10)
+
+
+def test_a_batch_gives_each_member_its_single_run():
+    engine = presets.preset("idle-4")
+    simulation = Simulation(engine.system, 1e-3, 2.0, record=["combustion.torque_nm"])
+    inertias, loads = np.array([0.15, 0.2, 0.25]), np.array([[8.0], [10.0], [14.0]])
+    params = _with(engine.params, "crankshaft", inertia_kg_m2=inertias)
+    batch = simulation.run_batch(params, {**engine.operating_point, "crankshaft.load_torque_nm": loads},
+                                 initial_state={"manifold.pressure_pa": np.array([0.3e5, 0.35e5, 0.4e5])})
+    assert batch["crankshaft.speed_rad_s"].shape == (3, simulation.steps + 1)
+    for i in range(3):
+        single = simulation.run(_with(engine.params, "crankshaft", inertia_kg_m2=float(inertias[i])),
+                                {**engine.operating_point, "crankshaft.load_torque_nm": float(loads[i, 0])},
+                                initial_state={"manifold.pressure_pa": 0.3e5 + 0.05e5 * i})
+        for name in single.names:
+            np.testing.assert_allclose(batch[name][i], single[name], rtol=1e-12, atol=1e-9)
+
+
+def test_batch_sizes_must_agree_and_a_diverging_member_is_named():
+    simulation = Simulation(System([_Decay("tank")]), 1e-3, 1.0)
+    with pytest.raises(ParameterError, match=r"initial_state.tank.pressure_pa = 'an array of shape \(2,\)'"):
+        simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, 2.0, 3.0]))},
+                             initial_state={"tank.pressure_pa": np.array([1.0, 2.0])})
+    with pytest.raises(ParameterError, match="a batch needs at least one"):
+        simulation.run_batch()
+    with pytest.raises(SimulationError, match=r"state tank.pressure_pa \(batch member 1\) diverged"):
+        simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, -2000.0, 3.0]))})
