@@ -1,10 +1,9 @@
-"""Shared test set-up: float64 JAX (enginelab sets it on import) and a persistent compile cache."""
+"""Shared test set-up: the persistent compilation cache in the repository's .jax_cache (the CLI's
+subprocesses share it), float64 JAX (enginelab sets both on import)."""
 
+import os
 from pathlib import Path
 
-import jax
+os.environ.setdefault("ENGINELAB_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".jax_cache"))
 
-import enginelab  # noqa: F401  (switches on float64)
-
-jax.config.update("jax_compilation_cache_dir", str(Path(__file__).resolve().parent.parent / ".jax_cache"))
-jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
+import enginelab  # noqa: E402, F401  (switches on float64 and the cache)

@@ -1,7 +1,8 @@
 """The ``enginelab`` command line.
 
 Exit codes: 0 success, 2 bad input (the message names the field, value and allowed range),
-1 a computation that failed.
+1 a computation that failed. The help, the version and the preset list do not import JAX (they
+answer in a fraction of a second); the commands that compute import it when they run.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
-import jax
 import numpy as np
 import typer
 from rich.console import Console
@@ -24,6 +24,7 @@ from rich.table import Table
 
 from . import __version__, units
 from .errors import DataError, EngineLabError, ParameterError, Problem, SimulationError, unknown_choice, unknown_key
+from .cycle_params import SPECS
 from .io import atomic_write
 from .params import bounds_text, load_mapping, parse_overrides
 
@@ -40,6 +41,11 @@ class OutputFormat(str, Enum):
     table = "table"
     json = "json"
     csv = "csv"
+
+
+class DataFormat(str, Enum):
+    csv = "csv"
+    parquet = "parquet"
 
 
 class Properties(str, Enum):
@@ -127,10 +133,16 @@ def _csv_text(header: list[str], rows: list[list]) -> str:
     return buffer.getvalue()
 
 
+def _versions() -> dict[str, str]:
+    import jax
+
+    return {"enginelab": __version__, "jax": jax.__version__}
+
+
 def _json_record(result) -> dict:
     c = result.cycle
     return {"cycle": result.kind.name, "properties": result.properties,
-            "versions": {"enginelab": __version__, "jax": jax.__version__},
+            "versions": _versions(),
             "params": {k: float(v) for k, v in result.params.to_dict().items()},
             "states": {name: {"pressure_pa": float(p), "volume_m3": float(v), "temperature_k": float(t),
                               "entropy_j_kgk": float(s)}
@@ -190,9 +202,7 @@ NumberOption = lambda text: Annotated[Optional[float], typer.Option(help=text)] 
 
 
 def _make_cycle_command(name: str):
-    from .cycles import KINDS
-
-    spec = KINDS[name]
+    spec = SPECS[name]
 
     def command(compression_ratio: NumberOption("ε (Otto, Diesel, Seiliger, Stirling, steam).") = None,
                 cutoff_ratio: NumberOption("ρ, the injection / cut-off ratio (Diesel, Seiliger, steam).") = None,
@@ -226,9 +236,7 @@ def _parameter_epilog(params: type) -> str:
 
 
 def _register_cycle_commands():
-    from .cycles import KINDS
-
-    for name, spec in KINDS.items():
+    for name, spec in SPECS.items():
         cycle_app.command(name, epilog=_parameter_epilog(spec.params))(_make_cycle_command(name))
 
 
@@ -294,7 +302,9 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
            method: Annotated[str, typer.Option(help="Fixed-step integrator: rk4, heun or euler.")] = "rk4",
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
-           format: FormatOption = OutputFormat.table):
+           format: FormatOption = OutputFormat.table,
+           data: Annotated[DataFormat, typer.Option(help="File format of the time series in --out.")]
+           = DataFormat.csv):
     """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
     from . import presets, scenarios
     from .physics.fuels import fuel
@@ -315,20 +325,20 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
                                           Path(scenario).stem)
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
-        # one parameter set: compiled in as constants, which compiles and runs faster
-        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, fixed_params=params, method=method)
-        result = simulation.run(inputs=plan.input_arrays(simulation.time_s))
+        # parameters as arguments: the persistent cache's one compilation serves every --set
+        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, method=method)
+        result = simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
         kpis = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio)
-        _engine_report(chosen, plan, result, kpis, format, out)
+        _engine_report(chosen, plan, result, kpis, format, out, data)
     run_guarded(act)
 
 
-def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[Path]):
+def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[Path], data: DataFormat):
     from .plotting import time_series
 
     rows = [[label, convert(kpis[key])] for label, key, convert in ENGINE_KPIS]
     record = {"preset": chosen.name, "scenario": plan.name, "kpis": kpis, "metadata": chosen.metadata,
-              "versions": {"enginelab": __version__, "jax": jax.__version__}}
+              "versions": _versions()}
     if fmt is OutputFormat.json:
         sys.stdout.write(json.dumps(record, indent=2, default=str) + "\n")
     elif fmt is OutputFormat.csv:
@@ -339,7 +349,10 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
                                   ["quantity", "value"], rows))
     if out is not None:
         stem = f"{chosen.name}-{plan.name}"
-        result.to_csv(out / f"{stem}.csv")
+        if data is DataFormat.parquet:
+            result.to_parquet(out / f"{stem}.parquet")
+        else:
+            result.to_csv(out / f"{stem}.csv")
         atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
         s = chosen.signals
         panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
@@ -358,9 +371,9 @@ def list_presets(format: FormatOption = OutputFormat.table):
     def act():
         rows = []
         for name in presets.names():
-            chosen = presets.preset(name)
-            rows.append([name, "yes" if chosen.metadata.get("illustrative") else "no",
-                         chosen.metadata.get("source", ""), chosen.metadata.get("licence", "")])
+            metadata = presets.describe(name)
+            rows.append([name, "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
+                         metadata.get("licence", "")])
         header = ["preset", "illustrative", "source", "licence"]
         if format is OutputFormat.json:
             sys.stdout.write(json.dumps([dict(zip(header, row)) for row in rows], indent=2) + "\n")

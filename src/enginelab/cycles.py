@@ -20,120 +20,24 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .cycle_params import (  # noqa: F401  (the parameter sets are part of this module's interface)
+    SPECS,
+    BraytonParams,
+    BraytonRecuperatedParams,
+    CarnotParams,
+    CycleParams,
+    DieselParams,
+    OttoParams,
+    SeiligerParams,
+    SteamParams,
+    StirlingParams,
+)
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
-from .params import Params, param, problems_where
 from .physics import gas as g
 from .physics import ideal_cycles as ic
 from .physics.processes import GasState, path
 
 PROPERTIES = ("constant", "temperature-dependent")
-
-
-class CycleParams(Params):
-    """State at the start of compression and the air-standard gas."""
-
-    initial_pressure_pa: float = param(1.0e5, doc="pressure at the start of compression", gt=0.0)
-    initial_temperature_k: float = param(300.0, doc="temperature at the start of compression (the cold side)", gt=0.0)
-    initial_volume_m3: float = param(5.0e-4, doc="volume at the start of compression", gt=0.0)
-    heat_capacity_ratio: float = param(1.4, doc="κ = cp/cv of the constant-property gas and of the closed forms",
-                                       gt=1.0, le=1.7)
-    gas_constant_j_kgk: float = param(287.05, doc="specific gas constant R of the constant-property gas", gt=0.0)
-
-
-class TwoIsothermParams(CycleParams):
-    """Cycles between a cold isotherm at the initial temperature and a hot one at ``t_hot_k``."""
-
-    t_hot_k: float = param(1500.0, doc="temperature of the hot isotherm", gt=0.0)
-
-    def check(self):
-        return _hotter(self.t_hot_k, self.initial_temperature_k)
-
-
-class CarnotParams(TwoIsothermParams):
-    """Carnot cycle, Figure 2.9."""
-
-    isothermal_ratio: float = param(2.0, doc="volume ratio V2/V1 of the isothermal expansion", gt=1.0)
-
-
-class OttoParams(CycleParams):
-    """Otto (SI) cycle, Figure 2.10."""
-
-    compression_ratio: float = param(10.0, doc="ε = V1/V2 (eq. 2.69)", gt=1.0)
-    pressure_ratio: float = param(3.0, doc="χ = p3/p2 of the isochoric heat input", gt=1.0)
-
-
-class DieselParams(CycleParams):
-    """Diesel cycle, Figure 2.11."""
-
-    compression_ratio: float = param(18.0, doc="ε = V1/V2", gt=1.0)
-    cutoff_ratio: float = param(2.0, doc="injection ratio ρ = V3/V2 (eq. 2.72)", gt=1.0)
-
-
-class SeiligerParams(CycleParams):
-    """Seiliger (dual) cycle, Figure 2.12; ρ = 1 gives Otto, χ = 1 Diesel."""
-
-    compression_ratio: float = param(16.0, doc="ε = V1/V2", gt=1.0)
-    pressure_ratio: float = param(1.5, doc="χ = p3/p2 of the isochoric part (eq. 2.74)", ge=1.0)
-    cutoff_ratio: float = param(1.5, doc="ρ = V3'/V3 of the isobaric part", ge=1.0)
-
-    def check(self):
-        no_heat = (np.asarray(self.pressure_ratio) == 1.0) & (np.asarray(self.cutoff_ratio) == 1.0)
-        return problems_where("pressure_ratio", self.pressure_ratio, no_heat,
-                              "pressure_ratio and cutoff_ratio cannot both be 1 (no heat input)")
-
-
-class BraytonParams(CycleParams):
-    """Brayton / Joule gas-turbine cycle, Figure 2.17."""
-
-    pressure_ratio: float = param(10.0, doc="π = p2/p1 of the compressor", gt=1.0)
-    t_hot_k: float = param(1400.0, doc="turbine inlet temperature ϑ3", gt=0.0)
-
-    def compressor_outlet_temperature_k(self) -> float:
-        """ϑ2 = ϑ1 π^((κ-1)/κ) for the constant-κ gas."""
-        k = np.asarray(self.heat_capacity_ratio)
-        return np.asarray(self.initial_temperature_k) * np.asarray(self.pressure_ratio) ** ((k - 1.0) / k)
-
-    def check(self):
-        return _hotter(self.t_hot_k, self.compressor_outlet_temperature_k(), "the compressor outlet ϑ2")
-
-
-class BraytonRecuperatedParams(BraytonParams):
-    """Brayton cycle with complete recuperation, Figure 2.18."""
-
-    pressure_ratio: float = param(4.0, doc="π = p2/p1 of the compressor", gt=1.0)
-
-    def check(self):
-        # complete recuperation needs ϑ4 ≥ ϑ2, i.e. ϑ3 ≥ ϑ2²/ϑ1
-        t2 = self.compressor_outlet_temperature_k()
-        needed = t2 * t2 / np.asarray(self.initial_temperature_k)
-        return problems_where("t_hot_k", self.t_hot_k, np.asarray(self.t_hot_k) < needed,
-                              "must be ≥ {limit:.1f} K so that the turbine outlet is hotter than the compressor "
-                              "outlet and the recuperator can work; or lower pressure_ratio", needed)
-
-
-class StirlingParams(TwoIsothermParams):
-    """Stirling cycle with ideal regenerator, Figure 2.20."""
-
-    t_hot_k: float = param(900.0, doc="heater temperature ϑ3 = ϑ4", gt=0.0)
-    compression_ratio: float = param(3.0, doc="ε = V1/V2 of the isothermal compression", gt=1.0)
-
-
-class SteamParams(CycleParams):
-    """The book's ideal-gas steam-engine cycle, Figure 2.23."""
-
-    compression_ratio: float = param(3.0, doc="ε = V3/V1, largest over smallest volume", gt=1.0)
-    cutoff_ratio: float = param(2.0, doc="ρ = V2/V1 = V3/V4, admission and compression ratio", gt=1.0)
-    pressure_ratio: float = param(10.0, doc="χ = p1'/p1 of the steam admission", gt=1.0)
-
-    def check(self):
-        return problems_where("cutoff_ratio", self.cutoff_ratio,
-                              np.asarray(self.cutoff_ratio) >= np.asarray(self.compression_ratio),
-                              "must be < compression_ratio = {limit:g}", self.compression_ratio)
-
-
-def _hotter(t_hot_k, t_cold_k, what: str = "initial_temperature_k") -> list[Problem]:
-    return problems_where("t_hot_k", t_hot_k, np.asarray(t_hot_k) <= np.asarray(t_cold_k),
-                          f"must be > {{limit:.1f}} K ({what})", t_cold_k)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,34 +52,32 @@ class CycleKind:
     equation: str
 
 
+def _kind(name: str, build, closed_form) -> CycleKind:
+    spec = SPECS[name]
+    return CycleKind(name, spec.title, spec.params, build, closed_form, spec.equation)
+
+
 KINDS: dict[str, CycleKind] = {k.name: k for k in (
-    CycleKind("carnot", "Carnot", CarnotParams,
-              lambda gas, s, p: ic.carnot_cycle(gas, s, p.t_hot_k, p.isothermal_ratio),
-              lambda p: ic.carnot_efficiency(p.t_hot_k, p.initial_temperature_k), "2.63"),
-    CycleKind("otto", "Otto (SI)", OttoParams,
-              lambda gas, s, p: ic.otto_cycle(gas, s, p.compression_ratio, p.pressure_ratio),
-              lambda p: ic.otto_efficiency(p.compression_ratio, p.heat_capacity_ratio), "2.71"),
-    CycleKind("diesel", "Diesel", DieselParams,
-              lambda gas, s, p: ic.diesel_cycle(gas, s, p.compression_ratio, p.cutoff_ratio),
-              lambda p: ic.diesel_efficiency(p.compression_ratio, p.cutoff_ratio, p.heat_capacity_ratio), "2.73"),
-    CycleKind("seiliger", "Seiliger (dual)", SeiligerParams,
-              lambda gas, s, p: ic.seiliger_cycle(gas, s, p.compression_ratio, p.pressure_ratio, p.cutoff_ratio),
-              lambda p: ic.seiliger_efficiency(p.compression_ratio, p.pressure_ratio, p.cutoff_ratio,
-                                               p.heat_capacity_ratio), "2.75"),
-    CycleKind("brayton", "Brayton / Joule", BraytonParams,
-              lambda gas, s, p: ic.brayton_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
-              lambda p: ic.brayton_efficiency(p.pressure_ratio, p.heat_capacity_ratio), "2.79"),
-    CycleKind("brayton-recuperated", "Brayton with complete recuperation", BraytonRecuperatedParams,
-              lambda gas, s, p: ic.brayton_recuperated_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
-              lambda p: ic.brayton_recuperated_efficiency(p.pressure_ratio, p.t_hot_k, p.initial_temperature_k,
-                                                          p.heat_capacity_ratio), "2.82"),
-    CycleKind("stirling", "Stirling with regenerator", StirlingParams,
-              lambda gas, s, p: ic.stirling_cycle(gas, s, p.compression_ratio, p.t_hot_k),
-              lambda p: ic.stirling_efficiency(p.t_hot_k, p.initial_temperature_k), "2.83"),
-    CycleKind("steam", "Steam engine (ideal gas)", SteamParams,
-              lambda gas, s, p: ic.steam_cycle(gas, s, p.compression_ratio, p.cutoff_ratio, p.pressure_ratio),
-              lambda p: ic.steam_efficiency(p.compression_ratio, p.cutoff_ratio, p.pressure_ratio,
-                                            p.heat_capacity_ratio), "2.86 (derived)"),
+    _kind("carnot", lambda gas, s, p: ic.carnot_cycle(gas, s, p.t_hot_k, p.isothermal_ratio),
+          lambda p: ic.carnot_efficiency(p.t_hot_k, p.initial_temperature_k)),
+    _kind("otto", lambda gas, s, p: ic.otto_cycle(gas, s, p.compression_ratio, p.pressure_ratio),
+          lambda p: ic.otto_efficiency(p.compression_ratio, p.heat_capacity_ratio)),
+    _kind("diesel", lambda gas, s, p: ic.diesel_cycle(gas, s, p.compression_ratio, p.cutoff_ratio),
+          lambda p: ic.diesel_efficiency(p.compression_ratio, p.cutoff_ratio, p.heat_capacity_ratio)),
+    _kind("seiliger", lambda gas, s, p: ic.seiliger_cycle(gas, s, p.compression_ratio, p.pressure_ratio,
+                                                          p.cutoff_ratio),
+          lambda p: ic.seiliger_efficiency(p.compression_ratio, p.pressure_ratio, p.cutoff_ratio,
+                                           p.heat_capacity_ratio)),
+    _kind("brayton", lambda gas, s, p: ic.brayton_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
+          lambda p: ic.brayton_efficiency(p.pressure_ratio, p.heat_capacity_ratio)),
+    _kind("brayton-recuperated", lambda gas, s, p: ic.brayton_recuperated_cycle(gas, s, p.pressure_ratio, p.t_hot_k),
+          lambda p: ic.brayton_recuperated_efficiency(p.pressure_ratio, p.t_hot_k, p.initial_temperature_k,
+                                                      p.heat_capacity_ratio)),
+    _kind("stirling", lambda gas, s, p: ic.stirling_cycle(gas, s, p.compression_ratio, p.t_hot_k),
+          lambda p: ic.stirling_efficiency(p.t_hot_k, p.initial_temperature_k)),
+    _kind("steam", lambda gas, s, p: ic.steam_cycle(gas, s, p.compression_ratio, p.cutoff_ratio, p.pressure_ratio),
+          lambda p: ic.steam_efficiency(p.compression_ratio, p.cutoff_ratio, p.pressure_ratio,
+                                        p.heat_capacity_ratio)),
 )}
 
 

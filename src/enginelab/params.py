@@ -9,16 +9,20 @@ Construction validates every concrete field (numbers and numpy arrays; traced va
 lists **all** problems, each with key path, value and allowed range. Files (TOML or YAML) and
 ``--set key=value`` overrides go through :meth:`Params.from_dict`, which also rejects unknown
 keys with a did-you-mean suggestion.
+
+This module does not import JAX (the command line's help and listings stay fast): a class is
+registered as a pytree when it is defined if JAX is loaded, otherwise when its first instance is
+made after JAX has been loaded.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any, Self
 
-import jax
 import numpy as np
 import yaml
 
@@ -68,9 +72,10 @@ def _is_concrete(value: object) -> bool:
     JAX transforms."""
     if isinstance(value, (tuple, list)):
         return all(_is_concrete(v) for v in value)
-    if isinstance(value, jax.core.Tracer):
-        return False
-    return isinstance(value, (int, float, str, np.ndarray, np.number, jax.Array))
+    if isinstance(value, (int, float, str, np.ndarray, np.number)):
+        return True
+    jax = sys.modules.get("jax")
+    return jax is not None and isinstance(value, jax.Array) and not isinstance(value, jax.core.Tracer)
 
 
 def _normalised(value):
@@ -96,9 +101,12 @@ class Params:
         for f in dataclasses.fields(cls):
             if not _is_nested(f):
                 unit_of(f.name)  # a name without a unit suffix fails when the class is defined
-        _register_pytree(cls)
+        _UNREGISTERED.append(cls)
+        _register_pending()
 
     def __post_init__(self):
+        if _UNREGISTERED:
+            _register_pending()
         values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}
         if not all(_is_concrete(v) for v in values.values()):
             return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
@@ -191,10 +199,21 @@ class Params:
                 for name, value in ((n, getattr(self, n)) for n in self.field_names())}
 
 
+_UNREGISTERED: list[type[Params]] = []  # classes defined before JAX was loaded
+
+
+def _register_pending() -> None:
+    if "jax" in sys.modules:
+        while _UNREGISTERED:
+            _register_pytree(_UNREGISTERED.pop())
+
+
 def _register_pytree(cls: type[Params]) -> None:
     """Tunable fields are the pytree's leaves, the others its static data. JAX rebuilds a parameter
     set without validating it: a cotangent, a tangent or a batch of values is not a user's input
     (a gradient may well be negative where the value must be positive)."""
+    from jax import tree_util
+
     fields = dataclasses.fields(cls)
     data = [f.name for f in fields if f.metadata.get("tunable", True)]
     meta = [f.name for f in fields if not f.metadata.get("tunable", True)]
@@ -204,14 +223,14 @@ def _register_pytree(cls: type[Params]) -> None:
 
     def flatten_with_keys(obj):
         leaves, static = flatten(obj)
-        return [(jax.tree_util.GetAttrKey(n), leaf) for n, leaf in zip(data, leaves)], static
+        return [(tree_util.GetAttrKey(n), leaf) for n, leaf in zip(data, leaves)], static
 
     def unflatten(static, leaves):
         obj = object.__new__(cls)
         for name, value in (*zip(meta, static), *zip(data, leaves)):
             object.__setattr__(obj, name, value)
         return obj
-    jax.tree_util.register_pytree_with_keys(cls, flatten_with_keys, unflatten, flatten_func=flatten)
+    tree_util.register_pytree_with_keys(cls, flatten_with_keys, unflatten, flatten_func=flatten)
 
 
 def _is_nested(f: dataclasses.Field) -> bool:

@@ -11,6 +11,7 @@ import numpy as np
 
 from .errors import unknown_choice
 from .io import atomic_write
+from .units import unit_of
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,6 +42,36 @@ class Result:
         """Every signal averaged over the last ``duration_s`` (steady values of a rippling run)."""
         window = self.time_s >= self.time_s[-1] - duration_s
         return {k: float(v[window].mean()) for k, v in self.signals.items()}
+
+    def _member_axis(self) -> bool:
+        return bool(self.metadata.get("batch_size"))
+
+    def to_pandas(self):
+        """A ``pandas.DataFrame``, one column per signal (SI, named with its suffix), indexed by
+        ``time_s``; a batch's frame is indexed by (``member``, ``time_s``)."""
+        import pandas as pd
+
+        if not self._member_axis():
+            return pd.DataFrame(self.signals, index=pd.Index(self.time_s, name="time_s"))
+        members = self.metadata["batch_size"]
+        index = pd.MultiIndex.from_product([range(members), self.time_s], names=["member", "time_s"])
+        return pd.DataFrame({k: np.asarray(v).reshape(-1) for k, v in self.signals.items()}, index=index)
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` over ``time_s`` (and ``member`` for a batch); every variable carries
+        its unit in ``attrs["units"]``, the run's metadata in the dataset's attrs."""
+        import xarray as xr
+
+        dims = ("member", "time_s") if self._member_axis() else ("time_s",)
+        variables = {k: xr.Variable(dims, np.asarray(v), {"units": unit_of(k)}) for k, v in self.signals.items()}
+        return xr.Dataset(variables, coords={"time_s": ("time_s", self.time_s, {"units": "s"})},
+                          attrs={k: v for k, v in self.metadata.items() if isinstance(v, (str, int, float))})
+
+    def to_parquet(self, path) -> None:
+        """All signals as a Parquet table (the columns of :meth:`to_pandas`), written atomically."""
+        buffer = io.BytesIO()
+        self.to_pandas().reset_index().to_parquet(buffer, index=False)
+        atomic_write(path, buffer.getvalue())
 
     def to_csv(self, path) -> None:
         """All signals, one column each (SI units, named with their suffix), written atomically."""

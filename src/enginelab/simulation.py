@@ -22,7 +22,6 @@ import functools
 import math
 from collections.abc import Iterable, Mapping
 
-import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -116,11 +115,9 @@ class Simulation:
         self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
         self._metadata = {"integrator": self.method, "step_s": self.step_s, "system": system.name}
         self._compiled = {check: self._compile(check) for check in (False, True)}
-        if fixed_params is not None:
-            self._fixed_initial = system.initial_state(fixed_params) | system.initial_discrete_state(fixed_params)
 
     def _compile(self, check: bool):
-        """The compiled run ``(params, initial, inputs) -> table``, with or without the finite check.
+        """The compiled run ``(params, initial_state, inputs) -> table``, with or without the finite check.
         With ``fixed_params`` the parameters are not even passed: nothing to flatten per call."""
         if self.fixed_params is None:
             return jax.jit(functools.partial(self._integrate, check=check))
@@ -135,12 +132,18 @@ class Simulation:
         system = self.system
         return _vector([states[k] for k in system.states] + [discrete[k] for k in system.discrete_states])
 
-    def _integrate(self, params, initial, inputs, check: bool):
-        """The compiled run. The scan carries one vector of all states and records only that;
-        the outputs at the recorded points are then evaluated in one vectorised pass over the
-        history. (XLA fuses a step on one vector into a few kernels; a step that builds many separate
-        signals costs one kernel each, and on a CPU that launch overhead is the run time.)"""
+    def _integrate(self, params, initial_state, inputs, check: bool):
+        """The compiled run. The initial states come from the parameters, except those given in
+        ``initial_state``. The scan carries one vector of all states and records only that; the
+        outputs at the recorded points are then evaluated in one vectorised pass over the history.
+        (XLA fuses a step on one vector into a few kernels; a step that builds many separate signals
+        costs one kernel each, and on a CPU that launch overhead is the run time.)"""
         system, dt, count = self.system, self.step_s, len(self.system.states)
+        start = {**system.initial_state(params), **system.initial_discrete_state(params), **initial_state}
+        start = [start[k] for k in system.states + system.discrete_states]
+        batch = jnp.broadcast_shapes(*(jnp.shape(v) for v in [*start, *jax.tree.leaves(params)]),
+                                     *(jnp.shape(v)[1:] for v in inputs.values()))  # () one run, (B,) a batch
+        initial = _vector([jnp.broadcast_to(jnp.asarray(v, dtype=float), batch) for v in start])
 
         def derivative(t, x, u, discrete):
             rates = system.rhs(t, {**dict(zip(system.states, x)), **discrete}, u, params)
@@ -170,6 +173,8 @@ class Simulation:
         signals, final = jax.vmap(outputs)(times[::self._decimation], history, recorded_inputs), outputs(*end)
         table = jnp.stack([jnp.concatenate([signals[k], final[k][None]]) for k in self.signal_names])  # one transfer
         if check:
+            import equinox as eqx  # only here: importing it costs a command-line run 0.15 s
+
             finite = jnp.isfinite(table[:count]).all(axis=1)
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
                                           [f"state {name} diverged (not finite)" for name in system.states])
@@ -194,16 +199,12 @@ class Simulation:
             raise ParameterError(problems)
         return arrays
 
-    def _initial_values(self, params: SystemParams, initial_state: Mapping[str, object] | None) -> list:
-        """Continuous and discrete states at t = 0, in the order of the carried vector."""
-        system = self.system
-        unknown = [k for k in (initial_state or {}) if k not in system.states]
+    def _initial_state(self, initial_state: Mapping[str, object] | None, xp=np) -> dict[str, object]:
+        """The initial states given (the others come from the parameters), as arrays of ``xp``."""
+        unknown = [k for k in (initial_state or {}) if k not in self.system.states]
         if unknown:
-            raise ParameterError([unknown_choice("initial_state", k, list(system.states)) for k in unknown])
-        values = self._fixed_initial if self.fixed_params is not None else \
-            system.initial_state(params) | system.initial_discrete_state(params)
-        values = {**values, **(initial_state or {})}
-        return [values[k] for k in system.states + system.discrete_states]
+            raise ParameterError([unknown_choice("initial_state", k, list(self.system.states)) for k in unknown])
+        return {k: xp.asarray(v, dtype=float) for k, v in (initial_state or {}).items()}
 
     def _params(self, params: SystemParams | None) -> SystemParams:
         if self.fixed_params is not None:
@@ -220,7 +221,7 @@ class Simulation:
         arrays (index them: ``result["crankshaft.speed_rad_s"][-1]``). A state that stops being
         finite raises an ``equinox.EquinoxRuntimeError`` naming it."""
         params = self._params(params)
-        table = self._compiled[True](params, _vector(self._initial_values(params, initial_state)),
+        table = self._compiled[True](params, self._initial_state(initial_state, jnp),
                                      self._input_arrays(inputs or {}, jnp))
         return Result(jnp.asarray(self.output_time_s), dict(zip(self.signal_names, table)), dict(self._metadata))
 
@@ -229,8 +230,8 @@ class Simulation:
         """The run for concrete values: a Result of numpy arrays; a state that stops being finite
         raises :class:`~enginelab.errors.SimulationError` with its name and the time."""
         params = self._params(params)
-        initial = np.array([float(v) for v in self._initial_values(params, initial_state)])
-        table = np.asarray(self._compiled[False](params, initial, self._input_arrays(inputs or {})))
+        table = np.asarray(self._compiled[False](params, self._initial_state(initial_state),
+                                                 self._input_arrays(inputs or {})))
         signals = dict(zip(self.signal_names, table))
         _check_finite(signals, self.output_time_s, self.system.states)
         return Result(self.output_time_s, signals, dict(self._metadata))
@@ -247,15 +248,13 @@ class Simulation:
         on rows of B contiguous values, which XLA vectorises (BENCHMARKS.md gives the throughput).
         Components are written element-wise, so that this layout and single runs agree exactly (the
         contract tests check every component)."""
-        params, inputs = self._params(params), dict(inputs or {})
-        states = self.system.states + self.system.discrete_states
-        values = dict(zip(states, self._initial_values(params, initial_state)))
+        params, inputs, initial = self._params(params), dict(inputs or {}), self._initial_state(initial_state)
         per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items() if np.ndim(v) == 2}
         size = _batch_size({**{"params" + jax.tree_util.keystr(path, simple=True, separator="."): leaf
                                for path, leaf in jax.tree_util.tree_leaves_with_path(params)},
-                            **{f"initial_state.{k}": v for k, v in values.items()},
+                            **{f"initial_state.{k}": v for k, v in initial.items()},
                             **{k: v[:, 0] for k, v in per_member.items()}})
-        initial = np.stack([np.broadcast_to(np.asarray(values[k], dtype=float), (size,)) for k in states])
+        initial = {k: np.broadcast_to(v, (size,)) for k, v in initial.items()}
         arrays = self._input_arrays({**inputs, **{k: 0.0 for k in per_member}})
         for name, value in per_member.items():
             if value.shape[1] not in (1, self.steps):

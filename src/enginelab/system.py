@@ -16,6 +16,7 @@ outputs, ``rhs``, ``output`` and ``update``.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -170,8 +171,8 @@ class System(Component):
                 old_x, old_d = self._local(states, name), self._local(discrete, name)
                 x, d = component.update(time_s, old_x, old_d, self._inputs_of(name, values), params[name])
                 if due and name in due:
-                    x, d = (jax.tree.map(lambda new, old: jnp.where(due[name], new, old), *pair)
-                            for pair in ((x, old_x), (d, old_d)))
+                    keep_unless_due = functools.partial(jax.tree.map, functools.partial(jnp.where, due[name]))
+                    x, d = keep_unless_due(x, old_x), keep_unless_due(d, old_d)
                 new_states.update({f"{name}.{k}": v for k, v in x.items()})
                 new_discrete.update({f"{name}.{k}": v for k, v in d.items()})
         return new_states, new_discrete

@@ -9,14 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-# share the suite's persistent JAX compilation cache with the subprocesses
-ENV = {**os.environ, "JAX_COMPILATION_CACHE_DIR": str(Path(__file__).resolve().parents[2] / ".jax_cache"),
-       "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS": "0.5"}
+# the subprocesses share the suite's persistent compilation cache
+ENV = {**os.environ, "ENGINELAB_CACHE_DIR": str(Path(__file__).resolve().parents[2] / ".jax_cache")}
 
 
-def run(*args, cwd=None):
+def run(*args, cwd=None, env=None):
     return subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True, cwd=cwd,
-                          env=ENV)
+                          env={**ENV, **(env or {})})
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
@@ -104,6 +103,15 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
         assert (tmp_path / name).stat().st_size > 0
 
 
+def test_engine_writes_its_time_series_as_parquet(tmp_path):
+    import pandas as pd
+
+    done = run("engine", "--preset", "idle-4", "--duration-s", "2", "--data", "parquet", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    series = pd.read_parquet(tmp_path / "idle-4-steady.parquet")
+    assert series["time_s"].iloc[-1] == pytest.approx(2.0) and (series["crankshaft.speed_rad_s"] > 150).all()
+
+
 def test_engine_with_a_scenario_file_and_overrides(tmp_path):
     plan = tmp_path / "plan.toml"
     plan.write_text('duration_s = 2.0\n[inputs]\n"throttle.angle_rad" = [[0.0, "9 deg"], [1.0, "11 deg"]]\n')
@@ -159,3 +167,32 @@ def test_engine_method_option_runs_euler_and_refuses_unknown_methods(tmp_path):
     assert json.loads(done.stdout)["kpis"]["torque_nm"] == pytest.approx(10.0, rel=1e-2)  # the idle point's load
     done = run("engine", "--preset", "idle-4", "--method", "rk45", "--out", str(tmp_path))
     assert done.returncode == 2 and "method = 'rk45'" in done.stderr and "rk4" in done.stderr
+
+
+def test_help_version_and_presets_do_not_import_jax():
+    """They answer without loading JAX (which takes most of a second)."""
+    script = ("import sys\nfrom enginelab.cli import app\n"
+              "for args in (['--help'], ['--version'], ['presets'], ['engine', '--help'], ['cycle', '--help'],"
+              " ['cycle', 'otto', '--help'], ['cycle', 'compare', '--help']):\n"
+              "    try:\n        app(args, prog_name='enginelab')\n    except SystemExit as exit:\n"
+              "        assert exit.code == 0, (args, exit.code)\n"
+              "print('jax' in sys.modules)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=ENV)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_the_compilation_cache_survives_corruption_and_can_be_turned_off(tmp_path):
+    cache = tmp_path / "cache"
+    args = ("engine", "--preset", "idle-4", "--duration-s", "2", "--format", "json", "--out", str(tmp_path))
+    first = run(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
+    assert first.returncode == 0, first.stderr
+    entries = [p for p in cache.rglob("*") if p.is_file()]
+    assert entries, "the run's compilation was not cached"
+    for entry in entries:
+        entry.write_bytes(b"not a compiled program")
+    again = run(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
+    assert again.returncode == 0, again.stderr
+    assert json.loads(again.stdout)["kpis"] == json.loads(first.stdout)["kpis"]
+    off = run(*args, env={"ENGINELAB_CACHE_DIR": "off"}, cwd=tmp_path)
+    assert off.returncode == 0, off.stderr

@@ -119,5 +119,5 @@ def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
     batched = evaluate(*batch)
     for i, member in enumerate(members):
         single = evaluate(*member)
-        jax.tree.map(lambda b, s: np.testing.assert_allclose(np.asarray(b)[..., i], s, rtol=1e-12, atol=1e-300),
+        jax.tree.map(lambda b, s, i=i: np.testing.assert_allclose(np.asarray(b)[..., i], s, rtol=1e-12, atol=1e-300),
                      batched, single)

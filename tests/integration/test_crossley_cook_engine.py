@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
+from enginelab.assemblies import crossley_cook_engine
 from enginelab.physics import crossley_cook as cc
-from enginelab.presets import crossley_cook_engine
 from enginelab.simulation import Simulation
 
 LOAD_NM = 25.0  # the torque the published initial state delivers (24.95 N·m)

@@ -4,7 +4,7 @@ battery-voltage dead-time correction."""
 import numpy as np
 import pytest
 
-from enginelab import presets
+from enginelab import assemblies, presets
 from enginelab.simulation import Simulation
 
 SPEED = 2000 * np.pi / 30
@@ -65,7 +65,7 @@ def test_tip_in_lambda_excursion_without_and_with_film_compensation(bench):
 def test_closed_loop_lambda_converges_to_one_despite_an_injector_error(bench):
     """The injectors flow 5 % more than the ECU believes: open loop λ = 1/1.05; the PI loop brings it to 1."""
     _, params = bench
-    simulation = Simulation(presets.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
+    simulation = Simulation(assemblies.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
     bigger = {**params, "injectors": params["injectors"].replace(effective_area_m2=1.05 * 1.4e-7)}
     inputs = _inputs(np.radians(10.0))
     open_loop = simulation.run({**bigger, "ecu": bigger["ecu"].replace(proportional_gain_ratio=0.0)}, inputs)

@@ -6,7 +6,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from enginelab import presets
+from enginelab import assemblies, presets
 from enginelab.components.base import Component
 from enginelab.errors import ParameterError, SimulationError
 from enginelab.params import Params, param
@@ -138,7 +138,7 @@ def test_a_sample_period_equal_to_the_step_changes_nothing():
     engine = presets.preset("si-2l")
     runs = []
     for period in (None, 1e-3):
-        system = presets.si_engine()
+        system = assemblies.si_engine()
         system.components["ecu"].sample_period_s = period
         runs.append(Simulation(system, 1e-3, 0.5).run(engine.params, engine.operating_point))
     for name in runs[0].names:
@@ -189,3 +189,21 @@ def test_batch_sizes_must_agree_and_a_diverging_member_is_named():
         simulation.run_batch()
     with pytest.raises(SimulationError, match=r"state tank.pressure_pa \(batch member 1\) diverged"):
         simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, -2000.0, 3.0]))})
+
+
+def test_results_as_pandas_xarray_and_parquet(tmp_path):
+    import pandas as pd
+
+    simulation = Simulation(System([_Decay("tank")]), 1e-3, 1.0, output_step_s=0.1)
+    single = simulation.run()
+    frame = single.to_pandas()
+    assert frame.index.name == "time_s" and list(frame.columns) == ["tank.pressure_pa"]
+    np.testing.assert_array_equal(frame["tank.pressure_pa"], single["tank.pressure_pa"])
+    dataset = single.to_xarray()
+    assert dataset["tank.pressure_pa"].attrs["units"] == "Pa" and dataset.attrs["integrator"] == "rk4"
+    single.to_parquet(tmp_path / "run.parquet")
+    back = pd.read_parquet(tmp_path / "run.parquet")
+    np.testing.assert_array_equal(back["tank.pressure_pa"], single["tank.pressure_pa"])
+    batch = simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, 2.0]))})
+    assert batch.to_xarray()["tank.pressure_pa"].dims == ("member", "time_s")
+    assert batch.to_pandas().loc[1]["tank.pressure_pa"].iloc[-1] == pytest.approx(np.exp(-2.0), rel=1e-10)
