@@ -23,8 +23,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from . import __version__, units
-from .errors import DataError, EngineLabError, ParameterError, Problem, SimulationError, unknown_choice, unknown_key
 from .cycle_params import SPECS
+from .errors import DataError, EngineLabError, ParameterError, Problem, SimulationError, unknown_choice, unknown_key
 from .io import atomic_write
 from .params import bounds_text, load_mapping, parse_overrides
 

@@ -5,8 +5,8 @@ inputs=["throttle.angle_rad"])`` connects every component input either to anothe
 output or to an external input of the system; an external input can also feed further component
 inputs through ``connections`` (one battery voltage for the injectors and the ECU). Wiring is
 checked when the system is built: unknown names, unconnected inputs and mismatched unit suffixes raise
-:class:`~enginelab.errors.WiringError`, and so does an algebraic loop (a cycle of components whose
-outputs read their inputs directly), naming the components in the loop.
+:class:`~enginelab.errors.WiringError`, and so does an algebraic loop (a cycle of signals, each output
+reading the next directly: see :attr:`Component.feedthrough`), naming the signals in the loop.
 
 The parameters of a system are a dict of component name to that component's Params (a pytree);
 :meth:`System.params_from_dict` builds them from a nested mapping or dotted keys, reporting every
@@ -28,6 +28,7 @@ from .errors import ParameterError, Problem, WiringError, unknown_choice
 from .units import unit_of
 
 SystemParams = dict[str, Any]  # component name -> Params
+_NOT_YET = float("nan")  # the value of an input that is not computed yet when an output is evaluated
 
 
 class System(Component):
@@ -67,28 +68,44 @@ class System(Component):
         if problems:
             raise WiringError(f"system {self.name!r}: " + "; ".join(problems))
 
-    def _evaluation_order(self) -> list[str]:
-        """Components in an order where every direct-feedthrough input is computed first."""
-        needs = {name: {self.connections[f"{name}.{i}"].split(".")[0] for i in c.inputs
-                        if self.connections.get(f"{name}.{i}") in self.outputs} if c.feedthrough else set()
-                 for name, c in self.components.items()}
+    def _evaluation_order(self) -> list[tuple[str, tuple[str, ...]]]:
+        """(component, outputs) in an order where every input an output reads directly is computed
+        first. A component's outputs come in one group where they can; a component whose state-only
+        output closes a loop through its own input is evaluated in two groups."""
+        def sources(signal: str) -> list[str]:
+            name, output = signal.split(".", 1)
+            component = self.components[name]
+            wired = (self.connections.get(f"{name}.{i}") for i in component.direct_inputs()[output])
+            return sorted(source for source in wired if source in self.outputs)
         order, done, visiting = [], set(), []
 
-        def visit(name):
-            if name in done:
+        def visit(signal):
+            if signal in done:
                 return
-            if name in visiting:
-                loop = visiting[visiting.index(name):] + [name]
+            if signal in visiting:
+                loop = visiting[visiting.index(signal):] + [signal]
                 raise WiringError(f"system {self.name!r} has an algebraic loop: {' -> '.join(loop)}")
-            visiting.append(name)
-            for dependency in sorted(needs[name]):
-                visit(dependency)
+            visiting.append(signal)
+            for source in sources(signal):
+                visit(source)
             visiting.pop()
-            done.add(name)
-            order.append(name)
-        for name in self.components:
-            visit(name)
-        return order
+            done.add(signal)
+            order.append(signal)
+        for signal in self.outputs:
+            visit(signal)
+        groups: list[tuple[str, tuple[str, ...]]] = []
+        group_of: dict[str, int] = {}
+        for signal in order:  # each output joins its component's last group if that comes after its sources
+            name, output = signal.split(".", 1)
+            after = max((group_of[source] for source in sources(signal)), default=-1)
+            last = max((i for i, (n, _) in enumerate(groups) if n == name), default=-1)
+            if last > after:
+                groups[last] = (name, (*groups[last][1], output))
+            else:
+                groups.append((name, (output,)))
+                last = len(groups) - 1
+            group_of[signal] = last
+        return groups
 
     # ---- parameters --------------------------------------------------------------------------
     def default_params(self) -> SystemParams:
@@ -139,11 +156,13 @@ class System(Component):
         """Every component output (dotted), evaluated in dependency order; ``states`` holds
         continuous and discrete states, ``inputs`` the external inputs."""
         values = dict(inputs)
-        for name in self.order:
+        for name, wanted in self.order:
             component = self.components[name]
-            inputs_now = self._inputs_of(name, values) if component.feedthrough else {}  # may not exist yet
+            # an input not computed yet is not read by the outputs wanted now: NaN shows it if it were
+            inputs_now = {i: values.get(self.connections.get(f"{name}.{i}", f"{name}.{i}"), _NOT_YET)
+                          for i in component.inputs}
             out = component.output(time_s, self._local(states, name), inputs_now, params[name])
-            values.update({f"{name}.{k}": v for k, v in out.items()})
+            values.update({f"{name}.{k}": out[k] for k in wanted})
         return {k: values[k] for k in self.outputs}
 
     def _signals(self, time_s, states, inputs, params) -> Signals:

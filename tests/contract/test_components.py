@@ -52,7 +52,7 @@ def test_declared_names_match_what_the_methods_return(cls):
     assert set(component.initial_state(params)) == set(cls.states)
     assert set(component.initial_discrete_state(params)) == set(cls.discrete_states)
     inputs = _typical(cls.inputs)
-    outputs = component.output(0.0, states, inputs if cls.feedthrough else {}, params)
+    outputs = component.output(0.0, states, inputs, params)
     assert set(outputs) == set(cls.outputs)
     assert all(np.all(np.isfinite(np.asarray(v))) and np.ndim(v) == 0 for v in outputs.values())
     derivatives = component.rhs(0.0, states, inputs, params)
@@ -61,6 +61,16 @@ def test_declared_names_match_what_the_methods_return(cls):
     x, d = component.update(0.0, component.initial_state(params), component.initial_discrete_state(params),
                             inputs, params)
     assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states)
+
+
+@pytest.mark.parametrize("cls", [c for c in COMPONENTS if c.inputs and c.outputs], ids=lambda c: c.__name__)
+def test_outputs_read_only_the_inputs_their_feedthrough_declares(cls):
+    """A System evaluates an output before the inputs it does not declare are known (they are NaN then)."""
+    component, params = cls("part"), cls.Params()
+    states, inputs = _states(component, params), _typical(cls.inputs)
+    for output, reads in cls.direct_inputs().items():
+        unknown = {k: (v if k in reads else jnp.nan) for k, v in inputs.items()}
+        assert np.all(np.isfinite(component.output(0.0, states, unknown, params)[output])), (output, reads)
 
 
 @pytest.mark.parametrize("cls", COMPONENTS, ids=lambda c: c.__name__)
@@ -114,7 +124,7 @@ def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
     def evaluate(p, x, u):
         continuous = {k: x[k] for k in cls.states}
         discrete = {k: x[k] for k in cls.discrete_states}
-        return {"output": component.output(0.0, x, u if cls.feedthrough else {}, p),
+        return {"output": component.output(0.0, x, u, p),
                 "rhs": component.rhs(0.0, x, u, p), "update": component.update(0.0, continuous, discrete, u, p)}
     batched = evaluate(*batch)
     for i, member in enumerate(members):

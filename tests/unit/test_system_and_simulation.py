@@ -104,7 +104,7 @@ def test_wiring_errors_are_reported_together():
 
 
 def test_algebraic_loop_is_named():
-    with pytest.raises(WiringError, match="algebraic loop: a -> b -> a"):
+    with pytest.raises(WiringError, match=r"algebraic loop: a.signal_pa -> b.signal_pa -> a.signal_pa"):
         System([Gain("a"), Gain("b")], connections={"a.signal_pa": "b.signal_pa", "b.signal_pa": "a.signal_pa"})
 
 
@@ -113,7 +113,7 @@ def test_a_state_breaks_the_loop():
                     connections={"engine.speed_rad_s": "shaft.speed_rad_s",
                                  "shaft.engine_torque_nm": "engine.torque_nm"},
                     inputs=["shaft.load_torque_nm"])
-    assert engine.order == ["shaft", "engine"]
+    assert [name for name, _ in engine.order] == ["shaft", "engine"]
     result = Simulation(engine, 1e-2, 30.0).run(
         {"engine": DecayParams(), "shaft": engine.default_params()["shaft"].replace(initial_speed_rad_s=10.0)},
         inputs={"shaft.load_torque_nm": 4.0})
@@ -154,3 +154,44 @@ def test_record_narrows_the_outputs_and_refuses_unknown_names():
     np.testing.assert_array_equal(narrow["tank.pressure_pa"], full["tank.pressure_pa"])  # states always
     with pytest.raises(ParameterError, match="record = 'gain.signal'.*gain.signal_pa"):
         Simulation(system, 0.01, 1.0, record=["gain.signal"])
+
+
+class Tank(Component):
+    """A state with two outputs: the level (state only) and the level plus a feed (reads the feed)."""
+
+    Params = DecayParams
+    states = ("pressure_pa",)
+    inputs = ("feed_pa",)
+    outputs = ("pressure_pa", "total_pa")
+    feedthrough = {"total_pa": ("feed_pa",)}
+
+    def initial_state(self, p):
+        return {"pressure_pa": p.initial_pressure_pa}
+
+    def rhs(self, t, x, u, p):
+        return {"pressure_pa": -p.rate_ratio * x["pressure_pa"]}
+
+    def output(self, t, x, u, p):
+        return {"pressure_pa": x["pressure_pa"], "total_pa": x["pressure_pa"] + u["feed_pa"]}
+
+
+def test_a_state_only_output_of_a_feedthrough_component_closes_a_loop():
+    """tank.pressure_pa -> gain -> tank.feed_pa -> tank.total_pa: no loop, since the level reads no input;
+    total = x + 2x = 3 e^(-a t)."""
+    system = System([Tank("tank"), Gain("gain")],
+                    connections={"gain.signal_pa": "tank.pressure_pa", "tank.feed_pa": "gain.signal_pa"})
+    assert system.order == [("tank", ("pressure_pa",)), ("gain", ("signal_pa",)), ("tank", ("total_pa",))]
+    result = Simulation(system, 1e-3, 1.0).run()
+    np.testing.assert_allclose(result["tank.total_pa"], 3 * np.exp(-2.0 * result.time_s), rtol=1e-10)
+
+
+def test_a_loop_through_a_declared_dependency_is_named_by_its_signals():
+    with pytest.raises(WiringError, match=r"loop: tank.total_pa -> gain.signal_pa -> tank.total_pa"):
+        System([Tank("tank"), Gain("gain")],
+               connections={"gain.signal_pa": "tank.total_pa", "tank.feed_pa": "gain.signal_pa"})
+
+
+def test_a_feedthrough_mapping_must_name_outputs_and_inputs():
+    with pytest.raises(WiringError, match="feedthrough: total, fed_pa not among its outputs and inputs"):
+        class Wrong(Tank):  # noqa: F841
+            feedthrough = {"total": ("feed_pa",), "total_pa": ("fed_pa",)}

@@ -10,6 +10,7 @@ Names are local ("pressure_pa"); inside a :class:`~enginelab.system.System` they
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import ClassVar
 
 from ..errors import WiringError
@@ -25,8 +26,12 @@ class Component:
     ``states`` are integrated in time (``rhs`` gives their derivatives); ``discrete_states`` change
     only in ``update``, which runs between integration steps (sampling, counters, mode switches)
     and may also reset continuous states; it runs after every step, or every ``sample_period_s``
-    (an ECU task at 10 ms) when the component is built with one. ``feedthrough`` says whether ``output`` reads inputs,
-    which fixes the order in which a System evaluates its components.
+    (an ECU task at 10 ms) when the component is built with one.
+
+    ``feedthrough`` says which inputs ``output`` reads directly (Simulink's direct feedthrough),
+    which fixes the order in which a System evaluates outputs: True, every output may read every
+    input; False, the outputs read states only; or a mapping of output name to the inputs it reads
+    (outputs left out read none). An output that reads no input can close a loop.
     """
 
     Params: ClassVar[type[Params]]
@@ -34,7 +39,7 @@ class Component:
     discrete_states: ClassVar[tuple[str, ...]] = ()
     inputs: ClassVar[tuple[str, ...]] = ()
     outputs: ClassVar[tuple[str, ...]] = ()
-    feedthrough: ClassVar[bool] = True
+    feedthrough: ClassVar[bool | Mapping[str, tuple[str, ...]]] = True
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -44,6 +49,18 @@ class Component:
                     unit_of(name)
                 except ValueError as exc:
                     raise WiringError(f"{cls.__name__}.{kind}: {exc}") from None
+        if isinstance(cls.feedthrough, Mapping):
+            wrong = [o for o in cls.feedthrough if o not in cls.outputs]
+            wrong += [i for reads in cls.feedthrough.values() for i in reads if i not in cls.inputs]
+            if wrong:
+                raise WiringError(f"{cls.__name__}.feedthrough: {', '.join(wrong)} not among its outputs and inputs")
+
+    @classmethod
+    def direct_inputs(cls) -> dict[str, tuple[str, ...]]:
+        """Output name -> the inputs it reads directly (from :attr:`feedthrough`)."""
+        if isinstance(cls.feedthrough, Mapping):
+            return {o: tuple(cls.feedthrough.get(o, ())) for o in cls.outputs}
+        return {o: cls.inputs if cls.feedthrough else () for o in cls.outputs}
 
     def __init__(self, name: str, sample_period_s: float | None = None):
         self.name = name
