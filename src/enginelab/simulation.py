@@ -27,33 +27,13 @@ import jax.numpy as jnp
 import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
+from .integrators import ADAPTIVE, METHODS, adaptive_step, fixed_step
 from .results import Result
 from .system import System, SystemParams
 
 
 def _vector(scalars: list) -> jax.Array:
     return jnp.stack([jnp.asarray(s, dtype=float) for s in scalars]) if scalars else jnp.zeros(0)
-
-
-#: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
-#: Simulink's ode1, ode2 and ode4.
-METHODS = {
-    "euler": ((0.0,), ((),), (1.0,)),
-    "heun": ((0.0, 1.0), ((), (1.0,)), (0.5, 0.5)),
-    "rk4": ((0.0, 0.5, 0.5, 1.0), ((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1 / 6, 1 / 3, 1 / 3, 1 / 6)),
-}
-
-
-def _runge_kutta_step(method: str, derivative, time_s, x, inputs, next_inputs, step_s):
-    """One step of an explicit Runge-Kutta method of :data:`METHODS` for ``x' = derivative(t, x, u)``
-    on a state vector; the inputs go linearly from ``inputs`` to ``next_inputs`` over the step."""
-    nodes, matrix, weights = METHODS[method]
-    rates = []
-    for c, row in zip(nodes, matrix):
-        u = jax.tree.map(lambda a, b, c=c: a + c * (b - a), inputs, next_inputs) if c else inputs
-        stage = x + step_s * sum(a * k for a, k in zip(row, rates) if a) if any(row) else x
-        rates.append(derivative(time_s + c * step_s, stage, u))
-    return x + step_s * sum(b * k for b, k in zip(weights, rates))
 
 
 def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[int, list[Problem]]:
@@ -83,13 +63,18 @@ class Simulation:
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
-                 method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None):
+                 method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
-        if method not in METHODS:
-            raise ParameterError(unknown_choice("method", method, list(METHODS)))
+        if method not in (*METHODS, *ADAPTIVE):
+            raise ParameterError(unknown_choice("method", method, [*METHODS, *ADAPTIVE]))
+        if not (rtol > 0 and atol > 0 and max_events >= 1):
+            raise ParameterError([Problem(name, value, "must be > 0") for name, value in
+                                  (("rtol", rtol), ("atol", atol), ("max_events", max_events)) if not value > 0])
         self.system, self.step_s, self.method = system, float(step_s), method
+        self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
@@ -115,6 +100,7 @@ class Simulation:
         self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
         self._metadata = {"integrator": self.method, "step_s": self.step_s, "system": system.name}
         self._compiled = {check: self._compile(check) for check in (False, True)}
+        self._mapped_runs: dict = {}
 
     def _compile(self, check: bool):
         """The compiled run ``(params, initial_state, inputs) -> table``, with or without the finite check.
@@ -123,6 +109,21 @@ class Simulation:
             return jax.jit(functools.partial(self._integrate, check=check))
         compiled = jax.jit(lambda *args: self._integrate(self.fixed_params, *args, check=check))
         return lambda _, *args: compiled(*args)
+
+    def _mapped(self, axes):
+        """The compiled run mapped over a batch (``jax.vmap``) with these axes of (params, initial
+        states, inputs); one compilation serves every batch of the same layout."""
+        leaves, structure = jax.tree.flatten(axes, is_leaf=lambda a: a is None)
+        key = (structure, tuple(leaves))
+        if key not in self._mapped_runs:
+            params_axes, initial_axes, input_axes = axes
+            if self.fixed_params is None:
+                run = functools.partial(self._integrate, check=False)
+            else:
+                params_axes = None
+                run = functools.partial(lambda _, *args: self._integrate(self.fixed_params, *args, check=False))
+            self._mapped_runs[key] = jax.jit(jax.vmap(run, in_axes=(params_axes, initial_axes, input_axes)))
+        return self._mapped_runs[key]
 
     def _unpack(self, vector) -> dict:
         """States and discrete states by name from the packed vector the scan carries."""
@@ -145,14 +146,31 @@ class Simulation:
                                      *(jnp.shape(v)[1:] for v in inputs.values()))  # () one run, (B,) a batch
         initial = _vector([jnp.broadcast_to(jnp.asarray(v, dtype=float), batch) for v in start])
 
+        def named(x, discrete):
+            return {**dict(zip(system.states, x)), **discrete}
+
         def derivative(t, x, u, discrete):
-            rates = system.rhs(t, {**dict(zip(system.states, x)), **discrete}, u, params)
+            rates = system.rhs(t, named(x, discrete), u, params)
             return _vector([rates[k] for k in system.states])
+
+        def conditions(t, x, u, discrete):
+            return system.event_conditions(t, named(x, discrete), u, params)
+
+        def effect(event, t, x, u, discrete):
+            new_x, new_d = system.on_event(event, t, dict(zip(system.states, x)), discrete, u, params)
+            return _vector([new_x[k] for k in system.states]), new_d
+
+        def advance(t, x, discrete, u, u_next):
+            if self.method in METHODS:
+                return fixed_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
+                                  u_next, dt, self._tolerances["max_events"])
+            return adaptive_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
+                                 u_next, dt, **self._tolerances)
 
         def step(vector, xs):
             index, t, u, u_next = xs
             discrete = dict(zip(system.discrete_states, vector[count:]))
-            x = _runge_kutta_step(self.method, lambda *a: derivative(*a, discrete), t, vector[:count], u, u_next, dt)
+            x, discrete = advance(t, vector[:count], discrete, u, u_next)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
             x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params, due)
             return self._pack(x, discrete), None
@@ -244,10 +262,12 @@ class Simulation:
         (a constant each) or (B, steps). Signals come back with shape (B, points):
         ``result[name][i]`` is member i.
 
-        The batch is carried as the last axis of every state (``[states, B]``): each step then works
-        on rows of B contiguous values, which XLA vectorises (BENCHMARKS.md gives the throughput).
-        Components are written element-wise, so that this layout and single runs agree exactly (the
-        contract tests check every component)."""
+        With fixed steps and no events the batch is carried as the last axis of every state
+        (``[states, B]``): each step then works on rows of B contiguous values, which XLA vectorises
+        (BENCHMARKS.md gives the throughput). Components are written element-wise, so that this layout
+        and single runs agree (the contract tests check every component). Adaptive steps and events,
+        whose step sizes and event times differ between members, map the single run over the batch
+        (``jax.vmap``) instead."""
         params, inputs, initial = self._params(params), dict(inputs or {}), self._initial_state(initial_state)
         per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items() if np.ndim(v) == 2}
         size = _batch_size({**{"params" + jax.tree_util.keystr(path, simple=True, separator="."): leaf
@@ -261,7 +281,12 @@ class Simulation:
                 raise ParameterError(Problem(name, f"an array of shape {value.shape}",
                                              f"must have shape ({size}, 1) or ({size}, {self.steps})"))
             arrays[name] = np.broadcast_to(value, (size, self.steps)).T  # the batch last, as in the states
-        table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(0, 2, 1)
+        if self.method in METHODS and not self.system.events:
+            table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(0, 2, 1)
+        else:
+            axes = jax.tree.map(lambda v: 0 if np.ndim(v) else None, params), 0, {
+                k: -1 if np.ndim(v) == 2 else None for k, v in arrays.items()}
+            table = np.asarray(self._mapped(axes)(params, initial, arrays)).transpose(1, 0, 2)
         signals = dict(zip(self.signal_names, table))
         for member in range(size):
             _check_finite({k: v[member] for k, v in signals.items()}, self.output_time_s, self.system.states,

@@ -43,6 +43,7 @@ class System(Component):
         self.states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.states)
         self.discrete_states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.discrete_states)
         self.outputs = tuple(f"{c.name}.{o}" for c in self.components.values() for o in c.outputs)
+        self.events = {f"{c.name}.{e}": way for c in self.components.values() for e, way in c.events.items()}
         self._check_wiring()
         self.order = self._evaluation_order()
 
@@ -195,6 +196,27 @@ class System(Component):
                 new_states.update({f"{name}.{k}": v for k, v in x.items()})
                 new_discrete.update({f"{name}.{k}": v for k, v in d.items()})
         return new_states, new_discrete
+
+    def event_conditions(self, time_s, states: Signals, inputs: Signals, params: SystemParams) -> Signals:
+        """Every event's condition (dotted name -> number); ``states`` holds continuous and discrete states."""
+        values = self._signals(time_s, states, inputs, params)
+        conditions = {}
+        for name, component in self.components.items():
+            if component.events:
+                c = component.event_conditions(time_s, self._local(states, name), self._inputs_of(name, values),
+                                               params[name])
+                conditions.update({f"{name}.{k}": v for k, v in c.items()})
+        return conditions
+
+    def on_event(self, event: str, time_s, states: Signals, discrete: Signals, inputs: Signals,
+                 params: SystemParams):
+        """The effect of the dotted ``event``: new (continuous, discrete) states."""
+        name, local = event.split(".", 1)
+        values = self._signals(time_s, {**states, **discrete}, inputs, params)
+        x, d = self.components[name].on_event(local, time_s, self._local(states, name), self._local(discrete, name),
+                                              self._inputs_of(name, values), params[name])
+        return ({**states, **{f"{name}.{k}": v for k, v in x.items()}},
+                {**discrete, **{f"{name}.{k}": v for k, v in d.items()}})
 
     def connection_table(self) -> list[tuple[str, str]]:
         """(input, source) for every component input: another output or "external"."""

@@ -131,3 +131,16 @@ def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
         single = evaluate(*member)
         jax.tree.map(lambda b, s, i=i: np.testing.assert_allclose(np.asarray(b)[..., i], s, rtol=1e-12, atol=1e-300),
                      batched, single)
+
+
+@pytest.mark.parametrize("cls", [c for c in COMPONENTS if c.events], ids=lambda c: c.__name__)
+def test_events_have_finite_conditions_and_effects_on_the_declared_states(cls):
+    component, params = cls("part"), cls.Params()
+    states, inputs = _states(component, params), _typical(cls.inputs)
+    conditions = component.event_conditions(0.0, states, inputs, params)
+    assert set(conditions) == set(cls.events) and all(np.isfinite(float(v)) for v in conditions.values())
+    for name in cls.events:
+        x, d = component.on_event(name, 0.0, component.initial_state(params), component.initial_discrete_state(params),
+                                  inputs, params)
+        assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states)
+        assert all(np.isfinite(float(v)) for v in (*x.values(), *d.values()))

@@ -18,6 +18,8 @@ from ..params import Params
 from ..units import unit_of
 
 Signals = dict[str, object]  # name -> scalar (jax.Array); a pytree
+#: an event's direction -> diffrax's (True: upcrossing, False: downcrossing, None: both)
+EVENT_DIRECTIONS = {"rising": True, "falling": False, "either": None}
 
 
 class Component:
@@ -27,6 +29,11 @@ class Component:
     only in ``update``, which runs between integration steps (sampling, counters, mode switches)
     and may also reset continuous states; it runs after every step, or every ``sample_period_s``
     (an ECU task at 10 ms) when the component is built with one.
+
+    ``events`` are zero crossings the integrator locates in time (a stall, a clutch locking, a
+    dead point): name -> direction ("rising", "falling" or "either"). ``event_conditions`` gives
+    each event's condition, a number whose crossing of zero in that direction is the event, and
+    ``on_event`` its effect on the states (a reset, a mode switch) at the located time.
 
     ``feedthrough`` says which inputs ``output`` reads directly (Simulink's direct feedthrough),
     which fixes the order in which a System evaluates outputs: True, every output may read every
@@ -40,6 +47,7 @@ class Component:
     inputs: ClassVar[tuple[str, ...]] = ()
     outputs: ClassVar[tuple[str, ...]] = ()
     feedthrough: ClassVar[bool | Mapping[str, tuple[str, ...]]] = True
+    events: ClassVar[Mapping[str, str]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -49,6 +57,9 @@ class Component:
                     unit_of(name)
                 except ValueError as exc:
                     raise WiringError(f"{cls.__name__}.{kind}: {exc}") from None
+        wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
+        if wrong:
+            raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
         if isinstance(cls.feedthrough, Mapping):
             wrong = [o for o in cls.feedthrough if o not in cls.outputs]
             wrong += [i for reads in cls.feedthrough.values() for i in reads if i not in cls.inputs]
@@ -58,6 +69,9 @@ class Component:
     @classmethod
     def direct_inputs(cls) -> dict[str, tuple[str, ...]]:
         """Output name -> the inputs it reads directly (from :attr:`feedthrough`)."""
+        wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
+        if wrong:
+            raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
         if isinstance(cls.feedthrough, Mapping):
             return {o: tuple(cls.feedthrough.get(o, ())) for o in cls.outputs}
         return {o: cls.inputs if cls.feedthrough else () for o in cls.outputs}
@@ -88,4 +102,12 @@ class Component:
 
     def update(self, time_s, states: Signals, discrete: Signals, inputs: Signals, params: Params):
         """Between steps: return the new (continuous, discrete) states. Default: no change."""
+        return states, discrete
+
+    def event_conditions(self, time_s, states: Signals, inputs: Signals, params: Params) -> Signals:
+        """Each event's condition (name -> number); the event is its zero crossing."""
+        return {}
+
+    def on_event(self, name: str, time_s, states: Signals, discrete: Signals, inputs: Signals, params: Params):
+        """At event ``name``: return the new (continuous, discrete) states."""
         return states, discrete

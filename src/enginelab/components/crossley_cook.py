@@ -80,10 +80,9 @@ class InductionParams(Params):
 class Induction(Component):
     """Cylinder charge and the induction-to-power delay.
 
-    The port flow is integrated over each intake event (``event_angle_rad`` of crank); at the end
-    of the event the charge is sampled, and it produces torque one event later (180° crank, as in
-    Crossley & Cook). The sampling is a discrete update between integration steps; the mass that
-    entered after the event's end within the same step is moved to the next event.
+    The port flow is integrated over each intake event (``event_angle_rad`` of crank); the end of
+    the event is a located event (the crank angle crossing the event's end), where the charge is
+    sampled, and it produces torque one event later (180° crank, as in Crossley & Cook).
     """
 
     Params = InductionParams
@@ -92,6 +91,7 @@ class Induction(Component):
     inputs = ("speed_rad_s", "mass_flow_kg_s")
     outputs = ("charge_kg",)
     feedthrough = False
+    events = {"intake_end": "rising"}
 
     def initial_state(self, p):
         return {"crank_angle_rad": 0.0, "intake_mass_kg": 0.0}
@@ -106,16 +106,13 @@ class Induction(Component):
     def output(self, time_s, x, u, p):
         return {"charge_kg": x["delayed_charge_kg"]}
 
-    def update(self, time_s, x, d, u, p):
-        event_end = d["event_start_rad"] + p.event_angle_rad
-        event = x["crank_angle_rad"] >= event_end
-        # the step overshot the end of the event: the mass that came in after it belongs to the next one
-        overshoot_kg = u["mass_flow_kg_s"] * (x["crank_angle_rad"] - event_end) / u["speed_rad_s"]
-        new_d = {"event_start_rad": jnp.where(event, event_end, d["event_start_rad"]),
-                 "sampled_charge_kg": jnp.where(event, x["intake_mass_kg"] - overshoot_kg, d["sampled_charge_kg"]),
-                 "delayed_charge_kg": jnp.where(event, d["sampled_charge_kg"], d["delayed_charge_kg"])}
-        new_x = {**x, "intake_mass_kg": jnp.where(event, overshoot_kg, x["intake_mass_kg"])}
-        return new_x, new_d
+    def event_conditions(self, time_s, x, u, p):
+        return {"intake_end": x["crank_angle_rad"] - (x["event_start_rad"] + p.event_angle_rad)}
+
+    def on_event(self, name, time_s, x, d, u, p):
+        return ({"crank_angle_rad": x["crank_angle_rad"], "intake_mass_kg": jnp.zeros_like(x["intake_mass_kg"])},
+                {"event_start_rad": d["event_start_rad"] + p.event_angle_rad, "sampled_charge_kg": x["intake_mass_kg"],
+                 "delayed_charge_kg": d["sampled_charge_kg"]})
 
 
 class TorqueParams(Params):

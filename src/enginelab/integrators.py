@@ -1,0 +1,151 @@
+"""One step of a simulation: fixed-step Runge-Kutta (with located events) or an adaptive diffrax solve.
+
+A step goes from t to t + Δt with the external inputs linear in between. ``derivative(t, x, u, d)``
+gives the rates of the continuous state vector x for discrete states d; ``conditions(t, x, u, d)``
+the events' conditions (name -> number), and ``effect(name, t, x, u, d)`` an event's new (x, d).
+
+- Fixed steps (:data:`METHODS`): an explicit Runge-Kutta step. If an event's condition changed sign
+  in its direction over the step, the crossing is located by bisection (optimistix) on the length
+  of a partial step, to 1e-12 s; the effect applies there and the step is finished from that point,
+  where the next crossing is looked for, up to ``max_events`` in one step.
+  Within a mode the rates must be smooth: a mode (slipping or locked, a clutch's direction of slip)
+  is a discrete state that events switch, not a sign taken of a state inside ``rhs``.
+- Adaptive steps (:data:`ADAPTIVE`): diffrax's error-controlled solvers (explicit Runge-Kutta pairs,
+  and ESDIRK methods for stiff models) over the step, with diffrax's located events (Newton on the
+  dense output, optimistix): after an effect the solve resumes from the event, up to ``max_events``
+  times within one step.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+
+from .components.base import EVENT_DIRECTIONS
+
+#: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
+#: Simulink's ode1, ode2 and ode4.
+METHODS = {
+    "euler": ((0.0,), ((),), (1.0,)),
+    "heun": ((0.0, 1.0), ((), (1.0,)), (0.5, 0.5)),
+    "rk4": ((0.0, 0.5, 0.5, 1.0), ((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1 / 6, 1 / 3, 1 / 3, 1 / 6)),
+}
+#: Adaptive methods of diffrax: explicit pairs (Tsit5, Dopri5, Dopri8, Bosh3) and, for stiff
+#: models, implicit ESDIRK pairs (Kvaerno3, Kvaerno5).
+ADAPTIVE = ("tsit5", "dopri5", "dopri8", "bosh3", "kvaerno3", "kvaerno5")
+EVENT_TIME_TOLERANCE_S = 1e-12
+
+
+def _blend(inputs, next_inputs, fraction):
+    return jax.tree.map(lambda a, b: a + fraction * (b - a), inputs, next_inputs)
+
+
+def runge_kutta_step(method: str, derivative, time_s, x, discrete, inputs, next_inputs, step_s):
+    """One step of an explicit Runge-Kutta method of :data:`METHODS` for ``x' = derivative(t, x, u, d)``
+    on a state vector; the inputs go linearly from ``inputs`` to ``next_inputs`` over the step."""
+    nodes, matrix, weights = METHODS[method]
+    rates = []
+    for c, row in zip(nodes, matrix):
+        u = _blend(inputs, next_inputs, c) if c else inputs
+        stage = x + step_s * sum(a * k for a, k in zip(row, rates) if a) if any(row) else x
+        rates.append(derivative(time_s + c * step_s, stage, u, discrete))
+    return x + step_s * sum(b * k for b, k in zip(weights, rates))
+
+
+def _crossed(before, after, direction: str):
+    """Whether a condition went from ``before`` to ``after`` across zero in ``direction``. A condition
+    that starts at zero (just reset by an event) crosses when it leaves zero in that direction."""
+    rising, falling = (before <= 0.0) & (after > 0.0), (before >= 0.0) & (after < 0.0)
+    return {"rising": rising, "falling": falling, "either": rising | falling}[direction]
+
+
+def fixed_step(method: str, derivative, conditions, effect, events: dict[str, str], time_s, x, discrete, inputs,
+               next_inputs, step_s, max_events: int):
+    """A Runge-Kutta step that locates the events crossed in it, up to ``max_events`` (see the module
+    docstring)."""
+    end_s = time_s + step_s
+
+    def inputs_at(t):
+        return _blend(inputs, next_inputs, (t - time_s) / step_s)
+
+    def step_from(start, y, d, until):  # a Runge-Kutta step from ``start`` to ``until``
+        return runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(until), until - start)
+
+    end = runge_kutta_step(method, derivative, time_s, x, discrete, inputs, next_inputs, step_s)
+    if not events:
+        return end, discrete
+    import optimistix as optx
+
+    def crossings(start, y, d, at_end):
+        before, after = conditions(start, y, inputs_at(start), d), conditions(end_s, at_end, next_inputs, d)
+        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}
+
+    def resolve(carry):  # locate the earliest crossing after ``start``, apply its effect, go on to the end
+        start, y, d, _, crossed = carry
+
+        def crossing_time(name):
+            def residual(h, _):  # an event not crossed (a batch member under vmap) gets a root at mid-way
+                value = conditions(start + h, step_from(start, y, d, start + h), inputs_at(start + h), d)[name]
+                return jnp.where(crossed[name], value, h - 0.5 * (end_s - start))
+            solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip="detect")
+            root = optx.root_find(residual, solver, 0.5 * (end_s - start),  # from just after a reset at start
+                                  options={"lower": EVENT_TIME_TOLERANCE_S, "upper": end_s - start}, throw=False).value
+            return jnp.where(crossed[name], root, jnp.inf)
+        times = {name: crossing_time(name) for name in events}
+        event_s = start + functools.reduce(jnp.minimum, times.values())
+        at = step_from(start, y, d, event_s)
+        for name in events:
+            first = start + times[name] == event_s
+            new_x, new_d = effect(name, event_s, at, inputs_at(event_s), d)
+            at = jnp.where(first, new_x, at)
+            d = jax.tree.map(lambda a, b, first=first: jnp.where(first, a, b), new_d, d)
+        at_end = step_from(event_s, at, d, end_s)
+        return event_s, at, d, at_end, crossings(event_s, at, d, at_end)
+
+    carry = (jnp.asarray(time_s, dtype=float), x, discrete, end, crossings(time_s, x, discrete, end))
+    for _ in range(max_events):
+        carry = jax.lax.cond(jnp.any(jnp.stack(list(carry[4].values()))), resolve, lambda c: c, carry)
+    return carry[3], carry[2]
+
+
+def adaptive_step(method: str, derivative, conditions, effect, events: dict[str, str], time_s, x, discrete, inputs,
+                  next_inputs, step_s, rtol: float, atol: float, max_events: int):
+    """The step from ``time_s`` to ``time_s + step_s`` by a diffrax solver of :data:`ADAPTIVE` (see
+    the module docstring)."""
+    import diffrax
+    import optimistix as optx
+
+    solver = getattr(diffrax, {"tsit5": "Tsit5", "dopri5": "Dopri5", "dopri8": "Dopri8", "bosh3": "Bosh3",
+                               "kvaerno3": "Kvaerno3", "kvaerno5": "Kvaerno5"}[method])()
+    end_s = time_s + step_s
+
+    def inputs_at(t):
+        return _blend(inputs, next_inputs, (t - time_s) / step_s)
+    term = diffrax.ODETerm(lambda t, y, d: derivative(t, y, inputs_at(t), d))
+    event = None
+    if events:
+        def condition(name):
+            return lambda t, y, args, **_: conditions(t, y, inputs_at(t), args)[name]
+        event = diffrax.Event({name: condition(name) for name in events},
+                              root_finder=optx.Newton(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S),
+                              direction={name: EVENT_DIRECTIONS[way] for name, way in events.items()})
+
+    def solve(carry):
+        start, y, d = carry
+        solution = diffrax.diffeqsolve(term, solver, start, end_s, step_s, y, args=d, event=event,
+                                       stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
+                                       saveat=diffrax.SaveAt(t1=True))
+        stop, y = solution.ts[-1], solution.ys[-1]
+        for name in events:
+            new_y, new_d = effect(name, stop, y, inputs_at(stop), d)
+            hit = solution.event_mask[name]
+            y = jnp.where(hit, new_y, y)
+            d = jax.tree.map(lambda a, b, hit=hit: jnp.where(hit, a, b), new_d, d)
+        return stop, y, d
+
+    carry = (jnp.asarray(time_s, dtype=float), x, discrete)
+    for _ in range(1 + (max_events if events else 0)):
+        carry = jax.lax.cond(carry[0] < end_s, solve, lambda c: c, carry)
+    return carry[1], carry[2]

@@ -1,0 +1,151 @@
+"""Located events, with fixed steps and with diffrax's adaptive solvers, against analytic event times."""
+
+import math
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from enginelab.components.base import Component
+from enginelab.errors import ParameterError, WiringError
+from enginelab.params import Params, param
+from enginelab.simulation import Simulation
+from enginelab.system import System
+
+GRAVITY = 9.81
+
+
+class BallParams(Params):
+    initial_height_m: float = param(1.0, doc="height at t = 0 (at rest)", gt=0.0)
+    restitution_ratio: float = param(0.8, doc="rebound speed over impact speed", ge=0.0, le=1.0)
+
+
+class BouncingBall(Component):
+    """ḣ = v, v̇ = -g; at h = 0 falling, v → -e v."""
+
+    Params = BallParams
+    states = ("height_m", "velocity_m_s")
+    discrete_states = ("bounces_count", "last_impact_s")
+    outputs = ("height_m",)
+    feedthrough = False
+    events = {"impact": "falling"}
+
+    def initial_state(self, p):
+        return {"height_m": p.initial_height_m, "velocity_m_s": 0.0}
+
+    def initial_discrete_state(self, p):
+        return {"bounces_count": 0.0, "last_impact_s": 0.0}
+
+    def rhs(self, t, x, u, p):
+        return {"height_m": x["velocity_m_s"], "velocity_m_s": -GRAVITY + 0.0 * x["height_m"]}
+
+    def output(self, t, x, u, p):
+        return {"height_m": x["height_m"]}
+
+    def event_conditions(self, t, x, u, p):
+        return {"impact": x["height_m"]}
+
+    def on_event(self, name, t, x, d, u, p):
+        return ({"height_m": 0.0 * x["height_m"], "velocity_m_s": -p.restitution_ratio * x["velocity_m_s"]},
+                {"bounces_count": d["bounces_count"] + 1.0, "last_impact_s": t + 0.0 * d["last_impact_s"]})
+
+
+def impact_times_s(h0=1.0, e=0.8, count=4):
+    first = math.sqrt(2 * h0 / GRAVITY)
+    speed = GRAVITY * first
+    return [first + sum(2 * e ** k * speed / GRAVITY for k in range(1, n + 1)) for n in range(count)]
+
+
+@pytest.mark.parametrize("method", ["rk4", "heun", "tsit5", "kvaerno5"])
+def test_a_bouncing_ball_hits_the_ground_at_the_analytic_times(method):
+    """Free fall is a quadratic in t, which these methods integrate exactly: the impacts are located
+    to 1e-9 s, and the ball never goes below the ground."""
+    times = impact_times_s()
+    simulation = Simulation(System([BouncingBall("ball")]), 1e-2, 2.5, method=method)
+    result = simulation.run()
+    impacts = result["ball.last_impact_s"]
+    count = result["ball.bounces_count"]
+    assert count[-1] == 4 and times[3] < 2.5
+    for n, expected in enumerate(times):
+        after = np.flatnonzero(count == n + 1)[0]  # the first recorded point after impact n + 1
+        assert impacts[after] == pytest.approx(expected, abs=1e-9)
+    assert np.all(result["ball.height_m"] > -1e-9)
+
+
+class ShaftsParams(Params):
+    inertia_a_kg_m2: float = param(0.2, doc="inertia of the driving side", gt=0.0)
+    inertia_b_kg_m2: float = param(0.6, doc="inertia of the driven side", gt=0.0)
+    capacity_nm: float = param(30.0, doc="friction torque of the slipping clutch", gt=0.0)
+    initial_speed_a_rad_s: float = param(200.0, doc="speed of side a at t = 0", ge=0.0)
+
+
+class LockingShafts(Component):
+    """Two inertias joined by a slipping clutch of constant friction torque; they lock when their
+    speeds meet and then turn together. The mode (slipping, locked) is a discrete state, so that the
+    rates are smooth within each mode and the crossing can be located."""
+
+    Params = ShaftsParams
+    states = ("speed_a_rad_s", "speed_b_rad_s")
+    discrete_states = ("locked_frac",)
+    outputs = ("slip_rad_s",)
+    feedthrough = False
+    events = {"lock": "either"}
+
+    def initial_state(self, p):
+        return {"speed_a_rad_s": p.initial_speed_a_rad_s, "speed_b_rad_s": 0.0}
+
+    def initial_discrete_state(self, p):
+        return {"locked_frac": 0.0}
+
+    def rhs(self, t, x, u, p):
+        torque = p.capacity_nm * (1.0 - x["locked_frac"])  # a slips ahead of b until they lock
+        return {"speed_a_rad_s": -torque / p.inertia_a_kg_m2, "speed_b_rad_s": torque / p.inertia_b_kg_m2}
+
+    def output(self, t, x, u, p):
+        return {"slip_rad_s": x["speed_a_rad_s"] - x["speed_b_rad_s"]}
+
+    def event_conditions(self, t, x, u, p):
+        return {"lock": jnp.where(x["locked_frac"] > 0.5, 1.0, x["speed_a_rad_s"] - x["speed_b_rad_s"])}
+
+    def on_event(self, name, t, x, d, u, p):
+        common = (p.inertia_a_kg_m2 * x["speed_a_rad_s"] + p.inertia_b_kg_m2 * x["speed_b_rad_s"]) / (
+            p.inertia_a_kg_m2 + p.inertia_b_kg_m2)
+        return {"speed_a_rad_s": common, "speed_b_rad_s": common}, {"locked_frac": 1.0 + 0.0 * d["locked_frac"]}
+
+
+@pytest.mark.parametrize("method", ["rk4", "tsit5"])
+def test_two_inertias_lock_when_their_speeds_meet(method):
+    """Slip falls at T (1/J_a + 1/J_b): lock at t = ω_0 / (T (1/J_a + 1/J_b)) = 1.0 s, then both turn at
+    the momentum-conserving speed J_a ω_0 / (J_a + J_b) = 50 rad/s."""
+    p = ShaftsParams()
+    lock_s = p.initial_speed_a_rad_s / (p.capacity_nm * (1 / p.inertia_a_kg_m2 + 1 / p.inertia_b_kg_m2))
+    simulation = Simulation(System([LockingShafts("clutch")]), 3e-3, 2.0, method=method)
+    result = simulation.run()
+    locked = result["clutch.locked_frac"]
+    first_locked = result.time_s[np.flatnonzero(locked == 1.0)[0]]
+    assert lock_s == pytest.approx(1.0) and first_locked - 3e-3 < lock_s <= first_locked
+    np.testing.assert_allclose(result["clutch.speed_a_rad_s"][locked == 1.0], 50.0, rtol=1e-12)
+    np.testing.assert_allclose(result["clutch.speed_b_rad_s"][locked == 1.0], 50.0, rtol=1e-12)
+    slipping = result.time_s < lock_s - 1e-9
+    np.testing.assert_allclose(result["clutch.slip_rad_s"][slipping], 200.0 * (1 - result.time_s[slipping] / lock_s),
+                               atol=1e-9)
+
+
+def test_unknown_methods_and_event_directions_are_refused():
+    with pytest.raises(ParameterError, match="method = 'tsit4'.*tsit5"):
+        Simulation(System([BouncingBall("ball")]), 1e-2, 1.0, method="tsit4")
+    with pytest.raises(WiringError, match="events"):
+        class Wrong(BouncingBall):  # noqa: F841
+            events = {"impact": "down"}
+
+
+def test_a_batch_with_events_gives_each_member_its_single_run():
+    simulation = Simulation(System([BouncingBall("ball")]), 1e-2, 1.5, method="rk4")
+    restitution = np.array([0.7, 0.8])
+    batch = simulation.run_batch({"ball": BallParams(restitution_ratio=restitution)},
+                                 initial_state={"ball.height_m": np.array([1.0, 0.5])})
+    for i, (e, h0) in enumerate(zip(restitution, (1.0, 0.5))):
+        single = simulation.run({"ball": BallParams(restitution_ratio=float(e))}, initial_state={"ball.height_m": h0})
+        np.testing.assert_allclose(batch["ball.height_m"][i], single["ball.height_m"], rtol=1e-12, atol=1e-12)
+        last = max(t for t in impact_times_s(h0, e, count=8) if t < 1.5)
+        assert batch["ball.last_impact_s"][i][-1] == pytest.approx(last, abs=1e-9)
