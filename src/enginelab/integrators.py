@@ -61,6 +61,11 @@ def _crossed(before, after, direction: str):
     return {"rising": rising, "falling": falling, "either": rising | falling}[direction]
 
 
+def crossed_any(before: dict, after: dict, events: dict[str, str]):
+    """Whether any event's condition crossed zero in its direction between ``before`` and ``after``."""
+    return jnp.any(jnp.stack([_crossed(before[name], after[name], way) for name, way in events.items()]))
+
+
 def fixed_step(method: str, derivative, conditions, effect, events: dict[str, str], time_s, x, discrete, inputs,
                next_inputs, step_s, max_events: int):
     """A Runge-Kutta step that locates the events crossed in it, up to ``max_events`` (see the module
@@ -80,33 +85,35 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
 
     def crossings(start, y, d, at_end):
         before, after = conditions(start, y, inputs_at(start), d), conditions(end_s, at_end, next_inputs, d)
-        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}
+        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}, after
 
     def resolve(carry):  # locate the earliest crossing after ``start``, apply its effect, go on to the end
-        start, y, d, _, crossed = carry
+        start, y, d, _, (crossed, after) = carry
 
-        def crossing_time(name):
-            def residual(h, _):  # an event not crossed (a batch member under vmap) gets a root at mid-way
-                value = conditions(start + h, step_from(start, y, d, start + h), inputs_at(start + h), d)[name]
-                return jnp.where(crossed[name], value, h - 0.5 * (end_s - start))
-            solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip="detect")
-            root = optx.root_find(residual, solver, 0.5 * (end_s - start),  # from just after a reset at start
-                                  options={"lower": EVENT_TIME_TOLERANCE_S, "upper": end_s - start}, throw=False).value
-            return jnp.where(crossed[name], root, jnp.inf)
-        times = {name: crossing_time(name) for name in events}
-        event_s = start + functools.reduce(jnp.minimum, times.values())
+        def ahead(h):  # each crossed event's condition, positive before its crossing and negative after it
+            values = conditions(start + h, step_from(start, y, d, start + h), inputs_at(start + h), d)
+            return {name: jnp.where(crossed[name], -values[name] * jnp.sign(after[name]), 1.0) for name in events}
+
+        def residual(h, _):  # zero at the earliest crossing (mid-way if none: a batch member under vmap)
+            earliest = functools.reduce(jnp.minimum, ahead(h).values())
+            return jnp.where(jnp.any(jnp.stack(list(crossed.values()))), earliest, 0.5 * (end_s - start) - h)
+        solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip="detect")
+        h = optx.root_find(residual, solver, 0.5 * (end_s - start),  # from just after a reset at ``start``
+                           options={"lower": EVENT_TIME_TOLERANCE_S, "upper": end_s - start}, throw=False).value
+        event_s = start + h
         at = step_from(start, y, d, event_s)
-        for name in events:
-            first = start + times[name] == event_s
+        margins = ahead(h)
+        first = jnp.argmin(jnp.stack(list(margins.values())))
+        for index, name in enumerate(events):
             new_x, new_d = effect(name, event_s, at, inputs_at(event_s), d)
-            at = jnp.where(first, new_x, at)
-            d = jax.tree.map(lambda a, b, first=first: jnp.where(first, a, b), new_d, d)
+            at = jnp.where(first == index, new_x, at)
+            d = jax.tree.map(lambda a, b, index=index: jnp.where(first == index, a, b), new_d, d)
         at_end = step_from(event_s, at, d, end_s)
         return event_s, at, d, at_end, crossings(event_s, at, d, at_end)
 
     carry = (jnp.asarray(time_s, dtype=float), x, discrete, end, crossings(time_s, x, discrete, end))
     for _ in range(max_events):
-        carry = jax.lax.cond(jnp.any(jnp.stack(list(carry[4].values()))), resolve, lambda c: c, carry)
+        carry = jax.lax.cond(jnp.any(jnp.stack(list(carry[4][0].values()))), resolve, lambda c: c, carry)
     return carry[3], carry[2]
 
 

@@ -27,13 +27,18 @@ import jax.numpy as jnp
 import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
-from .integrators import ADAPTIVE, METHODS, adaptive_step, fixed_step
+from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step
 from .results import Result
 from .system import System, SystemParams
 
 
 def _vector(scalars: list) -> jax.Array:
     return jnp.stack([jnp.asarray(s, dtype=float) for s in scalars]) if scalars else jnp.zeros(0)
+
+
+#: steps run in one block when a system has events: a block where an event was crossed is run again
+#: with steps that locate it
+CHUNK_STEPS = 256
 
 
 def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[int, list[Problem]]:
@@ -160,23 +165,41 @@ class Simulation:
             new_x, new_d = system.on_event(event, t, dict(zip(system.states, x)), discrete, u, params)
             return _vector([new_x[k] for k in system.states]), new_d
 
-        def advance(t, x, discrete, u, u_next):
-            if self.method in METHODS:
+        def advance(t, x, discrete, u, u_next, located):
+            if self.method in ADAPTIVE:
+                return adaptive_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
+                                     u_next, dt, **self._tolerances), False
+            if located:
                 return fixed_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
-                                  u_next, dt, self._tolerances["max_events"])
-            return adaptive_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
-                                 u_next, dt, **self._tolerances)
+                                  u_next, dt, self._tolerances["max_events"]), False
+            end = runge_kutta_step(self.method, derivative, t, x, discrete, u, u_next, dt)
+            if not system.events:
+                return (end, discrete), False
+            before, after = conditions(t, x, u, discrete), conditions(t + dt, end, u_next, discrete)
+            return (end, discrete), crossed_any(before, after, system.events)
 
-        def step(vector, xs):
+        def step(vector, xs, located=False):
             index, t, u, u_next = xs
             discrete = dict(zip(system.discrete_states, vector[count:]))
-            x, discrete = advance(t, vector[:count], discrete, u, u_next)
+            (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
             x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params, due)
-            return self._pack(x, discrete), None
+            return self._pack(x, discrete), crossed
 
-        def chunk(vector, xs):  # the steps between two recorded points
-            return jax.lax.scan(step, vector, xs)[0], vector
+        def chunk(carry, xs):  # the steps between two recorded points, noting whether an event was crossed
+            vector, crossed = carry
+            end, flags = jax.lax.scan(step, vector, xs)
+            return (end, crossed | jnp.any(flags)), vector
+
+        def located_chunk(vector, xs):
+            return jax.lax.scan(functools.partial(step, located=True), vector, xs)[0], vector
+
+        def block(vector, xs):
+            """Chunks run fast, with plain steps; if an event was crossed in them they are run again
+            with steps that locate it. (A step that could locate an event costs 10-25 times a plain
+            one on a CPU, so this is paid only where events happen.)"""
+            (end, crossed), history = jax.lax.scan(chunk, (vector, False), xs)
+            return jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
 
         def outputs(t, vector, u):
             all_states = self._unpack(vector)
@@ -185,7 +208,17 @@ class Simulation:
         next_inputs = jax.tree.map(lambda v: jnp.concatenate([v[1:], v[-1:]]), inputs)  # the last value is held
         per_chunk = jax.tree.map(lambda v: v.reshape(-1, self._decimation, *v.shape[1:]),
                                  (jnp.arange(self.steps), times, inputs, next_inputs))
-        last, history = jax.lax.scan(chunk, initial, per_chunk)
+        if system.events and self.method in METHODS:
+            chunks = self.steps // self._decimation
+            size = max(1, CHUNK_STEPS // self._decimation)
+            padded = -chunks % size  # chunks beyond the end, holding the last inputs
+            per_block = jax.tree.map(lambda v: jnp.concatenate([v, jnp.repeat(v[-1:], padded, axis=0)]).reshape(
+                -1, size, *v.shape[1:]), per_chunk)
+            last, history = jax.lax.scan(block, initial, per_block)
+            history = history.reshape(-1, *history.shape[2:])
+            last, history = (history[chunks], history[:chunks]) if padded else (last, history)
+        else:
+            (last, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
         recorded_inputs = jax.tree.map(lambda v: v[::self._decimation], inputs)
         end = times[-1] + dt, last, jax.tree.map(lambda v: v[-1], inputs)
         signals, final = jax.vmap(outputs)(times[::self._decimation], history, recorded_inputs), outputs(*end)
