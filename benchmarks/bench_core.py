@@ -119,25 +119,33 @@ def _latency(out: str) -> list[Measurement]:
 
 
 _MEMORY_SCRIPT = """
-import resource, numpy as np
+import gc
+from pathlib import Path
 from enginelab import presets
 from enginelab.simulation import Simulation
+
+def status(field):
+    line = next(l for l in Path("/proc/self/status").read_text().splitlines() if l.startswith(field))
+    return int(line.split()[1]) * 1024
+
 engine = presets.preset("si-2l")
 simulation = Simulation(engine.system, 1e-3, 1000.0, fixed_params=engine.params)
-result = simulation.run(inputs=engine.operating_point)
+result = simulation.run(inputs=engine.operating_point)  # compiles
 table = sum(v.nbytes for v in result.signals.values())
-print(table, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+del result
+gc.collect()
+Path("/proc/self/clear_refs").write_text("5")  # resets the peak (VmHWM) to the current size
+before = status("VmRSS")
+result = simulation.run(inputs=engine.operating_point)
+print(table, status("VmHWM") - before)
 """
 
 
 def _memory() -> Measurement:
-    baseline = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT.replace("1000.0", "1.0")], capture_output=True,
-                              text=True, check=True).stdout.split()
-    full = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT], capture_output=True, text=True, check=True)
-    table, peak = (int(v) for v in full.stdout.split())
-    growth = peak - int(baseline[1])  # above the interpreter, JAX and the compiled model
-    return Measurement("si-2l, 1000 s at 1 ms, every output: memory above a 1 s run's",
-                       f"{growth / 2**20:.0f} MB", f"the result table, {table / 2**20:.0f} MB", table / growth)
+    done = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT], capture_output=True, text=True, check=True)
+    table, growth = (int(v) for v in done.stdout.split())
+    return Measurement("si-2l, 1000 s at 1 ms (10⁶ steps), every output: peak memory of a run",
+                       f"{growth / 2**20:.0f} MB", f"its result table, {table / 2**20:.0f} MB", table / growth)
 
 
 def run() -> list[Measurement]:

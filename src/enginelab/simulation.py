@@ -39,6 +39,8 @@ def _vector(scalars: list) -> jax.Array:
 #: steps run in one block when a system has events: a block where an event was crossed is run again
 #: with steps that locate it
 CHUNK_STEPS = 256
+#: recorded points whose outputs are evaluated together (vectorised) after the run
+OUTPUT_BATCH = 4096
 
 
 def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[int, list[Problem]]:
@@ -145,6 +147,7 @@ class Simulation:
         (XLA fuses a step on one vector into a few kernels; a step that builds many separate signals
         costs one kernel each, and on a CPU that launch overhead is the run time.)"""
         system, dt, count = self.system, self.step_s, len(self.system.states)
+        last_step, chunks = self.steps - 1, self.steps // self._decimation
         start = {**system.initial_state(params), **system.initial_discrete_state(params), **initial_state}
         start = [start[k] for k in system.states + system.discrete_states]
         batch = jnp.broadcast_shapes(*(jnp.shape(v) for v in [*start, *jax.tree.leaves(params)]),
@@ -178,8 +181,12 @@ class Simulation:
             before, after = conditions(t, x, u, discrete), conditions(t + dt, end, u_next, discrete)
             return (end, discrete), crossed_any(before, after, system.events)
 
-        def step(vector, xs, located=False):
-            index, t, u, u_next = xs
+        def inputs_at(index):  # an input is a constant or one value per step; after the last step it is held
+            return jax.tree.map(lambda v: v[jnp.minimum(index, last_step)] if jnp.ndim(v) else v, inputs)
+
+        def step(vector, index, located=False):
+            t = index * dt
+            u, u_next = inputs_at(index), inputs_at(index + 1)
             discrete = dict(zip(system.discrete_states, vector[count:]))
             (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
@@ -204,36 +211,47 @@ class Simulation:
         def outputs(t, vector, u):
             all_states = self._unpack(vector)
             return {**all_states, **system.output(t, all_states, u, params)}
-        times = jnp.asarray(self.time_s)
-        next_inputs = jax.tree.map(lambda v: jnp.concatenate([v[1:], v[-1:]]), inputs)  # the last value is held
-        per_chunk = jax.tree.map(lambda v: v.reshape(-1, self._decimation, *v.shape[1:]),
-                                 (jnp.arange(self.steps), times, inputs, next_inputs))
-        if system.events and self.method in METHODS:
-            chunks = self.steps // self._decimation
-            size = max(1, CHUNK_STEPS // self._decimation)
-            padded = -chunks % size  # chunks beyond the end, holding the last inputs
-            per_block = jax.tree.map(lambda v: jnp.concatenate([v, jnp.repeat(v[-1:], padded, axis=0)]).reshape(
-                -1, size, *v.shape[1:]), per_chunk)
-            last, history = jax.lax.scan(block, initial, per_block)
+        # the step indices of each chunk; one chunk more than the run, whose history entry is the end
+        # (its steps go beyond the end with the last inputs held and are not recorded)
+        size = max(1, CHUNK_STEPS // self._decimation) if system.events and self.method in METHODS else 1
+        total = -(-(chunks + 1) // size) * size
+        per_chunk = jnp.arange(total * self._decimation).reshape(total, self._decimation)
+        if size > 1:
+            history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))[1]
             history = history.reshape(-1, *history.shape[2:])
-            last, history = (history[chunks], history[:chunks]) if padded else (last, history)
         else:
-            (last, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
-        recorded_inputs = jax.tree.map(lambda v: v[::self._decimation], inputs)
-        end = times[-1] + dt, last, jax.tree.map(lambda v: v[-1], inputs)
-        signals, final = jax.vmap(outputs)(times[::self._decimation], history, recorded_inputs), outputs(*end)
-        table = jnp.stack([jnp.concatenate([signals[k], final[k][None]]) for k in self.signal_names])  # one transfer
+            history = jax.lax.scan(chunk, (initial, False), per_chunk)[1]
+
+        def row(xs):  # every recorded signal at a recorded point
+            point, vector = xs
+            index = point * self._decimation
+            signals = outputs(index * dt, vector, inputs_at(index))
+            return jnp.stack([signals[k] for k in self.signal_names])
+        # [points, signals] in one buffer, evaluated vectorised over OUTPUT_BATCH points at a time (the
+        # last batch overlaps the one before), so that the intermediate arrays stay small however long
+        # the run: the run's memory is its history of states and the table
+        points = chunks + 1
+        if points <= OUTPUT_BATCH:
+            table = jax.vmap(row)((jnp.arange(points), history[:points]))
+        else:
+            def fill(batch, table):
+                start = jnp.minimum(batch * OUTPUT_BATCH, points - OUTPUT_BATCH)
+                rows = jax.vmap(row)((start + jnp.arange(OUTPUT_BATCH),
+                                      jax.lax.dynamic_slice_in_dim(history, start, OUTPUT_BATCH)))
+                return jax.lax.dynamic_update_slice_in_dim(table, rows, start, axis=0)
+            empty = jnp.zeros((points, len(self.signal_names), *initial.shape[1:]))
+            table = jax.lax.fori_loop(0, -(-points // OUTPUT_BATCH), fill, empty)
         if check:
             import equinox as eqx  # only here: importing it costs a command-line run 0.15 s
 
-            finite = jnp.isfinite(table[:count]).all(axis=1)
+            finite = jnp.isfinite(table[:, :count]).all(axis=tuple(i for i in range(table.ndim) if i != 1))
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
                                           [f"state {name} diverged (not finite)" for name in system.states])
         return table
 
     def _input_arrays(self, inputs: Mapping[str, object], xp=np) -> dict[str, object]:
-        """Each external input as one value per step (``xp``: numpy for concrete runs, jax.numpy
-        for traced ones)."""
+        """Each external input as a constant (shape ()) or one value per step (``xp``: numpy for
+        concrete runs, jax.numpy for traced ones)."""
         problems = [Problem(name, "missing", "external input of the system; give a value or an array")
                     for name in self.system.inputs if name not in inputs]
         problems += [Problem(name, value, f"not an external input; inputs are: {', '.join(self.system.inputs)}")
@@ -245,7 +263,7 @@ class Simulation:
                 problems.append(Problem(name, f"an array of shape {value.shape}",
                                         f"must be a number or one value per step, shape ({self.steps},)"))
             else:
-                arrays[name] = xp.broadcast_to(value, (self.steps,))
+                arrays[name] = value
         if problems:
             raise ParameterError(problems)
         return arrays
@@ -274,7 +292,8 @@ class Simulation:
         params = self._params(params)
         table = self._compiled[True](params, self._initial_state(initial_state, jnp),
                                      self._input_arrays(inputs or {}, jnp))
-        return Result(jnp.asarray(self.output_time_s), dict(zip(self.signal_names, table)), dict(self._metadata))
+        return Result(jnp.asarray(self.output_time_s), dict(zip(self.signal_names, jnp.moveaxis(table, 1, 0))),
+                      dict(self._metadata))
 
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
             initial_state: Mapping[str, float] | None = None) -> Result:
@@ -283,7 +302,7 @@ class Simulation:
         params = self._params(params)
         table = np.asarray(self._compiled[False](params, self._initial_state(initial_state),
                                                  self._input_arrays(inputs or {})))
-        signals = dict(zip(self.signal_names, table))
+        signals = dict(zip(self.signal_names, np.moveaxis(table, 1, 0)))  # views, not copies
         _check_finite(signals, self.output_time_s, self.system.states)
         return Result(self.output_time_s, signals, dict(self._metadata))
 
@@ -315,11 +334,11 @@ class Simulation:
                                              f"must have shape ({size}, 1) or ({size}, {self.steps})"))
             arrays[name] = np.broadcast_to(value, (size, self.steps)).T  # the batch last, as in the states
         if self.method in METHODS and not self.system.events:
-            table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(0, 2, 1)
+            table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(1, 2, 0)
         else:
             axes = jax.tree.map(lambda v: 0 if np.ndim(v) else None, params), 0, {
                 k: -1 if np.ndim(v) == 2 else None for k, v in arrays.items()}
-            table = np.asarray(self._mapped(axes)(params, initial, arrays)).transpose(1, 0, 2)
+            table = np.asarray(self._mapped(axes)(params, initial, arrays)).transpose(2, 0, 1)
         signals = dict(zip(self.signal_names, table))
         for member in range(size):
             _check_finite({k: v[member] for k, v in signals.items()}, self.output_time_s, self.system.states,
