@@ -22,6 +22,12 @@ import enginelab  # noqa: E402,F401  (float64)
 from enginelab.io import atomic_write  # noqa: E402
 
 
+def _ratio(value: float) -> str:
+    """1.0× and above with one decimal; below 1 (the candidate is slower: a gradient, a batch of
+    work) with two significant digits."""
+    return f"{value:.1f}×" if value >= 1 else f"{value:.2g}×"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--write", type=Path, help="rewrite this Markdown file with the results")
@@ -29,7 +35,7 @@ def main() -> None:
     results = []
     for path in sorted(HERE.glob("bench_*.py")):
         for m in importlib.import_module(path.stem).run():
-            print(f"{m.name}: {m.figure}; {m.ratio:.1f}x {m.baseline}", flush=True)
+            print(f"{m.name}: {m.figure}; {_ratio(m.ratio)} {m.baseline}", flush=True)
             results.append(m)
     if args.write:
         lines = ["# Benchmarks", "",
@@ -39,7 +45,7 @@ def main() -> None:
                  f"- machine: {platform.machine()}, {os.cpu_count()} logical CPUs, {platform.system()}",
                  f"- python {platform.python_version()}, jax {jax.__version__}, backend {jax.default_backend()}",
                  "", "| benchmark | enginelab | baseline | ratio |", "|---|---|---|---|"]
-        lines += [f"| {m.name} | {m.figure} | {m.baseline} | {m.ratio:.1f}× |" for m in results]
+        lines += [f"| {m.name} | {m.figure} | {m.baseline} | {_ratio(m.ratio)} |" for m in results]
         atomic_write(args.write, "\n".join(lines) + "\n")
 
 

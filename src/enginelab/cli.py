@@ -300,7 +300,8 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file.")]
            = "steady",
            duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
-           method: Annotated[str, typer.Option(help="Fixed-step integrator: rk4, heun or euler.")] = "rk4",
+           method: Annotated[str, typer.Option(help="Integrator: fixed steps rk4, heun or euler; adaptive (diffrax) "
+                                                    "tsit5, dopri5, dopri8, bosh3, kvaerno3 or kvaerno5.")] = "rk4",
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
            format: FormatOption = OutputFormat.table,
            data: Annotated[DataFormat, typer.Option(help="File format of the time series in --out.")]

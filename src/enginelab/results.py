@@ -34,36 +34,56 @@ class Result:
     def names(self) -> list[str]:
         return list(self.signals)
 
-    def final(self) -> dict[str, float]:
-        """Every signal's last value."""
-        return {k: float(v[-1]) for k, v in self.signals.items()}
+    def final(self) -> dict[str, float | np.ndarray]:
+        """Every signal's last value (a number, or an array for an array-valued signal) of a single run."""
+        return {k: _number(np.asarray(v)[-1]) for k, v in self.signals.items()}
 
-    def mean_over_last(self, duration_s: float) -> dict[str, float]:
-        """Every signal averaged over the last ``duration_s`` (steady values of a rippling run)."""
+    def mean_over_last(self, duration_s: float) -> dict[str, float | np.ndarray]:
+        """Every signal averaged over the last ``duration_s`` of a single run (steady values of a
+        rippling run)."""
         window = self.time_s >= self.time_s[-1] - duration_s
-        return {k: float(v[window].mean()) for k, v in self.signals.items()}
+        return {k: _number(np.asarray(v)[window].mean(axis=0)) for k, v in self.signals.items()}
 
     def _member_axis(self) -> bool:
         return bool(self.metadata.get("batch_size"))
 
+    def _dims(self) -> tuple[str, ...]:
+        return ("member", "time_s") if self._member_axis() else ("time_s",)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every signal as columns over the points (a batch's members one after the other): an
+        array-valued signal gives one column per entry, ``name[i]`` (``name[i,j]`` for two axes)."""
+        leading, out = len(self._dims()), {}
+        for name, value in self.signals.items():
+            value = np.asarray(value)
+            if value.ndim == leading:
+                out[name] = value.reshape(-1)
+                continue
+            entries = value.reshape(-1, *value.shape[leading:])
+            for index in np.ndindex(*value.shape[leading:]):
+                out[f"{name}[{','.join(map(str, index))}]"] = entries[(slice(None), *index)]
+        return out
+
     def to_pandas(self):
-        """A ``pandas.DataFrame``, one column per signal (SI, named with its suffix), indexed by
+        """A ``pandas.DataFrame`` of :meth:`columns` (SI, named with their suffix), indexed by
         ``time_s``; a batch's frame is indexed by (``member``, ``time_s``)."""
         import pandas as pd
 
         if not self._member_axis():
-            return pd.DataFrame(self.signals, index=pd.Index(self.time_s, name="time_s"))
+            return pd.DataFrame(self.columns(), index=pd.Index(self.time_s, name="time_s"))
         members = self.metadata["batch_size"]
         index = pd.MultiIndex.from_product([range(members), self.time_s], names=["member", "time_s"])
-        return pd.DataFrame({k: np.asarray(v).reshape(-1) for k, v in self.signals.items()}, index=index)
+        return pd.DataFrame(self.columns(), index=index)
 
     def to_xarray(self):
-        """An ``xarray.Dataset`` over ``time_s`` (and ``member`` for a batch); every variable carries
-        its unit in ``attrs["units"]``, the run's metadata in the dataset's attrs."""
+        """An ``xarray.Dataset`` over ``time_s`` (and ``member`` for a batch; an array-valued signal has
+        its own axes ``name.axis0``, …); every variable carries its unit in ``attrs["units"]``, the
+        run's metadata in the dataset's attrs."""
         import xarray as xr
 
-        dims = ("member", "time_s") if self._member_axis() else ("time_s",)
-        variables = {k: xr.Variable(dims, np.asarray(v), {"units": unit_of(k)}) for k, v in self.signals.items()}
+        dims = self._dims()
+        variables = {k: xr.Variable((*dims, *(f"{k}.axis{i}" for i in range(np.ndim(v) - len(dims)))), np.asarray(v),
+                                    {"units": unit_of(k)}) for k, v in self.signals.items()}
         return xr.Dataset(variables, coords={"time_s": ("time_s", self.time_s, {"units": "s"})},
                           attrs={k: v for k, v in self.metadata.items() if isinstance(v, (str, int, float))})
 
@@ -77,9 +97,14 @@ class Result:
         """All signals, one column each (SI units, named with their suffix), written atomically."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(["time_s", *self.signals])
-        writer.writerows(np.column_stack([self.time_s, *self.signals.values()]).tolist())
+        columns = self.columns()
+        writer.writerow(["time_s", *columns])
+        writer.writerows(np.column_stack([self.time_s, *columns.values()]).tolist())
         atomic_write(path, buffer.getvalue())
+
+
+def _number(value: np.ndarray) -> float | np.ndarray:
+    return float(value) if np.ndim(value) == 0 else value
 
 
 jax.tree_util.register_pytree_node(

@@ -32,8 +32,37 @@ from .results import Result
 from .system import System, SystemParams
 
 
-def _vector(scalars: list) -> jax.Array:
-    return jnp.stack([jnp.asarray(s, dtype=float) for s in scalars]) if scalars else jnp.zeros(0)
+class _Layout:
+    """Named values of declared shapes (scalars by default) packed into one vector along its first
+    axis; a batch occupies the axes after the value's own."""
+
+    def __init__(self, names: tuple[str, ...], shapes: Mapping[str, tuple[int, ...]]):
+        self.names, self.shapes = names, {n: tuple(shapes.get(n, ())) for n in names}
+        sizes = [math.prod(self.shapes[n]) for n in names]
+        self.offsets = dict(zip(names, np.cumsum([0, *sizes[:-1]]).tolist()))
+        self.sizes, self.size = dict(zip(names, sizes)), sum(sizes)
+
+    def pack(self, values: Mapping[str, object], batch: tuple[int, ...] | None = None) -> jax.Array:
+        if not self.names:
+            return jnp.zeros((0, *(batch or ())))
+        parts = []
+        for name in self.names:
+            value, shape = jnp.asarray(values[name], dtype=float), self.shapes[name]
+            if batch is not None:  # batch axes after the value's own shape
+                extra = value.shape[len(shape):]
+                value = jnp.broadcast_to(value.reshape(*shape, *(1,) * (len(batch) - len(extra)), *extra),
+                                         (*shape, *batch))
+            parts.append(value.reshape(self.sizes[name], *value.shape[len(shape):]))
+        return jnp.concatenate(parts)
+
+    def unpack(self, vector) -> dict:
+        return {n: (vector[self.offsets[n]] if not self.shapes[n] else
+                    vector[self.offsets[n]:self.offsets[n] + self.sizes[n]].reshape(*self.shapes[n], *vector.shape[1:]))
+                for n in self.names}
+
+    def batch_shape(self, values: Mapping[str, object]) -> tuple[int, ...]:
+        """The batch axes of these values (what follows each value's declared shape)."""
+        return jnp.broadcast_shapes(*(jnp.shape(values[n])[len(self.shapes[n]):] for n in self.names))
 
 
 #: steps run in one block when a system has events: a block where an event was crossed is run again
@@ -105,6 +134,10 @@ class Simulation:
         if unknown:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
         self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
+        self._states, self._discrete = _Layout(system.states, system.shapes), _Layout(system.discrete_states,
+                                                                                       system.shapes)
+        self._carried = _Layout(system.states + system.discrete_states, system.shapes)
+        self._recorded = _Layout(self.signal_names, system.shapes)
         self._metadata = {"integrator": self.method, "step_s": self.step_s, "system": system.name}
         self._compiled = {check: self._compile(check) for check in (False, True)}
         self._mapped_runs: dict = {}
@@ -132,41 +165,33 @@ class Simulation:
             self._mapped_runs[key] = jax.jit(jax.vmap(run, in_axes=(params_axes, initial_axes, input_axes)))
         return self._mapped_runs[key]
 
-    def _unpack(self, vector) -> dict:
-        """States and discrete states by name from the packed vector the scan carries."""
-        return dict(zip(self.system.states + self.system.discrete_states, vector))
-
-    def _pack(self, states, discrete) -> jax.Array:
-        system = self.system
-        return _vector([states[k] for k in system.states] + [discrete[k] for k in system.discrete_states])
-
     def _integrate(self, params, initial_state, inputs, check: bool):
         """The compiled run. The initial states come from the parameters, except those given in
         ``initial_state``. The scan carries one vector of all states and records only that; the
         outputs at the recorded points are then evaluated in one vectorised pass over the history.
         (XLA fuses a step on one vector into a few kernels; a step that builds many separate signals
         costs one kernel each, and on a CPU that launch overhead is the run time.)"""
-        system, dt, count = self.system, self.step_s, len(self.system.states)
+        system, dt, count = self.system, self.step_s, self._states.size
         last_step, chunks = self.steps - 1, self.steps // self._decimation
         start = {**system.initial_state(params), **system.initial_discrete_state(params), **initial_state}
-        start = [start[k] for k in system.states + system.discrete_states]
-        batch = jnp.broadcast_shapes(*(jnp.shape(v) for v in [*start, *jax.tree.leaves(params)]),
-                                     *(jnp.shape(v)[1:] for v in inputs.values()))  # () one run, (B,) a batch
-        initial = _vector([jnp.broadcast_to(jnp.asarray(v, dtype=float), batch) for v in start])
+        batch = jnp.broadcast_shapes(self._carried.batch_shape(start), *(jnp.shape(v) for v in jax.tree.leaves(params)),
+                                     *(jnp.shape(v)[1 + len(system.shapes.get(k, ())):] for k, v in inputs.items()
+                                       if jnp.ndim(v) > len(system.shapes.get(k, ()))))  # (): one run, (B,): a batch
+        initial = self._carried.pack(start, batch)
 
         def named(x, discrete):
-            return {**dict(zip(system.states, x)), **discrete}
+            return {**self._states.unpack(x), **discrete}
 
         def derivative(t, x, u, discrete):
             rates = system.rhs(t, named(x, discrete), u, params)
-            return _vector([rates[k] for k in system.states])
+            return self._states.pack(rates)
 
         def conditions(t, x, u, discrete):
             return system.event_conditions(t, named(x, discrete), u, params)
 
         def effect(event, t, x, u, discrete):
-            new_x, new_d = system.on_event(event, t, dict(zip(system.states, x)), discrete, u, params)
-            return _vector([new_x[k] for k in system.states]), new_d
+            new_x, new_d = system.on_event(event, t, self._states.unpack(x), discrete, u, params)
+            return self._states.pack(new_x), new_d
 
         def advance(t, x, discrete, u, u_next, located):
             if self.method in ADAPTIVE:
@@ -182,16 +207,17 @@ class Simulation:
             return (end, discrete), crossed_any(before, after, system.events)
 
         def inputs_at(index):  # an input is a constant or one value per step; after the last step it is held
-            return jax.tree.map(lambda v: v[jnp.minimum(index, last_step)] if jnp.ndim(v) else v, inputs)
+            return {k: v[jnp.minimum(index, last_step)] if jnp.ndim(v) > len(system.shapes.get(k, ())) else v
+                    for k, v in inputs.items()}
 
         def step(vector, index, located=False):
             t = index * dt
             u, u_next = inputs_at(index), inputs_at(index + 1)
-            discrete = dict(zip(system.discrete_states, vector[count:]))
+            discrete = self._discrete.unpack(vector[count:])
             (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
-            x, discrete = system.update(t + dt, dict(zip(system.states, x)), discrete, u_next, params, due)
-            return self._pack(x, discrete), crossed
+            x, discrete = system.update(t + dt, self._states.unpack(x), discrete, u_next, params, due)
+            return self._carried.pack({**x, **discrete}), crossed
 
         def chunk(carry, xs):  # the steps between two recorded points, noting whether an event was crossed
             vector, crossed = carry
@@ -209,7 +235,7 @@ class Simulation:
             return jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
 
         def outputs(t, vector, u):
-            all_states = self._unpack(vector)
+            all_states = self._carried.unpack(vector)
             return {**all_states, **system.output(t, all_states, u, params)}
         # the step indices of each chunk; one chunk more than the run, whose history entry is the end
         # (its steps go beyond the end with the last inputs held and are not recorded)
@@ -226,7 +252,7 @@ class Simulation:
             point, vector = xs
             index = point * self._decimation
             signals = outputs(index * dt, vector, inputs_at(index))
-            return jnp.stack([signals[k] for k in self.signal_names])
+            return self._recorded.pack(signals)
         # [points, signals] in one buffer, evaluated vectorised over OUTPUT_BATCH points at a time (the
         # last batch overlaps the one before), so that the intermediate arrays stay small however long
         # the run: the run's memory is its history of states and the table
@@ -239,15 +265,24 @@ class Simulation:
                 rows = jax.vmap(row)((start + jnp.arange(OUTPUT_BATCH),
                                       jax.lax.dynamic_slice_in_dim(history, start, OUTPUT_BATCH)))
                 return jax.lax.dynamic_update_slice_in_dim(table, rows, start, axis=0)
-            empty = jnp.zeros((points, len(self.signal_names), *initial.shape[1:]))
+            empty = jnp.zeros((points, self._recorded.size, *initial.shape[1:]))
             table = jax.lax.fori_loop(0, -(-points // OUTPUT_BATCH), fill, empty)
         if check:
             import equinox as eqx  # only here: importing it costs a command-line run 0.15 s
 
             finite = jnp.isfinite(table[:, :count]).all(axis=tuple(i for i in range(table.ndim) if i != 1))
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
-                                          [f"state {name} diverged (not finite)" for name in system.states])
+                                          [f"state {name} diverged (not finite)" for name in system.states
+                                           for _ in range(self._states.sizes[name])])
         return table
+
+    def _split(self, table) -> dict:
+        """The signals of a table [(member,) point, signal entries]: views of it, each of shape
+        [(member,) point, *its own shape]."""
+        layout = self._recorded
+        return {n: table[..., layout.offsets[n]] if not layout.shapes[n] else
+                table[..., layout.offsets[n]:layout.offsets[n] + layout.sizes[n]].reshape(
+                    *table.shape[:-1], *layout.shapes[n]) for n in layout.names}
 
     def _input_arrays(self, inputs: Mapping[str, object], xp=np) -> dict[str, object]:
         """Each external input as a constant (shape ()) or one value per step (``xp``: numpy for
@@ -258,10 +293,11 @@ class Simulation:
                      for name, value in inputs.items() if name not in self.system.inputs]
         arrays = {}
         for name in self.system.inputs:
-            value = xp.asarray(inputs.get(name, 0.0), dtype=float)
-            if value.shape not in ((), (self.steps,)):
+            value, shape = xp.asarray(inputs.get(name, 0.0), dtype=float), self.system.shapes.get(name, ())
+            if value.shape not in (shape, (self.steps, *shape)):
                 problems.append(Problem(name, f"an array of shape {value.shape}",
-                                        f"must be a number or one value per step, shape ({self.steps},)"))
+                                        f"must have shape {shape} (a constant) or {(self.steps, *shape)} (one value "
+                                        "per step)"))
             else:
                 arrays[name] = value
         if problems:
@@ -292,8 +328,7 @@ class Simulation:
         params = self._params(params)
         table = self._compiled[True](params, self._initial_state(initial_state, jnp),
                                      self._input_arrays(inputs or {}, jnp))
-        return Result(jnp.asarray(self.output_time_s), dict(zip(self.signal_names, jnp.moveaxis(table, 1, 0))),
-                      dict(self._metadata))
+        return Result(jnp.asarray(self.output_time_s), self._split(table), dict(self._metadata))
 
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
             initial_state: Mapping[str, float] | None = None) -> Result:
@@ -302,7 +337,7 @@ class Simulation:
         params = self._params(params)
         table = np.asarray(self._compiled[False](params, self._initial_state(initial_state),
                                                  self._input_arrays(inputs or {})))
-        signals = dict(zip(self.signal_names, np.moveaxis(table, 1, 0)))  # views, not copies
+        signals = self._split(table)
         _check_finite(signals, self.output_time_s, self.system.states)
         return Result(self.output_time_s, signals, dict(self._metadata))
 
@@ -334,12 +369,12 @@ class Simulation:
                                              f"must have shape ({size}, 1) or ({size}, {self.steps})"))
             arrays[name] = np.broadcast_to(value, (size, self.steps)).T  # the batch last, as in the states
         if self.method in METHODS and not self.system.events:
-            table = np.asarray(self._compiled[False](params, initial, arrays)).transpose(1, 2, 0)
+            table = np.moveaxis(np.asarray(self._compiled[False](params, initial, arrays)), -1, 0)
         else:
             axes = jax.tree.map(lambda v: 0 if np.ndim(v) else None, params), 0, {
                 k: -1 if np.ndim(v) == 2 else None for k, v in arrays.items()}
-            table = np.asarray(self._mapped(axes)(params, initial, arrays)).transpose(2, 0, 1)
-        signals = dict(zip(self.signal_names, table))
+            table = np.asarray(self._mapped(axes)(params, initial, arrays))
+        signals = self._split(table)
         for member in range(size):
             _check_finite({k: v[member] for k, v in signals.items()}, self.output_time_s, self.system.states,
                           f" (batch member {member})")
@@ -363,7 +398,7 @@ def _batch_size(values: Mapping[str, object]) -> int:
 
 def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...], member: str = ""):
     for name in states:
-        finite = np.isfinite(signals[name])
+        finite = np.isfinite(signals[name]).reshape(len(time_s), -1).all(axis=1)
         if not finite.all():
             index = int(np.argmin(finite))
             raise SimulationError(f"state {name}{member}", f"t = {time_s[index]:.6g} s", "diverged (not finite)")

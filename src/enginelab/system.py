@@ -44,6 +44,8 @@ class System(Component):
         self.discrete_states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.discrete_states)
         self.outputs = tuple(f"{c.name}.{o}" for c in self.components.values() for o in c.outputs)
         self.events = {f"{c.name}.{e}": way for c in self.components.values() for e, way in c.events.items()}
+        #: the shape of every array-valued signal (dotted name); the others are scalars
+        self.shapes = {f"{c.name}.{k}": tuple(v) for c in self.components.values() for k, v in c.shapes.items()}
         self._check_wiring()
         self.order = self._evaluation_order()
 
@@ -58,6 +60,9 @@ class System(Component):
                 problems.append(f"connection source {source!r} is neither a component output nor an external input")
             elif target in all_inputs and unit_of(target) != unit_of(source):
                 problems.append(f"{source} [{unit_of(source)}] cannot feed {target} [{unit_of(target)}]")
+            elif target in all_inputs and self.shapes.get(source, ()) != self.shapes.get(target, ()):
+                problems.append(f"{source} of shape {self.shapes.get(source, ())} cannot feed {target} of shape "
+                                f"{self.shapes.get(target, ())}")
         for name in self.inputs:
             if name not in all_inputs:
                 problems.append(f"external input {name!r} is not a component input")

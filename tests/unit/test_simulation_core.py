@@ -8,7 +8,7 @@ import pytest
 
 from enginelab import assemblies, presets
 from enginelab.components.base import Component
-from enginelab.errors import ParameterError, SimulationError
+from enginelab.errors import ParameterError, SimulationError, WiringError
 from enginelab.params import Params, param
 from enginelab.simulation import Simulation
 from enginelab.system import System
@@ -207,3 +207,69 @@ def test_results_as_pandas_xarray_and_parquet(tmp_path):
     batch = simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, 2.0]))})
     assert batch.to_xarray()["tank.pressure_pa"].dims == ("member", "time_s")
     assert batch.to_pandas().loc[1]["tank.pressure_pa"].iloc[-1] == pytest.approx(np.exp(-2.0), rel=1e-10)
+
+
+class _CylindersParams(Params):
+    rate_ratio: tuple = param((1.0, 2.0, 3.0, 4.0), doc="decay rate of each cylinder's pressure (per second)")
+    scale_ratio: float = param(1.0, doc="factor on every rate")
+
+
+class _Cylinders(Component):
+    """Four pressures, each decaying at its own rate: an array-valued state, and its sum."""
+
+    Params = _CylindersParams
+    states = ("pressure_pa",)
+    outputs = ("pressure_pa", "total_pa")
+    feedthrough = False
+    shapes = {"pressure_pa": (4,)}
+
+    def initial_state(self, p):
+        return {"pressure_pa": jnp.ones(4)}
+
+    def rhs(self, t, x, u, p):
+        pressure = x["pressure_pa"]  # shape (4,), or (4, B) in a batch
+        rates = jnp.stack([jnp.asarray(r, dtype=float) for r in p.rate_ratio]).reshape(4, *[1] * (pressure.ndim - 1))
+        return {"pressure_pa": -p.scale_ratio * rates * pressure}
+
+    def output(self, t, x, u, p):
+        return {"pressure_pa": x["pressure_pa"], "total_pa": x["pressure_pa"].sum(axis=0)}
+
+
+def exact_rates(time_s):
+    return np.outer(time_s, [1.0, 2.0, 3.0, 4.0])
+
+
+def test_array_valued_states_integrate_entry_by_entry(tmp_path):
+    simulation = Simulation(System([_Cylinders("cylinders")]), 1e-3, 1.0, output_step_s=0.1)
+    result = simulation.run()
+    pressures = result["cylinders.pressure_pa"]
+    assert pressures.shape == (11, 4)
+    exact = np.exp(-exact_rates(result.time_s))
+    np.testing.assert_allclose(pressures, exact, rtol=1e-8)  # RK4's error at 1 ms
+    np.testing.assert_allclose(result["cylinders.total_pa"], pressures.sum(axis=1), rtol=1e-14)
+    traced = jax.jit(lambda p: simulation.solve(p))(System([_Cylinders("cylinders")]).default_params())
+    np.testing.assert_allclose(traced["cylinders.pressure_pa"], pressures, rtol=1e-13)
+    assert list(result.to_pandas().columns)[:2] == ["cylinders.pressure_pa[0]", "cylinders.pressure_pa[1]"]
+    assert result.to_xarray()["cylinders.pressure_pa"].dims == ("time_s", "cylinders.pressure_pa.axis0")
+    result.to_csv(tmp_path / "run.csv")
+    assert (tmp_path / "run.csv").read_text().splitlines()[0].startswith("time_s,cylinders.pressure_pa[0],")
+    batch = simulation.run_batch({"cylinders": _CylindersParams(scale_ratio=np.array([1.0, 5.0]))})
+    assert batch["cylinders.pressure_pa"].shape == (2, 11, 4)
+    faster = simulation.run({"cylinders": _CylindersParams(scale_ratio=5.0)})
+    np.testing.assert_allclose(batch["cylinders.pressure_pa"][1], faster["cylinders.pressure_pa"], rtol=1e-12)
+    np.testing.assert_allclose(batch["cylinders.pressure_pa"][0], pressures, rtol=1e-12)
+
+
+def test_a_wire_between_signals_of_different_shapes_is_refused():
+    with pytest.raises(WiringError, match=r"cylinders.pressure_pa of shape \(4,\) cannot feed gain.signal_pa of "
+                                          r"shape \(\)"):
+        System([_Cylinders("cylinders"), _Gain("gain")], connections={"gain.signal_pa": "cylinders.pressure_pa"})
+
+
+class _Gain(Component):
+    Params = _SampleParams
+    inputs = ("signal_pa",)
+    outputs = ("signal_pa",)
+
+    def output(self, t, x, u, p):
+        return {"signal_pa": 2.0 * u["signal_pa"]}

@@ -35,6 +35,10 @@ class Component:
     each event's condition, a number whose crossing of zero in that direction is the event, and
     ``on_event`` its effect on the states (a reset, a mode switch) at the located time.
 
+    ``shapes`` gives the shape of each array-valued state, discrete state, input or output (one
+    value per cylinder: ``{"pressure_pa": (4,)}``); the others are scalars. A component whose shapes
+    depend on its construction (a number of cylinders) sets ``self.shapes`` in ``__init__``.
+
     ``feedthrough`` says which inputs ``output`` reads directly (Simulink's direct feedthrough),
     which fixes the order in which a System evaluates outputs: True, every output may read every
     input; False, the outputs read states only; or a mapping of output name to the inputs it reads
@@ -48,6 +52,7 @@ class Component:
     outputs: ClassVar[tuple[str, ...]] = ()
     feedthrough: ClassVar[bool | Mapping[str, tuple[str, ...]]] = True
     events: ClassVar[Mapping[str, str]] = {}
+    shapes: ClassVar[Mapping[str, tuple[int, ...]]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -57,6 +62,10 @@ class Component:
                     unit_of(name)
                 except ValueError as exc:
                     raise WiringError(f"{cls.__name__}.{kind}: {exc}") from None
+        named = {*cls.states, *cls.discrete_states, *cls.inputs, *cls.outputs}
+        if set(cls.shapes) - named:
+            raise WiringError(f"{cls.__name__}.shapes: {', '.join(sorted(set(cls.shapes) - named))} not among its "
+                              "states, inputs and outputs")
         wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
         if wrong:
             raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
@@ -69,6 +78,10 @@ class Component:
     @classmethod
     def direct_inputs(cls) -> dict[str, tuple[str, ...]]:
         """Output name -> the inputs it reads directly (from :attr:`feedthrough`)."""
+        named = {*cls.states, *cls.discrete_states, *cls.inputs, *cls.outputs}
+        if set(cls.shapes) - named:
+            raise WiringError(f"{cls.__name__}.shapes: {', '.join(sorted(set(cls.shapes) - named))} not among its "
+                              "states, inputs and outputs")
         wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
         if wrong:
             raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
