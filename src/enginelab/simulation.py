@@ -42,17 +42,16 @@ class _Layout:
         self.offsets = dict(zip(names, np.cumsum([0, *sizes[:-1]]).tolist()))
         self.sizes, self.size = dict(zip(names, sizes)), sum(sizes)
 
-    def pack(self, values: Mapping[str, object], batch: tuple[int, ...] | None = None) -> jax.Array:
+    def pack(self, values: Mapping[str, object], batch: tuple[int, ...]) -> jax.Array:
+        """One vector [entries, *batch] of the values, each broadcast to its shape and the batch."""
         if not self.names:
-            return jnp.zeros((0, *(batch or ())))
+            return jnp.zeros((0, *batch))
         parts = []
         for name in self.names:
             value, shape = jnp.asarray(values[name], dtype=float), self.shapes[name]
-            if batch is not None:  # batch axes after the value's own shape
-                extra = value.shape[len(shape):]
-                value = jnp.broadcast_to(value.reshape(*shape, *(1,) * (len(batch) - len(extra)), *extra),
-                                         (*shape, *batch))
-            parts.append(value.reshape(self.sizes[name], *value.shape[len(shape):]))
+            extra = value.shape[len(shape):]  # the batch axes come after the value's own shape
+            value = jnp.broadcast_to(value.reshape(*shape, *(1,) * (len(batch) - len(extra)), *extra), (*shape, *batch))
+            parts.append(value.reshape(self.sizes[name], *batch))
         return jnp.concatenate(parts)
 
     def unpack(self, vector) -> dict:
@@ -100,7 +99,7 @@ class Simulation:
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2):
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
         if not step_s > 0 or not duration_s >= step_s:
             raise ParameterError([Problem("step_s", step_s, "must be > 0"),
                                   Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
@@ -124,6 +123,13 @@ class Simulation:
                 self._periods[name], more = _whole_multiple(f"{name}.sample_period_s", component.sample_period_s,
                                                             self.step_s, "step_s")
                 problems += more
+        self._crank_speed = _crank_speed
+        if _crank_speed is not None:
+            if _crank_speed not in system.states + system.outputs:
+                problems.append(unknown_choice("speed", _crank_speed, list(system.states + system.outputs)))
+            problems += [Problem(f"{name}.sample_period_s", system.components[name].sample_period_s,
+                                 "a run in crank angle updates after every step: build the component without a "
+                                 "sample period") for name in self._periods]
         if problems:
             raise ParameterError(problems)
         #: the times of the recorded points: every ``output_step_s`` from 0 to the end
@@ -133,12 +139,15 @@ class Simulation:
         unknown = [name for name in outputs if name not in system.outputs]
         if unknown:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
-        self.signal_names = tuple(dict.fromkeys(system.states + system.discrete_states + outputs))
-        self._states, self._discrete = _Layout(system.states, system.shapes), _Layout(system.discrete_states,
-                                                                                       system.shapes)
-        self._carried = _Layout(system.states + system.discrete_states, system.shapes)
+        continuous = system.states + (("time_s",) if _crank_speed else ())  # in crank angle, time is a state
+        self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + outputs))
+        self._states, self._discrete = _Layout(continuous, system.shapes), _Layout(system.discrete_states,
+                                                                                   system.shapes)
+        self._carried = _Layout(continuous + system.discrete_states, system.shapes)
         self._recorded = _Layout(self.signal_names, system.shapes)
-        self._metadata = {"integrator": self.method, "step_s": self.step_s, "system": system.name}
+        self._metadata = {"integrator": self.method, "system": system.name,
+                          **({"step_rad": self.step_s, "independent": "crank_angle_rad", "speed": _crank_speed}
+                             if _crank_speed else {"step_s": self.step_s, "independent": "time_s"})}
         self._compiled = {check: self._compile(check) for check in (False, True)}
         self._mapped_runs: dict = {}
 
@@ -149,6 +158,19 @@ class Simulation:
             return jax.jit(functools.partial(self._integrate, check=check))
         compiled = jax.jit(lambda *args: self._integrate(self.fixed_params, *args, check=check))
         return lambda _, *args: compiled(*args)
+
+    @classmethod
+    def in_crank_angle(cls, system: System, step_rad: float, duration_rad: float, speed: str, **options):
+        """A run with the crank angle α as the independent variable, for cycle-resolved models:
+        dx/dα = (dx/dt)/ω with ω the signal ``speed`` (a state or an output, in rad/s), and the time
+        a state, dt/dα = 1/ω. Steps, inputs (one value per step) and recorded points are in crank
+        angle (``simulation.time_s`` then holds the steps' angles in rad); the Result's ``time_s`` is
+        the time at each point and its signal ``crank_angle_rad`` the angle. ``options`` are those of
+        the constructor (``output_step_s`` is then an angle step too)."""
+        if not step_rad > 0 or not duration_rad >= step_rad:
+            raise ParameterError([Problem("step_rad", step_rad, "must be > 0"),
+                                  Problem("duration_rad", duration_rad, f"must be ≥ step_rad = {step_rad}")])
+        return cls(system, step_rad, duration_rad, _crank_speed=speed, **options)
 
     def _mapped(self, axes):
         """The compiled run mapped over a batch (``jax.vmap``) with these axes of (params, initial
@@ -173,25 +195,38 @@ class Simulation:
         costs one kernel each, and on a CPU that launch overhead is the run time.)"""
         system, dt, count = self.system, self.step_s, self._states.size
         last_step, chunks = self.steps - 1, self.steps // self._decimation
-        start = {**system.initial_state(params), **system.initial_discrete_state(params), **initial_state}
+        start = {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0,
+                 **initial_state}
         batch = jnp.broadcast_shapes(self._carried.batch_shape(start), *(jnp.shape(v) for v in jax.tree.leaves(params)),
                                      *(jnp.shape(v)[1 + len(system.shapes.get(k, ())):] for k, v in inputs.items()
                                        if jnp.ndim(v) > len(system.shapes.get(k, ()))))  # (): one run, (B,): a batch
         initial = self._carried.pack(start, batch)
 
+        angle = self._crank_speed is not None
+
         def named(x, discrete):
             return {**self._states.unpack(x), **discrete}
 
-        def derivative(t, x, u, discrete):
-            rates = system.rhs(t, named(x, discrete), u, params)
-            return self._states.pack(rates)
+        def time_of(point, states):  # the independent variable is the time, or the crank angle with time a state
+            return states["time_s"] if angle else point
 
-        def conditions(t, x, u, discrete):
-            return system.event_conditions(t, named(x, discrete), u, params)
+        def derivative(point, x, u, discrete):
+            states = named(x, discrete)
+            t = time_of(point, states)
+            rates = system.rhs(t, states, u, params)
+            if angle:  # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω
+                speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
+                rates = {**{k: v / speed for k, v in rates.items()}, "time_s": 1.0 / speed}
+            return self._states.pack(rates, batch)
 
-        def effect(event, t, x, u, discrete):
-            new_x, new_d = system.on_event(event, t, self._states.unpack(x), discrete, u, params)
-            return self._states.pack(new_x), new_d
+        def conditions(point, x, u, discrete):
+            states = named(x, discrete)
+            return system.event_conditions(time_of(point, states), states, u, params)
+
+        def effect(event, point, x, u, discrete):
+            states = self._states.unpack(x)
+            new_x, new_d = system.on_event(event, time_of(point, states), states, discrete, u, params)
+            return self._states.pack({**states, **new_x}, batch), new_d
 
         def advance(t, x, discrete, u, u_next, located):
             if self.method in ADAPTIVE:
@@ -216,8 +251,9 @@ class Simulation:
             discrete = self._discrete.unpack(vector[count:])
             (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
-            x, discrete = system.update(t + dt, self._states.unpack(x), discrete, u_next, params, due)
-            return self._carried.pack({**x, **discrete}), crossed
+            x = self._states.unpack(x)
+            x, discrete = system.update(time_of(t + dt, x), x, discrete, u_next, params, due)
+            return self._carried.pack({**x, **discrete}, batch), crossed
 
         def chunk(carry, xs):  # the steps between two recorded points, noting whether an event was crossed
             vector, crossed = carry
@@ -234,9 +270,9 @@ class Simulation:
             (end, crossed), history = jax.lax.scan(chunk, (vector, False), xs)
             return jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
 
-        def outputs(t, vector, u):
+        def outputs(point, vector, u):
             all_states = self._carried.unpack(vector)
-            return {**all_states, **system.output(t, all_states, u, params)}
+            return {**all_states, **system.output(time_of(point, all_states), all_states, u, params)}
         # the step indices of each chunk; one chunk more than the run, whose history entry is the end
         # (its steps go beyond the end with the last inputs held and are not recorded)
         size = max(1, CHUNK_STEPS // self._decimation) if system.events and self.method in METHODS else 1
@@ -252,7 +288,7 @@ class Simulation:
             point, vector = xs
             index = point * self._decimation
             signals = outputs(index * dt, vector, inputs_at(index))
-            return self._recorded.pack(signals)
+            return self._recorded.pack(signals, batch)
         # [points, signals] in one buffer, evaluated vectorised over OUTPUT_BATCH points at a time (the
         # last batch overlaps the one before), so that the intermediate arrays stay small however long
         # the run: the run's memory is its history of states and the table
@@ -275,6 +311,15 @@ class Simulation:
                                           [f"state {name} diverged (not finite)" for name in system.states
                                            for _ in range(self._states.sizes[name])])
         return table
+
+    def _result(self, points, signals: dict, **metadata) -> Result:
+        """The Result over ``points``: the times, or in crank angle the time state (the angles become
+        the signal ``crank_angle_rad``)."""
+        metadata = {**self._metadata, **metadata}
+        if self._crank_speed is None:
+            return Result(points, signals, metadata)
+        signals = dict(signals)
+        return Result(signals.pop("time_s"), {"crank_angle_rad": points, **signals}, metadata)
 
     def _split(self, table) -> dict:
         """The signals of a table [(member,) point, signal entries]: views of it, each of shape
@@ -328,7 +373,7 @@ class Simulation:
         params = self._params(params)
         table = self._compiled[True](params, self._initial_state(initial_state, jnp),
                                      self._input_arrays(inputs or {}, jnp))
-        return Result(jnp.asarray(self.output_time_s), self._split(table), dict(self._metadata))
+        return self._result(jnp.asarray(self.output_time_s), self._split(table))
 
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
             initial_state: Mapping[str, float] | None = None) -> Result:
@@ -339,7 +384,7 @@ class Simulation:
                                                  self._input_arrays(inputs or {})))
         signals = self._split(table)
         _check_finite(signals, self.output_time_s, self.system.states)
-        return Result(self.output_time_s, signals, dict(self._metadata))
+        return self._result(self.output_time_s, signals)
 
     def run_batch(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
                   initial_state: Mapping[str, object] | None = None) -> Result:
@@ -355,6 +400,9 @@ class Simulation:
         and single runs agree (the contract tests check every component). Adaptive steps and events,
         whose step sizes and event times differ between members, map the single run over the batch
         (``jax.vmap``) instead."""
+        if self._crank_speed is not None:
+            raise ParameterError(Problem("run_batch", "a run in crank angle", "batches run in time; map solve with "
+                                         "jax.vmap for a batch in crank angle"))
         params, inputs, initial = self._params(params), dict(inputs or {}), self._initial_state(initial_state)
         per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items() if np.ndim(v) == 2}
         size = _batch_size({**{"params" + jax.tree_util.keystr(path, simple=True, separator="."): leaf

@@ -22,6 +22,7 @@ SUFFIXES: dict[str, str] = {
     "s": "s",
     "rad": "rad",
     "rad_s": "rad/s",
+    "rad_s2": "rad/s²",
     "m_s": "m/s",
     "m_s2": "m/s²",
     "n": "N",

@@ -273,3 +273,43 @@ class _Gain(Component):
 
     def output(self, t, x, u, p):
         return {"signal_pa": 2.0 * u["signal_pa"]}
+
+
+class _CoastParams(Params):
+    initial_speed_rad_s: float = param(200.0, doc="speed at t = 0", gt=0.0)
+    deceleration_rad_s2: float = param(50.0, doc="constant deceleration c", ge=0.0)
+    rate_ratio: float = param(3.0, doc="decay rate a of the pressure (per second)")
+
+
+class _Coast(Component):
+    """A coasting shaft, dω/dt = -c, and a pressure decaying in time, dp/dt = -a p."""
+
+    Params = _CoastParams
+    states = ("speed_rad_s", "pressure_pa")
+    outputs = ("speed_rad_s",)
+    feedthrough = False
+
+    def initial_state(self, p):
+        return {"speed_rad_s": p.initial_speed_rad_s, "pressure_pa": 1.0}
+
+    def rhs(self, t, x, u, p):
+        return {"speed_rad_s": -p.deceleration_rad_s2 + 0.0 * x["speed_rad_s"],
+                "pressure_pa": -p.rate_ratio * x["pressure_pa"]}
+
+    def output(self, t, x, u, p):
+        return {"speed_rad_s": x["speed_rad_s"]}
+
+
+def test_a_run_in_crank_angle_gives_the_time_of_each_angle():
+    """α = ω_0 t - c t²/2, so t(α) = (ω_0 - √(ω_0² - 2cα))/c; p = e^(-a t(α)); ω(α) = √(ω_0² - 2cα)."""
+    simulation = Simulation.in_crank_angle(System([_Coast("shaft")]), np.radians(1.0), 8 * np.pi,
+                                           speed="shaft.speed_rad_s", output_step_s=np.radians(10.0))
+    result = simulation.run()
+    angle = result["crank_angle_rad"]
+    assert angle[-1] == pytest.approx(8 * np.pi) and result.metadata["independent"] == "crank_angle_rad"
+    time = (200.0 - np.sqrt(200.0 ** 2 - 2 * 50.0 * angle)) / 50.0
+    np.testing.assert_allclose(result.time_s, time, rtol=1e-10)
+    np.testing.assert_allclose(result["shaft.speed_rad_s"], np.sqrt(200.0 ** 2 - 2 * 50.0 * angle), rtol=1e-10)
+    np.testing.assert_allclose(result["shaft.pressure_pa"], np.exp(-3.0 * time), rtol=1e-10)
+    with pytest.raises(ParameterError, match="speed = 'shaft.sped_rad_s'"):
+        Simulation.in_crank_angle(System([_Coast("shaft")]), 0.01, 1.0, speed="shaft.sped_rad_s")
