@@ -5,9 +5,11 @@ gives the rates of the continuous state vector x for discrete states d; ``condit
 the events' conditions (name -> number), and ``effect(name, t, x, u, d)`` an event's new (x, d).
 
 - Fixed steps (:data:`METHODS`): an explicit Runge-Kutta step. If an event's condition changed sign
-  in its direction over the step, the crossing is located by bisection (optimistix) on the length
-  of a partial step, to 1e-12 s; the effect applies there and the step is finished from that point,
-  where the next crossing is looked for, up to ``max_events`` in one step.
+  in its direction over the step, the crossing is located by bisection (optimistix), to 1e-12 s, on
+  the cubic Hermite interpolant of the states and rates at the step's ends (exact for motion up to
+  third order in time; otherwise of the method's accuracy for RK4); the method steps to the event,
+  the effect applies there, and the step is finished from that point, where the next crossing is
+  looked for, up to ``max_events`` in one step.
   Within a mode the rates must be smooth: a mode (slipping or locked, a clutch's direction of slip)
   is a discrete state that events switch, not a sign taken of a state inside ``rhs``.
 - Adaptive steps (:data:`ADAPTIVE`): diffrax's error-controlled solvers (explicit Runge-Kutta pairs,
@@ -88,22 +90,28 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
         return {name: _crossed(before[name], after[name], way) for name, way in events.items()}, after
 
     def resolve(carry):  # locate the earliest crossing after ``start``, apply its effect, go on to the end
-        start, y, d, _, (crossed, after) = carry
+        start, y, d, y_end, (crossed, after) = carry
+        span = end_s - start
+        # the states between ``start`` and the end as a cubic Hermite interpolant of the states and
+        # their rates at both ends (exact for motion of up to third order in time)
+        rate, rate_end = derivative(start, y, inputs_at(start), d), derivative(end_s, y_end, next_inputs, d)
 
         def ahead(h):  # each crossed event's condition, positive before its crossing and negative after it
-            values = conditions(start + h, step_from(start, y, d, start + h), inputs_at(start + h), d)
+            s = h / span
+            between = ((1 + 2 * s) * (1 - s) ** 2 * y + s * (1 - s) ** 2 * span * rate
+                       + s * s * (3 - 2 * s) * y_end + s * s * (s - 1) * span * rate_end)
+            values = conditions(start + h, between, inputs_at(start + h), d)
             return {name: jnp.where(crossed[name], -values[name] * jnp.sign(after[name]), 1.0) for name in events}
 
         def residual(h, _):  # zero at the earliest crossing (mid-way if none: a batch member under vmap)
             earliest = functools.reduce(jnp.minimum, ahead(h).values())
-            return jnp.where(jnp.any(jnp.stack(list(crossed.values()))), earliest, 0.5 * (end_s - start) - h)
+            return jnp.where(jnp.any(jnp.stack(list(crossed.values()))), earliest, 0.5 * span - h)
         solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip="detect")
-        h = optx.root_find(residual, solver, 0.5 * (end_s - start),  # from just after a reset at ``start``
-                           options={"lower": EVENT_TIME_TOLERANCE_S, "upper": end_s - start}, throw=False).value
+        h = optx.root_find(residual, solver, 0.5 * span,  # from just after a reset at ``start``
+                           options={"lower": EVENT_TIME_TOLERANCE_S, "upper": span}, throw=False).value
         event_s = start + h
-        at = step_from(start, y, d, event_s)
-        margins = ahead(h)
-        first = jnp.argmin(jnp.stack(list(margins.values())))
+        at = step_from(start, y, d, event_s)  # the state at the event by the method itself
+        first = jnp.argmin(jnp.stack(list(ahead(h).values())))
         for index, name in enumerate(events):
             new_x, new_d = effect(name, event_s, at, inputs_at(event_s), d)
             at = jnp.where(first == index, new_x, at)

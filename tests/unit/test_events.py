@@ -149,3 +149,22 @@ def test_a_batch_with_events_gives_each_member_its_single_run():
         np.testing.assert_allclose(batch["ball.height_m"][i], single["ball.height_m"], rtol=1e-12, atol=1e-12)
         last = max(t for t in impact_times_s(h0, e, count=8) if t < 1.5)
         assert batch["ball.last_impact_s"][i][-1] == pytest.approx(last, abs=1e-9)
+
+
+def test_an_overloaded_engine_stalls_at_a_located_time_and_stands_still():
+    """Crossley & Cook's engine at its published point under 120 N·m: the speed falls through the
+    stall speed (a located event) and stays at 0, instead of the regressions running it backwards."""
+    from enginelab.assemblies import crossley_cook_engine
+    from enginelab.components.crankshaft import Crankshaft
+
+    system = crossley_cook_engine()
+    system = System([*(c for c in system.components.values() if c.name != "crankshaft"),
+                     Crankshaft("crankshaft", stall=True)], system.connections, system.inputs)
+    simulation = Simulation(system, 1e-3, 4.0)
+    result = simulation.run(inputs={"throttle.angle_rad": np.radians(8.97), "crankshaft.load_torque_nm": 120.0})
+    speed, stalled = result["crankshaft.speed_rad_s"], result["crankshaft.stalled_frac"]
+    assert stalled[-1] == 1.0 and np.all(speed >= 0.0)
+    first = np.flatnonzero(stalled == 1.0)[0]
+    assert speed[first - 1] > 30.0 and np.all(speed[first:] == 0.0)
+    # the last step before the stall ends above the stall speed, and the drop over a step is small
+    assert speed[first - 1] - 30.0 < abs(speed[first - 1] - speed[first - 2]) + 1e-9

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import jax.numpy as jnp
+
 from ..params import Params, param
 from ..physics import crankshaft
 from .base import Component
@@ -13,24 +15,44 @@ class CrankshaftParams(Params):
     friction_nm_s: float = param(0.0, doc="viscous friction coefficient K_f", ge=0.0)
     load_ratio: float = param(1.0, doc="loading coefficient K_l applied to the load torque", ge=0.0)
     initial_speed_rad_s: float = param(209.0, doc="engine speed at t = 0", gt=0.0)
+    stall_speed_rad_s: float = param(30.0, doc="speed whose crossing from above stalls the engine, which then stops "
+                                     "turning (with stall=True; default ≈ 290 rpm, below a combustion engine's lowest "
+                                     "running speed; illustrative)", ge=0.0)
 
 
 class Crankshaft(Component):
-    """I dω/dt = T_engine - K_l T_load - K_f ω."""
+    """I dω/dt = T_engine - K_l T_load - K_f ω. Built with ``stall=True``, the speed falling through
+    the stall speed is a located event after which the shaft stands still (ω = 0, ``stalled_frac`` = 1),
+    so that no model is run backwards. (Off by default for now: the event-locating steps make a large
+    engine's compilation about three times longer.)"""
 
     Params = CrankshaftParams
     states = ("speed_rad_s",)
+    discrete_states = ("stalled_frac",)
     inputs = ("engine_torque_nm", "load_torque_nm")
     outputs = ("speed_rad_s",)
     feedthrough = False
 
+    def __init__(self, name: str, sample_period_s: float | None = None, stall: bool = False):
+        super().__init__(name, sample_period_s)
+        self.events = {"stall": "falling"} if stall else {}
+
     def initial_state(self, p):
         return {"speed_rad_s": p.initial_speed_rad_s}
 
+    def initial_discrete_state(self, p):
+        return {"stalled_frac": 0.0}
+
     def rhs(self, time_s, x, u, p):
-        return {"speed_rad_s": crankshaft.speed_rate_rad_s2(u["engine_torque_nm"], u["load_torque_nm"],
-                                                            x["speed_rad_s"], p.inertia_kg_m2, p.friction_nm_s,
-                                                            p.load_ratio)}
+        rate = crankshaft.speed_rate_rad_s2(u["engine_torque_nm"], u["load_torque_nm"], x["speed_rad_s"],
+                                            p.inertia_kg_m2, p.friction_nm_s, p.load_ratio)
+        return {"speed_rad_s": jnp.where(x["stalled_frac"] > 0.5, 0.0, rate)}
 
     def output(self, time_s, x, u, p):
         return {"speed_rad_s": x["speed_rad_s"]}
+
+    def event_conditions(self, time_s, x, u, p):
+        return {"stall": jnp.where(x["stalled_frac"] > 0.5, 1.0, x["speed_rad_s"] - p.stall_speed_rad_s)}
+
+    def on_event(self, name, time_s, x, d, u, p):
+        return {"speed_rad_s": jnp.zeros_like(x["speed_rad_s"])}, {"stalled_frac": jnp.ones_like(d["stalled_frac"])}
