@@ -28,25 +28,25 @@ class Crankshaft(Component):
 
     Params = CrankshaftParams
     states = ("speed_rad_s",)
-    discrete_states = ("stalled_frac",)
     inputs = ("engine_torque_nm", "load_torque_nm")
     outputs = ("speed_rad_s",)
     feedthrough = False
 
     def __init__(self, name: str, sample_period_s: float | None = None, stall: bool = False):
         super().__init__(name, sample_period_s)
-        self.events = {"stall": "falling"} if stall else {}
+        if stall:
+            self.events, self.discrete_states = {"stall": "falling"}, ("stalled_frac",)
 
     def initial_state(self, p):
         return {"speed_rad_s": p.initial_speed_rad_s}
 
     def initial_discrete_state(self, p):
-        return {"stalled_frac": 0.0}
+        return {"stalled_frac": 0.0} if self.events else {}
 
     def rhs(self, time_s, x, u, p):
         rate = crankshaft.speed_rate_rad_s2(u["engine_torque_nm"], u["load_torque_nm"], x["speed_rad_s"],
                                             p.inertia_kg_m2, p.friction_nm_s, p.load_ratio)
-        return {"speed_rad_s": jnp.where(x["stalled_frac"] > 0.5, 0.0, rate)}
+        return {"speed_rad_s": jnp.where(x["stalled_frac"] > 0.5, 0.0, rate) if self.events else rate}
 
     def output(self, time_s, x, u, p):
         return {"speed_rad_s": x["speed_rad_s"]}
