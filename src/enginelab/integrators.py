@@ -7,7 +7,7 @@ the events' conditions (name -> number), and ``effect(name, t, x, u, d)`` an eve
 - Fixed steps (:data:`METHODS`): an explicit Runge-Kutta step. If an event's condition changed sign
   in its direction over the step, the crossing is located by bisection (optimistix), to 1e-12 s, on
   the cubic Hermite interpolant of the states and rates at the step's ends (exact for motion up to
-  third order in time; otherwise of the method's accuracy for RK4); the method steps to the event,
+  third order in time, otherwise to O(Δt⁴)); the method steps to the event,
   the effect applies there, and the step is finished from that point, where the next crossing is
   looked for, up to ``max_events`` in one step.
   Within a mode the rates must be smooth: a mode (slipping or locked, a clutch's direction of slip)
