@@ -69,7 +69,7 @@ def test_outputs_read_only_the_inputs_their_feedthrough_declares(cls):
     """A System evaluates an output before the inputs it does not declare are known (they are NaN then)."""
     component, params = cls("part"), cls.Params()
     states, inputs = _states(component, params), _typical(cls.inputs)
-    for output, reads in cls.direct_inputs().items():
+    for output, reads in component.direct_inputs().items():
         unknown = {k: (v if k in reads else jnp.nan) for k, v in inputs.items()}
         assert np.all(np.isfinite(component.output(0.0, states, unknown, params)[output])), (output, reads)
 

@@ -75,19 +75,11 @@ class Component:
             if wrong:
                 raise WiringError(f"{cls.__name__}.feedthrough: {', '.join(wrong)} not among its outputs and inputs")
 
-    @classmethod
-    def direct_inputs(cls) -> dict[str, tuple[str, ...]]:
+    def direct_inputs(self) -> dict[str, tuple[str, ...]]:
         """Output name -> the inputs it reads directly (from :attr:`feedthrough`)."""
-        named = {*cls.states, *cls.discrete_states, *cls.inputs, *cls.outputs}
-        if set(cls.shapes) - named:
-            raise WiringError(f"{cls.__name__}.shapes: {', '.join(sorted(set(cls.shapes) - named))} not among its "
-                              "states, inputs and outputs")
-        wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
-        if wrong:
-            raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
-        if isinstance(cls.feedthrough, Mapping):
-            return {o: tuple(cls.feedthrough.get(o, ())) for o in cls.outputs}
-        return {o: cls.inputs if cls.feedthrough else () for o in cls.outputs}
+        if isinstance(self.feedthrough, Mapping):
+            return {o: tuple(self.feedthrough.get(o, ())) for o in self.outputs}
+        return {o: self.inputs if self.feedthrough else () for o in self.outputs}
 
     def __init__(self, name: str, sample_period_s: float | None = None):
         self.name = name
