@@ -106,7 +106,9 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
         def residual(h, _):  # zero at the earliest crossing (mid-way if none: a batch member under vmap)
             earliest = functools.reduce(jnp.minimum, ahead(h).values())
             return jnp.where(jnp.any(jnp.stack(list(crossed.values()))), earliest, 0.5 * span - h)
-        solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip="detect")
+        # the residual falls through zero (flip=True): no bracket check, whose host callback would keep
+        # the compiled run out of the persistent cache
+        solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip=True)
         h = optx.root_find(residual, solver, 0.5 * span,  # from just after a reset at ``start``
                            options={"lower": EVENT_TIME_TOLERANCE_S, "upper": span}, throw=False).value
         event_s = start + h
@@ -149,10 +151,12 @@ def adaptive_step(method: str, derivative, conditions, effect, events: dict[str,
 
     def solve(carry):
         start, y, d = carry
+        # throw=False: a failed solve (too many steps) gives NaN states, which the run reports as a
+        # divergence, instead of a host callback that would keep the run out of the persistent cache
         solution = diffrax.diffeqsolve(term, solver, start, end_s, step_s, y, args=d, event=event,
                                        stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
-                                       saveat=diffrax.SaveAt(t1=True))
-        stop, y = solution.ts[-1], solution.ys[-1]
+                                       saveat=diffrax.SaveAt(t1=True), throw=False)
+        stop, y = solution.ts[-1], jnp.where(diffrax.is_okay(solution.result), solution.ys[-1], jnp.nan)
         for name in events:
             new_y, new_d = effect(name, stop, y, inputs_at(stop), d)
             hit = solution.event_mask[name]

@@ -35,14 +35,18 @@ class Result:
         return list(self.signals)
 
     def final(self) -> dict[str, float | np.ndarray]:
-        """Every signal's last value (a number, or an array for an array-valued signal) of a single run."""
-        return {k: _number(np.asarray(v)[-1]) for k, v in self.signals.items()}
+        """Every signal's last value: a number, or an array (one per batch member, or an array-valued
+        signal's entries)."""
+        axis = len(self._dims()) - 1  # the points' axis
+        return {k: _number(np.take(np.asarray(v), -1, axis=axis)) for k, v in self.signals.items()}
 
     def mean_over_last(self, duration_s: float) -> dict[str, float | np.ndarray]:
-        """Every signal averaged over the last ``duration_s`` of a single run (steady values of a
-        rippling run)."""
+        """Every signal averaged over the last ``duration_s`` (steady values of a rippling run), per
+        batch member for a batch."""
         window = self.time_s >= self.time_s[-1] - duration_s
-        return {k: _number(np.asarray(v)[window].mean(axis=0)) for k, v in self.signals.items()}
+        axis = len(self._dims()) - 1
+        return {k: _number(np.compress(window, np.asarray(v), axis=axis).mean(axis=axis))
+                for k, v in self.signals.items()}
 
     def _member_axis(self) -> bool:
         return bool(self.metadata.get("batch_size"))
@@ -94,12 +98,17 @@ class Result:
         atomic_write(path, buffer.getvalue())
 
     def to_csv(self, path) -> None:
-        """All signals, one column each (SI units, named with their suffix), written atomically."""
+        """All signals, one column each (SI units, named with their suffix; a batch's members one after
+        the other, with a ``member`` column), written atomically."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
         columns = self.columns()
-        writer.writerow(["time_s", *columns])
-        writer.writerows(np.column_stack([self.time_s, *columns.values()]).tolist())
+        index = {"time_s": self.time_s}
+        if self._member_axis():
+            members = self.metadata["batch_size"]
+            index = {"member": np.repeat(np.arange(members), len(self.time_s)), "time_s": np.tile(self.time_s, members)}
+        writer.writerow([*index, *columns])
+        writer.writerows(np.column_stack([*index.values(), *columns.values()]).tolist())
         atomic_write(path, buffer.getvalue())
 
 

@@ -75,7 +75,7 @@ def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[in
     """``value`` as a whole number of steps, or a Problem saying it is not one."""
     count = round(value / step_s) if value > 0 else 0
     if count < 1 or not math.isclose(count * step_s, value, rel_tol=1e-9):
-        return 1, [Problem(path, value, f"must be a whole multiple of {of} ({step_s:g} s)")]
+        return 1, [Problem(path, value, f"must be a whole multiple of {of} ({step_s:g})")]
     return count, []
 
 
@@ -100,14 +100,22 @@ class Simulation:
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
                  rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
-        if not step_s > 0 or not duration_s >= step_s:
-            raise ParameterError([Problem("step_s", step_s, "must be > 0"),
-                                  Problem("duration_s", duration_s, f"must be ≥ step_s = {step_s}")])
+        step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
+        if not step_s > 0:
+            raise ParameterError(Problem(step, step_s, "must be > 0"))
+        _, problems = _whole_multiple(duration, duration_s, step_s, step)
+        if problems:
+            raise ParameterError(problems)
         if method not in (*METHODS, *ADAPTIVE):
             raise ParameterError(unknown_choice("method", method, [*METHODS, *ADAPTIVE]))
-        if not (rtol > 0 and atol > 0 and max_events >= 1):
-            raise ParameterError([Problem(name, value, "must be > 0") for name, value in
-                                  (("rtol", rtol), ("atol", atol), ("max_events", max_events)) if not value > 0])
+        problems = [Problem(name, value, "must be > 0") for name, value in (("rtol", rtol), ("atol", atol))
+                    if not value > 0]
+        if not (isinstance(max_events, int) and max_events >= 1):
+            problems.append(Problem("max_events", max_events, "must be a whole number ≥ 1"))
+        if isinstance(record, str):
+            problems.append(Problem("record", record, "must be a list of output names, e.g. [" + repr(record) + "]"))
+        if problems:
+            raise ParameterError(problems)
         self.system, self.step_s, self.method = system, float(step_s), method
         self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
         self.steps = int(round(duration_s / step_s))
@@ -126,7 +134,8 @@ class Simulation:
         self._crank_speed = _crank_speed
         if _crank_speed is not None:
             if _crank_speed not in system.states + system.outputs:
-                problems.append(unknown_choice("speed", _crank_speed, list(system.states + system.outputs)))
+                choices = list(dict.fromkeys(system.states + system.outputs))
+                problems.append(unknown_choice("speed", _crank_speed, choices))
             problems += [Problem(f"{name}.sample_period_s", system.components[name].sample_period_s,
                                  "a run in crank angle updates after every step: build the component without a "
                                  "sample period") for name in self._periods]
@@ -242,8 +251,12 @@ class Simulation:
             return (end, discrete), crossed_any(before, after, system.events)
 
         def inputs_at(index):  # an input is a constant or one value per step; after the last step it is held
-            return {k: v[jnp.minimum(index, last_step)] if jnp.ndim(v) > len(system.shapes.get(k, ())) else v
-                    for k, v in inputs.items()}
+            values = {}
+            for name, v in inputs.items():
+                shape = system.shapes.get(name, ())
+                v = v[jnp.minimum(index, last_step)] if jnp.ndim(v) > len(shape) else v
+                values[name] = v.reshape(*shape, *(1,) * len(batch)) if shape else v  # batch axes after its own
+            return values
 
         def step(vector, index, located=False):
             t = index * dt
@@ -342,27 +355,60 @@ class Simulation:
             if value.shape not in (shape, (self.steps, *shape)):
                 problems.append(Problem(name, f"an array of shape {value.shape}",
                                         f"must have shape {shape} (a constant) or {(self.steps, *shape)} (one value "
-                                        "per step)"))
+                                        "per step); in run_batch also (B, 1) or (B, steps) per member"))
+            elif xp is np and not np.isfinite(value).all():
+                problems.append(Problem(name, float(value.flat[np.argmin(np.isfinite(value))]), "must be finite"))
             else:
                 arrays[name] = value
         if problems:
             raise ParameterError(problems)
         return arrays
 
-    def _initial_state(self, initial_state: Mapping[str, object] | None, xp=np) -> dict[str, object]:
-        """The initial states given (the others come from the parameters), as arrays of ``xp``."""
+    def _initial_state(self, initial_state: Mapping[str, object] | None, xp=np,
+                       batch: bool = False) -> dict[str, object]:
+        """The initial states given (the others come from the parameters), as arrays of ``xp``; concrete
+        values are checked (finite, of the state's shape, or (B,) per member of a batch)."""
         unknown = [k for k in (initial_state or {}) if k not in self.system.states]
         if unknown:
             raise ParameterError([unknown_choice("initial_state", k, list(self.system.states)) for k in unknown])
-        return {k: xp.asarray(v, dtype=float) for k, v in (initial_state or {}).items()}
+        values = {k: xp.asarray(v, dtype=float) for k, v in (initial_state or {}).items()}
+        if xp is np:
+            problems = []
+            for name, value in values.items():
+                shape = self.system.shapes.get(name, ())
+                allowed = [shape, *(((value.shape[0],),) if batch and not shape and value.ndim == 1 else ())]
+                if value.shape not in allowed:
+                    problems.append(Problem(f"initial_state.{name}", f"an array of shape {value.shape}",
+                                            f"must have the state's shape {shape}" +
+                                            (" or (B,) per batch member" if batch and not shape else
+                                             "; run_batch takes one value per member" if not batch else "")))
+                elif not np.isfinite(value).all():
+                    problems.append(Problem(f"initial_state.{name}", value.tolist(), "must be finite"))
+            if problems:
+                raise ParameterError(problems)
+        return values
 
-    def _params(self, params: SystemParams | None) -> SystemParams:
+    def _params(self, params: SystemParams | None, batch: bool = False) -> SystemParams:
+        """The parameter set of a run: every component's, and (unless ``batch``) numbers, not arrays."""
         if self.fixed_params is not None:
             if params is not None and params is not self.fixed_params:
                 raise ParameterError(Problem("params", "given", "this Simulation was compiled for fixed_params; "
                                              "build one without fixed_params to vary the parameters"))
             return self.fixed_params
-        return self.system.default_params() if params is None else params
+        if params is None:
+            return self.system.default_params()
+        names = list(self.system.components)
+        problems = [unknown_choice("params", k, names) for k in params if k not in self.system.components]
+        problems += [Problem(f"params.{k}", "missing", "a parameter set of every component (start from "
+                             "system.default_params() or a preset's params)") for k in names if k not in params]
+        if not batch:
+            problems += [Problem(path, f"an array of shape {np.shape(leaf)}", "must be a number in a single run; "
+                                 "run_batch takes arrays of one value per member")
+                         for path, leaf in _leaves(params)
+                         if np.ndim(leaf) > 0 and not isinstance(leaf, jax.core.Tracer)]
+        if problems:
+            raise ParameterError(problems)
+        return params
 
     def solve(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
               initial_state: Mapping[str, object] | None = None) -> Result:
@@ -384,6 +430,11 @@ class Simulation:
                                                  self._input_arrays(inputs or {})))
         signals = self._split(table)
         _check_finite(signals, self.output_time_s, self.system.states)
+        if self._crank_speed is not None:  # time must advance with the angle: ω > 0 throughout
+            stopped = np.flatnonzero(~(np.diff(signals["time_s"]) > 0.0))
+            if stopped.size:
+                raise SimulationError(f"speed {self._crank_speed}", f"crank angle {self.output_time_s[stopped[0]]:.6g}"
+                                      " rad", "fell to zero (a run in crank angle needs a turning shaft)")
         return self._result(self.output_time_s, signals)
 
     def run_batch(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
@@ -403,10 +454,11 @@ class Simulation:
         if self._crank_speed is not None:
             raise ParameterError(Problem("run_batch", "a run in crank angle", "batches run in time; map solve with "
                                          "jax.vmap for a batch in crank angle"))
-        params, inputs, initial = self._params(params), dict(inputs or {}), self._initial_state(initial_state)
-        per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items() if np.ndim(v) == 2}
-        size = _batch_size({**{"params" + jax.tree_util.keystr(path, simple=True, separator="."): leaf
-                               for path, leaf in jax.tree_util.tree_leaves_with_path(params)},
+        params, inputs = self._params(params, batch=True), dict(inputs or {})
+        initial = self._initial_state(initial_state, batch=True)
+        per_member = {name: np.asarray(v, dtype=float) for name, v in inputs.items()
+                      if np.ndim(v) == 2 and not self.system.shapes.get(name)}  # array-valued inputs are shared
+        size = _batch_size({**dict(_leaves(params)),
                             **{f"initial_state.{k}": v for k, v in initial.items()},
                             **{k: v[:, 0] for k, v in per_member.items()}})
         initial = {k: np.broadcast_to(v, (size,)) for k, v in initial.items()}
@@ -427,6 +479,12 @@ class Simulation:
             _check_finite({k: v[member] for k, v in signals.items()}, self.output_time_s, self.system.states,
                           f" (batch member {member})")
         return Result(self.output_time_s, signals, {**self._metadata, "batch_size": size})
+
+
+def _leaves(params: SystemParams) -> list[tuple[str, object]]:
+    """(dotted key path, value) of every parameter: ``params.crankshaft.inertia_kg_m2``."""
+    return [("params." + jax.tree_util.keystr(path, simple=True, separator="."), leaf)
+            for path, leaf in jax.tree_util.tree_leaves_with_path(params)]
 
 
 def _batch_size(values: Mapping[str, object]) -> int:

@@ -119,7 +119,7 @@ def test_two_inertias_lock_when_their_speeds_meet(method):
     the momentum-conserving speed J_a ω_0 / (J_a + J_b) = 50 rad/s."""
     p = ShaftsParams()
     lock_s = p.initial_speed_a_rad_s / (p.capacity_nm * (1 / p.inertia_a_kg_m2 + 1 / p.inertia_b_kg_m2))
-    simulation = Simulation(System([LockingShafts("clutch")]), 3e-3, 2.0, method=method)
+    simulation = Simulation(System([LockingShafts("clutch")]), 3e-3, 667 * 3e-3, method=method)
     result = simulation.run()
     locked = result["clutch.locked_frac"]
     first_locked = result.time_s[np.flatnonzero(locked == 1.0)[0]]

@@ -313,3 +313,40 @@ def test_a_run_in_crank_angle_gives_the_time_of_each_angle():
     np.testing.assert_allclose(result["shaft.pressure_pa"], np.exp(-3.0 * time), rtol=1e-10)
     with pytest.raises(ParameterError, match="speed = 'shaft.sped_rad_s'"):
         Simulation.in_crank_angle(System([_Coast("shaft")]), 0.01, 1.0, speed="shaft.sped_rad_s")
+
+
+def test_a_run_in_crank_angle_past_the_shaft_stopping_says_so():
+    """The coasting shaft stops after α = ω_0²/(2c) = 400 rad; a run to 500 rad cannot be in crank angle."""
+    simulation = Simulation.in_crank_angle(System([_Coast("shaft")]), 0.5, 500.0, speed="shaft.speed_rad_s")
+    with pytest.raises(SimulationError, match="speed shaft.speed_rad_s fell to zero"):
+        simulation.run()
+
+
+def test_bad_run_arguments_are_named_with_what_is_allowed():
+    system = System([_Decay("tank")])
+    cases = [(lambda: Simulation(system, 1e-3, 0.0105), r"duration_s = 0.0105: must be a whole multiple of step_s"),
+             (lambda: Simulation(system, 1e-3, 1.0, max_events=0.5), r"max_events = 0.5: must be a whole number"),
+             (lambda: Simulation(system, 1e-3, 1.0, record="tank.pressure_pa"), r"record = 'tank.pressure_pa': must "
+              "be a list"),
+             (lambda: Simulation(system, 1e-3, 1.0).run({"tnak": _DecayParams()}), r"did you mean 'tank'"),
+             (lambda: Simulation(system, 1e-3, 1.0).run({"tank": _DecayParams(rate_ratio=np.array([1.0, 2.0]))}),
+              r"params.tank.rate_ratio = 'an array of shape \(2,\)': must be a number in a single run"),
+             (lambda: Simulation(system, 1e-3, 1.0).run(initial_state={"tank.pressure_pa": np.nan}),
+              r"initial_state.tank.pressure_pa = nan: must be finite"),
+             (lambda: Simulation(System([_Decay("tank")]), 1e-3, 1.0).run(
+                 initial_state={"tank.pressure_pa": np.ones(3)}), r"must have the state's shape \(\)")]
+    for make, message in cases:
+        with pytest.raises(ParameterError, match=message):
+            make()
+    sampler = Simulation(_sampler(0.01), 1e-3, 0.1)
+    with pytest.raises(ParameterError, match="task.signal_pa = nan: must be finite"):
+        sampler.run(inputs={"task.signal_pa": np.full(100, np.nan)})
+
+
+def test_batch_results_give_final_values_and_csv_per_member(tmp_path):
+    simulation = Simulation(System([_Decay("tank")]), 1e-3, 1.0, output_step_s=0.5)
+    batch = simulation.run_batch({"tank": _DecayParams(rate_ratio=np.array([1.0, 2.0]))})
+    np.testing.assert_allclose(batch.final()["tank.pressure_pa"], np.exp([-1.0, -2.0]), rtol=1e-10)
+    batch.to_csv(tmp_path / "batch.csv")
+    lines = (tmp_path / "batch.csv").read_text().splitlines()
+    assert lines[0] == "member,time_s,tank.pressure_pa" and len(lines) == 1 + 2 * 3
