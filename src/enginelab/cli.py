@@ -339,7 +339,7 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
 
     rows = [[label, convert(kpis[key])] for label, key, convert in ENGINE_KPIS]
     record = {"preset": chosen.name, "scenario": plan.name, "kpis": kpis, "metadata": chosen.metadata,
-              "versions": _versions()}
+              "simulation": result.metadata, "versions": _versions()}
     if fmt is OutputFormat.json:
         sys.stdout.write(json.dumps(record, indent=2, default=str) + "\n")
     elif fmt is OutputFormat.csv:

@@ -94,7 +94,9 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     done = run("engine", "--preset", "si-2l", "--scenario", "steady", "--duration-s", "4", "--out", str(tmp_path),
                "--format", "json")
     assert done.returncode == 0, done.stderr
-    kpis = json.loads(done.stdout)["kpis"]
+    record = json.loads(done.stdout)
+    kpis = record["kpis"]
+    assert record["simulation"]["integrator"] == "rk4" and record["simulation"]["step_s"] == 1e-3
     assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-5)  # steady: engine torque = load
     assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-9)
     assert kpis["power_w"] == pytest.approx(kpis["speed_rad_s"] * kpis["torque_nm"], rel=1e-9)
