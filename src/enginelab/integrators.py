@@ -36,7 +36,8 @@ METHODS = {
 }
 #: Adaptive methods of diffrax: explicit pairs (Tsit5, Dopri5, Dopri8, Bosh3) and, for stiff
 #: models, implicit ESDIRK pairs (Kvaerno3, Kvaerno5).
-ADAPTIVE = ("tsit5", "dopri5", "dopri8", "bosh3", "kvaerno3", "kvaerno5")
+ADAPTIVE = {"tsit5": "Tsit5", "dopri5": "Dopri5", "dopri8": "Dopri8", "bosh3": "Bosh3", "kvaerno3": "Kvaerno3",
+            "kvaerno5": "Kvaerno5"}  # name -> diffrax solver
 EVENT_TIME_TOLERANCE_S = 1e-12
 
 
@@ -81,8 +82,6 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
         return runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(until), until - start)
 
     end = runge_kutta_step(method, derivative, time_s, x, discrete, inputs, next_inputs, step_s)
-    if not events:
-        return end, discrete
     import optimistix as optx
 
     def crossings(start, y, d, at_end):
@@ -134,8 +133,7 @@ def adaptive_step(method: str, derivative, conditions, effect, events: dict[str,
     import diffrax
     import optimistix as optx
 
-    solver = getattr(diffrax, {"tsit5": "Tsit5", "dopri5": "Dopri5", "dopri8": "Dopri8", "bosh3": "Bosh3",
-                               "kvaerno3": "Kvaerno3", "kvaerno5": "Kvaerno5"}[method])()
+    solver = getattr(diffrax, ADAPTIVE[method])()
     end_s = time_s + step_s
 
     def inputs_at(t):

@@ -160,12 +160,19 @@ class Simulation:
         self._compiled = {check: self._compile(check) for check in (False, True)}
         self._mapped_runs: dict = {}
 
-    def _compile(self, check: bool):
-        """The compiled run ``(params, initial_state, inputs) -> table``, with or without the finite check.
-        With ``fixed_params`` the parameters are not even passed: nothing to flatten per call."""
+    def _function(self, check: bool):
+        """The run ``(params, initial_state, inputs) -> table``, with or without the finite check; with
+        ``fixed_params`` it ignores its first argument and has the parameters as constants."""
         if self.fixed_params is None:
-            return jax.jit(functools.partial(self._integrate, check=check))
-        compiled = jax.jit(lambda *args: self._integrate(self.fixed_params, *args, check=check))
+            return functools.partial(self._integrate, check=check)
+        return lambda _, *args: self._integrate(self.fixed_params, *args, check=check)
+
+    def _compile(self, check: bool):
+        """The compiled run; with ``fixed_params`` the parameters are not even passed (nothing to
+        flatten per call)."""
+        if self.fixed_params is None:
+            return jax.jit(self._function(check))
+        compiled = jax.jit(functools.partial(self._function(check), None))
         return lambda _, *args: compiled(*args)
 
     @classmethod
@@ -176,9 +183,6 @@ class Simulation:
         angle (``simulation.time_s`` then holds the steps' angles in rad); the Result's ``time_s`` is
         the time at each point and its signal ``crank_angle_rad`` the angle. ``options`` are those of
         the constructor (``output_step_s`` is then an angle step too)."""
-        if not step_rad > 0 or not duration_rad >= step_rad:
-            raise ParameterError([Problem("step_rad", step_rad, "must be > 0"),
-                                  Problem("duration_rad", duration_rad, f"must be ≥ step_rad = {step_rad}")])
         return cls(system, step_rad, duration_rad, _crank_speed=speed, **options)
 
     def _mapped(self, axes):
@@ -188,12 +192,10 @@ class Simulation:
         key = (structure, tuple(leaves))
         if key not in self._mapped_runs:
             params_axes, initial_axes, input_axes = axes
-            if self.fixed_params is None:
-                run = functools.partial(self._integrate, check=False)
-            else:
-                params_axes = None
-                run = functools.partial(lambda _, *args: self._integrate(self.fixed_params, *args, check=False))
-            self._mapped_runs[key] = jax.jit(jax.vmap(run, in_axes=(params_axes, initial_axes, input_axes)))
+            if self.fixed_params is not None:
+                params_axes = None  # the parameters are constants of the run
+            self._mapped_runs[key] = jax.jit(jax.vmap(self._function(False),
+                                                      in_axes=(params_axes, initial_axes, input_axes)))
         return self._mapped_runs[key]
 
     def _integrate(self, params, initial_state, inputs, check: bool):
@@ -321,7 +323,7 @@ class Simulation:
 
             finite = jnp.isfinite(table[:, :count]).all(axis=tuple(i for i in range(table.ndim) if i != 1))
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
-                                          [f"state {name} diverged (not finite)" for name in system.states
+                                          [f"state {name} diverged (not finite)" for name in self._states.names
                                            for _ in range(self._states.sizes[name])])
         return table
 
@@ -401,7 +403,8 @@ class Simulation:
         problems = [unknown_choice("params", k, names) for k in params if k not in self.system.components]
         problems += [Problem(f"params.{k}", "missing", "a parameter set of every component (start from "
                              "system.default_params() or a preset's params)") for k in names if k not in params]
-        if not batch:
+        if not batch and any(np.ndim(leaf) > 0 and not isinstance(leaf, jax.core.Tracer)
+                             for leaf in jax.tree.leaves(params)):  # the key paths only when needed
             problems += [Problem(path, f"an array of shape {np.shape(leaf)}", "must be a number in a single run; "
                                  "run_batch takes arrays of one value per member")
                          for path, leaf in _leaves(params)

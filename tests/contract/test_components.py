@@ -25,7 +25,7 @@ def _all_components():
     while stack:
         cls = stack.pop()
         stack.extend(cls.__subclasses__())
-        if cls is not System and hasattr(cls, "Params"):
+        if cls is not System and hasattr(cls, "Params") and cls.__module__.startswith("enginelab."):
             found.append(cls)
     return sorted(found, key=lambda c: f"{c.__module__}.{c.__name__}")
 
