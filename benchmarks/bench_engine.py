@@ -189,14 +189,24 @@ def _si() -> list[Measurement]:
 
     def ours():
         return compiled.run(None, point)
+    def limit():
+        return handwritten_si2l.rk4(x0, time_s.size, STEP_S, pedal, load[0], battery, coolant, cut, p)
     result = ours()
     assert np.all(result["ecu.fuel_cut_frac"] == cut), "the fuel cut-off acted: the baseline holds it"
-    error = problem.error(_states(result, names))
+    states = _states(result, names)
+    assert np.max(np.abs(limit() - states) / handwritten_si2l.STATE_SCALES) < 1e-9, "numba and enginelab differ"
+    error = problem.error(states)
     baseline, solve, baseline_error = problem.tuned(error)
-    ours_s, baseline_s = _alternate(ours, solve)
     name = "si-2l, 10 s at 1 ms, operating point, RK4"
-    rows = [_row(f"{name}, parameters compiled in, vs scipy at equal error", ours_s, error,
-                 f"{baseline} (numba rhs)", baseline_s, baseline_error)]
+    ours_s, limit_s = _alternate(ours, limit)
+    rows = [_row(f"{name}, parameters compiled in, vs the limit", ours_s, error, "hand-written numba loop", limit_s,
+                 error)]
+    ours_s, baseline_s = _alternate(ours, solve)
+    rows.append(_row(f"{name}, parameters compiled in, vs scipy at equal error", ours_s, error,
+                     f"{baseline} (numba rhs)", baseline_s, baseline_error))
+    limit_s, baseline_s = _alternate(limit, solve)  # what any fixed step of 1 ms could reach against it
+    rows.append(_row(f"{name}, the hand-written numba loop (the limit), vs scipy at equal error", limit_s, error,
+                     f"{baseline} (numba rhs)", baseline_s, baseline_error))
     as_arguments = Simulation(engine.system, STEP_S, DURATION_S, record=())
     args_s, ours_s = _alternate(lambda: as_arguments.run(engine.params, point), ours)
     rows.append(_row(f"{name}, parameters as arguments (prepared)", args_s,

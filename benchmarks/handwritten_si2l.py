@@ -25,6 +25,8 @@ import time
 import numba
 import numpy as np
 
+_SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.integrators.METHODS
+
 # ---- parameter vector layout (index constants) --------------------------------------------------
 # idle (IdleSpeedControl)
 IDLE_SPEED_RAD_S = 0
@@ -326,6 +328,26 @@ def rhs(t, x, pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temper
     dx[6] = d_measured
     dx[7] = d_speed_rad_s2
     return dx
+
+
+@numba.njit
+def rk4(x0, steps, dt_s, pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temperature_k, fuel_cut_frac,
+        p):
+    """The classical RK4 method as enginelab runs it, at constant inputs and fuel cut-off: ``steps``
+    steps of ``dt_s`` from ``x0``. Returns the state history [steps + 1, 8] at t_0 … t_steps."""
+    history = np.empty((steps + 1, x0.size))
+    history[0] = x0
+    x = x0.copy()
+    inputs = (pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temperature_k, fuel_cut_frac, p)
+    for k in range(steps):
+        t = k * dt_s
+        a = rhs(t, x, *inputs)
+        b = rhs(t + 0.5 * dt_s, x + dt_s * (0.5 * a), *inputs)
+        c = rhs(t + 0.5 * dt_s, x + dt_s * (0.5 * b), *inputs)
+        e = rhs(t + dt_s, x + dt_s * c, *inputs)
+        x = x + dt_s * (_SIXTH * a + _THIRD * b + _THIRD * c + _SIXTH * e)
+        history[k + 1] = x
+    return history
 
 
 # ---- the check against enginelab ---------------------------------------------------------------------

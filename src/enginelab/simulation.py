@@ -30,6 +30,7 @@ from .errors import ParameterError, Problem, SimulationError, unknown_choice
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step
 from .preparation import prepared
 from .results import Result
+from .tangent import run_steps
 from .system import System, SystemParams
 
 
@@ -231,15 +232,15 @@ class Simulation:
         def time_of(point, states):  # the independent variable is the time, or the crank angle with time a state
             return states["time_s"] if angle else point
 
-        def inputs_at(index):  # an input is a constant or one value per step; after the last step it is held
-            values = {}
-            for name, v in inputs.items():
+        def inputs_at(index, given=inputs):  # an input is a constant or one value per step; after the last
+            values = {}  # step it is held
+            for name, v in given.items():
                 shape = system.shapes.get(name, ())
                 v = v[jnp.minimum(index, last_step)] if jnp.ndim(v) > len(shape) else v
                 values[name] = v.reshape(*shape, *(1,) * len(batch)) if shape else v  # batch axes after its own
             return values
 
-        def step_of(params, vector, index, located):  # one step (see step_function for its preparation)
+        def step_of(params, given, vector, index, located):  # one step (see step_function for its preparation)
             def derivative(point, x, u, discrete):
                 states = named(x, discrete)
                 t = time_of(point, states)
@@ -272,7 +273,7 @@ class Simulation:
                 return (end, discrete), crossed_any(before, after, system.events)
 
             t = index * dt
-            u, u_next = inputs_at(index), inputs_at(index + 1)
+            u, u_next = inputs_at(index, given), inputs_at(index + 1, given)
             discrete = self._discrete.unpack(vector[count:])
             (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
             due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
@@ -282,13 +283,13 @@ class Simulation:
 
         # the step, with what depends on the parameters alone prepared now, outside the loop (with
         # parameters compiled in XLA folds that itself)
-        def step_function(located):
+        def step_function(located, params=params, given=inputs):
             if self.fixed_params is not None:
-                function = functools.partial(step_of, params, located=located)
+                function = functools.partial(step_of, params, given, located=located)
             else:
                 index = jax.ShapeDtypeStruct((), jnp.arange(1).dtype)
-                function = prepared(lambda p, vector, i: step_of(p, vector, i, located), params, initial, index,
-                                    bundle=not traced)
+                function = prepared(lambda pu, vector, i: step_of(*pu, vector, i, located), (params, given), initial,
+                                    index, bundle=not traced)
             # reverse mode saves only the states of each step and recomputes the step's intermediate
             # values when it goes back (idle-4, 10 000 steps: a gradient 65-80 -> 23 forward runs)
             return jax.checkpoint(function, prevent_cse=False) if traced else function
@@ -322,6 +323,14 @@ class Simulation:
         if size > 1:
             final, history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))
             history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
+        elif traced and self.method in METHODS and not batch:  # every step's start, differentiated by the
+            # tangent-linear recurrence (see enginelab.tangent: grad and jacfwd 3-5 times cheaper)
+            def loop_step(p, u):  # the prepared step of the run's loop
+                function = step_function(False, p, u)
+                return lambda x, i: function(x, i)[0]
+            states = run_steps(lambda p, u, x, i: step_of(p, u, x, i, False)[0], loop_step, params, inputs, initial,
+                               chunks * self._decimation)
+            history = states[::self._decimation]
         elif traced:  # the history as the scan's output (reverse mode through a carried history would
             # move its cotangent through every step: grad 2.5 times dearer)
             (final, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
@@ -524,12 +533,9 @@ class Simulation:
             changed = list(leaves)
             for i, value in zip(wrt, values):
                 changed[i] = value
-            return self._integrate(jax.tree.unflatten(structure, changed), initial_state, inputs, traced=False,
+            return self._integrate(jax.tree.unflatten(structure, changed), initial_state, inputs, traced=True,
                                    forward_mode=True)
         units = jnp.eye(len(wrt))  # tangent i moves parameter i
-        if self.method in METHODS and not self.system.events:  # a batch of equal members, in the last axis
-            primal, tangent = jax.jvp(table, ([jnp.broadcast_to(v, (len(wrt),)) for v in values],), (list(units),))
-            return primal[..., 0], list(jnp.moveaxis(tangent, -1, 0))
         primal, tangents = jax.vmap(lambda unit: jax.jvp(table, (values,), (list(unit),)), out_axes=(None, 0))(units)
         return primal, list(tangents)
 
