@@ -30,8 +30,8 @@ from .errors import ParameterError, Problem, SimulationError, unknown_choice
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step
 from .preparation import prepared
 from .results import Result
-from .tangent import run_steps
 from .system import System, SystemParams
+from .tangent import run_steps
 
 
 class _Layout:
@@ -283,16 +283,16 @@ class Simulation:
 
         # the step, with what depends on the parameters alone prepared now, outside the loop (with
         # parameters compiled in XLA folds that itself)
-        def step_function(located, params=params, given=inputs):
+        def step_function(located, params=params, given=inputs, differentiated=traced):
             if self.fixed_params is not None:
                 function = functools.partial(step_of, params, given, located=located)
             else:
                 index = jax.ShapeDtypeStruct((), jnp.arange(1).dtype)
                 function = prepared(lambda pu, vector, i: step_of(*pu, vector, i, located), (params, given), initial,
-                                    index, bundle=not traced)
+                                    index, bundle=not differentiated)
             # reverse mode saves only the states of each step and recomputes the step's intermediate
             # values when it goes back (idle-4, 10 000 steps: a gradient 65-80 -> 23 forward runs)
-            return jax.checkpoint(function, prevent_cse=False) if traced else function
+            return jax.checkpoint(function, prevent_cse=False) if differentiated else function
         step = step_function(False)
         step_locating = step_function(True) if system.events and self.method in METHODS else None
 
@@ -325,8 +325,8 @@ class Simulation:
             history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
         elif traced and self.method in METHODS and not batch:  # every step's start, differentiated by the
             # tangent-linear recurrence (see enginelab.tangent: grad and jacfwd 3-5 times cheaper)
-            def loop_step(p, u):  # the prepared step of the run's loop
-                function = step_function(False, p, u)
+            def loop_step(p, u):  # the prepared step of the loop, which JAX does not differentiate
+                function = step_function(False, p, u, differentiated=False)
                 return lambda x, i: function(x, i)[0]
             states = run_steps(lambda p, u, x, i: step_of(p, u, x, i, False)[0], loop_step, params, inputs, initial,
                                chunks * self._decimation)
@@ -500,11 +500,10 @@ class Simulation:
         ``(result, derivatives)`` with ``derivatives[parameter][signal]`` an array over the recorded
         points (in the signal's unit per the parameter's unit).
 
-        All k derivatives come from one compiled pass: with fixed steps and no events the run is
-        carried as a batch of k equal members in the batch-last layout of :meth:`run_batch`, member
-        i's tangent moving parameter i, so that XLA vectorises the k tangents (BENCHMARKS.md: 3
-        parameters of idle-4 for about 8-11 runs, where ``jax.jacfwd`` of :meth:`solve` costs 25-45);
-        otherwise the tangents are mapped with ``jax.vmap``, as ``jax.jacfwd`` does."""
+        All k derivatives come from one compiled pass, the k tangents mapped (``jax.vmap``) over the
+        run of :meth:`solve`: with fixed steps and no events that run's tangent-linear recurrence
+        (:mod:`enginelab.tangent`; BENCHMARKS.md: 3 parameters of idle-4 for about 5-6 runs); with
+        events or adaptive steps JAX's own rule, diffrax solving in its ``ForwardMode``."""
         if self.fixed_params is not None:
             raise ParameterError(Problem("wrt", list(wrt), "this Simulation has its parameters compiled in "
                                          "(fixed_params); build one without them to differentiate by them"))
