@@ -211,10 +211,12 @@ class Simulation:
         costs one kernel each, and on a CPU that launch overhead is the run time.)
 
         ``traced``: the run behind ``solve``, which the caller may transform. Its divergence check is
-        compiled in (equinox), and the values prepared outside the loop are not bundled: a bundle's
-        tangent is one array, so a derivative by one parameter would carry a tangent of every
-        prepared value through every step (grad 3-4 times dearer, measured). ``forward_mode``: the
-        adaptive solves are differentiated by ``jax.jvp`` (see :meth:`sensitivities`)."""
+        compiled in (equinox); fixed steps without events are differentiated by their tangent-linear
+        recurrence (:mod:`enginelab.tangent`); elsewhere JAX differentiates the step itself, whose
+        prepared values are then not bundled: a bundle's tangent is one array, so a derivative by one
+        parameter would carry a tangent of every prepared value through every step (grad 3-4 times
+        dearer, measured). ``forward_mode``: the adaptive solves are differentiated by ``jax.jvp``
+        (see :meth:`sensitivities`)."""
         system, dt, count = self.system, self.step_s, self._states.size
         last_step, chunks = self.steps - 1, self.steps // self._decimation
         start = {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0,
