@@ -14,7 +14,8 @@ run, the hand-written numba loop of idle-4's Euler and RK4 steps. enginelab and 
 timed alternately in one process, the best of the same number of repeats.
 
 idle-4 (four states, ECU) runs under a load step from 10 to 20 N·m at 5 s, si-2l (eight states,
-full ECU) at its operating point; both record their states at every step."""
+full ECU) at its operating point and with the pedal stepped 5° up and back every second; both
+record their states at every step."""
 
 from __future__ import annotations
 
@@ -51,14 +52,14 @@ def _alternate(candidate, baseline, repeats: int = REPEATS) -> tuple[float, floa
 
 
 class _Problem:
-    """One engine run as an ODE for scipy: a numba right-hand side ``rhs(t, x, u)`` with the input
-    ``u`` piecewise linear in time, the recorded times and the tight reference."""
+    """One engine run as an ODE for scipy: a numba right-hand side ``rhs(t, x, u)`` with the one
+    varying input ``u`` piecewise linear in time, the recorded times and the tight reference."""
 
-    def __init__(self, rhs, x0, time_s, load_nm, speed: int, pressure: int, scale):
+    def __init__(self, rhs, x0, time_s, input_values, speed: int, pressure: int, scale):
         self.rhs, self.x0, self.speed, self.pressure, self.scale = rhs, x0, speed, pressure, scale
         self.output_time_s = np.append(time_s, time_s[-1] + STEP_S)
-        self.time_s, self.load_nm = time_s, load_nm
-        knots = np.flatnonzero(np.diff(load_nm, 2) != 0.0) + 1  # where the load's slope changes
+        self.time_s, self.input_values = time_s, input_values
+        knots = np.flatnonzero(np.diff(input_values, 2) != 0.0) + 1  # where the input's slope changes
         self.knots = np.unique(np.concatenate(([0.0], time_s[knots], [self.output_time_s[-1]])))
         self.reference = self.solve("DOP853", REFERENCE_RTOL)
 
@@ -68,7 +69,7 @@ class _Problem:
         atol = rtol * self.scale
         states, x = [self.x0[None, :]], self.x0
         for start, end in zip(self.knots[:-1], self.knots[1:]):
-            u0, u1 = np.interp([start, end], self.time_s, self.load_nm)
+            u0, u1 = np.interp([start, end], self.time_s, self.input_values)
             slope = (u1 - u0) / (end - start)
             t_eval = self.output_time_s[(self.output_time_s > start) & (self.output_time_s <= end)]
             solution = solve_ivp(lambda t, y, start=start, u0=u0, slope=slope: self.rhs(t, y, u0 + slope * (t - start)),
@@ -160,7 +161,7 @@ def _python_control(ours, problem, error, pedal, battery, p) -> Measurement:
     tolerance that reaches enginelab's error."""
     plant = control.nlsys(lambda t, x, u, _: handwritten_idle4.rhs(t, x, pedal, u[0], battery, p), None,
                           states=len(problem.x0), inputs=1, outputs=len(problem.x0), name="idle-4")
-    times, load = problem.output_time_s, np.append(problem.load_nm, problem.load_nm[-1])
+    times, load = problem.output_time_s, np.append(problem.input_values, problem.input_values[-1])
 
     def response(rtol):
         return control.input_output_response(plant, times, load[None, :], problem.x0, solve_ivp_kwargs={
@@ -189,6 +190,7 @@ def _si() -> list[Measurement]:
 
     def ours():
         return compiled.run(None, point)
+
     def limit():
         return handwritten_si2l.rk4(x0, time_s.size, STEP_S, pedal, load[0], battery, coolant, cut, p)
     result = ours()
@@ -212,6 +214,21 @@ def _si() -> list[Measurement]:
     rows.append(_row(f"{name}, parameters as arguments (prepared)", args_s,
                      problem.error(_states(as_arguments.run(engine.params, point), names)),
                      "parameters compiled in", ours_s, error))
+    # a transient: the pedal 5° up and back every second (solve_ivp split at each of its knots)
+    pedal_steps = pedal + np.radians(5.0) * (np.floor(time_s) % 2)
+    transient = _Problem(lambda t, x, u: handwritten_si2l.rhs(t, x, u, load[0], battery, coolant, cut, p), x0,
+                         time_s, pedal_steps, names.index(SPEED), names.index(PRESSURE), handwritten_si2l.STATE_SCALES)
+    stepped = {**point, handwritten_si2l.INPUT_NAMES[0]: pedal_steps}
+
+    def ours_stepped():
+        return compiled.run(None, stepped)
+    result = ours_stepped()
+    assert np.all(result["ecu.fuel_cut_frac"] == cut), "the fuel cut-off acted: the baseline holds it"
+    error = transient.error(_states(result, names))
+    baseline, solve, baseline_error = transient.tuned(error)
+    ours_s, baseline_s = _alternate(ours_stepped, solve)
+    rows.append(_row("si-2l, 10 s at 1 ms, pedal 5° up and back every second, RK4, parameters compiled in, vs scipy "
+                     "at equal error", ours_s, error, f"{baseline} (numba rhs)", baseline_s, baseline_error))
     return rows
 
 
