@@ -50,6 +50,19 @@ def test_turbo_and_manifolds_balance_at_steady_state(engine, rated):
     assert final["turbine.mass_flow_kg_s"] == pytest.approx(exhaust_in, rel=1e-3)
 
 
+def test_exhaust_manifold_mass_integral_matches_in_minus_out(engine):
+    """A pedal step at 1800 rpm, the exhaust temperature rising with it: the exhaust manifold's mass
+    pV/(Rϑ) changes by the integral of air + fuel in minus the turbine's flow out."""
+    result = _bench_run(engine, 1800 * np.pi / 30, lambda t: np.interp(t, [0.5, 0.6], [0.3, 1.0]), 3.0)
+    exhaust = engine.params["exhaust"]
+    mass = result["exhaust.pressure_pa"] * exhaust.volume_m3 / (exhaust.gas_constant_j_kgk *
+                                                               result["exhaust.temperature_k"])
+    net = result["air.air_flow_kg_s"] + result["fueling.fuel_flow_kg_s"] - result["turbine.mass_flow_kg_s"]
+    gained = np.trapezoid(net, result.time_s)
+    assert abs(result["exhaust.temperature_k"][-1] - result["exhaust.temperature_k"][0]) > 100.0  # a real transient
+    assert mass[-1] - mass[0] == pytest.approx(gained, rel=1e-3)
+
+
 def test_lower_rotor_inertia_gives_faster_boost_after_a_load_step(engine):
     """Luo et al.: the rotor inertia 0.0005 instead of 0.00085 kg·m² speeds up the boost rise."""
     def time_to(result, boost_pa):

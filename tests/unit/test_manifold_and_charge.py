@@ -24,6 +24,22 @@ def test_isothermal_manifold_mass_integral_matches_in_minus_out():
     assert mass[-1] - mass[0] == pytest.approx(added, rel=1e-8)
 
 
+def test_a_manifold_with_a_lagging_temperature_conserves_mass():
+    """p and ϑ integrated together, ϑ lagging behind a swinging target: the mass pV/(Rϑ) changes by
+    the net inflow alone (without the p (dϑ/dt)/ϑ term it would miss by about 5 % here)."""
+    inflow = lambda t: (3e-3 + 1e-3 * np.sin(5 * t), 2e-4)  # noqa: E731  two inflows, e.g. air and fuel
+    outflow = lambda t: 3.5e-3 + 1e-3 * t  # noqa: E731
+
+    def rhs(t, y):
+        temperature_rate = (700.0 + 150.0 * np.sin(4 * t) - y[1]) / 0.3
+        return [float(manifold.pressure_rate_pa_s(inflow(t), outflow(t), y[0], y[1], temperature_rate, VOLUME, R)),
+                temperature_rate]
+    solution = solve_ivp(rhs, (0.0, 2.0), [1.2e5, 600.0], rtol=1e-11, atol=[1e-6, 1e-9])
+    mass = solution.y[0] * VOLUME / (R * solution.y[1])
+    added = 3.2e-3 * 2.0 + 1e-3 * (1 - np.cos(10.0)) / 5 - (3.5e-3 * 2.0 + 0.5e-3 * 4.0)
+    assert mass[-1] - mass[0] == pytest.approx(added, rel=1e-8)
+
+
 def test_several_inflows_add():
     one = manifold.isothermal_pressure_rate_pa_s((3e-3, 1e-3), 2e-3, T_AMB, VOLUME, R)
     assert float(one) == pytest.approx(R * T_AMB / VOLUME * 2e-3)

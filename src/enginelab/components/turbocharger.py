@@ -5,7 +5,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from ..params import Params, param
-from ..physics import flow, turbocharger
+from ..physics import flow, manifold, turbocharger
 from .base import Component
 
 
@@ -71,8 +71,10 @@ class ExhaustManifoldParams(Params):
 
 
 class ExhaustManifold(Component):
-    """Filling and emptying of the exhaust manifold (Arifin eq. 13 form) at the exhaust temperature,
-    which follows its quasi-steady value ϑ_im + f_ex ṁ_f H_l/((ṁ_a + ṁ_f) cp) with a first-order lag."""
+    """Filling and emptying of the exhaust manifold at the exhaust temperature, which follows its
+    quasi-steady value ϑ_im + f_ex ṁ_f H_l/((ṁ_a + ṁ_f) cp) with a first-order lag; the pressure
+    rate carries the temperature's change, so the mass pV/(Rϑ) changes by the net inflow alone
+    (:func:`~enginelab.physics.manifold.pressure_rate_pa_s`)."""
 
     Params = ExhaustManifoldParams
     states = ("pressure_pa", "temperature_k")
@@ -86,9 +88,11 @@ class ExhaustManifold(Component):
     def rhs(self, time_s, x, u, p):
         target = turbocharger.exhaust_temperature_k(u["intake_temperature_k"], u["air_flow_kg_s"], u["fuel_flow_kg_s"],
                                                     p.lower_heating_value_j_kg, p.exhaust_energy_frac, p.cp_j_kgk)
-        inflow = u["air_flow_kg_s"] + u["fuel_flow_kg_s"]
-        return {"pressure_pa": p.gas_constant_j_kgk * x["temperature_k"] / p.volume_m3 * (inflow - u["outflow_kg_s"]),
-                "temperature_k": (target - x["temperature_k"]) / p.thermal_time_s}
+        temperature_rate = (target - x["temperature_k"]) / p.thermal_time_s
+        return {"pressure_pa": manifold.pressure_rate_pa_s((u["air_flow_kg_s"], u["fuel_flow_kg_s"]), u["outflow_kg_s"],
+                                                           x["pressure_pa"], x["temperature_k"], temperature_rate,
+                                                           p.volume_m3, p.gas_constant_j_kgk),
+                "temperature_k": temperature_rate}
 
     def output(self, time_s, x, u, p):
         return {"pressure_pa": x["pressure_pa"], "temperature_k": x["temperature_k"]}

@@ -1,6 +1,7 @@
 """Filling and emptying of an intake manifold (mean-value, lumped volume).
 
-Isothermal form: Arifin et al. eq. 13, dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out).
+Isothermal form: Arifin et al. eq. 13, dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out); with a temperature
+that changes by a law of its own (a lag), the term p_m (dϑ_m/dt)/ϑ_m keeps the mass balance.
 Adiabatic form: the energy balance of Kiencke & Nielsen eq. 3.42-3.46, d(m u)/dt = Σ ṁ_in h_in -
 ṁ_out h_out for an ideal gas with constant cp, cv, solved for the two states p_m and ϑ_m:
 
@@ -27,6 +28,15 @@ def _inflows(flows) -> tuple:
 def isothermal_pressure_rate_pa_s(inflow_kg_s, outflow_kg_s, temperature_k, volume_m3, gas_constant_j_kgk):
     """dp_m/dt = R ϑ_m / V_m (ṁ_in - ṁ_out) (Arifin eq. 13); ``inflow_kg_s`` one flow or a tuple of flows."""
     return gas_constant_j_kgk * temperature_k / volume_m3 * (sum(_inflows(inflow_kg_s)) - outflow_kg_s)
+
+
+def pressure_rate_pa_s(inflow_kg_s, outflow_kg_s, pressure_pa, temperature_k, temperature_rate_k_s, volume_m3,
+                       gas_constant_j_kgk):
+    """dp/dt = R ϑ / V (ṁ_in - ṁ_out) + p (dϑ/dt)/ϑ for a volume whose temperature ϑ is a state of
+    its own: the ideal-gas law m = pV/(Rϑ) differentiated at constant V, so that dm/dt = ṁ_in - ṁ_out
+    (Arifin eq. 13 is the case dϑ/dt = 0); ``inflow_kg_s`` one flow or a tuple of flows."""
+    return (isothermal_pressure_rate_pa_s(inflow_kg_s, outflow_kg_s, temperature_k, volume_m3, gas_constant_j_kgk)
+            + pressure_pa * temperature_rate_k_s / temperature_k)
 
 
 def adiabatic_rates(inflow_kg_s, inflow_temperature_k, outflow_kg_s, pressure_pa, temperature_k, volume_m3,
