@@ -60,7 +60,7 @@ _NAMES = (
     # throttle (components/throttle.py: LinearThrottle; physics/flow.py)
     "THR_AREA_SLOPE_M2_RAD", "THR_LEAKAGE_AREA_M2", "THR_DISCHARGE_RATIO", "THR_AMBIENT_PRESSURE_PA",
     "THR_SQRT_RT_AMBIENT_M_S", "THR_SQRT_RT_MANIFOLD_M_S", "THR_CRITICAL_RATIO", "THR_CHOKED_PSI",
-    "THR_INV_KAPPA", "THR_PSI_COEFF", "THR_LAMINAR_RATIO", "THR_PSI_AT_LAMINAR", "THR_INV_LAMINAR_SPAN",
+    "THR_INV_KAPPA", "THR_PSI_COEFF", "THR_LAMINAR_RATIO", "THR_LAMINAR_LINEAR", "THR_LAMINAR_CUBIC",
     # isothermal manifold (components/manifold.py; physics/manifold.py)
     "MAN_TEMPERATURE_K", "MAN_PRESSURE_GAIN_PA_KG",
     # mapped cylinder air (components/cylinders.py: MappedCylinderAir; physics/cylinder_charge.py)
@@ -88,7 +88,7 @@ _NAMES = (
  IDLE_MAX_OPENING_RAD, IDLE_SPARK_RESERVE_RAD, IDLE_SPARK_GAIN_S,
  THR_AREA_SLOPE_M2_RAD, THR_LEAKAGE_AREA_M2, THR_DISCHARGE_RATIO, THR_AMBIENT_PRESSURE_PA,
  THR_SQRT_RT_AMBIENT_M_S, THR_SQRT_RT_MANIFOLD_M_S, THR_CRITICAL_RATIO, THR_CHOKED_PSI,
- THR_INV_KAPPA, THR_PSI_COEFF, THR_LAMINAR_RATIO, THR_PSI_AT_LAMINAR, THR_INV_LAMINAR_SPAN,
+ THR_INV_KAPPA, THR_PSI_COEFF, THR_LAMINAR_RATIO, THR_LAMINAR_LINEAR, THR_LAMINAR_CUBIC,
  MAN_TEMPERATURE_K, MAN_PRESSURE_GAIN_PA_KG,
  AIR_MAP_SPEED_0_RAD_S, AIR_MAP_SPEED_1_RAD_S, AIR_MAP_INV_SPEED_SPAN_S_RAD,
  AIR_MAP_PRESSURE_0_PA, AIR_MAP_PRESSURE_1_PA, AIR_MAP_INV_PRESSURE_SPAN_1_PA,
@@ -111,6 +111,19 @@ def _isentropic_flow_function(pressure_ratio: float, kappa: float) -> float:
     """Ψ(Π) = √(2κ/(κ-1) a (a - Π)), a = Π^(1/κ), in enginelab's operation order (physics/flow.py)."""
     a = pressure_ratio ** (1.0 / kappa)
     return math.sqrt(2.0 * kappa / (kappa - 1.0) * a * (a - pressure_ratio))
+
+
+def laminar_coefficients(laminar_ratio: float, kappa: float) -> tuple[float, float]:
+    """(a, b) of the laminar branch Ψ = s (a + b s²), s = 1 - Π, above Π_l (physics/flow.py): the
+    cubic with Ψ(1) = 0 and no curvature there that meets Ψ(Π) of eq. 4 at Π_l in value and slope,
+    the slope dΨ/dΠ = κ'(a'(2a - Π) - a)/(2Ψ) with κ' = 2κ/(κ-1), a = Π^(1/κ), a' = a/(κΠ)."""
+    width = 1.0 - laminar_ratio
+    psi = _isentropic_flow_function(laminar_ratio, kappa)
+    a = laminar_ratio ** (1.0 / kappa)
+    slope = 2.0 * kappa / (kappa - 1.0) * (a / (kappa * laminar_ratio) * (2.0 * a - laminar_ratio) - a) / (2.0 * psi)
+    steepness = -slope
+    secant = psi / width
+    return 0.5 * (3.0 * secant - steepness), 0.5 * (steepness - secant) / width ** 2
 
 
 def parameters(params, inputs=None) -> np.ndarray:
@@ -157,8 +170,7 @@ def parameters(params, inputs=None) -> np.ndarray:
     p[THR_INV_KAPPA] = 1.0 / kappa
     p[THR_PSI_COEFF] = 2.0 * kappa / (kappa - 1.0)
     p[THR_LAMINAR_RATIO] = laminar
-    p[THR_PSI_AT_LAMINAR] = _isentropic_flow_function(laminar, kappa)
-    p[THR_INV_LAMINAR_SPAN] = 1.0 / (1.0 - laminar)
+    p[THR_LAMINAR_LINEAR], p[THR_LAMINAR_CUBIC] = laminar_coefficients(laminar, kappa)
     # isothermal manifold: dp/dt = (R ϑ / V)(ṁ_in - ṁ_out)
     p[MAN_TEMPERATURE_K] = f(man.initial_temperature_k)
     p[MAN_PRESSURE_GAIN_PA_KG] = f(man.gas_constant_j_kgk) * f(man.initial_temperature_k) / f(man.volume_m3)
@@ -262,7 +274,8 @@ def _rates(integral_rad, pressure_pa, film_kg, speed_rad_s, pedal_angle_rad, loa
     ratio = min(max(down_pa / up_pa, p[THR_CRITICAL_RATIO]), 1.0)
     laminar_ratio = p[THR_LAMINAR_RATIO]
     if ratio > laminar_ratio:
-        psi = p[THR_PSI_AT_LAMINAR] * (1.0 - ratio) * p[THR_INV_LAMINAR_SPAN]
+        s = 1.0 - ratio
+        psi = s * (p[THR_LAMINAR_LINEAR] + p[THR_LAMINAR_CUBIC] * (s * s))
     elif ratio == p[THR_CRITICAL_RATIO]:  # choked: Ψ at the critical ratio, prepared
         psi = p[THR_CHOKED_PSI]
     else:

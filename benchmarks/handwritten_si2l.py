@@ -25,6 +25,8 @@ import time
 import numba
 import numpy as np
 
+from handwritten_idle4 import laminar_coefficients
+
 _SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.integrators.METHODS
 
 # ---- parameter vector layout (index constants) --------------------------------------------------
@@ -107,7 +109,10 @@ LS_MAX_LAMBDA_RATIO = 65
 CS_INERTIA_KG_M2 = 66
 CS_FRICTION_NM_S = 67
 CS_LOAD_RATIO = 68
-PARAMETER_COUNT = 69
+# the throttle's laminar branch (physics/flow.py), prepared from γ and its switch ratio
+THR_LAMINAR_LINEAR = 69
+THR_LAMINAR_CUBIC = 70
+PARAMETER_COUNT = 71
 
 STATE_NAMES = ("idle.speed_error_integral_rad", "manifold.pressure_pa", "ecu.film_estimate_kg",
                "ecu.lambda_error_integral_s", "film.film_mass_kg", "lambda_sensor.transport_lambda_ratio",
@@ -163,6 +168,8 @@ def parameters(params) -> np.ndarray:
         LS_MAX_LAMBDA_RATIO: ls.max_lambda_ratio,
         CS_INERTIA_KG_M2: cs.inertia_kg_m2, CS_FRICTION_NM_S: cs.friction_nm_s, CS_LOAD_RATIO: cs.load_ratio,
     }
+    entries[THR_LAMINAR_LINEAR], entries[THR_LAMINAR_CUBIC] = laminar_coefficients(
+        float(thr.laminar_pressure_ratio), float(thr.heat_capacity_ratio))
     assert sorted(entries) == list(range(PARAMETER_COUNT)), "parameter indices must be 0 … PARAMETER_COUNT-1"
     p = np.empty(PARAMETER_COUNT)
     for index, value in entries.items():
@@ -237,7 +244,8 @@ def rhs(t, x, pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temper
     critical_ratio = (2.0 / (g + 1.0)) ** (g / (g - 1.0))
     ratio = min(max(down_pressure_pa / up_pressure_pa, critical_ratio), 1.0)
     if ratio > laminar_ratio:
-        psi = _isentropic_flow_function(laminar_ratio, g) * (1.0 - ratio) / (1.0 - laminar_ratio)
+        s = 1.0 - ratio
+        psi = s * (p[THR_LAMINAR_LINEAR] + p[THR_LAMINAR_CUBIC] * (s * s))
     else:
         psi = _isentropic_flow_function(min(ratio, laminar_ratio), g)
     throttle_flow_kg_s = (p[THR_DISCHARGE_COEFFICIENT_RATIO] * area_m2 * up_pressure_pa

@@ -47,14 +47,14 @@ def test_throttle_area_gradient_is_finite_everywhere():
 
 
 def test_choked_flow_function_is_the_limit_of_eq_4():
-    """Ψ* = 0.6847 for γ = 1.4; Arifin's printed eq. 6 {γ(2γ/(γ-1))^((γ+1)/(γ-1))}^½ gives 286, not a limit."""
+    """Ψ* = 0.6847 for γ = 1.4; Arifin's printed eq. 6 {γ(2γ/(γ-1))^((γ+1)/(γ-1))}^½ gives 405.8, not a limit."""
     critical = float(flow.critical_pressure_ratio(GAMMA))
     assert critical == pytest.approx(0.5283, abs=1e-4)
     psi_star = float(flow.choked_flow_function(GAMMA))
     assert psi_star == pytest.approx(0.6847, abs=1e-4)
     assert float(flow._isentropic_flow_function(critical, GAMMA)) == pytest.approx(psi_star, rel=1e-12)
     printed_eq_6 = np.sqrt(GAMMA * (2 * GAMMA / (GAMMA - 1)) ** ((GAMMA + 1) / (GAMMA - 1)))
-    assert printed_eq_6 > 100 * psi_star
+    assert printed_eq_6 == pytest.approx(405.8, abs=0.05)
 
 
 def test_flow_function_is_continuous_and_peaks_at_the_choke_point():
@@ -70,9 +70,24 @@ def test_flow_function_slope_is_finite_at_pressure_ratio_one():
     slope = jax.grad(lambda r: flow.flow_function(r, GAMMA))
     for r in (0.3, 0.6, 0.989, 0.991, 0.999999, 1.0):
         assert np.isfinite(float(slope(r)))
-    # the laminar branch: Ψ = Ψ(Π_lin) (1 - Π)/(1 - Π_lin)
-    assert float(flow.flow_function(0.995, GAMMA)) == pytest.approx(
-        float(flow._isentropic_flow_function(0.99, GAMMA)) * 0.5, rel=1e-12)
+
+
+def test_laminar_branch_joins_eq_4_smoothly_and_is_linear_at_one():
+    """C¹ at the switch Π_l = 0.99 (eq. 4's slope there is -6.96; a straight line to Ψ(1) = 0 would
+    have -14.1), Ψ(1) = 0 with no curvature (laminar: flow ∝ pressure difference), and Ψ falling
+    monotonically towards Π = 1."""
+    def psi(r):
+        return flow.flow_function(r, GAMMA)
+    slope, curvature = jax.grad(psi), jax.grad(jax.grad(psi))
+    below, above = 0.99 - 1e-9, 0.99 + 1e-9
+    assert float(psi(above)) == pytest.approx(float(psi(below)), rel=1e-7)
+    assert float(slope(below)) == pytest.approx(-6.96, abs=0.005)
+    assert float(slope(above)) == pytest.approx(float(slope(below)), rel=1e-6)
+    assert float(psi(1.0)) == 0.0 and abs(float(curvature(1.0))) < 1e-9
+    assert float(slope(1.0)) == pytest.approx(float(psi(1.0 - 1e-8)) / -1e-8, rel=1e-6)  # the full slope at 1
+    ratios = jnp.linspace(0.98, 1.0, 2001)
+    assert np.all(np.diff(np.asarray(psi(ratios))) < 0.0)
+    assert np.all(np.asarray(jax.vmap(slope)(ratios)) < 0.0)
 
 
 def test_mass_flow_is_heywood_orifice_equation_and_reverses():

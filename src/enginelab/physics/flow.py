@@ -78,15 +78,26 @@ def _isentropic_flow_function(pressure_ratio, g):
 def flow_function(pressure_ratio, heat_capacity_ratio, laminar_pressure_ratio=LAMINAR_PRESSURE_RATIO):
     """Flow function Ψ(Π) of an orifice, Π = p_downstream/p_upstream in [0, 1].
 
-    Choked (constant Ψ*, eq. 5-6) below the critical ratio, isentropic (eq. 4) above it, and,
-    for Π > ``laminar_pressure_ratio``, linear in (1 - Π) down to Ψ(1) = 0: the laminar branch
-    that keeps dΨ/dΠ finite at Π = 1, where eq. 4 has an infinite slope.
+    Choked (constant Ψ*, eq. 5-6) below the critical ratio, isentropic (eq. 4) above it, and, for
+    Π above ``laminar_pressure_ratio`` Π_l, the laminar branch that keeps dΨ/dΠ finite at Π = 1
+    (where eq. 4's slope is infinite): with s = 1 - Π, Ψ = a s + c s³, the cubic with Ψ(1) = 0 and
+    no curvature there (flow proportional to the pressure difference, as laminar flow is) that meets
+    eq. 4 at Π_l in value and slope, so Ψ is continuously differentiable (C¹) throughout. For
+    δ = Ψ(Π_l)/s_l and m = -dΨ/dΠ of eq. 4 at Π_l: a = (3δ - m)/2, c = (m - δ)/(2 s_l²); Ψ rises
+    monotonically from Π = 1, since m ≈ δ/2 near Π = 1 (γ = 1.4, Π_l = 0.99: δ = 14.07, m = 6.96,
+    dΨ/dΠ(1) = -a = -17.6).
     """
     g = heat_capacity_ratio
-    ratio = jnp.clip(pressure_ratio, critical_pressure_ratio(g), 1.0)
+    # at most 1 by a where, not a clip: a clip's derivative at its bound is one half, so the slope
+    # at Π = 1 (no flow, where linearisations sit) would come out halved
+    ratio = jnp.maximum(jnp.where(pressure_ratio > 1.0, 1.0, pressure_ratio), critical_pressure_ratio(g))
     turbulent = _isentropic_flow_function(jnp.minimum(ratio, laminar_pressure_ratio), g)
-    at_switch = _isentropic_flow_function(laminar_pressure_ratio, g)
-    laminar = at_switch * (1.0 - ratio) / (1.0 - laminar_pressure_ratio)
+    at_switch, slope = jax.jvp(lambda r: _isentropic_flow_function(r, g), (jnp.asarray(laminar_pressure_ratio, float),),
+                               (jnp.ones_like(laminar_pressure_ratio, dtype=float),))
+    width = 1.0 - laminar_pressure_ratio
+    secant, steepness = at_switch / width, -slope
+    s = 1.0 - ratio
+    laminar = s * (0.5 * (3.0 * secant - steepness) + 0.5 * (steepness - secant) * (s / width) ** 2)
     return jnp.where(ratio > laminar_pressure_ratio, laminar, turbulent)
 
 
