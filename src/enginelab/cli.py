@@ -308,9 +308,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            = DataFormat.csv):
     """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
     from . import presets, scenarios
-    from .physics.fuels import fuel
-    from .results import engine_kpis
-    from .simulation import Simulation
+    from .engine_runs import run_engine
 
     def act():
         chosen = presets.preset(preset_name)
@@ -327,19 +325,21 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
         # parameters as arguments: the persistent cache's one compilation serves every --set
-        simulation = Simulation(chosen.system, plan.step_s, plan.duration_s, method=method)
-        result = simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
-        kpis = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio)
-        _engine_report(chosen, plan, result, kpis, format, out, data)
+        _engine_report(chosen, plan, run_engine(chosen, plan, params, method), format, out, data)
     run_guarded(act)
 
 
-def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[Path], data: DataFormat):
+def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], data: DataFormat):
     from .plotting import time_series
+    from .results import Result
 
-    rows = [[label, convert(kpis[key])] for label, key, convert in ENGINE_KPIS]
-    record = {"preset": chosen.name, "scenario": plan.name, "kpis": kpis, "metadata": chosen.metadata,
-              "simulation": result.metadata, "versions": _versions()}
+    result, kpis = run.result, run.kpis
+    rows = [[label, convert(kpis[key]) if key in kpis else "—"] for label, key, convert in ENGINE_KPIS]
+    if run.stalled_at_s is not None:
+        rows.insert(0, ["stalled at t [s]", round(run.stalled_at_s, 4)])
+    record = {"preset": chosen.name, "scenario": plan.name, "stalled_at_s": run.stalled_at_s, "kpis": kpis,
+              "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata,
+              "versions": _versions()}
     if fmt is OutputFormat.json:
         sys.stdout.write(json.dumps(record, indent=2, default=str) + "\n")
     elif fmt is OutputFormat.csv:
@@ -348,6 +348,9 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
         note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
         console.print(_rich_table(f"{chosen.name}, {plan.name}{note}: last 0.5 s",
                                   ["quantity", "value"], rows))
+        for reason in dict.fromkeys(run.absent.values()):  # each reason once, with the figures it removes
+            labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
+            console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
     if out is not None:
         stem = f"{chosen.name}-{plan.name}"
         if data is DataFormat.parquet:
@@ -359,7 +362,14 @@ def _engine_report(chosen, plan, result, kpis, fmt: OutputFormat, out: Optional[
         panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
                   ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)), ("torque [N·m]", s["torque"], 1.0),
                   ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
-        time_series(result, panels, out / f"{stem}.png", f"{chosen.name}: {plan.name}")
+        title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
+                                                  if run.stalled_at_s is not None else "")
+        shown = result
+        if run.stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
+            after = np.asarray(result.time_s) > run.stalled_at_s
+            shown = Result(result.time_s, {**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
+                                                                 for k in ("torque", "air_flow")}}, result.metadata)
+        time_series(shown, panels, out / f"{stem}.png", title, marks={"stall": run.stalled_at_s})
         if fmt is OutputFormat.table:
             console.print(f"wrote the time series, key figures and a plot to {out}/")
 

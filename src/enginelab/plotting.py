@@ -78,14 +78,22 @@ def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: 
     return _save(fig, Path(out_path))
 
 
-def time_series(result, panels: list[tuple[str, str, float]], out_path: str | Path, title: str = "") -> Path:
-    """One panel per (label with unit, signal name, scale factor to the label's unit), over time."""
+def time_series(result, panels: list[tuple[str, str, float]], out_path: str | Path, title: str = "",
+                marks: dict[str, float | None] | None = None) -> Path:
+    """One panel per (label with unit, signal name, scale factor to the label's unit), over time;
+    ``marks`` (label -> time in s, or None) draws a labelled vertical line at each time given."""
     plt = _pyplot()
     fig, axes = plt.subplots(len(panels), 1, figsize=(7, 1.6 * len(panels) + 0.8), sharex=True)
-    for ax, (label, name, scale) in zip(np.atleast_1d(axes), panels):
+    marks = {label: t for label, t in (marks or {}).items() if t is not None}
+    for index, (ax, (label, name, scale)) in enumerate(zip(np.atleast_1d(axes), panels)):
         ax.plot(result.time_s, result[name] * scale)
         ax.set_ylabel(label, fontsize=8)
         ax.grid(alpha=0.3)
+        for mark, time_s in marks.items():
+            ax.axvline(time_s, color="C3", linestyle="--", linewidth=1.0)
+            if index == 0:
+                ax.annotate(mark, (time_s, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -10),
+                            textcoords="offset points", color="C3", fontsize=8)
     np.atleast_1d(axes)[-1].set_xlabel("time [s]")
     if title:
         fig.suptitle(title)

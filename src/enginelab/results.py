@@ -143,20 +143,3 @@ def _number(value: np.ndarray) -> float | np.ndarray:
 jax.tree_util.register_pytree_node(
     Result, lambda r: ((r.time_s, r.signals), tuple(r.metadata.items())),
     lambda metadata, leaves: Result(*leaves, dict(metadata)))
-
-
-def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_ratio: float,
-                window_s: float = 0.5) -> dict[str, float]:
-    """Speed, torque, power, λ, air and fuel flow and BSFC, averaged over the last ``window_s``.
-
-    ``signals`` maps "speed", "torque", "air_flow", "fuel_flow" and "manifold_pressure" to the
-    model's dotted names. BSFC = ṁ_f / P (Arifin eq. 88 with sfc = ṁ_g/P), NaN at zero power.
-    """
-    steady = result.mean_over_last(window_s)
-    speed, torque = steady[signals["speed"]], steady[signals["torque"]]
-    air, fuel = steady[signals["air_flow"]], steady[signals["fuel_flow"]]
-    power = speed * torque
-    return {"speed_rad_s": speed, "torque_nm": torque, "power_w": power,
-            "lambda_ratio": air / (fuel * stoichiometric_afr_ratio), "air_flow_kg_s": air, "fuel_flow_kg_s": fuel,
-            "manifold_pressure_pa": steady[signals["manifold_pressure"]],
-            "bsfc_kg_j": fuel / power if power > 0 else float("nan")}

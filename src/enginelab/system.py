@@ -113,6 +113,15 @@ class System(Component):
             group_of[signal] = last
         return groups
 
+    def replaced(self, component: Component) -> System:
+        """The same system with ``component`` in place of the one of its name (same wiring, inputs
+        and name); its parameters must be of the same class."""
+        if component.name not in self.components:
+            raise WiringError(f"no component named {component.name!r} to replace; components: "
+                              f"{', '.join(self.components)}")
+        return System([component if c.name == component.name else c for c in self.components.values()],
+                      self.connections, self.inputs, self.name)
+
     # ---- parameters --------------------------------------------------------------------------
     def default_params(self) -> SystemParams:
         return {name: c.Params() for name, c in self.components.items()}

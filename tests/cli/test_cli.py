@@ -198,3 +198,23 @@ def test_the_compilation_cache_survives_corruption_and_can_be_turned_off(tmp_pat
     assert json.loads(again.stdout)["kpis"] == json.loads(first.stdout)["kpis"]
     off = run(*args, env={"ENGINELAB_CACHE_DIR": "off"}, cwd=tmp_path)
     assert off.returncode == 0, off.stderr
+
+
+def _strict(text):
+    """JSON as the standard defines it: NaN and Infinity are not numbers there."""
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_a_stalling_engine_says_when_and_reports_no_running_figures(tmp_path):
+    done = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--format", "json",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    record = _strict(done.stdout)
+    assert 3.0 < record["stalled_at_s"] < 4.0
+    assert set(record["kpis"]) == {"manifold_pressure_pa"} and "stalled at t" in record["absent"]["speed_rad_s"]
+    assert _strict((tmp_path / "crossley-cook-load-step-kpis.json").read_text()) == record
+    table = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--out", str(tmp_path))
+    speed_row = next(line for line in table.stdout.splitlines() if "speed [rpm]" in line)
+    assert "stalled at t [s]" in table.stdout and speed_row.split("│")[2].strip() == "—"  # no speed, no -5013 rpm

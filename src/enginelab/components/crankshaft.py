@@ -22,9 +22,10 @@ class CrankshaftParams(Params):
 
 class Crankshaft(Component):
     """I dω/dt = T_engine - K_l T_load - K_f ω. Built with ``stall=True``, the speed falling through
-    the stall speed is a located event after which the shaft stands still (ω = 0, ``stalled_frac`` = 1),
-    so that no model is run backwards. (Off by default for now: the event-locating steps make a large
-    engine's compilation about three times longer.)"""
+    the stall speed is a located event after which the shaft stands still (ω = 0, ``stalled_frac`` = 1,
+    ``stall_time_s`` the located time), so that no model is run backwards. (Off by default: the
+    event-locating steps make a large engine's compilation about three times longer;
+    :func:`enginelab.engine_runs.run_engine` runs again with it the runs that stall.)"""
 
     Params = CrankshaftParams
     states = ("speed_rad_s",)
@@ -35,13 +36,13 @@ class Crankshaft(Component):
     def __init__(self, name: str, sample_period_s: float | None = None, stall: bool = False):
         super().__init__(name, sample_period_s)
         if stall:
-            self.events, self.discrete_states = {"stall": "falling"}, ("stalled_frac",)
+            self.events, self.discrete_states = {"stall": "falling"}, ("stalled_frac", "stall_time_s")
 
     def initial_state(self, p):
         return {"speed_rad_s": p.initial_speed_rad_s}
 
     def initial_discrete_state(self, p):
-        return {"stalled_frac": 0.0} if self.events else {}
+        return {"stalled_frac": 0.0, "stall_time_s": 0.0} if self.events else {}
 
     def rhs(self, time_s, x, u, p):
         rate = crankshaft.speed_rate_rad_s2(u["engine_torque_nm"], u["load_torque_nm"], x["speed_rad_s"],
@@ -55,4 +56,6 @@ class Crankshaft(Component):
         return {"stall": jnp.where(x["stalled_frac"] > 0.5, 1.0, x["speed_rad_s"] - p.stall_speed_rad_s)}
 
     def on_event(self, name, time_s, x, d, u, p):
-        return {"speed_rad_s": jnp.zeros_like(x["speed_rad_s"])}, {"stalled_frac": jnp.ones_like(d["stalled_frac"])}
+        stopped = {"stalled_frac": jnp.ones_like(d["stalled_frac"]), "stall_time_s": time_s + jnp.zeros_like(
+            d["stall_time_s"])}
+        return {"speed_rad_s": jnp.zeros_like(x["speed_rad_s"])}, stopped

@@ -1,0 +1,100 @@
+"""An engine preset through a scenario, as the command line runs it: a stall located and reported,
+and only the key figures that a running engine can have.
+
+A preset's crankshaft is built without the stall event, whose event-locating steps make a run
+compile two to three times longer (docs/models/simulation.md). A run whose speed falls through
+the crankshaft's stall speed is therefore run again with ``Crankshaft(stall=True)``: the shaft then
+stops at the located crossing, instead of being driven backwards by equations made for a running
+engine, and the run says when it stalled. Only runs that stall pay for the event."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .components.crankshaft import Crankshaft
+from .physics.fuels import fuel
+from .results import Result
+from .scenarios import Scenario
+from .simulation import Simulation
+
+#: λ outside this window is not a mixture an engine burns (a figure there is reported absent)
+PLAUSIBLE_LAMBDA_RATIO = (0.3, 30.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class EngineRun:
+    """A run with its key figures (SI units, averaged over the last ``window_s``), each either in
+    ``kpis`` or, with the reason it cannot be given, in ``absent``; ``stalled_at_s`` is the located
+    time at which the speed fell through the stall speed, or None."""
+
+    result: Result
+    kpis: dict[str, float]
+    absent: dict[str, str]
+    stalled_at_s: float | None
+
+
+def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5) -> EngineRun:
+    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``."""
+    def run(system):
+        simulation = Simulation(system, plan.step_s, plan.duration_s, method=method)
+        return simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
+    result = run(chosen.system)
+    shaft = chosen.system.components.get("crankshaft")
+    if isinstance(shaft, Crankshaft) and not shaft.events and \
+            np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
+        result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
+    stalled = result.signals.get("crankshaft.stalled_frac")
+    stalled_at_s = float(result["crankshaft.stall_time_s"][-1]) if stalled is not None and stalled[-1] > 0.5 else None
+    kpis, absent = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio, window_s,
+                               stalled_at_s)
+    return EngineRun(result, kpis, absent, stalled_at_s)
+
+
+def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_ratio: float, window_s: float = 0.5,
+                stalled_at_s: float | None = None) -> tuple[dict[str, float], dict[str, str]]:
+    """Speed, torque, power, λ, air and fuel flow, BSFC and manifold pressure averaged over the last
+    ``window_s``, as ``(figures, absent)``: a figure an engine cannot have is not given but named
+    in ``absent`` with the reason. BSFC = ṁ_f / P (Arifin eq. 88 with sfc = ṁ_g/P).
+
+    ``signals`` maps "speed", "torque", "air_flow", "fuel_flow" and "manifold_pressure" to the
+    model's dotted names. A stalled engine has none of its running figures."""
+    steady = result.mean_over_last(window_s)
+    speed, torque = steady[signals["speed"]], steady[signals["torque"]]
+    air, fuel_flow = steady[signals["air_flow"]], steady[signals["fuel_flow"]]
+    figures = {"speed_rad_s": speed, "torque_nm": torque, "power_w": speed * torque, "air_flow_kg_s": air,
+               "fuel_flow_kg_s": fuel_flow, "manifold_pressure_pa": steady[signals["manifold_pressure"]]}
+    absent = {}
+    if stalled_at_s is not None:
+        absent = {name: f"the engine stalled at t = {stalled_at_s:.4f} s" for name in
+                  ("speed_rad_s", "torque_nm", "power_w", "lambda_ratio", "air_flow_kg_s", "fuel_flow_kg_s",
+                   "bsfc_kg_j")}
+    else:
+        for name, allowed, reason in (("speed_rad_s", speed > 0.0, "the shaft does not turn forwards"),
+                                      ("air_flow_kg_s", air >= 0.0, "a net back flow out of the cylinders"),
+                                      ("fuel_flow_kg_s", fuel_flow >= 0.0, "a negative fuel flow")):
+            if not allowed:
+                absent[name] = f"{reason} ({figures[name]:.4g} in SI units)"
+        if "speed_rad_s" in absent:
+            absent["power_w"] = absent["speed_rad_s"]
+        if "air_flow_kg_s" in absent or "fuel_flow_kg_s" in absent or not fuel_flow > 0.0:
+            absent["lambda_ratio"] = "no fuel is burnt (cut off)" if fuel_flow == 0.0 else "the flows are not possible"
+        else:
+            lam = air / (fuel_flow * stoichiometric_afr_ratio)
+            low, high = PLAUSIBLE_LAMBDA_RATIO
+            if low <= lam <= high:
+                figures["lambda_ratio"] = lam
+            else:
+                absent["lambda_ratio"] = f"λ = {lam:.4g} is outside {low:g}-{high:g}, no mixture an engine burns"
+        power = figures["power_w"]
+        if "power_w" in absent or "fuel_flow_kg_s" in absent or not power > 0.0:
+            absent["bsfc_kg_j"] = "no brake power (the engine is motored or stopped)" if "power_w" not in absent \
+                else absent["power_w"]
+        else:
+            figures["bsfc_kg_j"] = fuel_flow / power
+    for name, value in figures.items():
+        if name not in absent and not math.isfinite(value):
+            absent[name] = "not finite"
+    return {k: float(v) for k, v in figures.items() if k not in absent}, absent

@@ -1,0 +1,77 @@
+"""An engine run as the command line makes it: the stall located and reported, and only figures a
+running engine can have."""
+
+import numpy as np
+import pytest
+
+from enginelab import presets, scenarios
+from enginelab.components.crankshaft import Crankshaft
+from enginelab.engine_runs import engine_kpis, run_engine
+from enginelab.errors import WiringError
+from enginelab.results import Result
+from enginelab.simulation import Simulation
+
+SIGNALS = {"speed": "speed", "torque": "torque", "air_flow": "air", "fuel_flow": "fuel", "manifold_pressure": "p"}
+
+
+def _steady(speed, torque, air, fuel):
+    time_s = np.linspace(0.0, 1.0, 11)
+    values = {"speed": speed, "torque": torque, "air": air, "fuel": fuel, "p": 0.5e5}
+    return Result(time_s, {k: np.full(time_s.shape, float(v)) for k, v in values.items()}, {})
+
+
+def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
+    """Crossley & Cook's engine under its load step: the speed falls through the stall speed (30 rad/s)
+    at the time the run without the event crosses it too (linear between its steps), then stays 0."""
+    chosen = presets.preset("crossley-cook")
+    plan = scenarios.built_in("load-step", chosen.operating_point)
+    run = run_engine(chosen, plan, chosen.params)
+    free = Simulation(chosen.system, plan.step_s, plan.duration_s).run(
+        chosen.params, plan.input_arrays(Simulation(chosen.system, plan.step_s, plan.duration_s).time_s))
+    speed, stall = free["crankshaft.speed_rad_s"], chosen.params["crankshaft"].stall_speed_rad_s
+    k = np.flatnonzero(speed < stall)[0]
+    crossing = np.interp(stall, [speed[k], speed[k - 1]], [free.time_s[k], free.time_s[k - 1]])
+    assert run.stalled_at_s == pytest.approx(crossing, abs=1e-4)
+    after = run.result.time_s > run.stalled_at_s
+    assert np.all(run.result["crankshaft.speed_rad_s"][after] == 0.0)
+    assert np.all(run.result["crankshaft.speed_rad_s"] >= 0.0)
+    assert set(run.kpis) == {"manifold_pressure_pa"}  # no figure of a running engine
+    assert "stalled at t = " in run.absent["bsfc_kg_j"]
+
+
+def test_a_run_that_does_not_stall_keeps_the_presets_system():
+    chosen = presets.preset("si-2l")
+    run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 2.0), chosen.params)
+    assert run.stalled_at_s is None and not run.absent
+    assert "crankshaft.stalled_frac" not in run.result.signals
+    assert run.kpis["bsfc_kg_j"] == pytest.approx(run.kpis["fuel_flow_kg_s"] / run.kpis["power_w"], rel=1e-12)
+
+
+@pytest.mark.parametrize("speed, torque, air, fuel, missing, reason", [
+    (200.0, -10.0, 5e-3, 0.0, {"lambda_ratio", "bsfc_kg_j"}, "no fuel is burnt"),   # motored, fuel cut off
+    (200.0, -10.0, 5e-3, 1e-4, {"bsfc_kg_j"}, "no brake power"),                    # fired, but motored
+    (-50.0, 10.0, 5e-3, 3e-4, {"speed_rad_s", "power_w", "bsfc_kg_j"}, "does not turn forwards"),
+    (200.0, 10.0, -1e-4, 3e-4, {"air_flow_kg_s", "lambda_ratio"}, "back flow"),
+    (200.0, 10.0, 5e-3, 1e-2, {"lambda_ratio"}, "outside 0.3-30"),                  # λ = 0.034
+])
+def test_figures_an_engine_cannot_have_are_absent_with_a_reason(speed, torque, air, fuel, missing, reason):
+    kpis, absent = engine_kpis(_steady(speed, torque, air, fuel), SIGNALS, 14.7)
+    assert set(absent) == missing and not missing & set(kpis)
+    assert any(reason in text for text in absent.values())
+    assert all(np.isfinite(v) for v in kpis.values())
+
+
+def test_a_running_engine_has_every_figure():
+    kpis, absent = engine_kpis(_steady(200.0, 50.0, 7.35e-3, 5e-4), SIGNALS, 14.7)
+    assert not absent
+    assert kpis["lambda_ratio"] == pytest.approx(1.0) and kpis["power_w"] == pytest.approx(1e4)
+    assert kpis["bsfc_kg_j"] == pytest.approx(5e-8)  # 180 g/kWh
+
+
+def test_replacing_a_component_needs_one_of_that_name():
+    system = presets.preset("crossley-cook").system
+    stalling = system.replaced(Crankshaft("crankshaft", stall=True))
+    assert set(stalling.events) - set(system.events) == {"crankshaft.stall"}
+    assert stalling.connections == system.connections and stalling.inputs == system.inputs
+    with pytest.raises(WiringError, match="no component named 'shaft'"):
+        system.replaced(Crankshaft("shaft"))
