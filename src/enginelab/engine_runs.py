@@ -5,7 +5,9 @@ A preset's crankshaft is built without the stall event, whose event-locating ste
 compile two to three times longer (docs/models/simulation.md). A run whose speed falls through
 the crankshaft's stall speed is therefore run again with ``Crankshaft(stall=True)``: the shaft then
 stops at the located crossing, instead of being driven backwards by equations made for a running
-engine, and the run says when it stalled. Only runs that stall pay for the event."""
+engine, and the run says when it stalled. Only runs that stall pay for the event. A run that
+diverged is run again too: if the engine slowed down to its stall speed and stalled, the divergence
+was that of equations run past the stall, and the stall is the result."""
 
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ import math
 import numpy as np
 
 from .components.crankshaft import Crankshaft
+from .errors import SimulationError
 from .physics.fuels import fuel
 from .results import Result
 from .scenarios import Scenario
@@ -41,16 +44,43 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
     def run(system):
         simulation = Simulation(system, plan.step_s, plan.duration_s, method=method)
         return simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
-    result = run(chosen.system)
     shaft = chosen.system.components.get("crankshaft")
-    if isinstance(shaft, Crankshaft) and not shaft.events and \
-            np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
-        result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
-    stalled = result.signals.get("crankshaft.stalled_frac")
-    stalled_at_s = float(result["crankshaft.stall_time_s"][-1]) if stalled is not None and stalled[-1] > 0.5 else None
+    can_stall = isinstance(shaft, Crankshaft) and not shaft.events
+    try:
+        result = run(chosen.system)
+    except SimulationError as error:  # perhaps the equations of a running engine driven past a stall
+        if not can_stall:
+            raise
+        result = _stalled_smoothly(run, chosen.system, params, error)
+    else:
+        if can_stall and np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
+            result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
+    stalled_at_s = _stall_time_s(result)
     kpis, absent = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio, window_s,
                                stalled_at_s)
     return EngineRun(result, kpis, absent, stalled_at_s)
+
+
+def _stall_time_s(result: Result) -> float | None:
+    stalled = result.signals.get("crankshaft.stalled_frac")
+    return float(result["crankshaft.stall_time_s"][-1]) if stalled is not None and stalled[-1] > 0.5 else None
+
+
+def _stalled_smoothly(run, system, params, error: SimulationError) -> Result:
+    """The run with the stall event, if the engine stalled in it after slowing down to the stall
+    speed (its speed before the stall within twice the stall speed); otherwise ``error`` stands: a
+    speed falling through the stall speed from far above within one step is an unstable step."""
+    try:
+        result = run(system.replaced(Crankshaft("crankshaft", stall=True)))
+    except SimulationError:
+        raise error from None
+    stalled_at_s = _stall_time_s(result)
+    if stalled_at_s is None:
+        raise error
+    before = result["crankshaft.speed_rad_s"][np.asarray(result.time_s) < stalled_at_s]
+    if before.size == 0 or before[-1] > 2.0 * params["crankshaft"].stall_speed_rad_s:
+        raise error
+    return result
 
 
 def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_ratio: float, window_s: float = 0.5,
