@@ -56,8 +56,9 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
         if can_stall and np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
             result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
     stalled_at_s = _stall_time_s(result)
-    kpis, absent = engine_kpis(result, chosen.signals, fuel(chosen.fuel).stoichiometric_afr_ratio, window_s,
-                               stalled_at_s)
+    # λ with the L_st the model burns at: its combustion's, or (where that has none) the preset fuel's
+    afr = getattr(params.get("combustion"), "stoichiometric_afr_ratio", fuel(chosen.fuel).stoichiometric_afr_ratio)
+    kpis, absent = engine_kpis(result, chosen.signals, float(afr), window_s, stalled_at_s)
     return EngineRun(result, kpis, absent, stalled_at_s)
 
 

@@ -134,14 +134,29 @@ def describe(name: str) -> dict:
     return {**{k: v for k, v in data.items() if k != "parameters"}, **entry.metadata, "name": name}
 
 
+#: properties of the fuel, which every component of a preset takes from the fuel table
+#: (``data/fuels.yaml``) unless the preset's file states another value with its source
+FUEL_PROPERTIES = ("stoichiometric_afr_ratio", "lower_heating_value_j_kg")
+
+
+def _fuel_parameters(system: System, fuel_name: str) -> dict[str, dict[str, float]]:
+    from .physics.fuels import fuel
+
+    properties = fuel(fuel_name)
+    values = {name: {field: getattr(properties, field) for field in FUEL_PROPERTIES
+                     if field in component.Params.field_names()} for name, component in system.components.items()}
+    return {name: fields for name, fields in values.items() if fields}
+
+
 def preset(name: str) -> Preset:
     """The named engine with its shipped parameters; unknown names raise ParameterError."""
     if name not in _ENTRIES:
         raise ParameterError(unknown_choice("preset", name, names()))
     entry = _ENTRIES[name]
     system = entry.system()
-    params = system.default_params() if entry.data_file is None else \
-        system.params_from_dict(_preset_file(entry.data_file)["parameters"])
+    params = system.params_from_dict(_fuel_parameters(system, entry.fuel))
+    if entry.data_file is not None:
+        params = system.params_from_dict(_preset_file(entry.data_file)["parameters"], base=params)
     metadata = describe(name)
     return Preset(name, system, params, metadata, dict(entry.signals), dict(entry.operating_point), entry.fuel,
                   entry.idle_point)

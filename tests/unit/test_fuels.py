@@ -1,8 +1,12 @@
 """Fuel table and λ ↔ AFR (Kiencke & Nielsen eq. 3.16-3.18, Arifin et al. Table 1)."""
 
+from importlib import resources
+
 import numpy as np
 import pytest
+import yaml
 
+from enginelab import presets
 from enginelab.errors import ParameterError
 from enginelab.physics import fuels as f
 
@@ -73,3 +77,21 @@ def test_arifin_table_1_against_the_fuel_table():
 def test_unknown_fuel_suggests_a_name():
     with pytest.raises(ParameterError, match="did you mean 'diesel'"):
         f.fuel("diesl")
+
+
+def test_every_preset_takes_its_fuels_properties_from_the_fuel_table_unless_its_file_cites_others():
+    """One source for L_st and H_l: each component of a preset has its fuel's values, except those
+    its data file states (idle-4's textbook σ0 = 14.7 and H_l = 42.5 MJ/kg)."""
+    for name in presets.names():
+        chosen = presets.preset(name)
+        entry = presets._ENTRIES[name]
+        stated = {} if entry.data_file is None else yaml.safe_load(resources.files("enginelab").joinpath(
+            f"data/presets/{entry.data_file}").read_text())["parameters"]
+        table = f.fuel(chosen.fuel)
+        for component, values in chosen.params.items():
+            for field in presets.FUEL_PROPERTIES:
+                if hasattr(values, field):
+                    expected = stated.get(component, {}).get(field, getattr(table, field))
+                    assert getattr(values, field) == pytest.approx(float(expected)), (name, component, field)
+    idle = presets.preset("idle-4").params
+    assert idle["combustion"].stoichiometric_afr_ratio == idle["ecu"].stoichiometric_afr_ratio == 14.7

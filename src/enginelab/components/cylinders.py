@@ -8,7 +8,11 @@ import numpy as np
 from ..errors import Problem
 from ..params import Params, param, problems_where
 from ..physics import cylinder_charge, torque
+from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..physics.fuels import fuel
 from .base import Component
+
+GASOLINE = fuel("gasoline")  # the defaults' fuel
 
 
 class CylinderAirParams(Params):
@@ -91,8 +95,10 @@ class MappedCylinderAir(Component):
 
 class CoupledCombustionParams(Params):
     displacement_m3: float = param(2.0e-3, doc="total displacement V_d", gt=0.0)
-    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (gasoline, Kiencke eq. 3.16)", gt=0.0)
-    lower_heating_value_j_kg: float = param(43.44e6, doc="lower heating value of the fuel", gt=0.0)
+    stoichiometric_afr_ratio: float = param(GASOLINE.stoichiometric_afr_ratio, doc="L_st of the fuel (Kiencke eq. "
+                                            "3.16; default gasoline's, data/fuels.yaml)", gt=0.0)
+    lower_heating_value_j_kg: float = param(GASOLINE.lower_heating_value_j_kg, doc="lower heating value of the fuel "
+                                            "(default gasoline's, data/fuels.yaml)", gt=0.0)
     indicated_eff: float = param(0.36, doc="indicated (gross) efficiency η_0 at best λ and spark", gt=0.0, lt=1.0)
     efficiency_slope_s_rad: float = param(0.0, doc="change η_1 of the efficiency per unit speed, η_0 + η_1 ω")
     best_lambda_ratio: float = param(1.05, doc="λ of the highest efficiency", gt=0.0)
@@ -125,7 +131,7 @@ class Combustion(Component):
 
     def output(self, time_s, x, u, p):
         air, fuel, speed = u["air_flow_kg_s"], u["fuel_flow_kg_s"], u["speed_rad_s"]
-        burnt_per_cycle = jnp.minimum(fuel, air / p.stoichiometric_afr_ratio) * 4.0 * jnp.pi / speed
+        burnt_per_cycle = jnp.minimum(fuel, air / p.stoichiometric_afr_ratio) * CYCLE_ANGLE_RAD / speed
         stoichiometric_air_kg_s = p.stoichiometric_afr_ratio * jnp.maximum(fuel, 1e-12)  # finite at fuel cut-off
         # λ is computed twice in two forms on purpose: a division with several users splits the
         # compiled step into separate XLA:CPU kernels, which made whole runs 2.4x slower

@@ -7,9 +7,12 @@ import numpy as np
 
 from ..params import Params, param, problems_where
 from ..physics import fuel_film, gas_injection, injection
+from ..physics.fuels import fuel
 from .base import Component
 from .fuel import InjectorsParams
 from .gas import GasInjectorsParams, gas_open_flow_kg_s
+
+GASOLINE = fuel("gasoline")  # the defaults' fuel
 
 
 class LambdaLoopParams(Params):
@@ -43,7 +46,8 @@ def _injection_time_s(command_kg_s, u, inj: InjectorsParams):
 
 class FeedforwardFuelControlParams(Params):
     target_lambda_ratio: float = param(1.0, doc="λ the injection aims for", gt=0.3, lt=3.0)
-    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
+    stoichiometric_afr_ratio: float = param(GASOLINE.stoichiometric_afr_ratio, doc="L_st of the fuel (Kiencke eq. "
+                                            "3.16; default gasoline's, data/fuels.yaml)", gt=0.0)
     injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
 
 
@@ -61,7 +65,8 @@ class FeedforwardFuelControl(Component):
 
 
 class FuelControlParams(LambdaLoopParams):
-    stoichiometric_afr_ratio: float = param(14.66, doc="L_st of the fuel (Kiencke eq. 3.16)", gt=0.0)
+    stoichiometric_afr_ratio: float = param(GASOLINE.stoichiometric_afr_ratio, doc="L_st of the fuel (Kiencke eq. "
+                                            "3.16; default gasoline's, data/fuels.yaml)", gt=0.0)
     injector: InjectorsParams = InjectorsParams()  # what the ECU believes about its injectors
     film_deposit_frac: float = param(0.3, doc="the ECU's estimate X̂ of the wall-film fraction", ge=0.0, lt=1.0)
     film_evaporation_time_s: float = param(0.25, doc="the ECU's estimate τ̂ of the film time constant", gt=0.0)
@@ -206,7 +211,8 @@ class IdleSpeedControl(Component):
 
 
 class GasControlParams(LambdaLoopParams):
-    stoichiometric_afr_ratio: float = param(17.24, doc="L_SR of the gas (methane)", gt=0.0)
+    stoichiometric_afr_ratio: float = param(fuel("natural_gas").stoichiometric_afr_ratio,
+                                            doc="L_SR of the gas (default natural gas's, data/fuels.yaml)", gt=0.0)
     injector: GasInjectorsParams = GasInjectorsParams()  # what the ECU believes about its gas injectors
 
 

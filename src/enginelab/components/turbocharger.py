@@ -6,7 +6,11 @@ import jax.numpy as jnp
 
 from ..params import Params, param
 from ..physics import flow, manifold, turbocharger
+from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..physics.fuels import fuel
 from .base import Component
+
+DIESEL = fuel("diesel")  # the defaults' fuel
 
 
 class CompressorParams(Params):
@@ -64,7 +68,8 @@ class ExhaustManifoldParams(Params):
     cp_j_kgk: float = param(1150.0, doc="cp of the exhaust gas", gt=0.0)
     exhaust_energy_frac: float = param(0.35, doc="share of the fuel energy that leaves as exhaust enthalpy",
                                        gt=0.0, lt=1.0)
-    lower_heating_value_j_kg: float = param(42.78e6, doc="fuel lower heating value (diesel)", gt=0.0)
+    lower_heating_value_j_kg: float = param(DIESEL.lower_heating_value_j_kg, doc="fuel lower heating value "
+                                            "(default diesel's, data/fuels.yaml)", gt=0.0)
     thermal_time_s: float = param(0.3, doc="time constant of the exhaust temperature", gt=0.0)
     initial_pressure_pa: float = param(1.1e5, doc="exhaust pressure at t = 0", gt=0.0)
     initial_temperature_k: float = param(600.0, doc="exhaust temperature at t = 0", gt=0.0)
@@ -156,7 +161,8 @@ class TurboShaft(Component):
 class DieselFuelingParams(Params):
     full_load_fuel_kg: float = param(0.5e-3, doc="fuel per engine cycle at full pedal", gt=0.0)
     smoke_limit_lambda_ratio: float = param(1.3, doc="smallest λ the fuel limiter allows", gt=1.0)
-    stoichiometric_afr_ratio: float = param(14.5, doc="L_st of diesel", gt=0.0)
+    stoichiometric_afr_ratio: float = param(DIESEL.stoichiometric_afr_ratio, doc="L_st of the fuel (default "
+                                            "diesel's, data/fuels.yaml)", gt=0.0)
     rated_speed_rad_s: float = param(219.9, doc="speed from which the governor takes fuel away (2100 rpm)", gt=0.0)
     high_idle_speed_rad_s: float = param(240.9, doc="speed at which the governor has cut all fuel (2300 rpm)",
                                          gt=0.0)
@@ -174,7 +180,7 @@ class DieselFueling(Component):
     def output(self, time_s, x, u, p):
         governor = jnp.clip((p.high_idle_speed_rad_s - u["speed_rad_s"]) / (p.high_idle_speed_rad_s
                                                                           - p.rated_speed_rad_s), 0.0, 1.0)
-        demanded = u["pedal_frac"] * governor * p.full_load_fuel_kg * u["speed_rad_s"] / (4.0 * jnp.pi)
+        demanded = u["pedal_frac"] * governor * p.full_load_fuel_kg * u["speed_rad_s"] / CYCLE_ANGLE_RAD
         allowed = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * p.smoke_limit_lambda_ratio)
         return {"fuel_flow_kg_s": jnp.minimum(demanded, allowed),
                 "smoke_limited_frac": jnp.where(allowed < demanded, 1.0, 0.0)}

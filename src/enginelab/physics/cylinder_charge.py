@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from .four_stroke import CYCLE_ANGLE_RAD
+
 
 def speed_density_flow_kg_s(manifold_pressure_pa, manifold_temperature_k, speed_rad_s, displacement_m3,
                             volumetric_eff, gas_constant_j_kgk):
     """ṁ_cyl = η_v V_d (ω/4π) p_m/(R ϑ_m) (Arifin eq. 14, four-stroke), kg/s."""
     density = manifold_pressure_pa / (gas_constant_j_kgk * manifold_temperature_k)
-    return volumetric_eff * displacement_m3 * speed_rad_s / (4.0 * jnp.pi) * density
+    return volumetric_eff * displacement_m3 * speed_rad_s / CYCLE_ANGLE_RAD * density
 
 
 def air_mass_per_cycle_kg(manifold_pressure_pa, manifold_temperature_k, displacement_m3, volumetric_eff,
@@ -28,7 +30,7 @@ def air_mass_per_cycle_kg(manifold_pressure_pa, manifold_temperature_k, displace
 
 def flow_from_mass_per_cycle_kg_s(mass_per_cycle_kg, speed_rad_s):
     """ṁ = m_cycle ω / (4π): a four-stroke engine completes one cycle every two revolutions."""
-    return mass_per_cycle_kg * speed_rad_s / (4.0 * jnp.pi)
+    return mass_per_cycle_kg * speed_rad_s / CYCLE_ANGLE_RAD
 
 
 def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):

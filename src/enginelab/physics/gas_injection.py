@@ -14,6 +14,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from . import flow
+from .four_stroke import CYCLE_ANGLE_RAD
 
 #: Methane as an ideal gas: R = R_u / 16.043 g/mol, κ at 300 K (NASA TM-4513 cp).
 METHANE_GAS_CONSTANT_J_KGK = 518.28
@@ -39,7 +40,7 @@ def choked_nozzle_flow_kg_s(area_m2, discharge_coefficient_ratio, regulator_pres
 
 def gas_per_injection_kg(air_flow_kg_s, speed_rad_s, cylinders, lambda_ratio, stoichiometric_afr_ratio):
     """m_cng = ṁ_a/(L_SR λ N) · 2/CC (Arifin eq. 23, N in rev/s = ω/2π)."""
-    return air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * 4.0 * jnp.pi / (speed_rad_s * cylinders)
+    return air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * CYCLE_ANGLE_RAD / (speed_rad_s * cylinders)
 
 
 def stratification_ratio(air_mass_kg, gas_mass_kg):

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from .four_stroke import CYCLE_ANGLE_RAD
+
 
 def injections_per_s(speed_rad_s, cylinders):
     """ω z / (4π) injections per second (each of z cylinders once every two revolutions)."""
-    return speed_rad_s * cylinders / (4.0 * jnp.pi)
+    return speed_rad_s * cylinders / CYCLE_ANGLE_RAD
 
 
 def fuel_per_injection_kg(air_flow_kg_s, speed_rad_s, cylinders, lambda_ratio, stoichiometric_afr_ratio):

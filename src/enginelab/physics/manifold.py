@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from .four_stroke import CYCLE_ANGLE_RAD
+
 
 def _inflows(flows) -> tuple:
     return tuple(flows) if isinstance(flows, (tuple, list)) else (flows,)
@@ -58,7 +60,7 @@ def filling_time_constant_s(volume_m3, volumetric_eff, displacement_m3, speed_ra
     From eq. 13 and 14: dp_m/dt = R ϑ/V_m ṁ_in - η_v V_d ω/(4π V_m) p_m, so small pressure changes
     settle with τ = 4π V_m / (η_v V_d ω) (the issue's V_m/(η_v V_d N/120) with N in rpm).
     """
-    return 4.0 * jnp.pi * volume_m3 / (volumetric_eff * displacement_m3 * speed_rad_s)
+    return CYCLE_ANGLE_RAD * volume_m3 / (volumetric_eff * displacement_m3 * speed_rad_s)
 
 
 def egr_fraction_rate(air_inflow_kg_s, egr_inflow_kg_s, egr_frac, manifold_mass_kg):

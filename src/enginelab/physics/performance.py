@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+from .four_stroke import REVOLUTIONS_PER_CYCLE
+
 
 def _revolutions_per_s(speed_rad_s):
     return speed_rad_s / (2.0 * math.pi)
@@ -34,11 +36,11 @@ def mean_effective_pressure_pa(work_j, displacement_m3):
     return work_j / displacement_m3
 
 
-def work_per_cycle_j(power_w, speed_rad_s, revolutions_per_cycle=2):
+def work_per_cycle_j(power_w, speed_rad_s, revolutions_per_cycle=REVOLUTIONS_PER_CYCLE):
     """W = P n_R / n with n = ω/2π (Arifin eq. 95-96; n_R = 2 for a four-stroke engine)."""
     return power_w * revolutions_per_cycle / _revolutions_per_s(speed_rad_s)
 
 
-def mean_effective_pressure_from_torque_pa(torque_nm, displacement_m3, revolutions_per_cycle=2):
+def mean_effective_pressure_from_torque_pa(torque_nm, displacement_m3, revolutions_per_cycle=REVOLUTIONS_PER_CYCLE):
     """mep = 2π n_R T / V_d (Arifin eq. 98; the paper's 6.28 is 2π): 4π T/V_d for a four-stroke."""
     return 2.0 * math.pi * revolutions_per_cycle * torque_nm / displacement_m3

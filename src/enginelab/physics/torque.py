@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from .four_stroke import CYCLE_ANGLE_RAD
+
 
 def indicated_torque_nm(fuel_per_cycle_kg, lower_heating_value_j_kg, indicated_eff):
     """T_i = η_i m_f H_l / (4π), fuel per engine cycle (all cylinders)."""
-    return indicated_eff * fuel_per_cycle_kg * lower_heating_value_j_kg / (4.0 * jnp.pi)
+    return indicated_eff * fuel_per_cycle_kg * lower_heating_value_j_kg / CYCLE_ANGLE_RAD
 
 
 def parabolic_eff(deviation, width):
@@ -44,4 +46,4 @@ def pumping_mep_pa(exhaust_pressure_pa, intake_pressure_pa):
 
 def torque_from_mep_nm(mep_pa, displacement_m3):
     """T = mep V_d / (4π) for a four-stroke engine (Arifin eq. 98 inverted)."""
-    return mep_pa * displacement_m3 / (4.0 * jnp.pi)
+    return mep_pa * displacement_m3 / CYCLE_ANGLE_RAD

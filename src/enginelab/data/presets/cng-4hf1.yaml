@@ -26,11 +26,8 @@ parameters:
     regulator_offset_pa: 4 bar
   combustion:
     displacement_m3: 4.3 L
-    stoichiometric_afr_ratio: 17.24
-    lower_heating_value_j_kg: 47.13e+6
     indicated_eff: 0.36
   ecu:
-    stoichiometric_afr_ratio: 17.24
     injector:
       cylinder_count: 4
       nozzle_area_m2: 5.0e-6

@@ -35,13 +35,13 @@ parameters:
     heat_capacity_ratio: 1.35
     gas_constant_j_kgk: 287.0
   ecu:
-    stoichiometric_afr_ratio: 14.7
+    stoichiometric_afr_ratio: 14.7         # Guzzella & Onder's σ0 (the fuel table's gasoline: 14.66)
   film:
     initial_film_mass_kg: 4.4e-5          # the film of the idle point, X τ ṁ_f
   combustion:
     displacement_m3: 2.48 L
-    stoichiometric_afr_ratio: 14.7
-    lower_heating_value_j_kg: 42.5e+6
+    stoichiometric_afr_ratio: 14.7         # Guzzella & Onder's σ0 and H_l, which idle-4 burns at
+    lower_heating_value_j_kg: 42.5e+6      # (the fuel table's gasoline: 14.66, 43.44 MJ/kg)
     indicated_eff: 0.3
     efficiency_slope_s_rad: -3.0e-4
     best_lambda_ratio: 1.0

@@ -28,8 +28,6 @@ parameters:
     volumetric_droop_ratio: 0.15
   combustion:
     displacement_m3: 11.9 L
-    stoichiometric_afr_ratio: 14.5
-    lower_heating_value_j_kg: 42.78e+6
     indicated_eff: 0.46
     best_lambda_ratio: 1.8    # lean diesel combustion: efficiency nearly flat over λ 1.3-3
     lambda_width_ratio: 5.0
