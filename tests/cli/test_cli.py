@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 # the subprocesses share the suite's persistent compilation cache
@@ -99,7 +100,10 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     assert record["simulation"]["integrator"] == "rk4" and record["simulation"]["step_s"] == 1e-3
     assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-5)  # steady: engine torque = load
     assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-9)
-    assert kpis["power_w"] == pytest.approx(kpis["speed_rad_s"] * kpis["torque_nm"], rel=1e-9)
+    table = pd.read_csv(tmp_path / "si-2l-steady.csv")
+    last = table[table["time_s"] >= table["time_s"].iloc[-1] - 0.5]  # the figures' window
+    shaft_power = last["crankshaft.speed_rad_s"] * last["combustion.torque_nm"]
+    assert kpis["power_w"] == pytest.approx(shaft_power.mean(), rel=1e-6)  # the time series' own ω T, steady
     assert 200 < kpis["bsfc_kg_j"] * 3.6e9 < 600  # g/kWh at part load
     for name in ("si-2l-steady.csv", "si-2l-steady.png", "si-2l-steady-kpis.json"):
         assert (tmp_path / name).stat().st_size > 0

@@ -49,7 +49,7 @@ def test_mass_balance_of_the_manifold_over_the_transient(simulation):
     gained_kg = np.trapezoid(net, result.time_s)
     change_kg = (result["manifold.pressure_pa"][-1] - result["manifold.pressure_pa"][0]) / (cc.MANIFOLD_BAR_PER_G
                                                                                           * 1e5 / 1e-3)
-    assert gained_kg == pytest.approx(change_kg, rel=2e-2, abs=2e-7)
+    assert gained_kg == pytest.approx(change_kg, rel=1e-4)  # the trapezoid over 1 ms steps: 3e-5 here
 
 
 def test_charge_is_sampled_once_per_intake_event_and_delayed_by_one(simulation):

@@ -68,10 +68,13 @@ def _formula(name):
     return {"carbon_atoms": f["C"], "hydrogen_atoms": f["H"], "oxygen_atoms": f["O"]}
 
 
-cantera = pytest.importorskip("cantera")
+@pytest.fixture(scope="module")
+def cantera():
+    """Cantera, for the comparisons with it (only these are skipped where it is not installed)."""
+    return pytest.importorskip("cantera")
 
 
-def _cantera_mixture(file, names, x):
+def _cantera_mixture(cantera, file, names, x):
     species = [s for s in cantera.Species.list_from_file(file) if s.name.upper() in {n.upper() for n in names}]
     solution = cantera.Solution(thermo="ideal-gas", species=species)
     solution.TPX = 300.0, 1e5, {s.name: x[n] for s in species for n in x if n.upper() == s.name.upper()}
@@ -79,10 +82,10 @@ def _cantera_mixture(file, names, x):
 
 
 @pytest.mark.parametrize("file, rtol", [("nasa_gas.yaml", 1e-5), ("gri30.yaml", 2.5e-3)])
-def test_air_against_cantera(file, rtol):
+def test_air_against_cantera(cantera, file, rtol):
     """Same NASA TM-4513 data (nasa_gas.yaml) and independent GRI-Mech 3.0 fits (gri30.yaml, within 0.25 %)."""
     air = g.air()
-    ref = _cantera_mixture(file, list(g.DRY_AIR_MOLE_FRAC), g.DRY_AIR_MOLE_FRAC)
+    ref = _cantera_mixture(cantera, file, list(g.DRY_AIR_MOLE_FRAC), g.DRY_AIR_MOLE_FRAC)
     x = ref.X
     temperatures = TEMPERATURES_K[1:] if file == "gri30.yaml" else TEMPERATURES_K  # GRI N2 starts at 300 K
     s_ref = None
@@ -104,14 +107,14 @@ def _h300(solution, x):
     return h
 
 
-def test_burned_gas_against_cantera():
+def test_burned_gas_against_cantera(cantera):
     gas = burned_gas("gasoline")
     f = _formula("gasoline")
     o2 = f["carbon_atoms"] + f["hydrogen_atoms"] / 4
     air_moles = o2 / g.DRY_AIR_MOLE_FRAC["O2"]
     x = {"CO2": f["carbon_atoms"] + air_moles * g.DRY_AIR_MOLE_FRAC["CO2"], "H2O": f["hydrogen_atoms"] / 2,
          "N2": air_moles * g.DRY_AIR_MOLE_FRAC["N2"], "Ar": air_moles * g.DRY_AIR_MOLE_FRAC["Ar"]}
-    ref = _cantera_mixture("nasa_gas.yaml", list(x), x)
+    ref = _cantera_mixture(cantera, "nasa_gas.yaml", list(x), x)
     for t in (400.0, 1200.0, 2800.0):
         ref.TPX = t, 1e5, ref.X
         assert float(g.cp_j_kgk(gas, t)) == pytest.approx(ref.cp_mass, rel=1e-5)
