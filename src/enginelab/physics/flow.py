@@ -88,9 +88,10 @@ def flow_function(pressure_ratio, heat_capacity_ratio, laminar_pressure_ratio=LA
     dΨ/dΠ(1) = -a = -17.6).
     """
     g = heat_capacity_ratio
-    # at most 1 by a where, not a clip: a clip's derivative at its bound is one half, so the slope
-    # at Π = 1 (no flow, where linearisations sit) would come out halved
-    ratio = jnp.maximum(jnp.where(pressure_ratio > 1.0, 1.0, pressure_ratio), critical_pressure_ratio(g))
+    # not clipped at 1 (the orifice's ratio never exceeds it): a clip's derivative at its bound is
+    # one half, so the slope at Π = 1 (no flow, where linearisations sit) would come out halved,
+    # and a where there makes XLA split a compiled RK4 step (idle-4: 2.7x slower)
+    ratio = jnp.maximum(pressure_ratio, critical_pressure_ratio(g))
     turbulent = _isentropic_flow_function(jnp.minimum(ratio, laminar_pressure_ratio), g)
     at_switch, slope = jax.jvp(lambda r: _isentropic_flow_function(r, g), (jnp.asarray(laminar_pressure_ratio, float),),
                                (jnp.ones_like(laminar_pressure_ratio, dtype=float),))
