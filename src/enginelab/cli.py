@@ -360,7 +360,8 @@ def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], da
         atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
         s = chosen.signals
         panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
-                  ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)), ("torque [N·m]", s["torque"], 1.0),
+                  ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)),
+                  ("torque [N·m]", (s["torque"], *[n for n in result.signals if n.endswith("load_torque_nm")]), 1.0),
                   ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
         title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
                                                   if run.stalled_at_s is not None else "")

@@ -29,7 +29,8 @@ PLAUSIBLE_LAMBDA_RATIO = (0.3, 30.0)
 
 @dataclasses.dataclass(frozen=True)
 class EngineRun:
-    """A run with its key figures (SI units, averaged over the last ``window_s``), each either in
+    """A run (its signals and the scenario's inputs) with its key figures (SI units, averaged over
+    the last ``window_s``), each either in
     ``kpis`` or, with the reason it cannot be given, in ``absent``; ``stalled_at_s`` is the located
     time at which the speed fell through the stall speed, or None."""
 
@@ -56,6 +57,8 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
         if can_stall and np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
             result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
     stalled_at_s = _stall_time_s(result)
+    inputs = plan.input_arrays(np.asarray(result.time_s))  # the scenario's inputs go with the run's signals
+    result = Result(result.time_s, {**inputs, **result.signals}, result.metadata)
     # λ with the L_st the model burns at: its combustion's, or (where that has none) the preset fuel's
     afr = getattr(params.get("combustion"), "stoichiometric_afr_ratio", fuel(chosen.fuel).stoichiometric_afr_ratio)
     kpis, absent = engine_kpis(result, chosen.signals, float(afr), window_s, stalled_at_s)

@@ -78,15 +78,20 @@ def efficiency_vs_compression(curves: dict[str, np.ndarray], compression_ratio: 
     return _save(fig, Path(out_path))
 
 
-def time_series(result, panels: list[tuple[str, str, float]], out_path: str | Path, title: str = "",
-                marks: dict[str, float | None] | None = None) -> Path:
-    """One panel per (label with unit, signal name, scale factor to the label's unit), over time;
-    ``marks`` (label -> time in s, or None) draws a labelled vertical line at each time given."""
+def time_series(result, panels: list[tuple[str, str | tuple[str, ...], float]], out_path: str | Path,
+                title: str = "", marks: dict[str, float | None] | None = None) -> Path:
+    """One panel per (label with unit, signal name or names, scale factor to the label's unit), over
+    time (several signals in a panel get a legend); ``marks`` (label -> time in s, or None) draws a
+    labelled vertical line at each time given."""
     plt = _pyplot()
     fig, axes = plt.subplots(len(panels), 1, figsize=(7, 1.6 * len(panels) + 0.8), sharex=True)
     marks = {label: t for label, t in (marks or {}).items() if t is not None}
-    for index, (ax, (label, name, scale)) in enumerate(zip(np.atleast_1d(axes), panels)):
-        ax.plot(result.time_s, result[name] * scale)
+    for index, (ax, (label, names, scale)) in enumerate(zip(np.atleast_1d(axes), panels)):
+        names = (names,) if isinstance(names, str) else names
+        for number, name in enumerate(names):
+            ax.plot(result.time_s, result[name] * scale, linestyle="-" if number == 0 else "--", label=name)
+        if len(names) > 1:
+            ax.legend(fontsize=7, loc="best")
         ax.set_ylabel(label, fontsize=8)
         ax.grid(alpha=0.3)
         for mark, time_s in marks.items():

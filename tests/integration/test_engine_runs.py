@@ -36,6 +36,8 @@ def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
     assert np.all(run.result["crankshaft.speed_rad_s"][after] == 0.0)
     assert np.all(run.result["crankshaft.speed_rad_s"] >= 0.0)
     assert set(run.kpis) == {"manifold_pressure_pa"}  # no figure of a running engine
+    load = run.result["crankshaft.load_torque_nm"]  # the scenario's input goes with the signals
+    assert load[0] == chosen.operating_point["crankshaft.load_torque_nm"] and load[-1] == load[0] + 20.0
     assert "stalled at t = " in run.absent["bsfc_kg_j"]
 
 
