@@ -157,7 +157,7 @@ def _json_record(result) -> dict:
             "summary": result.summary()}
 
 
-def _report(results, fmt: OutputFormat, out: Optional[Path], stem: str):
+def _report(results, fmt: OutputFormat, out: Optional[Path], stem: str, plot: bool = True):
     from .plotting import cycle_diagrams
 
     if fmt is OutputFormat.json:
@@ -177,9 +177,9 @@ def _report(results, fmt: OutputFormat, out: Optional[Path], stem: str):
                 atomic_write(out / f"{result.kind.name}-{name}.csv", _csv_text(*table))
             atomic_write(out / f"{result.kind.name}.json", json.dumps(_json_record(result), indent=2))
     if out is not None:
-        written = cycle_diagrams(results, out, stem)
+        written = cycle_diagrams(results, out, stem) if plot else []
         if fmt is OutputFormat.table:
-            console.print(f"wrote {len(written)} plots and the data to {out}/")
+            console.print(f"wrote {len(written)} plots and the data to {out}/" if plot else f"wrote the data to {out}/")
 
 
 # ---- the cycle verb ------------------------------------------------------------------------------
@@ -198,6 +198,7 @@ PropertiesOption = Annotated[Properties, typer.Option(help="Gas model: the air s
                                                            "air with cp(T) from NASA polynomials.")]
 OutOption = Annotated[Optional[Path], typer.Option("--out", help="Folder for plots and data files.")]
 FormatOption = Annotated[OutputFormat, typer.Option("--format", help="Output on the terminal.")]
+PlotOption = Annotated[bool, typer.Option("--plot/--no-plot", help="Write the plots (PNG) into --out.")]
 NumberOption = lambda text: Annotated[Optional[float], typer.Option(help=text)]  # noqa: E731
 
 
@@ -211,7 +212,7 @@ def _make_cycle_command(name: str):
                 isothermal_ratio: NumberOption("V2/V1 of the isothermal expansion (Carnot).") = None,
                 config: ConfigOption = None, set_: SetOption = None,
                 properties: PropertiesOption = Properties.constant,
-                out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
+                out: OutOption = Path("out"), format: FormatOption = OutputFormat.table, plot: PlotOption = True):
         from .cycles import evaluate
 
         shortcuts = dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
@@ -219,7 +220,7 @@ def _make_cycle_command(name: str):
 
         def act():
             params = spec.params.from_dict(_cycle_values(config, set_, shortcuts))
-            _report([evaluate(name, params, properties.value)], format, out, name)
+            _report([evaluate(name, params, properties.value)], format, out, name, plot)
         run_guarded(act)
 
     command.__doc__ = (f"{spec.title} cycle: states, process energies, efficiency (eq. {spec.equation}), plots. "
@@ -250,7 +251,7 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
                   pressure_ratio: NumberOption("χ or π for every cycle that has one.") = None,
                   t_hot_k: NumberOption("Hot temperature in K for every cycle that has one.") = None,
                   set_: SetOption = None, properties: PropertiesOption = Properties.constant,
-                  out: OutOption = Path("out"), format: FormatOption = OutputFormat.table):
+                  out: OutOption = Path("out"), format: FormatOption = OutputFormat.table, plot: PlotOption = True):
     """Overlay several cycles (default: Otto, Diesel, Seiliger) and plot η over ε (Figure 2.13).
 
     Each option and --set applies to every cycle that has that parameter."""
@@ -269,8 +270,8 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
         results = [evaluate(spec.name, spec.params.from_dict(
             {k: v for k, v in values.items() if k in spec.params.field_names()}), properties.value)
             for spec in specs]
-        _report(results, format, out, "compare")
-        if out is not None:
+        _report(results, format, out, "compare", plot)
+        if out is not None and plot:
             eps = np.linspace(2.0, 24.0, 200)
             efficiency_vs_compression(efficiency_curves(eps, results[0].params.heat_capacity_ratio), eps,
                                       out / "efficiency-vs-compression.png")
@@ -305,7 +306,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
            format: FormatOption = OutputFormat.table,
            data: Annotated[DataFormat, typer.Option(help="File format of the time series in --out.")]
-           = DataFormat.csv):
+           = DataFormat.csv, plot: PlotOption = True):
     """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
     from . import presets, scenarios
     from .engine_runs import run_engine
@@ -325,14 +326,11 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
         # parameters as arguments: the persistent cache's one compilation serves every --set
-        _engine_report(chosen, plan, run_engine(chosen, plan, params, method), format, out, data)
+        _engine_report(chosen, plan, run_engine(chosen, plan, params, method), format, out, data, plot)
     run_guarded(act)
 
 
-def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], data: DataFormat):
-    from .plotting import time_series
-    from .results import Result
-
+def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], data: DataFormat, plot: bool):
     result, kpis = run.result, run.kpis
     rows = [[label, convert(kpis[key]) if key in kpis else "—"] for label, key, convert in ENGINE_KPIS]
     if run.stalled_at_s is not None:
@@ -358,21 +356,32 @@ def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], da
         else:
             result.to_csv(out / f"{stem}.csv")
         atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
-        s = chosen.signals
-        panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
-                  ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)),
-                  ("torque [N·m]", (s["torque"], *[n for n in result.signals if n.endswith("load_torque_nm")]), 1.0),
-                  ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
-        title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
-                                                  if run.stalled_at_s is not None else "")
-        shown = result
-        if run.stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
-            after = np.asarray(result.time_s) > run.stalled_at_s
-            shown = Result(result.time_s, {**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
-                                                                 for k in ("torque", "air_flow")}}, result.metadata)
-        time_series(shown, panels, out / f"{stem}.png", title, marks={"stall": run.stalled_at_s})
+        if plot:
+            _engine_plot(chosen, plan, run, out / f"{stem}.png")
         if fmt is OutputFormat.table:
-            console.print(f"wrote the time series, key figures and a plot to {out}/")
+            console.print(f"wrote the time series, key figures{' and a plot' if plot else ''} to {out}/")
+
+
+def _engine_plot(chosen, plan, run, path: Path):
+    """Manifold pressure, speed, torque (with the load) and air flow over time; a stall marked, and
+    the stopped engine's torque and flows not drawn."""
+    from .plotting import time_series
+    from .results import Result
+
+    result = run.result
+    s = chosen.signals
+    panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
+              ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)),
+              ("torque [N·m]", (s["torque"], *[n for n in result.signals if n.endswith("load_torque_nm")]), 1.0),
+              ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
+    title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
+                                              if run.stalled_at_s is not None else "")
+    shown = result
+    if run.stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
+        after = np.asarray(result.time_s) > run.stalled_at_s
+        shown = Result(result.time_s, {**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
+                                                             for k in ("torque", "air_flow")}}, result.metadata)
+    time_series(shown, panels, path, title, marks={"stall": run.stalled_at_s})
 
 
 @app.command("presets")

@@ -222,3 +222,14 @@ def test_a_stalling_engine_says_when_and_reports_no_running_figures(tmp_path):
     table = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--out", str(tmp_path))
     speed_row = next(line for line in table.stdout.splitlines() if "speed [rpm]" in line)
     assert "stalled at t [s]" in table.stdout and speed_row.split("│")[2].strip() == "—"  # no speed, no -5013 rpm
+
+
+def test_no_plot_writes_the_data_without_plots(tmp_path):
+    engine_out, cycle_out = tmp_path / "engine", tmp_path / "cycle"
+    done = run("engine", "--preset", "idle-4", "--duration-s", "2", "--no-plot", "--out", str(engine_out))
+    assert done.returncode == 0, done.stderr
+    assert (engine_out / "idle-4-steady.csv").exists() and not list(engine_out.glob("*.png"))
+    done = run("cycle", "otto", "--no-plot", "--out", str(cycle_out))
+    assert done.returncode == 0, done.stderr
+    assert (cycle_out / "otto.json").exists() and not list(cycle_out.glob("*.png"))
+    assert "wrote the data to" in done.stdout
