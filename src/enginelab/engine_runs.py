@@ -30,9 +30,9 @@ PLAUSIBLE_LAMBDA_RATIO = (0.3, 30.0)
 @dataclasses.dataclass(frozen=True)
 class EngineRun:
     """A run (its signals and the scenario's inputs) with its key figures (SI units, averaged over
-    the last ``window_s``), each either in
-    ``kpis`` or, with the reason it cannot be given, in ``absent``; ``stalled_at_s`` is the located
-    time at which the speed fell through the stall speed, or None."""
+    the last ``window_s``), each either in ``kpis`` or, with the reason it cannot be given, in
+    ``absent``; ``stalled_at_s`` is the located time at which the speed fell through the stall
+    speed, or None."""
 
     result: Result
     kpis: dict[str, float]
