@@ -3,7 +3,7 @@
 The baseline that enginelab is compared with at equal accuracy: scipy's ``solve_ivp`` on a fast
 hand-written rhs of the same model. It adds no physics of its own: every equation is transcribed
 from the components that :func:`enginelab.assemblies.si_engine` wires together (IdleSpeedControl,
-Throttle, IsothermalManifold, CylinderAir, FuelControl, Injectors, FuelFilm, SparkCombustion,
+Throttle, IsothermalManifold, CylinderAir, MappedCylinderAir (the ECU's air estimate), FuelControl, Injectors, FuelFilm, SparkCombustion,
 LambdaSensor, Crankshaft) and the :mod:`enginelab.physics` functions they call; the sources of the
 equations are in those docstrings. It must be kept in step with them: ``python
 benchmarks/handwritten_si2l.py`` runs :func:`check`, which compares it with enginelab.
@@ -112,7 +112,12 @@ CS_LOAD_RATIO = 68
 # the throttle's laminar branch (physics/flow.py), prepared from γ and its switch ratio
 THR_LAMINAR_LINEAR = 69
 THR_LAMINAR_CUBIC = 70
-PARAMETER_COUNT = 71
+# air_estimate (MappedCylinderAir, the ECU's speed-density estimate; its map follows the fixed part)
+EST_DISPLACEMENT_M3 = 71
+EST_GAS_CONSTANT_J_KGK = 72
+EST_MAP_ROWS = 73
+EST_MAP_COLUMNS = 74
+PARAMETER_COUNT = 75  # then the map: its speeds, its pressures, its η_v row by row
 
 STATE_NAMES = ("idle.speed_error_integral_rad", "manifold.pressure_pa", "ecu.film_estimate_kg",
                "ecu.lambda_error_integral_s", "film.film_mass_kg", "lambda_sensor.transport_lambda_ratio",
@@ -126,7 +131,9 @@ def parameters(params) -> np.ndarray:
     enginelab si-2l parameter dict (component name -> Params)."""
     idle, thr, man, air = params["idle"], params["throttle"], params["manifold"], params["air"]
     ecu, inj, film, cmb = params["ecu"], params["injectors"], params["film"], params["combustion"]
-    ls, cs = params["lambda_sensor"], params["crankshaft"]
+    ls, cs, est = params["lambda_sensor"], params["crankshaft"], params["air_estimate"]
+    assert float(est.clearance_ratio) == 0.0, "the transcription has the ECU's map without a residual-gas factor"
+    speeds, pressures = np.asarray(est.map_speed_rad_s, float), np.asarray(est.map_pressure_pa, float)
     entries = {
         IDLE_SPEED_RAD_S: idle.idle_speed_rad_s, IDLE_CLOSED_ANGLE_RAD: idle.closed_angle_rad,
         IDLE_PROPORTIONAL_GAIN_S: idle.proportional_gain_s, IDLE_INTEGRAL_TIME_S: idle.integral_time_s,
@@ -167,6 +174,8 @@ def parameters(params) -> np.ndarray:
         LS_TRANSPORT_DELAY_S: ls.transport_delay_s, LS_SENSOR_TIME_S: ls.sensor_time_s,
         LS_MAX_LAMBDA_RATIO: ls.max_lambda_ratio,
         CS_INERTIA_KG_M2: cs.inertia_kg_m2, CS_FRICTION_NM_S: cs.friction_nm_s, CS_LOAD_RATIO: cs.load_ratio,
+        EST_DISPLACEMENT_M3: est.displacement_m3, EST_GAS_CONSTANT_J_KGK: est.gas_constant_j_kgk,
+        EST_MAP_ROWS: speeds.size, EST_MAP_COLUMNS: pressures.size,
     }
     entries[THR_LAMINAR_LINEAR], entries[THR_LAMINAR_CUBIC] = laminar_coefficients(
         float(thr.laminar_pressure_ratio), float(thr.heat_capacity_ratio))
@@ -174,7 +183,31 @@ def parameters(params) -> np.ndarray:
     p = np.empty(PARAMETER_COUNT)
     for index, value in entries.items():
         p[index] = float(value)
-    return p
+    return np.concatenate([p, speeds, pressures, np.asarray(est.map_volumetric_eff, float).ravel()])
+
+
+@numba.njit
+def _interval(value, nodes):
+    """(i, w): ``value`` held in [nodes[0], nodes[-1]] lies between nodes i and i + 1, at weight w
+    of node i + 1."""
+    x = min(max(value, nodes[0]), nodes[-1])
+    i = 0
+    while i < nodes.size - 2 and x > nodes[i + 1]:
+        i += 1
+    return i, (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+
+
+@numba.njit
+def _mapped_volumetric_eff(speed_rad_s, pressure_pa, p):
+    """η_v of the ECU's map, bilinear in speed (rows) and pressure (columns), held at its edges."""
+    rows, columns = int(p[EST_MAP_ROWS]), int(p[EST_MAP_COLUMNS])
+    speeds = p[PARAMETER_COUNT:PARAMETER_COUNT + rows]
+    pressures = p[PARAMETER_COUNT + rows:PARAMETER_COUNT + rows + columns]
+    table = p[PARAMETER_COUNT + rows + columns:]
+    i, a = _interval(speed_rad_s, speeds)
+    j, b = _interval(pressure_pa, pressures)
+    return ((1.0 - a) * ((1.0 - b) * table[i * columns + j] + b * table[i * columns + j + 1])
+            + a * ((1.0 - b) * table[(i + 1) * columns + j] + b * table[(i + 1) * columns + j + 1]))
 
 
 # ---- the model -------------------------------------------------------------------------------------
@@ -258,6 +291,11 @@ def rhs(t, x, pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temper
     density_kg_m3 = manifold_pressure_pa / (p[AIR_GAS_CONSTANT_J_KGK] * manifold_temperature_k)
     air_flow_kg_s = volumetric_eff * p[AIR_DISPLACEMENT_M3] * speed_rad_s / (4.0 * pi) * density_kg_m3
 
+    # ECU: its own speed-density estimate of the air from its map
+    estimated_air_kg_s = (_mapped_volumetric_eff(speed_rad_s, manifold_pressure_pa, p) * p[EST_DISPLACEMENT_M3]
+                          * speed_rad_s / (4.0 * pi) * manifold_pressure_pa
+                          / (p[EST_GAS_CONSTANT_J_KGK] * manifold_temperature_k))
+
     # ECU: warm-up enrichment, PI λ correction in its window, film compensation, fuel cut-off
     coldness = ((p[ECU_WARM_TEMPERATURE_K] - coolant_temperature_k)
                 / (p[ECU_WARM_TEMPERATURE_K] - p[ECU_COLD_TEMPERATURE_K]))
@@ -268,7 +306,7 @@ def rhs(t, x, pedal_angle_rad, load_torque_nm, battery_voltage_v, coolant_temper
     pi_term = p[ECU_PROPORTIONAL_GAIN_RATIO] * (lambda_error + lambda_integral_s / p[ECU_INTEGRAL_TIME_S])
     limit = p[ECU_CORRECTION_LIMIT_FRAC]
     correction_ratio = min(max(1.0 + pi_term, 1.0 - limit), 1.0 + limit)
-    desired_kg_s = air_flow_kg_s / (p[ECU_STOICHIOMETRIC_AFR_RATIO] * target_lambda_ratio) * correction_ratio
+    desired_kg_s = estimated_air_kg_s / (p[ECU_STOICHIOMETRIC_AFR_RATIO] * target_lambda_ratio) * correction_ratio
     compensated_kg_s = ((desired_kg_s - film_estimate_kg / p[ECU_FILM_EVAPORATION_TIME_S])
                         / (1.0 - p[ECU_FILM_DEPOSIT_FRAC]))
     share = p[ECU_FILM_COMPENSATION_FRAC]
@@ -425,6 +463,8 @@ def check(rhs_tolerance: float = 1e-12, final_tolerance: float = 1e-9) -> bool:
                                                              "idle.speed_error_integral_rad": 30.0})
     varied("idle, spark path on", params=spark, inputs=idle_point, **{"crankshaft.speed_rad_s": 75.0})
     varied("choked throttle", **{"manifold.pressure_pa": 0.3e5})
+    varied("ECU map held at its edges", **{"manifold.pressure_pa": 0.2e5, "crankshaft.speed_rad_s": 700.0})
+    varied("ECU map between its nodes", **{"manifold.pressure_pa": 0.77e5, "crankshaft.speed_rad_s": 480.0})
     varied("laminar throttle branch", **{"manifold.pressure_pa": 0.995e5})
     varied("throttle back flow", **{"manifold.pressure_pa": 1.05e5})
     varied("λ outside the loop window", **{"lambda_sensor.measured_lambda_ratio": 1.5})

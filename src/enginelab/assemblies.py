@@ -97,23 +97,31 @@ def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
     torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
-    compensation and fuel cut-off, on a crankshaft (inputs ``idle.pedal_angle_rad``,
+    compensation and fuel cut-off. The ECU is not told the air flow: it measures the manifold
+    pressure and temperature and the speed, and estimates the cylinder air with its own
+    volumetric-efficiency map (``air_estimate``, Kiencke & Nielsen eq. 3.37), which differs from the
+    engine's. On a crankshaft (inputs ``idle.pedal_angle_rad``,
     ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or,
     with ``on_dynamometer``, held at the speed ``dynamometer.set_speed_rad_s``. With ``egr`` the
     manifold is adiabatic and also fed by an EGR valve (input ``egr.command_frac``); the cylinders
-    then burn the fresh-air share of their charge, which the ECU meters for."""
+    then burn the fresh-air share of their charge, which the ECU meters for (its estimate diluted
+    by the manifold's EGR fraction: the ECU is assumed to know it, from a model of its valve)."""
     speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
     fresh_air = "dilution.fresh_air_flow_kg_s" if egr else "air.air_flow_kg_s"
+    estimated_air = "ecu_dilution.fresh_air_flow_kg_s" if egr else "air_estimate.air_flow_kg_s"
     connections = {
         **_throttled_engine(speed, trapped_air=fresh_air, fuel="film.cylinder_fuel_flow_kg_s",
                             manifold_outflow="air.air_flow_kg_s"),
-        **_port_injection(speed, air=fresh_air),
+        **_port_injection(speed, air=estimated_air),
+        "air_estimate.speed_rad_s": speed,
+        "air_estimate.manifold_pressure_pa": "manifold.pressure_pa",
+        "air_estimate.manifold_temperature_k": "manifold.temperature_k",
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
         "ecu.throttle_angle_rad": "idle.throttle_angle_rad",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
-             FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"), SparkCombustion("combustion"),
-             LambdaSensor("lambda_sensor")]
+             MappedCylinderAir("air_estimate"), FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
+             SparkCombustion("combustion"), LambdaSensor("lambda_sensor")]
     inputs = ["idle.pedal_angle_rad", "injectors.battery_voltage_v", "ecu.coolant_temperature_k"]
     if egr:
         connections["manifold.air_inflow_kg_s"] = connections.pop("manifold.inflow_kg_s")
@@ -124,9 +132,11 @@ def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
             "egr.manifold_temperature_k": "manifold.temperature_k",
             "dilution.charge_flow_kg_s": "air.air_flow_kg_s",
             "dilution.egr_frac": "manifold.egr_frac",
+            "ecu_dilution.charge_flow_kg_s": "air_estimate.air_flow_kg_s",
+            "ecu_dilution.egr_frac": "manifold.egr_frac",
         })
         parts = [EgrManifold("manifold") if part.name == "manifold" else part for part in parts]
-        parts += [EgrValve("egr"), ChargeDilution("dilution")]
+        parts += [EgrValve("egr"), ChargeDilution("dilution"), ChargeDilution("ecu_dilution")]
         inputs.append("egr.command_frac")
     return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine-egr" if egr else "si-engine")
 

@@ -80,12 +80,12 @@ def test_replacing_a_component_needs_one_of_that_name():
 
 
 def test_an_engine_that_slows_to_a_stall_under_a_load_stalls_instead_of_diverging():
-    """si-2l under 150 N·m: without the stall its equations run past it and the manifold pressure
-    diverges at 3.1 s; with it the engine stops at 1.40 s."""
+    """si-2l under 200 N·m: without the stall its equations run past it and the manifold pressure
+    diverges at 2.9 s; with it the engine stops at 1.30 s."""
     chosen = presets.preset("si-2l")
     plan = scenarios.from_mapping({"duration_s": 4.0, "inputs": {"crankshaft.load_torque_nm": [[0.0, 40.0],
-                                                                                               [1.0, 150.0]]}},
+                                                                                               [1.0, 200.0]]}},
                                   chosen.operating_point, "heavy load")
     run = run_engine(chosen, plan, chosen.params)
-    assert run.stalled_at_s == pytest.approx(1.404, abs=2e-3)
+    assert run.stalled_at_s == pytest.approx(1.295, abs=2e-3)
     assert np.all(np.isfinite(run.result["manifold.pressure_pa"]))

@@ -33,7 +33,7 @@ def test_preset_states_that_it_is_illustrative():
 
 def test_steady_state_throttle_flow_equals_cylinder_flow():
     engine = presets.preset("si-2l")
-    result = Simulation(engine.system, 1e-3, 8.0).run(engine.params, inputs=engine.operating_point)
+    result = Simulation(engine.system, 1e-3, 24.0).run(engine.params, inputs=engine.operating_point)
     final = result.final()
     assert final["throttle.mass_flow_kg_s"] == pytest.approx(final["air.air_flow_kg_s"], rel=1e-9)
     assert final["combustion.torque_nm"] == pytest.approx(40.0, rel=1e-9)

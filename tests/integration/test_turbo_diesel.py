@@ -82,7 +82,7 @@ def test_hotter_intake_air_lowers_air_flow_and_lambda(engine):
     """Luo et al.: intake air at 370 K instead of 330 K lowers the air flow and λ (an ideal
     intercooler, ε = 1, sets the charge-air temperature to its coolant's)."""
     def charge_air_at(temperature_k):
-        return _bench_run(engine, PART, 0.8, 6.0, **{"intercooler.effectiveness_eff": 1.0,
+        return _bench_run(engine, PART, 0.7, 6.0, **{"intercooler.effectiveness_eff": 1.0,
                                                      "intercooler.coolant_temperature_k": temperature_k}).final()
     cool, hot = charge_air_at(330.0), charge_air_at(370.0)
     assert cool["intake.temperature_k"] == pytest.approx(330.0, rel=1e-3)

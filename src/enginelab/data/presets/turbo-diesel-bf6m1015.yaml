@@ -1,12 +1,12 @@
 name: turbo-diesel-bf6m1015
 description: Six-cylinder turbocharged, intercooled diesel after the DEUTZ BF6M1015CP of Luo et al. (bore 132 mm, stroke 145 mm, compression ratio 17.5, 300 kW at 2100 rpm) as a mean-value model.
 illustrative: true
-source: Geometry, rated point and rotor inertia (0.00085 kg m2) from Luo et al., Analysis of vehicle powertrain dynamic performance (Table 1 and section 3); the turbocharger, volumetric-efficiency, efficiency and exhaust parameters are illustrative, chosen by the enginelab developers to reach about 300 kW at 2100 rpm with 2 bar boost; not measured data.
+source: Geometry, rated point and rotor inertia (0.00085 kg m2) from Luo et al., Analysis of vehicle powertrain dynamic performance (Table 1 and section 3); the turbocharger, volumetric-efficiency, efficiency, friction and exhaust parameters are illustrative, chosen by the enginelab developers to reach about 300 kW at 2100 rpm with 2 bar boost and a full-load BSFC of 209-215 g/kWh from 1000 to 2100 rpm (within the 200-230 g/kWh of heavy-duty diesels); not measured data.
 citation: Luo et al.; Arifin et al. eq. 8-14 for the flows.
 licence: MIT (part of enginelab); the cited figures are facts from the paper.
 parameters:
   fueling:
-    full_load_fuel_kg: 0.95 g
+    full_load_fuel_kg: 1.03 g
     smoke_limit_lambda_ratio: 1.3
   compressor:
     compressor_eff: 0.75
@@ -28,7 +28,12 @@ parameters:
     volumetric_droop_ratio: 0.15
   combustion:
     displacement_m3: 11.9 L
-    indicated_eff: 0.46
+    indicated_eff: 0.44
+    # a heavy-duty diesel's friction, higher than the spark-ignition default (illustrative):
+    # fmep 1.1 bar at 1000 rpm, 1.5 bar at 1500 rpm, 2.1 bar at 2100 rpm
+    friction_constant_pa: 0.6 bar
+    friction_linear_pa: 0.3 bar
+    friction_quadratic_pa: 0.2 bar
     best_lambda_ratio: 1.8    # lean diesel combustion: efficiency nearly flat over λ 1.3-3
     lambda_width_ratio: 5.0
   exhaust:
