@@ -326,7 +326,8 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         else:
             raise ParameterError(unknown_choice("scenario", scenario, [*scenarios.BUILT_IN, "FILE.toml", "FILE.yaml"]))
         # parameters as arguments: the persistent cache's one compilation serves every --set
-        _engine_report(chosen, plan, run_engine(chosen, plan, params, method), format, out, data, plot)
+        run = run_engine(chosen, plan, params, method, settle=plan.name == "steady")
+        _engine_report(chosen, plan, run, format, out, data, plot)
     run_guarded(act)
 
 
@@ -335,11 +336,17 @@ def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], da
     rows = [[label, convert(kpis[key]) if key in kpis else "—"] for label, key, convert in ENGINE_KPIS]
     if run.stalled_at_s is not None:
         rows.insert(0, ["stalled at t [s]", round(run.stalled_at_s, 4)])
-    record = {"preset": chosen.name, "scenario": plan.name, "stalled_at_s": run.stalled_at_s, "kpis": kpis,
-              "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata,
+    duration_s = float(result.time_s[-1])
+    settling = None
+    if run.settled is not None:
+        rows.insert(0, ["settled", f"yes, within {duration_s:g} s" if run.settled else "no"])
+        settling = {"settled": run.settled, "duration_s": duration_s,  # an unmeasured drift (a run too short) is null
+                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in run.drift_per_s.items()}}
+    record = {"preset": chosen.name, "scenario": plan.name, "stalled_at_s": run.stalled_at_s, "settling": settling,
+              "kpis": kpis, "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata,
               "versions": _versions()}
     if fmt is OutputFormat.json:
-        sys.stdout.write(json.dumps(record, indent=2, default=str) + "\n")
+        sys.stdout.write(json.dumps(record, indent=2, default=str, allow_nan=False) + "\n")
     elif fmt is OutputFormat.csv:
         sys.stdout.write(_csv_text(["quantity", "value"], rows))
     else:
@@ -349,13 +356,20 @@ def _engine_report(chosen, plan, run, fmt: OutputFormat, out: Optional[Path], da
         for reason in dict.fromkeys(run.absent.values()):  # each reason once, with the figures it removes
             labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
             console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
+        if run.settled is False:
+            from .engine_runs import SETTLED_DRIFT_PER_S
+
+            worst = max(run.drift_per_s, key=run.drift_per_s.get)
+            console.print(f"— not settled within {duration_s:g} s: the {worst.replace('_', ' ')} still changes "
+                          f"{run.drift_per_s[worst]:.2%} per second (settled is under "
+                          f"{SETTLED_DRIFT_PER_S:.2%}); the figures are those of the last 0.5 s")
     if out is not None:
         stem = f"{chosen.name}-{plan.name}"
         if data is DataFormat.parquet:
             result.to_parquet(out / f"{stem}.parquet")
         else:
             result.to_csv(out / f"{stem}.csv")
-        atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str))
+        atomic_write(out / f"{stem}-kpis.json", json.dumps(record, indent=2, default=str, allow_nan=False))
         if plot:
             _engine_plot(chosen, plan, run, out / f"{stem}.png")
         if fmt is OutputFormat.table:

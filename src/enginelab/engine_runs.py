@@ -7,7 +7,10 @@ the crankshaft's stall speed is therefore run again with ``Crankshaft(stall=True
 stops at the located crossing, instead of being driven backwards by equations made for a running
 engine, and the run says when it stalled. Only runs that stall pay for the event. A run that
 diverged is run again too: if the engine slowed down to its stall speed and stalled, the divergence
-was that of equations run past the stall, and the stall is the result."""
+was that of equations run past the stall, and the stall is the result.
+
+A run asked to settle (the ``steady`` scenario) is run for four times as long while its key
+signals still drift, up to :data:`LONGEST_SETTLING_S`, and says whether it settled."""
 
 from __future__ import annotations
 
@@ -25,6 +28,13 @@ from .simulation import Simulation
 
 #: λ outside this window is not a mixture an engine burns (a figure there is reported absent)
 PLAUSIBLE_LAMBDA_RATIO = (0.3, 30.0)
+#: a run has settled when speed, torque and manifold pressure each drift by less than this share
+#: of their value per second (the change of their mean from one window to the next)
+SETTLED_DRIFT_PER_S = 1e-4
+#: the longest a run asked to settle is run
+LONGEST_SETTLING_S = 100.0
+#: the key signals whose drift says whether a run has settled
+DRIFTING = ("speed", "torque", "manifold_pressure")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -32,16 +42,53 @@ class EngineRun:
     """A run (its signals and the scenario's inputs) with its key figures (SI units, averaged over
     the last ``window_s``), each either in ``kpis`` or, with the reason it cannot be given, in
     ``absent``; ``stalled_at_s`` is the located time at which the speed fell through the stall
-    speed, or None."""
+    speed, or None. A run asked to settle has ``drift_per_s``, the drift of its key signals at
+    the end (share of their value per second), and ``settled``; otherwise both are None."""
 
     result: Result
     kpis: dict[str, float]
     absent: dict[str, str]
     stalled_at_s: float | None
+    drift_per_s: dict[str, float] | None = None
+    settled: bool | None = None
 
 
-def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5) -> EngineRun:
-    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``."""
+def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5,
+               settle: bool = False) -> EngineRun:
+    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``; with
+    ``settle``, run for longer (four times, up to :data:`LONGEST_SETTLING_S`) until it settles."""
+    run = _run_engine(chosen, plan, params, method, window_s)
+    if not settle or run.stalled_at_s is not None:
+        return run
+    while True:
+        drift = drift_per_s(run.result, chosen.signals, window_s)
+        settled = max(drift.values()) < SETTLED_DRIFT_PER_S
+        if settled or 4.0 * plan.duration_s > LONGEST_SETTLING_S or run.stalled_at_s is not None:
+            return dataclasses.replace(run, drift_per_s=drift, settled=settled)
+        plan = dataclasses.replace(plan, duration_s=4.0 * plan.duration_s)
+        run = _run_engine(chosen, plan, params, method, window_s)
+
+
+def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
+    """How fast speed, torque and manifold pressure still change at the end of a run: the change of
+    their mean from the window before the last ``window_s`` to the last, as a share of their value
+    per second (of at least 1 % of its largest value in the run, for a signal near zero). Means of
+    windows, so that a ripple faster than the window does not count."""
+    time_s = np.asarray(result.time_s)
+    last = time_s > time_s[-1] - window_s
+    before = (time_s > time_s[-1] - 2.0 * window_s) & ~last
+    if not before.any():
+        return {key: math.inf for key in DRIFTING}
+    drift = {}
+    for key in DRIFTING:
+        values = np.asarray(result[signals[key]])
+        now, then = values[last].mean(), values[before].mean()
+        scale = max(abs(now), 0.01 * np.max(np.abs(values)), 1e-300)
+        drift[key] = float(abs(now - then) / (window_s * scale))
+    return drift
+
+
+def _run_engine(chosen, plan: Scenario, params, method: str, window_s: float) -> EngineRun:
     def run(system):
         simulation = Simulation(system, plan.step_s, plan.duration_s, method=method)
         return simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
@@ -124,8 +171,8 @@ def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_rati
                 absent["lambda_ratio"] = f"λ = {lam:.4g} is outside {low:g}-{high:g}, no mixture an engine burns"
         power = figures["power_w"]
         if "power_w" in absent or "fuel_flow_kg_s" in absent or not power > 0.0:
-            absent["bsfc_kg_j"] = "no brake power (the engine is motored or stopped)" if "power_w" not in absent \
-                else absent["power_w"]
+            absent["bsfc_kg_j"] = absent.get("power_w", absent.get("fuel_flow_kg_s",
+                                                                    "no brake power (the engine is motored or stopped)"))
         else:
             figures["bsfc_kg_j"] = fuel_flow / power
     for name, value in figures.items():

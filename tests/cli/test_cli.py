@@ -98,8 +98,10 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     record = json.loads(done.stdout)
     kpis = record["kpis"]
     assert record["simulation"]["integrator"] == "rk4" and record["simulation"]["step_s"] == 1e-3
+    assert record["settling"]["settled"] is True  # run on from 4 s until it settled
+    assert record["settling"]["duration_s"] > 4.0
     assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-5)  # steady: engine torque = load
-    assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-6)  # the λ loop's integral takes the map error out
     table = pd.read_csv(tmp_path / "si-2l-steady.csv")
     last = table[table["time_s"] >= table["time_s"].iloc[-1] - 0.5]  # the figures' window
     shaft_power = last["crankshaft.speed_rad_s"] * last["combustion.torque_nm"]
@@ -112,9 +114,10 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
 def test_engine_writes_its_time_series_as_parquet(tmp_path):
     import pandas as pd
 
-    done = run("engine", "--preset", "idle-4", "--duration-s", "2", "--data", "parquet", "--out", str(tmp_path))
+    done = run("engine", "--preset", "idle-4", "--scenario", "tip-in", "--duration-s", "2", "--data", "parquet",
+               "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    series = pd.read_parquet(tmp_path / "idle-4-steady.parquet")
+    series = pd.read_parquet(tmp_path / "idle-4-tip-in.parquet")
     assert series["time_s"].iloc[-1] == pytest.approx(2.0) and (series["crankshaft.speed_rad_s"] > 150).all()
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from enginelab import presets, scenarios
 from enginelab.components.crankshaft import Crankshaft
-from enginelab.engine_runs import engine_kpis, run_engine
+from enginelab.engine_runs import SETTLED_DRIFT_PER_S, drift_per_s, engine_kpis, run_engine
 from enginelab.errors import WiringError
 from enginelab.results import Result
 from enginelab.simulation import Simulation
@@ -41,6 +41,29 @@ def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
     assert "stalled at t = " in run.absent["bsfc_kg_j"]
 
 
+def test_a_steady_run_goes_on_until_it_settles():
+    """turbo-diesel's steady point still drifts at 6 s (its speed finds the load slowly): asked to
+    settle, the run goes on until the drift is under 1e-4 per second, where the engine carries its
+    load (brake torque = load torque, which the drift criterion does not test) 5000 times closer."""
+    chosen = presets.preset("turbo-diesel-bf6m1015")
+    plan = scenarios.built_in("steady", chosen.operating_point, 6.0)
+    first = run_engine(chosen, plan, chosen.params)
+    assert first.settled is None and first.drift_per_s is None
+    assert max(drift_per_s(first.result, chosen.signals, 0.5).values()) > SETTLED_DRIFT_PER_S
+    run = run_engine(chosen, plan, chosen.params, settle=True)
+    assert run.settled and max(run.drift_per_s.values()) < SETTLED_DRIFT_PER_S
+    assert run.result.time_s[-1] == pytest.approx(24.0)
+    assert abs(run.kpis["torque_nm"] - 600.0) < 2e-4 * abs(first.kpis["torque_nm"] - 600.0)
+
+
+def test_a_run_that_cannot_settle_in_time_says_so():
+    chosen = presets.preset("turbo-diesel-bf6m1015")
+    heavy = chosen.system.params_from_dict({"crankshaft": {"inertia_kg_m2": 300.0}}, base=chosen.params)
+    run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 1.0), heavy, settle=True)
+    assert run.settled is False and run.result.time_s[-1] == pytest.approx(64.0)  # 1, 4, 16, 64 s; 256 s is too long
+    assert run.drift_per_s["speed"] > SETTLED_DRIFT_PER_S
+
+
 def test_a_run_that_does_not_stall_keeps_the_presets_system():
     chosen = presets.preset("si-2l")
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 2.0), chosen.params)
@@ -55,6 +78,7 @@ def test_a_run_that_does_not_stall_keeps_the_presets_system():
     (-50.0, 10.0, 5e-3, 3e-4, {"speed_rad_s", "power_w", "bsfc_kg_j"}, "does not turn forwards"),
     (200.0, 10.0, -1e-4, 3e-4, {"air_flow_kg_s", "lambda_ratio"}, "back flow"),
     (200.0, 10.0, 5e-3, 1e-2, {"lambda_ratio"}, "outside 0.3-30"),                  # λ = 0.034
+    (200.0, 10.0, 5e-3, -1e-4, {"fuel_flow_kg_s", "lambda_ratio", "bsfc_kg_j"}, "negative fuel flow"),
 ])
 def test_figures_an_engine_cannot_have_are_absent_with_a_reason(speed, torque, air, fuel, missing, reason):
     kpis, absent = engine_kpis(_steady(speed, torque, air, fuel), SIGNALS, 14.7)
