@@ -300,7 +300,9 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            = "si-2l",
            scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file.")]
            = "steady",
-           duration_s: Annotated[float, typer.Option("--duration-s", help="Length of a built-in scenario.")] = 6.0,
+           duration_s: Annotated[Optional[float], typer.Option(
+               "--duration-s", help="Length of a built-in scenario [default: 6 s]; a scenario file sets its own.")]
+           = None,
            method: Annotated[str, typer.Option(help="Integrator: fixed steps rk4, heun or euler; adaptive (diffrax) "
                                                     "tsit5, dopri5, dopri8, bosh3, kvaerno3 or kvaerno5.")] = "rk4",
            config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
@@ -319,7 +321,10 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
             raise ParameterError(Problem("--scenario", scenario, f"preset {chosen.name!r} has no idle-speed control"))
         if scenario in scenarios.BUILT_IN:
             point = chosen.idle_point if scenario == "idle" else chosen.operating_point
-            plan = scenarios.built_in(scenario, point, duration_s)
+            plan = scenarios.built_in(scenario, point, 6.0 if duration_s is None else duration_s)
+        elif duration_s is not None:
+            raise ParameterError(Problem("--duration-s", duration_s, "applies to a built-in scenario; a scenario "
+                                         "file sets its own (duration_s in the file)"))
         elif Path(scenario).suffix in (".toml", ".yaml", ".yml"):
             plan = scenarios.from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point,
                                           Path(scenario).stem)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import functools
 import math
+import numbers
 from collections.abc import Iterable, Mapping
 
 import jax
@@ -73,9 +74,24 @@ CHUNK_STEPS = 256
 OUTPUT_BATCH = 4096
 
 
+#: the most steps one run may take, and the most memory its recorded signals may fill: a run
+#: beyond either is refused before it allocates anything
+MAX_STEPS = 100_000_000
+MAX_RECORDED_BYTES = 4 * 2**30
+
+
+def _positive(path: str, value) -> list[Problem]:
+    """A Problem unless ``value`` is a finite real number > 0."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (math.isfinite(value) and value > 0):
+        return [Problem(path, value, "must be a finite number > 0")]
+    return []
+
+
 def _whole_multiple(path: str, value: float, step_s: float, of: str) -> tuple[int, list[Problem]]:
     """``value`` as a whole number of steps, or a Problem saying it is not one."""
-    count = round(value / step_s) if value > 0 else 0
+    if problems := _positive(path, value):
+        return 1, problems
+    count = round(value / step_s)
     if count < 1 or not math.isclose(count * step_s, value, rel_tol=1e-9):
         return 1, [Problem(path, value, f"must be a whole multiple of {of} ({step_s:g})")]
     return count, []
@@ -104,15 +120,20 @@ class Simulation:
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
                  rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
-        if not step_s > 0:
-            raise ParameterError(Problem(step, step_s, "must be > 0"))
+        if problems := _positive(step, step_s):
+            raise ParameterError(problems)
+        if problems := _positive(duration, duration_s):
+            raise ParameterError(problems)
+        if duration_s / step_s > MAX_STEPS:
+            raise ParameterError(Problem(duration, duration_s, f"would take {duration_s / step_s:.3g} steps of "
+                                         f"{step_s:g}; a run takes at most {MAX_STEPS:.3g} (a longer step, or "
+                                         "several shorter runs)"))
         _, problems = _whole_multiple(duration, duration_s, step_s, step)
         if problems:
             raise ParameterError(problems)
-        if method not in (*METHODS, *ADAPTIVE):
+        if not isinstance(method, str) or method not in (*METHODS, *ADAPTIVE):
             raise ParameterError(unknown_choice("method", method, [*METHODS, *ADAPTIVE]))
-        problems = [Problem(name, value, "must be > 0") for name, value in (("rtol", rtol), ("atol", atol))
-                    if not value > 0]
+        problems = [problem for name, value in (("rtol", rtol), ("atol", atol)) for problem in _positive(name, value)]
         if not (isinstance(max_events, int) and max_events >= 1):
             problems.append(Problem("max_events", max_events, "must be a whole number ≥ 1"))
         if isinstance(record, str):
@@ -153,6 +174,12 @@ class Simulation:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
         continuous = system.states + (("time_s",) if _crank_speed else ())  # in crank angle, time is a state
         self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + outputs))
+        size = self.output_time_s.size * sum(math.prod(system.shapes.get(name, ())) for name in self.signal_names) * 8
+        if size > MAX_RECORDED_BYTES:
+            raise ParameterError(Problem(duration, duration_s, f"would record {self.output_time_s.size:,} points of "
+                                         f"{len(self.signal_names)} signals ({size / 2**30:.1f} GiB), more than the "
+                                         f"{MAX_RECORDED_BYTES / 2**30:g} GiB a run may hold: record fewer points "
+                                         "(output_step_s) or fewer signals (record)"))
         self._states, self._discrete = _Layout(continuous, system.shapes), _Layout(system.discrete_states,
                                                                                    system.shapes)
         self._carried = _Layout(continuous + system.discrete_states, system.shapes)

@@ -135,11 +135,23 @@ def test_engine_with_a_scenario_file_and_overrides(tmp_path):
     (["engine", "--set", "manifold.volume_m3=-1"], "manifold.volume_m3 = -1.0: must be a finite number > 0"),
     (["engine", "--set", "manfold.volume_m3=1"], "did you mean 'manifold'"),
     (["engine", "--scenario", "tipin"], "did you mean 'tip-in'"),
+    (["engine", "--duration-s", "1e9"], "would take 1e+12 steps of 0.001; a run takes at most 1e+08"),
+    (["engine", "--duration-s", "nan"], "duration_s = nan: must be a finite number > 0"),
 ])
 def test_engine_bad_input_exits_2(tmp_path, args, message):
     done = run(*args, "--out", str(tmp_path))
     assert done.returncode == 2, done.stdout + done.stderr
     assert message in done.stderr
+
+
+def test_a_scenario_file_with_a_bad_schedule_or_a_duration_option_exits_2(tmp_path):
+    plan = tmp_path / "plan.yaml"
+    plan.write_text('duration_s: 2.0\ninputs:\n  idle.pedal_angle_rad: []\n')
+    done = run("engine", "--scenario", str(plan), "--out", str(tmp_path))
+    assert done.returncode == 2 and "inputs.idle.pedal_angle_rad = []: must be a constant, or a list" in done.stderr
+    plan.write_text('duration_s: 2.0\n')
+    done = run("engine", "--scenario", str(plan), "--duration-s", "3", "--out", str(tmp_path))
+    assert done.returncode == 2 and "--duration-s = 3.0: applies to a built-in scenario" in done.stderr
 
 
 def test_engine_idle_scenario_holds_the_idle_speed(tmp_path):

@@ -45,3 +45,28 @@ def test_tip_in_finds_a_pedal_angle_input():
     point = {"idle.pedal_angle_rad": np.radians(15.0), "crankshaft.load_torque_nm": 40.0}
     plan = scenarios.built_in("tip-in", point)
     assert plan.schedules["idle.pedal_angle_rad"][1] == (1.0, pytest.approx(np.radians(25.0)))
+
+
+@pytest.mark.parametrize("schedule, complaint", [
+    ([], "at least one"),
+    ([[0.0, 5.0], [float("nan"), 6.0]], "each time must be finite"),
+    ([[-1.0, 5.0]], "must be ≥ 0 s"),
+    ([[0.0, "inf deg"]], "each value must be finite"),
+    ([[0.0, 5.0, 1.0]], "each change a pair"),
+    ([[0.0, [1, 2]]], "must be a number or a quantity"),
+    ([[1.0, 5.0], [1.0, 6.0]], "increase strictly"),
+])
+def test_a_schedule_that_is_not_one_names_its_input(schedule, complaint):
+    with pytest.raises(ParameterError, match=complaint) as info:
+        scenarios.from_mapping({"inputs": {"throttle.angle_rad": schedule}}, POINT)
+    assert [p.path for p in info.value.problems] == ["inputs.throttle.angle_rad"]
+
+
+def test_an_input_keeps_its_operating_value_until_its_first_change_and_times_take_units():
+    plan = scenarios.from_mapping({"duration_s": "2 s", "step_s": "0.5 ms",
+                                   "inputs": {"throttle.angle_rad": [["500 ms", "25 deg"]]}}, POINT)
+    values = plan.input_arrays(np.array([0.0, 0.49, 0.5]))["throttle.angle_rad"]
+    np.testing.assert_allclose(values, [POINT["throttle.angle_rad"]] * 2 + [np.radians(25.0)])
+    assert (plan.duration_s, plan.step_s) == (2.0, 5e-4)
+    with pytest.raises(ParameterError, match="duration_s = True: must be a finite number > 0"):
+        scenarios.from_mapping({"duration_s": True}, POINT)

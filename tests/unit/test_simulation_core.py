@@ -10,6 +10,7 @@ from enginelab import assemblies, presets
 from enginelab.components.base import Component
 from enginelab.errors import ParameterError, SimulationError, WiringError
 from enginelab.params import Params, param
+from enginelab import simulation as simulation_module
 from enginelab.simulation import Simulation
 from enginelab.system import System
 
@@ -364,6 +365,11 @@ def test_a_run_in_crank_angle_past_the_shaft_stopping_says_so():
 def test_bad_run_arguments_are_named_with_what_is_allowed():
     system = System([_Decay("tank")])
     cases = [(lambda: Simulation(system, 1e-3, 0.0105), r"duration_s = 0.0105: must be a whole multiple of step_s"),
+             (lambda: Simulation(system, "1 ms", 1.0), r"step_s = '1 ms': must be a finite number > 0"),
+             (lambda: Simulation(system, 1e-3, None), r"duration_s = None: must be a finite number > 0"),
+             (lambda: Simulation(system, 1e-3, np.inf), r"duration_s = inf: must be a finite number > 0"),
+             (lambda: Simulation(system, 1e-3, 1.0, rtol=True), r"rtol = True: must be a finite number > 0"),
+             (lambda: Simulation(system, 1e-3, 1e9), r"would take 1e\+12 steps of 0.001; a run takes at most"),
              (lambda: Simulation(system, 1e-3, 1.0, max_events=0.5), r"max_events = 0.5: must be a whole number"),
              (lambda: Simulation(system, 1e-3, 1.0, record="tank.pressure_pa"), r"record = 'tank.pressure_pa': must "
               "be a list"),
@@ -380,6 +386,16 @@ def test_bad_run_arguments_are_named_with_what_is_allowed():
     sampler = Simulation(_sampler(0.01), 1e-3, 0.1)
     with pytest.raises(ParameterError, match="task.signal_pa = nan: must be finite"):
         sampler.run(inputs={"task.signal_pa": np.full(100, np.nan)})
+
+
+def test_a_run_whose_record_would_not_fit_is_refused_before_it_allocates(monkeypatch):
+    monkeypatch.setattr(simulation_module, "MAX_RECORDED_BYTES", 8 * 1000)
+    system = System([_Decay("tank")])
+    signals = len(Simulation(system, 1e-3, 1e-3).signal_names)
+    Simulation(system, 1e-3, 1000 // signals * 1e-3 - 1e-3)  # fits: (steps + 1) points of every signal
+    with pytest.raises(ParameterError, match=f"would record 1,001 points of {signals} signals"):
+        Simulation(system, 1e-3, 1.0)
+    Simulation(system, 1e-3, 1.0, output_step_s=0.1)  # fewer points fit
 
 
 def test_batch_results_give_final_values_and_csv_per_member(tmp_path):

@@ -74,40 +74,71 @@ def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str 
         "throttle.angle_rad" = [[0.0, "10 deg"], [1.0, "25 deg"]]   # (time_s, value) changes
         "crankshaft.load_torque_nm" = 40.0                          # constant
 
-    Inputs not named keep the operating-point value. Every problem is reported at once.
+    Inputs not named keep the operating-point value, and so does an input until its first change.
+    Every problem is reported at once.
     """
     problems = []
     known = {"duration_s", "step_s", "inputs"}
     problems += [Problem(k, data[k], f"unknown key; allowed: {', '.join(sorted(known))}")
                  for k in data if k not in known]
     schedules = {k: [(0.0, float(v))] for k, v in operating_point.items()}
-    for key, value in dict(data.get("inputs", {})).items():
+    inputs = data.get("inputs", {})
+    if not isinstance(inputs, Mapping):
+        problems.append(Problem("inputs", inputs, "must be a table of input name = value or [[time_s, value], …]"))
+        inputs = {}
+    for key, value in inputs.items():
         if key not in schedules:
             problems.append(unknown_choice("inputs", key, list(schedules)))
             continue
         try:
-            schedules[key] = _schedule(key, value)
+            schedule = _schedule(key, value)
         except ValueError as exc:
             problems.append(Problem(f"inputs.{key}", value, str(exc)))
-    duration, step = data.get("duration_s", 6.0), data.get("step_s", 1e-3)
-    for key, value in (("duration_s", duration), ("step_s", step)):
-        if not isinstance(value, (int, float)) or not value > 0:
-            problems.append(Problem(key, value, "must be a number > 0"))
+            continue
+        schedules[key] = schedule if schedule[0][0] == 0.0 else [schedules[key][0], *schedule]
+    times = {}
+    for key, default in (("duration_s", 6.0), ("step_s", 1e-3)):
+        value = data.get(key, default)
+        try:
+            times[key] = parse_quantity(value, "s") if isinstance(value, str) else value
+        except ValueError as exc:
+            problems.append(Problem(key, value, str(exc)))
+            continue
+        if not _is_number(times[key]) or not (math.isfinite(times[key]) and times[key] > 0):
+            problems.append(Problem(key, value, "must be a finite number > 0 (seconds, or a time with its unit)"))
     if problems:
         raise ParameterError(problems)
-    return Scenario(name, float(duration), float(step), schedules)
+    return Scenario(name, float(times["duration_s"]), float(times["step_s"]), schedules)
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def _schedule(name: str, value) -> list[tuple[float, float]]:
-    """A constant, or a list of (time_s, value) changes; values may carry units ("25 deg")."""
+    """A constant, or a list of (time_s, value) changes at finite times ≥ 0 that increase strictly;
+    values are finite and may carry units ("25 deg")."""
     unit = unit_of(name)
 
-    def number(v):
-        return parse_quantity(v, unit) if isinstance(v, str) else float(v)
+    def number(v, what, in_unit=unit):
+        if isinstance(v, str):
+            v = parse_quantity(v, in_unit)
+        elif not _is_number(v):
+            raise ValueError(f"{what} must be a number or a quantity with its unit, not {v!r}")
+        if not math.isfinite(v):
+            raise ValueError(f"{what} must be finite")
+        return float(v)
     if isinstance(value, (int, float, str)):
-        return [(0.0, number(value))]
-    points = [(float(t), number(v)) for t, v in value]
+        return [(0.0, number(value, "the value"))]
+    pairs = "a constant, or a list of at least one [time_s, value] change"
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ValueError(f"must be {pairs}")
+    if not all(isinstance(point, (list, tuple)) and len(point) == 2 for point in value):
+        raise ValueError(f"must be {pairs}: each change a pair [time_s, value]")
+    points = [(number(t, "each time", "s"), number(v, "each value")) for t, v in value]
     times = [t for t, _ in points]
-    if times != sorted(times) or len(set(times)) != len(times):
+    if times[0] < 0.0:
+        raise ValueError("the times of the changes must be ≥ 0 s")
+    if any(b <= a for a, b in zip(times, times[1:])):
         raise ValueError("the times of the changes must increase strictly")
     return points
