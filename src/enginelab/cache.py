@@ -35,6 +35,14 @@ def cache_dir() -> Path | None:
     return Path(platformdirs.user_cache_dir("enginelab", appauthor=False)) / "jax"
 
 
+def units_cache_dir() -> Path | None:
+    """The folder where pint keeps the unit definitions it has parsed (its registry then builds in
+    0.02 s instead of 0.3 s): beside the compilation cache, its name with ``-units``; None when the
+    cache is off."""
+    folder = cache_dir()
+    return None if folder is None else folder.with_name(f"{folder.name}-units")
+
+
 def configure_jax(directory: str | Path | None = None, cache: bool = True) -> None:
     """Switch JAX to float64 and put the compilation cache in ``directory`` (default:
     :func:`cache_dir`), or turn the cache off with ``cache=False``."""

@@ -27,6 +27,7 @@ import numpy as np
 import yaml
 
 from .errors import ParameterError, Problem, unknown_key
+from .io import load_yaml
 from .units import parse_quantity, unit_of
 
 
@@ -78,6 +79,25 @@ def _is_concrete(value: object) -> bool:
     return jax is not None and isinstance(value, jax.Array) and not isinstance(value, jax.core.Tracer)
 
 
+def _kind_problems(f: dataclasses.Field, value) -> list[Problem]:
+    """A Problem if ``value`` is not of the field's kind: a number (or an array of them, a batch)
+    where the default is a number, a list (a table) where it is one. Units are read from files and
+    overrides (:meth:`Params.from_dict`), not here."""
+    table = isinstance(f.default, tuple)
+    if value is None or isinstance(value, (bool, np.bool_, str)):
+        what = "a list of numbers" if table else "a number"
+        hint = " (a quantity with its unit, such as '2 L', goes through from_dict or a file)" \
+            if isinstance(value, str) else ""
+        return [Problem(f.name, value, f"must be {what}, not {type(value).__name__}{hint}")]
+    if not table and isinstance(value, (list, tuple)):
+        return [Problem(f.name, value, "must be a number, not a list (an array of values is a batch: run_batch)")]
+    if table and isinstance(value, (int, float, np.number)):
+        return [Problem(f.name, value, f"must be a list like its default {f.default}")]
+    if isinstance(value, int) and not -2.0**1023 < value < 2.0**1023:
+        return [Problem(f.name, value, "must be a number within the range of a float")]
+    return []
+
+
 def _normalised(value):
     """11 and 11.0 are one parameter set (and one compilation); a table is a tuple of tuples."""
     if isinstance(value, (tuple, list)):
@@ -107,9 +127,12 @@ class Params:
     def __post_init__(self):
         if _UNREGISTERED:
             _register_pending()
-        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not _is_nested(f)}
+        fields = [f for f in dataclasses.fields(self) if not _is_nested(f)]
+        if problems := [problem for f in fields for problem in _kind_problems(f, getattr(self, f.name))]:
+            raise ParameterError(problems)
+        values = {f.name: getattr(self, f.name) for f in fields}
         if not all(_is_concrete(v) for v in values.values()):
-            return  # a pytree rebuilt by JAX (tracers, axis specs): validated where it was built
+            return  # built inside a JAX transform (tracers): validated where its values came from
         for name, value in values.items():
             object.__setattr__(self, name, _normalised(value))
         problems = self._bound_problems()
@@ -253,15 +276,21 @@ def load_mapping(path: str | Path, field: str = "--config") -> dict[str, Any]:
     """Read a TOML (``.toml``) or YAML (``.yaml``/``.yml``) file into a dict (nested tables stay nested).
     Problems name ``field``, the option or key that gave the path."""
     path = Path(path)
+    if path.is_dir():
+        raise ParameterError(Problem(field, str(path), "is a folder; a file is needed here"))
     if not path.is_file():
         raise ParameterError(Problem(field, str(path), "file not found"))
+    if path.suffix not in (".toml", ".yaml", ".yml"):
+        raise ParameterError(Problem(field, str(path), "must end in .toml, .yaml or .yml"))
     try:
-        if path.suffix == ".toml":
-            data = tomllib.loads(path.read_text())
-        elif path.suffix in (".yaml", ".yml"):
-            data = yaml.safe_load(path.read_text()) or {}
-        else:
-            raise ParameterError(Problem(field, str(path), "must end in .toml, .yaml or .yml"))
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ParameterError(Problem(field, str(path), f"is not UTF-8 text (byte {exc.object[exc.start]:#04x} at "
+                                     f"position {exc.start})")) from None
+    except OSError as exc:
+        raise ParameterError(Problem(field, str(path), f"cannot be read: {exc.strerror}")) from None
+    try:
+        data = tomllib.loads(text) if path.suffix == ".toml" else load_yaml(text) or {}
     except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
         raise ParameterError(Problem(field, str(path), f"cannot be parsed: {exc}")) from None
     if not isinstance(data, dict):

@@ -13,9 +13,8 @@ from functools import cache
 from importlib import resources
 from typing import TYPE_CHECKING
 
-import yaml
-
 from .errors import ParameterError, Problem, unknown_choice
+from .io import load_yaml
 
 if TYPE_CHECKING:
     from .system import System, SystemParams
@@ -120,7 +119,7 @@ def names() -> list[str]:
 
 @cache
 def _preset_file(file: str) -> dict:
-    return yaml.safe_load(resources.files("enginelab").joinpath(f"data/presets/{file}").read_text())
+    return load_yaml(resources.files("enginelab").joinpath(f"data/presets/{file}").read_text())
 
 
 def describe(name: str) -> dict:

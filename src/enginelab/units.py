@@ -9,7 +9,9 @@ plots; the helpers below convert them.
 
 from __future__ import annotations
 
+import functools
 import math
+import re
 
 #: Suffix -> SI unit, the closed vocabulary of dimensional names.
 SUFFIXES: dict[str, str] = {
@@ -113,40 +115,67 @@ def kg_j_to_g_kwh(kg_per_joule: float) -> float:
     return kg_per_joule * 3.6e9
 
 
-# Engineering units accepted in files and on the command line: token -> (SI unit, factor, offset),
-# SI value = factor * value + offset.
-_EDGE_UNITS: dict[str, tuple[str, float, float]] = {
-    "pa": ("Pa", 1.0, 0.0), "kpa": ("Pa", 1.0e3, 0.0), "mpa": ("Pa", 1.0e6, 0.0),
-    "bar": ("Pa", _BAR_PA, 0.0), "mbar": ("Pa", 100.0, 0.0),
-    "k": ("K", 1.0, 0.0), "degc": ("K", 1.0, _CELSIUS_OFFSET_K), "°c": ("K", 1.0, _CELSIUS_OFFSET_K),
-    "m": ("m", 1.0, 0.0), "cm": ("m", 1.0e-2, 0.0), "mm": ("m", 1.0e-3, 0.0),
-    "m3": ("m³", 1.0, 0.0), "dm3": ("m³", 1.0e-3, 0.0), "l": ("m³", 1.0e-3, 0.0),
-    "cm3": ("m³", 1.0e-6, 0.0), "cc": ("m³", 1.0e-6, 0.0),
-    "rpm": ("rad/s", _RPM_RAD_S, 0.0), "rad/s": ("rad/s", 1.0, 0.0),
-    "deg": ("rad", math.pi / 180.0, 0.0), "rad": ("rad", 1.0, 0.0),
-    "w": ("W", 1.0, 0.0), "kw": ("W", 1.0e3, 0.0),
-    "j": ("J", 1.0, 0.0), "kj": ("J", 1.0e3, 0.0),
-    "kg": ("kg", 1.0, 0.0), "g": ("kg", 1.0e-3, 0.0), "s": ("s", 1.0, 0.0), "ms": ("s", 1.0e-3, 0.0),
-    "v": ("V", 1.0, 0.0),
-}
+_NUMBER_THEN_UNIT = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+_POWER_DIGIT = re.compile(r"(?<=[A-Za-z])([23])\b")  # m3, cm3, m2: a unit to a power
+
+
+@functools.cache
+def _registry():
+    """pint's unit registry (its definitions of the SI prefixes and engineering units), made once
+    per process from pint's cache of parsed definitions where it can keep one."""
+    import pint
+
+    from .cache import units_cache_dir
+
+    folder = units_cache_dir()
+    if folder is not None:
+        try:
+            return pint.UnitRegistry(cache_folder=folder)
+        except OSError:  # a cache folder that cannot be written: parse the definitions each time
+            pass
+    return pint.UnitRegistry()
+
+
+def _pint_expression(unit: str) -> str:
+    """A unit as pint reads it: · for ×, ² and ³ and a trailing power digit (cm3) as powers."""
+    unit = unit.replace("·", "*").replace("²", "**2").replace("³", "**3")
+    return _POWER_DIGIT.sub(r"**\1", unit)
 
 
 def parse_quantity(text: str, si_unit: str) -> float:
-    """Parse ``"1.2 bar"``, ``"25 degC"`` or a bare number into the SI value of unit ``si_unit``.
-
-    A bare number is taken to be in SI already. Raises ``ValueError`` naming the text and the
-    units accepted for ``si_unit``.
-    """
-    parts = text.strip().split(maxsplit=1)
+    """Parse ``"1.2 bar"``, ``"25 degC"``, ``"500mbar"`` or a bare number into the SI value of
+    ``si_unit`` (a unit of :data:`SUFFIXES`, or "1"). The units are pint's, so that prefixes keep
+    their case (``mL`` is millilitres, ``ML`` megalitres). A bare number is taken to be in SI
+    already. Raises ``ValueError`` naming the text and what is wrong with it."""
     try:
-        number = float(parts[0])
-    except (ValueError, IndexError):
-        raise ValueError(f"{text!r} is not a number") from None
-    if len(parts) == 1:
-        return number
-    target, factor, offset = _EDGE_UNITS.get(parts[1].strip().lower(), (None, 0.0, 0.0))
-    if target != si_unit:
-        accepted = sorted(k for k, v in _EDGE_UNITS.items() if v[0] == si_unit)
-        raise ValueError(f"unit {parts[1]!r} of {text!r} is not a unit of {si_unit}; "
-                         f"accepted: {', '.join(accepted) or 'a bare number'}")
-    return factor * number + offset
+        return float(text)
+    except ValueError:
+        pass
+    match = _NUMBER_THEN_UNIT.fullmatch(text)
+    if match is None or not match.group(2):
+        raise ValueError(f"{text!r} is not a number, or a number and its unit")
+    import pint
+
+    registry = _registry()
+    number, unit = float(match.group(1)), match.group(2)
+    try:
+        quantity = registry.Quantity(number, _pint_expression(unit))
+        value = quantity.to("dimensionless" if si_unit == "1" else _pint_expression(si_unit)).magnitude
+    except pint.errors.UndefinedUnitError:
+        raise ValueError(f"unit {unit!r} of {text!r} is unknown (units are case-sensitive: mbar, kPa, "
+                         "MPa, mL, L, rpm, deg, degC, ms)") from None
+    except pint.errors.DimensionalityError:
+        raise ValueError(f"{text!r} is not a quantity of {si_unit}") from None
+    except (pint.errors.PintError, ValueError, SyntaxError, TypeError, AttributeError) as exc:
+        raise ValueError(f"unit {unit!r} of {text!r} cannot be read: {exc}") from None
+    return _without_conversion_noise(float(value))
+
+
+def _without_conversion_noise(value: float) -> float:
+    """The shortest decimal within 2 ulps of ``value``: 2 L is 0.002 m³, not the 0.0020000000000000005
+    that pint's conversion factors round to; a value with more digits is kept as it is."""
+    for digits in (15, 16):
+        rounded = float(f"{value:.{digits}g}")
+        if abs(rounded - value) <= 2.0 * math.ulp(value):
+            return rounded
+    return value

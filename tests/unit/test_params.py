@@ -54,6 +54,27 @@ def test_bad_files_are_named(tmp_path):
         load_mapping(broken)
     with pytest.raises(ParameterError, match="key=value"):
         parse_overrides(["compression_ratio"])
+    with pytest.raises(ParameterError, match="is a folder; a file is needed here"):
+        load_mapping(tmp_path)
+    latin = tmp_path / "latin.yaml"
+    latin.write_bytes("intake_pressure_pa: 0,9 bar # réglé\n".encode("latin-1"))
+    with pytest.raises(ParameterError, match="is not UTF-8 text \\(byte 0xe9 at position 31\\)"):
+        load_mapping(latin)
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("compression_ratio: 11\ncompression_ratio: 12\n")
+    with pytest.raises(ParameterError, match="the key 'compression_ratio' is written twice"):
+        load_mapping(twice)
+
+
+@pytest.mark.parametrize("value, complaint", [
+    ([10.0, 11.0], "must be a number, not a list"), (None, "must be a number, not NoneType"),
+    ("11", "must be a number, not str"), (True, "must be a number, not bool"),
+    (10**400, "within the range of a float")])
+def test_a_value_of_the_wrong_kind_is_a_parameter_error(value, complaint):
+    with pytest.raises(ParameterError, match=complaint):
+        EngineParams(compression_ratio=value)
+    with pytest.raises(ParameterError, match=complaint):
+        EngineParams().replace(compression_ratio=value)
 
 
 def test_params_are_pytrees_for_jit_vmap_and_grad():

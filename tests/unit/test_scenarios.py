@@ -51,7 +51,7 @@ def test_tip_in_finds_a_pedal_angle_input():
     ([], "at least one"),
     ([[0.0, 5.0], [float("nan"), 6.0]], "each time must be finite"),
     ([[-1.0, 5.0]], "must be ≥ 0 s"),
-    ([[0.0, "inf deg"]], "each value must be finite"),
+    ([[0.0, "nan"]], "each value must be finite"),
     ([[0.0, 5.0, 1.0]], "each change a pair"),
     ([[0.0, [1, 2]]], "must be a number or a quantity"),
     ([[1.0, 5.0], [1.0, 6.0]], "increase strictly"),

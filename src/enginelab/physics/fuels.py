@@ -11,9 +11,8 @@ import dataclasses
 from functools import cache
 from importlib import resources
 
-import yaml
-
 from ..errors import ParameterError, unknown_choice
+from ..io import load_yaml
 from . import gas
 from .gas import ATOMIC_MASS_KG_MOL, DRY_AIR_MOLE_FRAC, IdealGas, molar_mass_kg_mol, species_molar_mass_kg_mol
 
@@ -34,7 +33,7 @@ class Fuel:
 @cache
 def fuels() -> dict[str, Fuel]:
     """All bundled fuels by name."""
-    data = yaml.safe_load(resources.files("enginelab").joinpath("data/fuels.yaml").read_text())
+    data = load_yaml(resources.files("enginelab").joinpath("data/fuels.yaml").read_text())
     return {name: Fuel(name=name, **entry) for name, entry in data["fuels"].items()}
 
 

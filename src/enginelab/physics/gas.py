@@ -22,9 +22,8 @@ from importlib import resources
 import jax
 import jax.numpy as jnp
 import numpy as np
-import yaml
-
 from ..errors import ParameterError, Problem
+from ..io import load_yaml
 from ..units import MOLAR_GAS_CONSTANT_J_MOLK, STANDARD_PRESSURE_PA
 
 #: Standard atomic weights, kg/mol (IUPAC, abridged values).
@@ -80,7 +79,7 @@ def constant_property_gas(heat_capacity_ratio: float = 1.4, gas_constant_j_kgk: 
 @cache
 def _species_table() -> dict:
     text = resources.files("enginelab").joinpath("data/thermo/nasa7_species.yaml").read_text()
-    return yaml.safe_load(text)
+    return load_yaml(text)
 
 
 def molar_mass_kg_mol(composition: dict[str, float]) -> float:
