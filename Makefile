@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml constraints.txt
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/enginelab cycle compare --out demo-output
+	$(BIN)/enginelab cycle compare --out demo-output --overwrite
 
 # pytest exits 5 when it collects no tests: a suite that runs nothing is a failure here.
 test: $(STAMP)
@@ -25,4 +25,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --write BENCHMARKS.md
 
 clean:
-	rm -rf $(VENV) demo-output out .pytest_cache .hypothesis .jax_cache
+	rm -rf $(VENV) demo-output out .pytest_cache .hypothesis .jax_cache .jax_cache-units

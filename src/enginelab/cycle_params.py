@@ -76,7 +76,16 @@ class BraytonParams(CycleParams):
         return np.asarray(self.initial_temperature_k) * np.asarray(self.pressure_ratio) ** ((k - 1.0) / k)
 
     def check(self):
-        return _hotter(self.t_hot_k, self.compressor_outlet_temperature_k(), "the compressor outlet ϑ2")
+        """The turbine inlet must be hotter than the compressor outlet: π below the ratio that
+        compresses ϑ1 to t_hot_k, π_max = (t_hot/ϑ1)^(κ/(κ-1)). A π above it is named (with the
+        limit that the turbine inlet sets) unless t_hot_k is not even above ϑ1."""
+        if problems := _hotter(self.t_hot_k, self.initial_temperature_k):
+            return problems
+        k = np.asarray(self.heat_capacity_ratio)
+        limit = (np.asarray(self.t_hot_k) / np.asarray(self.initial_temperature_k)) ** (k / (k - 1.0))
+        return problems_where("pressure_ratio", self.pressure_ratio, np.asarray(self.pressure_ratio) >= limit,
+                              "must be < {limit:.4g}, the π that compresses initial_temperature_k to t_hot_k "
+                              "(the turbine inlet)", limit)
 
 
 class BraytonRecuperatedParams(BraytonParams):

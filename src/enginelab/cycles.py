@@ -152,6 +152,43 @@ class CycleResult:
                 "mean_effective_pressure_pa": float(c.mean_effective_pressure_pa),
                 "mass_kg": float(c.mass_kg), "closure_ratio": float(c.closure_ratio)}
 
+    def tables(self) -> dict[str, tuple[list[str], list[list]]]:
+        """The states, the processes and the summary as (header, rows), in the units of a table
+        (bar, cm³)."""
+        c, s = self.cycle, self.summary()
+        states = [[name, p / 1e5, v * 1e6, t, entropy] for name, p, v, t, entropy in
+                  zip(c.state_names, c.pressure_pa, c.volume_m3, c.temperature_k, c.entropy_j_kgk)]
+        processes = [[name, kind + (" (regenerator)" if regen else ""), w, q, du, dh, ds]
+                     for name, kind, regen, w, q, du, dh, ds in
+                     zip(c.process_names, c.process_kinds, c.regenerated, c.work_j, c.heat_j,
+                         c.internal_energy_change_j, c.enthalpy_change_j, c.entropy_change_j_k)]
+        summary = [["η_th from the processes", s["thermal_eff"]],
+                   [f"η_th closed form (eq. {self.kind.equation}, κ = {self.params.heat_capacity_ratio:g})",
+                    s["closed_form_eff"]],
+                   ["net work W [J]", s["net_work_j"]], ["heat input Q_in [J]", s["heat_input_j"]],
+                   ["mean effective pressure [bar]", s["mean_effective_pressure_pa"] / 1e5],
+                   ["gas mass [g]", s["mass_kg"] * 1e3]]
+        return {"states": (["state", "p [bar]", "V [cm³]", "T [K]", "s − s₀ [J/(kg·K)]"], states),
+                "processes": (["process", "kind", "W [J]", "Q [J]", "ΔU [J]", "ΔH [J]", "ΔS [J/K]"], processes),
+                "summary": (["quantity", "value"], summary)}
+
+    def to_record(self) -> dict:
+        """Everything about the cycle in SI units, for JSON."""
+        c = self.cycle
+        return {"cycle": self.kind.name, "properties": self.properties,
+                "params": {k: float(v) for k, v in self.params.to_dict().items()},
+                "states": {name: {"pressure_pa": float(p), "volume_m3": float(v), "temperature_k": float(t),
+                                  "entropy_j_kgk": float(s)}
+                           for name, p, v, t, s in zip(c.state_names, c.pressure_pa, c.volume_m3,
+                                                       c.temperature_k, c.entropy_j_kgk)},
+                "processes": {name: {"kind": kind, "regenerated": bool(regen), "work_j": float(w), "heat_j": float(q),
+                                     "internal_energy_change_j": float(du), "enthalpy_change_j": float(dh),
+                                     "entropy_change_j_k": float(ds)}
+                              for name, kind, regen, w, q, du, dh, ds in
+                              zip(c.process_names, c.process_kinds, c.regenerated, c.work_j, c.heat_j,
+                                  c.internal_energy_change_j, c.enthalpy_change_j, c.entropy_change_j_k)},
+                "summary": self.summary()}
+
 
 def evaluate(name: str, params: CycleParams | None = None, properties: str = "constant") -> CycleResult:
     """Evaluate one ideal cycle and check the result.

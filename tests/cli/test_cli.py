@@ -24,7 +24,8 @@ def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "0.616785" in done.stdout  # η = 1 - 11^-0.4, Kiencke & Nielsen's 0.617
     for name in ("otto-pv.png", "otto-ts.png", "otto-states.csv", "otto-processes.csv", "otto.json"):
-        assert (tmp_path / name).stat().st_size > 0
+        assert (tmp_path / "otto" / name).stat().st_size > 0
+    assert "wrote 2 plots and the data to" in done.stdout
 
 
 def test_json_output_is_machine_readable(tmp_path):
@@ -36,9 +37,13 @@ def test_json_output_is_machine_readable(tmp_path):
 
 
 def test_csv_output_and_temperature_dependent_properties(tmp_path):
-    done = run("cycle", "brayton", "--format", "csv", "--properties", "temperature-dependent", "--out", str(tmp_path))
+    done = run("cycle", "brayton", "--format", "csv", "--table", "states", "--properties", "temperature-dependent",
+               "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    assert done.stdout.splitlines()[0] == "state,p [bar],V [cm³],T [K],s − s₀ [J/(kg·K)]"
+    lines = done.stdout.splitlines()  # one table: its header and the four states
+    assert lines[0] == "state,p [bar],V [cm³],T [K],s − s₀ [J/(kg·K)]" and len(lines) == 5
+    summary = run("cycle", "brayton", "--format", "csv", "--out", str(tmp_path), "--overwrite")
+    assert summary.stdout.splitlines()[0] == "quantity,value"
 
 
 def test_config_file_and_set_overrides(tmp_path):
@@ -54,8 +59,9 @@ def test_config_file_and_set_overrides(tmp_path):
 def test_compare_overlays_and_plots_figure_2_13(tmp_path):
     done = run("cycle", "compare", "otto", "diesel", "seiliger", "--compression-ratio", "16", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    assert (tmp_path / "compare-pv.png").exists() and (tmp_path / "efficiency-vs-compression.png").exists()
-    assert "comparison" in done.stdout
+    folder = tmp_path / "compare"
+    assert (folder / "compare-pv.png").exists() and (folder / "efficiency-vs-compression.png").exists()
+    assert "comparison" in done.stdout and "wrote 3 plots and the data" in done.stdout
 
 
 @pytest.mark.parametrize("args, message", [
@@ -99,16 +105,16 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     kpis = record["kpis"]
     assert record["simulation"]["integrator"] == "rk4" and record["simulation"]["step_s"] == 1e-3
     assert record["settling"]["settled"] is True  # run on from 4 s until it settled
-    assert record["settling"]["duration_s"] > 4.0
+    assert record["duration_s"] > 4.0 and record["scenario"] == "steady" and record["method"] == "rk4"
     assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-5)  # steady: engine torque = load
     assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-6)  # the λ loop's integral takes the map error out
-    table = pd.read_csv(tmp_path / "si-2l-steady.csv")
+    table = pd.read_csv(tmp_path / "si-2l-steady" / "si-2l-steady.csv")
     last = table[table["time_s"] >= table["time_s"].iloc[-1] - 0.5]  # the figures' window
     shaft_power = last["crankshaft.speed_rad_s"] * last["combustion.torque_nm"]
     assert kpis["power_w"] == pytest.approx(shaft_power.mean(), rel=1e-6)  # the time series' own ω T, steady
     assert 200 < kpis["bsfc_kg_j"] * 3.6e9 < 600  # g/kWh at part load
     for name in ("si-2l-steady.csv", "si-2l-steady.png", "si-2l-steady-kpis.json"):
-        assert (tmp_path / name).stat().st_size > 0
+        assert (tmp_path / "si-2l-steady" / name).stat().st_size > 0
 
 
 def test_engine_writes_its_time_series_as_parquet(tmp_path):
@@ -117,7 +123,7 @@ def test_engine_writes_its_time_series_as_parquet(tmp_path):
     done = run("engine", "--preset", "idle-4", "--scenario", "tip-in", "--duration-s", "2", "--data", "parquet",
                "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    series = pd.read_parquet(tmp_path / "idle-4-tip-in.parquet")
+    series = pd.read_parquet(tmp_path / "idle-4-tip-in" / "idle-4-tip-in.parquet")
     assert series["time_s"].iloc[-1] == pytest.approx(2.0) and (series["crankshaft.speed_rad_s"] > 150).all()
 
 
@@ -186,7 +192,7 @@ def test_engine_method_option_runs_euler_and_refuses_unknown_methods(tmp_path):
                "--format", "json")
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["kpis"]["torque_nm"] == pytest.approx(10.0, rel=1e-2)  # the idle point's load
-    done = run("engine", "--preset", "idle-4", "--method", "rk45", "--out", str(tmp_path))
+    done = run("engine", "--preset", "idle-4", "--method", "rk45", "--out", str(tmp_path / "other"))
     assert done.returncode == 2 and "method = 'rk45'" in done.stderr and "rk4" in done.stderr
 
 
@@ -205,7 +211,8 @@ def test_help_version_and_presets_do_not_import_jax():
 
 def test_the_compilation_cache_survives_corruption_and_can_be_turned_off(tmp_path):
     cache = tmp_path / "cache"
-    args = ("engine", "--preset", "idle-4", "--duration-s", "2", "--format", "json", "--out", str(tmp_path))
+    args = ("engine", "--preset", "idle-4", "--duration-s", "2", "--format", "json", "--out", str(tmp_path),
+            "--overwrite")
     first = run(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
     assert first.returncode == 0, first.stderr
     entries = [p for p in cache.rglob("*") if p.is_file()]
@@ -233,8 +240,8 @@ def test_a_stalling_engine_says_when_and_reports_no_running_figures(tmp_path):
     record = _strict(done.stdout)
     assert 3.0 < record["stalled_at_s"] < 4.0
     assert set(record["kpis"]) == {"manifold_pressure_pa"} and "stalled at t" in record["absent"]["speed_rad_s"]
-    assert _strict((tmp_path / "crossley-cook-load-step-kpis.json").read_text()) == record
-    table = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--out", str(tmp_path))
+    assert _strict((tmp_path / "crossley-cook-load-step" / "crossley-cook-load-step-kpis.json").read_text()) == record
+    table = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--out", str(tmp_path / "again"))
     speed_row = next(line for line in table.stdout.splitlines() if "speed [rpm]" in line)
     assert "stalled at t [s]" in table.stdout and speed_row.split("│")[2].strip() == "—"  # no speed, no -5013 rpm
 
@@ -243,8 +250,27 @@ def test_no_plot_writes_the_data_without_plots(tmp_path):
     engine_out, cycle_out = tmp_path / "engine", tmp_path / "cycle"
     done = run("engine", "--preset", "idle-4", "--duration-s", "2", "--no-plot", "--out", str(engine_out))
     assert done.returncode == 0, done.stderr
-    assert (engine_out / "idle-4-steady.csv").exists() and not list(engine_out.glob("*.png"))
+    assert (engine_out / "idle-4-steady" / "idle-4-steady.csv").exists() and not list(engine_out.rglob("*.png"))
     done = run("cycle", "otto", "--no-plot", "--out", str(cycle_out))
     assert done.returncode == 0, done.stderr
-    assert (cycle_out / "otto.json").exists() and not list(cycle_out.glob("*.png"))
+    assert (cycle_out / "otto" / "otto.json").exists() and not list(cycle_out.rglob("*.png"))
     assert "wrote the data to" in done.stdout
+
+
+@pytest.mark.parametrize("delay_s", [0.5, 2.5])
+def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
+    """While importing JAX, compiling or running: the process ends within a second, with 130 and
+    without the unfinished run folder."""
+    import signal
+    import time
+
+    process = subprocess.Popen([sys.executable, "-m", "enginelab", "engine", "--scenario", "tip-in", "--duration-s",
+                                "600", "--out", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, env={**ENV, "ENGINELAB_CACHE_DIR": "off"})
+    time.sleep(delay_s)
+    process.send_signal(signal.SIGINT)
+    sent = time.perf_counter()
+    _, stderr = process.communicate(timeout=30)
+    assert process.returncode == 130, stderr
+    assert time.perf_counter() - sent < 1.0
+    assert not list(tmp_path.rglob("*")), "the unfinished run left files"

@@ -118,7 +118,8 @@ def test_efficiency_gradient_by_autodiff():
     ("otto", {"compression_ratio": 1.0}, "compression_ratio = 1.0: must be a finite number > 1"),
     ("carnot", {"t_hot_k": 250.0}, "t_hot_k = 250.0: must be > 300.0 K"),
     ("stirling", {"t_hot_k": 300.0}, "t_hot_k = 300.0: must be > 300.0 K"),
-    ("brayton", {"t_hot_k": 500.0}, "compressor outlet"),
+    ("brayton", {"t_hot_k": 500.0}, "pressure_ratio = 10.0: must be < 5.977, the π that compresses"),  # (5/3)^3.5
+    ("brayton", {"pressure_ratio": 1e308}, "pressure_ratio = 1e.308: must be < 219.5"),  # (1400/300)^3.5
     ("brayton-recuperated", {"pressure_ratio": 20.0}, "recuperator"),
     ("diesel", {"initial_pressure_pa": -1e5}, "initial_pressure_pa = -100000.0"),
     ("steam", {"cutoff_ratio": 4.0}, "must be < compression_ratio = 3"),

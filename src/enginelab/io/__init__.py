@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -50,3 +52,78 @@ def atomic_write(path: str | Path, data: bytes | str) -> Path:
         os.unlink(tmp)
         raise
     return path
+
+
+#: folders no result belongs in (device files, the kernel's views)
+_SYSTEM_FOLDERS = (Path("/dev"), Path("/proc"), Path("/sys"))
+
+
+def check_output_place(parent: Path, name: str, overwrite: bool, option: str = "--out") -> list:
+    """Problems with writing the run folder ``parent/name``: a parent that is a file or a device,
+    one that cannot be written, or a run folder that exists (unless ``overwrite``)."""
+    from ..errors import Problem
+
+    parent = Path(parent)
+    resolved = parent.resolve()
+    if any(resolved == folder or folder in resolved.parents for folder in _SYSTEM_FOLDERS):
+        return [Problem(option, str(parent), "is a device or system folder; results need an ordinary folder")]
+    if parent.exists() and not parent.is_dir():
+        return [Problem(option, str(parent), "is a file (or a device), not a folder")]
+    existing = next(p for p in (resolved, *resolved.parents) if p.exists())
+    if not existing.is_dir():
+        return [Problem(option, str(parent), f"cannot be made: {existing} is a file")]
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return [Problem(option, str(parent), f"cannot be written ({existing}: permission denied)")]
+    target = parent / name
+    if target.exists() and not overwrite:
+        return [Problem(option, str(parent), f"already holds the results {name}/ of an earlier run; give "
+                        "--overwrite to replace them, or another --out")]
+    if target.exists() and not target.is_dir():
+        return [Problem(option, str(parent), f"holds a file {name}, where the run folder {name}/ belongs")]
+    return []
+
+
+@contextlib.contextmanager
+def run_folder(parent: str | Path, name: str, overwrite: bool = False, option: str = "--out"):
+    """The folder ``parent/name`` of one run, written as one unit: the run writes into a staging
+    folder beside it, which replaces the old folder (with ``overwrite``) only once the run has
+    finished, so that no folder mixes the files of two runs and a failed run leaves the old results
+    as they were. The place is checked on entry, before the run: a ParameterError names the problem."""
+    from ..errors import ParameterError
+
+    parent = Path(parent)
+    if problems := check_output_place(parent, name, overwrite, option):
+        raise ParameterError(problems)
+    made = [p for p in (parent, *parent.parents) if not p.exists()]
+    parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{name}.", suffix=".partial"))
+    _UNFINISHED.add(staging)
+    try:
+        yield staging
+        os.chmod(staging, 0o777 & ~_umask())
+        target = parent / name
+        if target.exists():
+            aside = Path(tempfile.mkdtemp(dir=parent, prefix=f".{name}.", suffix=".replaced"))
+            os.replace(target, aside / name)
+            os.replace(staging, target)
+            shutil.rmtree(aside)
+        else:
+            os.replace(staging, target)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        for folder in made:  # the folders made for a run that did not finish, if they stayed empty
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise
+    finally:
+        _UNFINISHED.discard(staging)
+
+
+#: the staging folders of the runs now being written
+_UNFINISHED: set[Path] = set()
+
+
+def discard_unfinished() -> None:
+    """Remove the staging folders of unfinished runs (for a process about to end at once)."""
+    for staging in list(_UNFINISHED):
+        shutil.rmtree(staging, ignore_errors=True)

@@ -65,6 +65,27 @@ def built_in(name: str, operating_point: Mapping[str, float], duration_s: float 
     return Scenario(name, duration_s, step_s, schedules)
 
 
+def resolve(scenario: str, chosen, duration_s: float | None = None) -> Scenario:
+    """The scenario a user names for ``chosen`` (a preset): a built-in one around its operating point
+    (``idle`` around its idle point), ``duration_s`` long (default 6 s), or a TOML/YAML file, which
+    sets its own duration."""
+    from pathlib import Path
+
+    from ..params import load_mapping
+
+    if scenario in BUILT_IN:
+        if scenario == "idle" and chosen.idle_point is None:
+            raise ParameterError(Problem("--scenario", scenario, f"preset {chosen.name!r} has no idle-speed control"))
+        point = chosen.idle_point if scenario == "idle" else chosen.operating_point
+        return built_in(scenario, point, 6.0 if duration_s is None else duration_s)
+    if Path(scenario).suffix not in (".toml", ".yaml", ".yml"):
+        raise ParameterError(unknown_choice("scenario", scenario, [*BUILT_IN, "FILE.toml", "FILE.yaml"]))
+    if duration_s is not None:
+        raise ParameterError(Problem("--duration-s", duration_s, "applies to a built-in scenario; a scenario "
+                                     "file sets its own (duration_s in the file)"))
+    return from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point, Path(scenario).stem)
+
+
 def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str = "file") -> Scenario:
     """A scenario from a file's contents::
 

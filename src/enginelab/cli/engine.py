@@ -1,0 +1,135 @@
+"""``enginelab engine``: a mean-value engine preset through a scenario."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
+
+import numpy as np
+import typer
+from rich.markup import escape
+
+from .. import units
+from ..errors import ParameterError, unknown_choice
+from ..io import atomic_write
+from ..params import load_mapping, parse_overrides
+from .common import (ConfigOption, DataFormat, FormatOption, OutOption, OutputFormat, OverwriteOption, PlotOption,
+                     SetOption, app, console, csv_text, json_text, print_json, results_folder, rich_table,
+                     run_guarded, versions)
+
+
+def _same(value):
+    return value
+
+
+#: the key figures of a run: table label, key of ``EngineRun.kpis``, conversion from SI
+ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", units.rad_s_to_rpm), ("torque [N·m]", "torque_nm", _same),
+               ("power [kW]", "power_w", units.w_to_kw), ("λ [-]", "lambda_ratio", _same),
+               ("air flow [g/s]", "air_flow_kg_s", units.kg_s_to_g_s),
+               ("fuel flow [g/s]", "fuel_flow_kg_s", units.kg_s_to_g_s),
+               ("BSFC [g/kWh]", "bsfc_kg_j", units.kg_j_to_g_kwh),
+               ("manifold pressure [bar]", "manifold_pressure_pa", units.pa_to_bar)]
+
+
+@app.command("engine")
+def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine; `enginelab presets` lists them.")]
+           = "si-2l",
+           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file "
+                                                      "(docs/scenarios.md).")] = "steady",
+           duration_s: Annotated[Optional[float], typer.Option(
+               "--duration-s", help="Length of a built-in scenario [default: 6 s]; a scenario file sets its own.")]
+           = None,
+           method: Annotated[str, typer.Option(help="Integrator: fixed steps rk4, heun or euler; adaptive (diffrax) "
+                                                    "tsit5, dopri5, dopri8, bosh3, kvaerno3 or kvaerno5.")] = "rk4",
+           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+           overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table,
+           data: Annotated[DataFormat, typer.Option(help="File format of the time series in the run's folder.")]
+           = DataFormat.csv, plot: PlotOption = True):
+    """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
+    from .. import presets, scenarios
+    from ..engine_runs import run_engine
+    from ..integrators import ADAPTIVE, METHODS
+
+    def act():
+        chosen = presets.preset(preset_name)
+        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
+        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        plan = scenarios.resolve(scenario, chosen, duration_s)
+        if method not in (*METHODS, *ADAPTIVE):  # before the run folder is made
+            raise ParameterError(unknown_choice("method", method, [*METHODS, *ADAPTIVE]))
+        stem = f"{chosen.name}-{plan.name}"
+        with results_folder(out, stem, overwrite) as folder:
+            # parameters as arguments: the persistent cache's one compilation serves every --set
+            run = run_engine(chosen, plan, params, method, settle=plan.name == "steady")
+            provenance = {"preset": chosen.name, "config": None if config is None else str(config),
+                          "overrides": overrides, "scenario": plan.name, "method": method, "step_s": plan.step_s,
+                          "duration_s": float(run.result.time_s[-1])}
+            _report(chosen, plan, run, provenance, format, folder, stem, data, plot)
+    run_guarded(act)
+
+
+def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str,
+            data: DataFormat, plot: bool):
+    result, kpis = run.result, run.kpis
+    rows = [[label, convert(kpis[key]) if key in kpis else "—"] for label, key, convert in ENGINE_KPIS]
+    if run.stalled_at_s is not None:
+        rows.insert(0, ["stalled at t [s]", round(run.stalled_at_s, 4)])
+    settling = None
+    if run.settled is not None:
+        rows.insert(0, ["settled", f"yes, within {provenance['duration_s']:g} s" if run.settled else "no"])
+        settling = {"settled": run.settled,  # an unmeasured drift (a run too short) is null
+                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in run.drift_per_s.items()}}
+    record = {**provenance, "stalled_at_s": run.stalled_at_s, "settling": settling, "kpis": kpis,
+              "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata, "versions": versions()}
+    if fmt is OutputFormat.json:
+        print_json(record)
+    elif fmt is OutputFormat.csv:
+        sys.stdout.write(csv_text(["quantity", "value"], rows))
+    else:
+        note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
+        console.print(rich_table(f"{chosen.name}, {plan.name}{note}: last 0.5 s", ["quantity", "value"], rows))
+        for reason in dict.fromkeys(run.absent.values()):  # each reason once, with the figures it removes
+            labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
+            console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
+        if run.settled is False:
+            from ..engine_runs import SETTLED_DRIFT_PER_S
+
+            worst = max(run.drift_per_s, key=run.drift_per_s.get)
+            console.print(f"— not settled within {provenance['duration_s']:g} s: the {worst.replace('_', ' ')} still "
+                          f"changes {run.drift_per_s[worst]:.2%} per second (settled is under "
+                          f"{SETTLED_DRIFT_PER_S:.2%}); the figures are those of the last 0.5 s")
+    if folder is None:
+        return
+    if data is DataFormat.parquet:
+        result.to_parquet(folder / f"{stem}.parquet")
+    else:
+        result.to_csv(folder / f"{stem}.csv")
+    atomic_write(folder / f"{stem}-kpis.json", json_text(record))
+    if plot:
+        _engine_plot(chosen, plan, run, folder / f"{stem}.png")
+    if fmt is OutputFormat.table:
+        console.print(f"wrote the time series, key figures{' and a plot' if plot else ''} to "
+                      f"{folder.parent / stem}/")
+
+
+def _engine_plot(chosen, plan, run, path: Path):
+    """Manifold pressure, speed, torque (with the load) and air flow over time; a stall marked, and
+    the stopped engine's torque and flows not drawn."""
+    from ..plotting import time_series
+    from ..results import Result
+
+    result = run.result
+    s = chosen.signals
+    panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
+              ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)),
+              ("torque [N·m]", (s["torque"], *[n for n in result.signals if n.endswith("load_torque_nm")]), 1.0),
+              ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
+    title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
+                                              if run.stalled_at_s is not None else "")
+    shown = result
+    if run.stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
+        after = np.asarray(result.time_s) > run.stalled_at_s
+        shown = Result(result.time_s, {**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
+                                                             for k in ("torque", "air_flow")}}, result.metadata)
+    time_series(shown, panels, path, title, marks={"stall": run.stalled_at_s})
