@@ -161,6 +161,35 @@ def preset(name: str) -> Preset:
                   entry.idle_point)
 
 
+def parameters(name: str) -> list[dict]:
+    """Every parameter of the named preset: its dotted key, the preset's value, its SI unit, the
+    component's default, its bounds, what it means and where the value comes from (the preset's
+    file, the fuel table, or the component's default)."""
+    from .params import Params, bounds_text
+    from .units import unit_of
+
+    chosen = preset(name)
+    entry = _ENTRIES[name]
+    from_file = _preset_file(entry.data_file)["parameters"] if entry.data_file else {}
+    from_fuel = _fuel_parameters(chosen.system, chosen.fuel)
+    rows = []
+
+    def walk(path: str, values: Params, defaults: Params, given: dict, fuel: dict):
+        for field in dataclasses.fields(values):
+            key, value = f"{path}.{field.name}", getattr(values, field.name)
+            if isinstance(value, Params):
+                walk(key, value, getattr(defaults, field.name), given.get(field.name, {}), {})
+                continue
+            origin = ("the preset's file" if field.name in given else
+                      "the fuel table" if field.name in fuel else "the component's default")
+            rows.append({"parameter": key, "value": value, "unit": unit_of(field.name),
+                         "default": getattr(defaults, field.name), "meaning": field.metadata["doc"],
+                         "allowed": bounds_text(field.metadata).removeprefix("must be "), "origin": origin})
+    for component, values in chosen.params.items():
+        walk(component, values, type(values)(), from_file.get(component, {}), from_fuel.get(component, {}))
+    return rows
+
+
 def on_dynamometer(chosen: Preset, speed_rad_s: float) -> Preset:
     """The same engine on a test bench: a dynamometer holds ``speed_rad_s`` in place of the
     crankshaft and its load (input ``dynamometer.set_speed_rad_s``)."""

@@ -172,10 +172,10 @@ def parse_quantity(text: str, si_unit: str) -> float:
 
 
 def _without_conversion_noise(value: float) -> float:
-    """The shortest decimal within 2 ulps of ``value``: 2 L is 0.002 m³, not the 0.0020000000000000005
+    """The shortest decimal within 1 ulp of ``value``: 2 L is 0.002 m³, not the 0.0020000000000000005
     that pint's conversion factors round to; a value with more digits is kept as it is."""
     for digits in (15, 16):
         rounded = float(f"{value:.{digits}g}")
-        if abs(rounded - value) <= 2.0 * math.ulp(value):
+        if abs(rounded - value) <= math.ulp(value):
             return rounded
     return value

@@ -179,6 +179,23 @@ def test_presets_lists_sources_and_licences():
     assert all(row["source"] and row["licence"] for row in listed.values())
 
 
+def test_a_presets_parameters_are_listed_with_units_bounds_and_origin():
+    done = run("presets", "--preset", "si-2l", "--format", "json")
+    assert done.returncode == 0, done.stderr
+    listed = json.loads(done.stdout)
+    rows = {row["parameter"]: row for row in listed["parameters"]}
+    volume = rows["manifold.volume_m3"]  # "2.0 L" in the preset's file
+    assert (volume["value"], volume["unit"], volume["origin"]) == (0.002, "m³", "the preset's file")
+    assert rows["combustion.lower_heating_value_j_kg"]["origin"] == "the fuel table"
+    assert rows["crankshaft.friction_nm_s"]["origin"] == "the component's default"
+    assert rows["crankshaft.inertia_kg_m2"]["allowed"] == "a finite number > 0"
+    assert "idle" in listed["scenarios"] and set(listed["inputs"]) >= {"idle.pedal_angle_rad"}
+    crossley = json.loads(run("presets", "--preset", "crossley-cook", "--format", "json").stdout)
+    assert "idle" not in crossley["scenarios"]
+    table = run("presets", "--preset", "idle-4")
+    assert table.returncode == 0 and "air.map_volumetric_eff" in table.stdout
+
+
 def test_a_diverging_run_exits_1_naming_the_state_and_time(tmp_path):
     """A crankshaft inertia of 1e-7 kg·m² makes the 1 ms RK4 step unstable."""
     done = run("engine", "--preset", "crossley-cook", "--set", "crankshaft.inertia_kg_m2=1e-7", "--duration-s", "1",

@@ -70,3 +70,22 @@ def test_an_input_keeps_its_operating_value_until_its_first_change_and_times_tak
     assert (plan.duration_s, plan.step_s) == (2.0, 5e-4)
     with pytest.raises(ParameterError, match="duration_s = True: must be a finite number > 0"):
         scenarios.from_mapping({"duration_s": True}, POINT)
+
+
+def test_the_documented_scenario_files_run_as_written():
+    import re
+    import tomllib
+    from pathlib import Path
+
+    from enginelab import presets
+    from enginelab.io import load_yaml
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "scenarios.md").read_text()
+    (toml,), (yml,) = re.findall(r"```toml\n(.*?)```", text, re.S), re.findall(r"```yaml\n(.*?)```", text, re.S)
+    point = presets.preset("si-2l").operating_point
+    from_toml = scenarios.from_mapping(tomllib.loads(toml), point)
+    from_yaml = scenarios.from_mapping(load_yaml(yml), point)
+    assert (from_toml.duration_s, from_toml.step_s) == (4.0, 5e-4)
+    assert from_toml.schedules["idle.pedal_angle_rad"] == from_yaml.schedules["idle.pedal_angle_rad"]
+    assert from_toml.schedules["idle.pedal_angle_rad"][1] == (1.0, pytest.approx(np.radians(30.0), rel=1e-15))
+    assert from_toml.schedules["ecu.coolant_temperature_k"] == [(0.0, pytest.approx(363.15))]

@@ -35,8 +35,10 @@ ENGINE_KPIS = [("speed [rpm]", "speed_rad_s", units.rad_s_to_rpm), ("torque [N·
 @app.command("engine")
 def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine; `enginelab presets` lists them.")]
            = "si-2l",
-           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle, or a TOML/YAML file "
-                                                      "(docs/scenarios.md).")] = "steady",
+           scenario: Annotated[str, typer.Option(help="steady, tip-in, load-step, idle (presets with idle control), "
+                                                      "or a TOML/YAML file (docs/scenarios.md); `enginelab presets "
+                                                      "--preset NAME` lists a preset's inputs and scenarios.")]
+           = "steady",
            duration_s: Annotated[Optional[float], typer.Option(
                "--duration-s", help="Length of a built-in scenario [default: 6 s]; a scenario file sets its own.")]
            = None,

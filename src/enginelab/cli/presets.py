@@ -3,16 +3,28 @@
 from __future__ import annotations
 
 import sys
+from typing import Annotated, Optional
 
+import numpy as np
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from ..units import unit_of
 from .common import FormatOption, OutputFormat, app, console, csv_text, print_json, rich_table, run_guarded
 
 
 @app.command("presets")
-def list_presets(format: FormatOption = OutputFormat.table):
+def list_presets(preset_name: Annotated[Optional[str], typer.Option(
+                     "--preset", help="List this preset's parameters (units, defaults, bounds, origin), its inputs "
+                                      "and the scenarios it supports.")] = None,
+                 format: FormatOption = OutputFormat.table):
     """The bundled engine presets with their source, licence and whether the numbers are illustrative."""
     from .. import presets
 
     def act():
+        if preset_name is not None:
+            return _describe(preset_name, format)
         rows = []
         for name in presets.names():
             metadata = presets.describe(name)
@@ -26,3 +38,50 @@ def list_presets(format: FormatOption = OutputFormat.table):
         else:
             console.print(rich_table("engine presets", header, rows))
     run_guarded(act)
+
+
+def _shown(value) -> str:
+    """A parameter's value as a table cell: a number, or a table's shape and range."""
+    if isinstance(value, tuple):
+        flat = np.asarray(value, float)
+        return f"{' × '.join(map(str, flat.shape))} table, {flat.min():g} … {flat.max():g}"
+    return f"{value:g}"
+
+
+def _describe(name: str, fmt: OutputFormat) -> None:
+    """One preset: provenance, external inputs at the operating point, scenarios, parameters."""
+    from .. import presets, scenarios
+
+    rows = presets.parameters(name)
+    chosen = presets.preset(name)
+    supported = [s for s in scenarios.BUILT_IN if s != "idle" or chosen.idle_point is not None]
+    header = ["parameter", "value", "unit", "default", "allowed", "origin", "meaning"]
+    if fmt is OutputFormat.json:
+        print_json({"preset": name, "metadata": chosen.metadata, "inputs": chosen.operating_point,
+                    "scenarios": supported, "parameters": rows})
+        return
+    table = [[row["parameter"], _shown(row["value"]), row["unit"], _shown(row["default"]), row["allowed"],
+              row["origin"], row["meaning"]] for row in rows]
+    if fmt is OutputFormat.csv:
+        sys.stdout.write(csv_text(header, table))
+        return
+    console.print(f"[bold]{escape(name)}[/]: {escape(chosen.metadata.get('description', ''))}")
+    console.print(f"source: {escape(chosen.metadata.get('source', ''))}")
+    console.print(rich_table("external inputs (at the operating point)", ["input", "value", "unit"],
+                             [[key, value, unit_of(key)] for key, value in chosen.operating_point.items()]))
+    console.print(f"scenarios: {', '.join(supported)}, or a TOML/YAML file (docs/scenarios.md)")
+    listing = Table(title="parameters (for --set KEY=VALUE and --config)", title_justify="left", show_lines=True)
+    longest = max(len(row["parameter"]) for row in rows)  # a name is not broken; what it means wraps below it
+    listing.add_column("parameter: meaning; allowed", min_width=longest, max_width=max(longest, 44))
+    listing.add_column("value", max_width=18)
+    listing.add_column("from", max_width=16)
+    origins = {"the preset's file": "file", "the fuel table": "fuel table", "the component's default": "default"}
+    for row in rows:
+        unit = "" if row["unit"] == "1" else f" {row['unit']}"
+        origin = origins[row["origin"]]
+        if row["value"] != row["default"]:
+            origin += f" (default {_shown(row['default'])})"
+        allowed = row["allowed"].removeprefix("a finite number").strip() or "finite"
+        listing.add_row(f"{escape(row['parameter'])}\n[dim]{escape(row['meaning'])}; {escape(allowed)}[/]",
+                        escape(_shown(row["value"]) + unit), escape(origin))
+    console.print(listing)
