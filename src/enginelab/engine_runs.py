@@ -15,6 +15,7 @@ signals still drift, up to :data:`LONGEST_SETTLING_S`, and says whether it settl
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -54,10 +55,11 @@ class EngineRun:
 
 
 def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5,
-               settle: bool = False) -> EngineRun:
+               settle: bool = False, progress=None) -> EngineRun:
     """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``; with
-    ``settle``, run for longer (four times, up to :data:`LONGEST_SETTLING_S`) until it settles."""
-    run = _run_engine(chosen, plan, params, method, window_s)
+    ``settle``, run for longer (four times, up to :data:`LONGEST_SETTLING_S`) until it settles.
+    ``progress(plan, share)`` hears how far each run has come (see ``Simulation(progress=...)``)."""
+    run = _run_engine(chosen, plan, params, method, window_s, progress)
     if not settle or run.stalled_at_s is not None:
         return run
     while True:
@@ -66,7 +68,7 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
         if settled or 4.0 * plan.duration_s > LONGEST_SETTLING_S or run.stalled_at_s is not None:
             return dataclasses.replace(run, drift_per_s=drift, settled=settled)
         plan = dataclasses.replace(plan, duration_s=4.0 * plan.duration_s)
-        run = _run_engine(chosen, plan, params, method, window_s)
+        run = _run_engine(chosen, plan, params, method, window_s, progress)
 
 
 def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
@@ -88,9 +90,10 @@ def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dic
     return drift
 
 
-def _run_engine(chosen, plan: Scenario, params, method: str, window_s: float) -> EngineRun:
+def _run_engine(chosen, plan: Scenario, params, method: str, window_s: float, progress) -> EngineRun:
     def run(system):
-        simulation = Simulation(system, plan.step_s, plan.duration_s, method=method)
+        simulation = Simulation(system, plan.step_s, plan.duration_s, method=method,
+                                progress=None if progress is None else functools.partial(progress, plan))
         return simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
     shaft = chosen.system.components.get("crankshaft")
     can_stall = isinstance(shaft, Crankshaft) and not shaft.events

@@ -21,7 +21,7 @@ from __future__ import annotations
 import functools
 import math
 import numbers
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 
 import jax
 import jax.numpy as jnp
@@ -77,6 +77,8 @@ OUTPUT_BATCH = 4096
 #: the most steps one run may take, and the most memory its recorded signals may fill: a run
 #: beyond either is refused before it allocates anything
 MAX_STEPS = 100_000_000
+#: about how often a run reports its progress (see ``Simulation(progress=...)``)
+PROGRESS_CALLS = 100
 MAX_RECORDED_BYTES = 4 * 2**30
 
 
@@ -114,11 +116,17 @@ class Simulation:
 
     A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
     applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
+
+    ``progress``, a function of the share of the run done (0-1), is called about
+    :data:`PROGRESS_CALLS` times during each ``run`` (not ``solve``), from JAX's runtime. A run with
+    it is not kept in the persistent compilation cache (JAX does not store programs that call back
+    into Python), so it suits long runs, whose compilation is a small part of their time.
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2,
+                 progress: Callable[[float], object] | None = None, *, _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
         if problems := _positive(step, step_s):
             raise ParameterError(problems)
@@ -142,6 +150,7 @@ class Simulation:
             raise ParameterError(problems)
         self.system, self.step_s, self.method = system, float(step_s), method
         self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
+        self._progress = progress
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
@@ -338,7 +347,10 @@ class Simulation:
             with steps that locate it. (A step that could locate an event costs 10-25 times a plain
             one on a CPU, so this is paid only where events happen.)"""
             (end, crossed), history = jax.lax.scan(chunk, (vector, False), xs)
-            return jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
+            done = jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
+            if self._progress is not None and not traced:
+                jax.debug.callback(self._progress, jnp.minimum((xs[-1, -1] + 1) / self.steps, 1.0))
+            return done
 
         def outputs(point, vector, u):
             all_states = self._carried.unpack(vector)
@@ -365,10 +377,16 @@ class Simulation:
             (final, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
             history = jnp.concatenate([history, final[None]])
         else:  # each chunk's end written into the history in place (a concatenation would copy it)
+            every = max(1, chunks // PROGRESS_CALLS)
+
             def record(carry, xs):
                 history, vector = carry
                 point, steps = xs
                 end = jax.lax.scan(step, vector, steps)[0]
+                if self._progress is not None:
+                    jax.lax.cond((point + 1) % every == 0, lambda: jax.debug.callback(self._progress,
+                                                                                      (point + 1) / chunks),
+                                 lambda: None)
                 return (jax.lax.dynamic_update_index_in_dim(history, end, point + 1, 0), end), None
             empty = jnp.zeros((chunks + 1, *initial.shape)).at[0].set(initial)
             history = jax.lax.scan(record, (empty, initial), (jnp.arange(chunks), per_chunk))[0][0]

@@ -388,6 +388,15 @@ def test_bad_run_arguments_are_named_with_what_is_allowed():
         sampler.run(inputs={"task.signal_pa": np.full(100, np.nan)})
 
 
+def test_a_run_reports_its_progress_and_gives_the_same_result():
+    shares = []
+    system = System([_Decay("tank")])
+    reported = Simulation(system, 1e-3, 2.0, progress=shares.append).run()
+    assert len(shares) == simulation_module.PROGRESS_CALLS and shares[-1] == 1.0
+    assert np.all(np.diff(shares) > 0.0)
+    np.testing.assert_array_equal(reported["tank.pressure_pa"], Simulation(system, 1e-3, 2.0).run()["tank.pressure_pa"])
+
+
 def test_a_run_whose_record_would_not_fit_is_refused_before_it_allocates(monkeypatch):
     monkeypatch.setattr(simulation_module, "MAX_RECORDED_BYTES", 8 * 1000)
     system = System([_Decay("tank")])

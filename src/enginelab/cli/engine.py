@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -15,8 +16,8 @@ from ..errors import ParameterError, unknown_choice
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
 from .common import (ConfigOption, DataFormat, FormatOption, OutOption, OutputFormat, OverwriteOption, PlotOption,
-                     SetOption, app, console, csv_text, json_text, print_json, results_folder, rich_table,
-                     run_guarded, versions)
+                     SetOption, app, console, csv_text, error_console, json_text, print_json, results_folder,
+                     rich_table, run_guarded, versions)
 
 
 def _same(value):
@@ -61,14 +62,38 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         if method not in (*METHODS, *ADAPTIVE):  # before the run folder is made
             raise ParameterError(unknown_choice("method", method, [*METHODS, *ADAPTIVE]))
         stem = f"{chosen.name}-{plan.name}"
-        with results_folder(out, stem, overwrite) as folder:
+        with results_folder(out, stem, overwrite) as folder, _progress_bar(plan) as progress:
             # parameters as arguments: the persistent cache's one compilation serves every --set
-            run = run_engine(chosen, plan, params, method, settle=plan.name == "steady")
+            run = run_engine(chosen, plan, params, method, settle=plan.name == "steady", progress=progress)
             provenance = {"preset": chosen.name, "config": None if config is None else str(config),
                           "overrides": overrides, "scenario": plan.name, "method": method, "step_s": plan.step_s,
                           "duration_s": float(run.result.time_s[-1])}
             _report(chosen, plan, run, provenance, format, folder, stem, data, plot)
     run_guarded(act)
+
+
+#: runs of at least this many steps show a progress bar (at 1 ms, 50 s simulated: several seconds of
+#: running); shorter ones run without, and keep their compilation in the persistent cache
+PROGRESS_MIN_STEPS = 50_000
+
+
+@contextlib.contextmanager
+def _progress_bar(plan):
+    """A progress bar on the error stream (not in the way of --format json), for a long run: the
+    function that a run reports its share done to, or None for a short run."""
+    if plan.duration_s / plan.step_s < PROGRESS_MIN_STEPS:
+        yield None
+        return
+    from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
+                  console=error_console, transient=True) as bar:
+        task = bar.add_task(f"{plan.name}, {plan.duration_s:g} s", total=1.0)
+
+        def report(run_plan, share):
+            bar.update(task, description=f"{run_plan.name}, {run_plan.duration_s:g} s",
+                       completed=float(np.max(share)))
+        yield report
 
 
 def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str,
