@@ -51,13 +51,13 @@ def test_steady_state_throttle_flow_equals_trapped_air(bench):
 def test_choked_gas_injector_does_not_feel_the_manifold_pressure():
     """At a fixed regulator pressure (4.5 bar) the choked nozzle's flow does not depend on the
     manifold pressure; Arifin's eq. 47 makes it fall by 8 % from 0.3 to 0.9 bar."""
-    from enginelab.components.gas import GasInjectorsParams, gas_open_flow_kg_s
+    from enginelab.components.gas import GasInjectorsParams, open_flow_kg_s
 
     fixed_regulator = GasInjectorsParams()
-    low, high = (float(gas_open_flow_kg_s(fixed_regulator.replace(regulator_offset_pa=4.5e5 - p), p))
+    low, high = (float(open_flow_kg_s(fixed_regulator.replace(regulator_offset_pa=4.5e5 - p), p))
                  for p in (0.3e5, 0.9e5))
     assert low == pytest.approx(high, rel=1e-12)  # regulator at 4.5 bar absolute both times
     incompressible = fixed_regulator.replace(choked_frac=0.0)
-    low47, high47 = (float(gas_open_flow_kg_s(incompressible.replace(regulator_offset_pa=4.5e5 - p), p))
+    low47, high47 = (float(open_flow_kg_s(incompressible.replace(regulator_offset_pa=4.5e5 - p), p))
                      for p in (0.3e5, 0.9e5))
     assert low47 / high47 == pytest.approx(np.sqrt(4.2 / 3.6), rel=1e-12)

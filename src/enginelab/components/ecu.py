@@ -10,7 +10,7 @@ from ..physics import fuel_film, gas_injection, injection
 from ..physics.fuels import fuel
 from .base import Component
 from .fuel import InjectorsParams
-from .gas import GasInjectorsParams, gas_open_flow_kg_s
+from .gas import GasInjectorsParams, open_flow_kg_s
 
 GASOLINE = fuel("gasoline")  # the defaults' fuel
 
@@ -240,6 +240,6 @@ class GasControl(Component):
         per_injection = correction * gas_injection.gas_per_injection_kg(
             u["air_flow_kg_s"], u["speed_rad_s"], inj.cylinder_count, p.target_lambda_ratio,
             p.stoichiometric_afr_ratio)
-        open_flow = gas_open_flow_kg_s(inj, u["manifold_pressure_pa"])
+        open_flow = open_flow_kg_s(inj, u["manifold_pressure_pa"])
         return {"injection_time_s": injection.injection_time_s(per_injection, open_flow, inj.dead_time_s),
                 "correction_ratio": correction}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from ..params import Params, param
-from ..physics import fuel_film, injection
+from ..physics import fuel_film, injection, transport_delay
 from .base import Component
 
 
@@ -83,11 +83,12 @@ class LambdaSensor(Component):
         return {"transport_lambda_ratio": p.initial_lambda_ratio, "measured_lambda_ratio": p.initial_lambda_ratio}
 
     def rhs(self, time_s, x, u, p):
-        # Padé: z' = (2/T)(u - z), delayed = 2 z - u
         seen = jnp.minimum(u["lambda_ratio"], p.max_lambda_ratio)
-        delayed = 2.0 * x["transport_lambda_ratio"] - seen
-        return {"transport_lambda_ratio": 2.0 / p.transport_delay_s * (seen - x["transport_lambda_ratio"]),
-                "measured_lambda_ratio": (delayed - x["measured_lambda_ratio"]) / p.sensor_time_s}
+        delayed = transport_delay.pade_delayed(x["transport_lambda_ratio"], seen)
+        return {"transport_lambda_ratio": transport_delay.pade_state_rate(x["transport_lambda_ratio"], seen,
+                                                                          p.transport_delay_s),
+                "measured_lambda_ratio": transport_delay.first_order_rate(x["measured_lambda_ratio"], delayed,
+                                                                          p.sensor_time_s)}
 
     def output(self, time_s, x, u, p):
         return {"measured_lambda_ratio": x["measured_lambda_ratio"]}

@@ -18,15 +18,10 @@ class GasInjectorsParams(Params):
                                ge=0.0, le=1.0)
 
 
-def gas_open_flow_kg_s(p: GasInjectorsParams, manifold_pressure_pa):
-    """Flow of one open gas injector with the regulator p_m + offset upstream (blend of the two models)."""
-    regulator = manifold_pressure_pa + p.regulator_offset_pa
-    density = regulator / (gas_injection.METHANE_GAS_CONSTANT_J_KGK * p.gas_temperature_k)
-    incompressible = gas_injection.incompressible_nozzle_flow_kg_s(p.nozzle_area_m2, p.discharge_coefficient_ratio,
-                                                                   density, regulator, manifold_pressure_pa)
-    choked = gas_injection.choked_nozzle_flow_kg_s(p.nozzle_area_m2, p.discharge_coefficient_ratio, regulator,
-                                                   p.gas_temperature_k, manifold_pressure_pa)
-    return p.choked_frac * choked + (1.0 - p.choked_frac) * incompressible
+def open_flow_kg_s(p: GasInjectorsParams, manifold_pressure_pa):
+    """Flow of one open injector of ``p`` (:func:`enginelab.physics.gas_injection.open_injector_flow_kg_s`)."""
+    return gas_injection.open_injector_flow_kg_s(manifold_pressure_pa, p.regulator_offset_pa, p.gas_temperature_k,
+                                                 p.nozzle_area_m2, p.discharge_coefficient_ratio, p.choked_frac)
 
 
 class GasInjectors(Component):
@@ -37,7 +32,7 @@ class GasInjectors(Component):
     outputs = ("gas_flow_kg_s",)
 
     def output(self, time_s, x, u, p):
-        open_flow = gas_open_flow_kg_s(p, u["manifold_pressure_pa"])
+        open_flow = open_flow_kg_s(p, u["manifold_pressure_pa"])
         per_injection = injection.injected_fuel_kg(u["injection_time_s"], open_flow, p.dead_time_s)
         return {"gas_flow_kg_s": per_injection * injection.injections_per_s(u["speed_rad_s"], p.cylinder_count)}
 

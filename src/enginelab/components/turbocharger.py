@@ -5,8 +5,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from ..params import Params, param
-from ..physics import flow, manifold, turbocharger
-from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..physics import diesel_fueling, flow, manifold, turbocharger
 from ..physics.fuels import fuel
 from .base import Component
 
@@ -178,9 +177,10 @@ class DieselFueling(Component):
     outputs = ("fuel_flow_kg_s", "smoke_limited_frac")
 
     def output(self, time_s, x, u, p):
-        governor = jnp.clip((p.high_idle_speed_rad_s - u["speed_rad_s"]) / (p.high_idle_speed_rad_s
-                                                                          - p.rated_speed_rad_s), 0.0, 1.0)
-        demanded = u["pedal_frac"] * governor * p.full_load_fuel_kg * u["speed_rad_s"] / CYCLE_ANGLE_RAD
-        allowed = u["air_flow_kg_s"] / (p.stoichiometric_afr_ratio * p.smoke_limit_lambda_ratio)
+        governor = diesel_fueling.droop_governor_frac(u["speed_rad_s"], p.rated_speed_rad_s, p.high_idle_speed_rad_s)
+        demanded = diesel_fueling.demanded_fuel_flow_kg_s(u["pedal_frac"], p.full_load_fuel_kg, u["speed_rad_s"],
+                                                          governor)
+        allowed = diesel_fueling.smoke_limited_fuel_flow_kg_s(u["air_flow_kg_s"], p.stoichiometric_afr_ratio,
+                                                              p.smoke_limit_lambda_ratio)
         return {"fuel_flow_kg_s": jnp.minimum(demanded, allowed),
                 "smoke_limited_frac": jnp.where(allowed < demanded, 1.0, 0.0)}

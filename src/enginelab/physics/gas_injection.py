@@ -38,6 +38,20 @@ def choked_nozzle_flow_kg_s(area_m2, discharge_coefficient_ratio, regulator_pres
                                        heat_capacity_ratio)
 
 
+def open_injector_flow_kg_s(manifold_pressure_pa, regulator_offset_pa, gas_temperature_k, area_m2,
+                            discharge_coefficient_ratio, choked_frac):
+    """Flow of one open gas injector fed by a regulator held ``regulator_offset_pa`` above the
+    manifold: a blend, by ``choked_frac``, of the choked nozzle (Arifin eq. 8-11) and Arifin's
+    incompressible nozzle (eq. 25, 47) with the gas density at the regulator pressure."""
+    regulator = manifold_pressure_pa + regulator_offset_pa
+    density = regulator / (METHANE_GAS_CONSTANT_J_KGK * gas_temperature_k)
+    incompressible = incompressible_nozzle_flow_kg_s(area_m2, discharge_coefficient_ratio, density, regulator,
+                                                     manifold_pressure_pa)
+    choked = choked_nozzle_flow_kg_s(area_m2, discharge_coefficient_ratio, regulator, gas_temperature_k,
+                                     manifold_pressure_pa)
+    return choked_frac * choked + (1.0 - choked_frac) * incompressible
+
+
 def gas_per_injection_kg(air_flow_kg_s, speed_rad_s, cylinders, lambda_ratio, stoichiometric_afr_ratio):
     """m_cng = ṁ_a/(L_SR λ N) · 2/CC (Arifin eq. 23, N in rev/s = ω/2π)."""
     return air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * CYCLE_ANGLE_RAD / (speed_rad_s * cylinders)
