@@ -17,6 +17,7 @@ from .components.gas import Backflow, GasInjectors
 from .components.manifold import ChargeAirManifold, EgrManifold, IsothermalManifold
 from .components.throttle import LinearThrottle, Throttle
 from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Intercooler, Turbine, TurboShaft
+from .errors import WiringError
 from .system import System
 
 
@@ -45,16 +46,30 @@ def crossley_cook_engine() -> System:
         name="crossley-cook")
 
 
-def _on_shaft(parts, connections, inputs, on_dynamometer: bool, name: str) -> System:
-    """Finish an engine whose speed signal comes from ``crankshaft`` or ``dynamometer``: a crankshaft
-    driven by ``combustion.torque_nm`` against ``crankshaft.load_torque_nm``, or a dynamometer that
-    imposes ``dynamometer.set_speed_rad_s``."""
-    if on_dynamometer:
-        parts, inputs = [*parts, Dynamometer("dynamometer")], [*inputs, "dynamometer.set_speed_rad_s"]
-    else:
-        parts, inputs = [*parts, Crankshaft("crankshaft")], [*inputs, "crankshaft.load_torque_nm"]
-        connections = {**connections, "crankshaft.engine_torque_nm": "combustion.torque_nm"}
-    return System(parts, connections=connections, inputs=inputs, name=name)
+SPEED = "crankshaft.speed_rad_s"  # the engine speed, which every engine's parts read
+
+
+def _on_shaft(parts, connections, inputs, name: str) -> System:
+    """Finish an engine on its crankshaft, driven by ``combustion.torque_nm`` against the input
+    ``crankshaft.load_torque_nm``."""
+    return System([*parts, Crankshaft("crankshaft")], connections={**connections,
+                                                                   "crankshaft.engine_torque_nm": "combustion.torque_nm"},
+                  inputs=[*inputs, "crankshaft.load_torque_nm"], name=name)
+
+
+def on_dynamometer(system: System) -> System:
+    """The engine of ``system`` on a test bench: its crankshaft and load replaced by a dynamometer
+    that imposes the input ``dynamometer.set_speed_rad_s``, which every part that read the
+    crankshaft's speed now reads."""
+    shaft_signals = {source for source in system.connections.values() if source.startswith("crankshaft.")}
+    if "crankshaft" not in system.components or shaft_signals - {SPEED}:
+        raise WiringError(f"{system.name} has no crankshaft whose speed alone its parts read, to put on a "
+                          f"dynamometer (it reads {', '.join(sorted(shaft_signals)) or 'nothing of a crankshaft'})")
+    parts = [c for c in system.components.values() if c.name != "crankshaft"] + [Dynamometer("dynamometer")]
+    connections = {target: "dynamometer.speed_rad_s" if source == SPEED else source
+                   for target, source in system.connections.items() if not target.startswith("crankshaft.")}
+    inputs = [*(i for i in system.inputs if not i.startswith("crankshaft.")), "dynamometer.set_speed_rad_s"]
+    return System(parts, connections=connections, inputs=inputs, name=f"{system.name}-on-dynamometer")
 
 
 def _throttled_engine(speed: str, trapped_air: str, fuel: str, manifold_outflow: str | None = None) -> dict[str, str]:
@@ -93,7 +108,7 @@ def _port_injection(speed: str, air: str) -> dict[str, str]:
     }
 
 
-def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
+def si_engine(egr: bool = False) -> System:
     """Mean-value port-injected SI engine: electronic throttle with idle-speed control, orifice
     throttle, isothermal manifold, speed-density air flow, injectors with x–τ wall film, combustion
     torque, exhaust λ sensor and an ECU with warm-up enrichment, PI λ control, transient fuel
@@ -101,12 +116,11 @@ def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
     pressure and temperature and the speed, and estimates the cylinder air with its own
     volumetric-efficiency map (``air_estimate``, Kiencke & Nielsen eq. 3.37), which differs from the
     engine's. On a crankshaft (inputs ``idle.pedal_angle_rad``,
-    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``) or,
-    with ``on_dynamometer``, held at the speed ``dynamometer.set_speed_rad_s``. With ``egr`` the
+    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``). With ``egr`` the
     manifold is adiabatic and also fed by an EGR valve (input ``egr.command_frac``); the cylinders
     then burn the fresh-air share of their charge, which the ECU meters for (its estimate diluted
     by the manifold's EGR fraction: the ECU is assumed to know it, from a model of its valve)."""
-    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    speed = SPEED
     fresh_air = "dilution.fresh_air_flow_kg_s" if egr else "air.air_flow_kg_s"
     estimated_air = "ecu_dilution.fresh_air_flow_kg_s" if egr else "air_estimate.air_flow_kg_s"
     connections = {
@@ -138,15 +152,15 @@ def si_engine(on_dynamometer: bool = False, egr: bool = False) -> System:
         parts = [EgrManifold("manifold") if part.name == "manifold" else part for part in parts]
         parts += [EgrValve("egr"), ChargeDilution("dilution"), ChargeDilution("ecu_dilution")]
         inputs.append("egr.command_frac")
-    return _on_shaft(parts, connections, inputs, on_dynamometer, "si-engine-egr" if egr else "si-engine")
+    return _on_shaft(parts, connections, inputs, "si-engine-egr" if egr else "si-engine")
 
 
-def cng_engine(on_dynamometer: bool = False) -> System:
+def cng_engine() -> System:
     """Mean-value CNG-converted engine (Arifin et al.): electronic throttle with idle control,
     orifice throttle, isothermal manifold, speed-density air flow, charge backflow, gas injectors fed
     from the regulator, combustion torque, λ sensor and a gas controller with PI λ loop (inputs
-    ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``, or ``dynamometer.set_speed_rad_s``)."""
-    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``)."""
+    speed = SPEED
     connections = {
         **_throttled_engine(speed, trapped_air="backflow.trapped_air_kg_s",
                             fuel="gas_injectors.gas_flow_kg_s"),
@@ -163,7 +177,7 @@ def cng_engine(on_dynamometer: bool = False) -> System:
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), SparkCombustion("combustion"),
              LambdaSensor("lambda_sensor")]
-    return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], on_dynamometer, "cng-engine")
+    return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], "cng-engine")
 
 
 def idle_engine() -> System:
@@ -173,7 +187,7 @@ def idle_engine() -> System:
     combustion torque and the crankshaft. States: idle integral, manifold pressure, film mass,
     speed. Inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
     ``injectors.battery_voltage_v``."""
-    speed = "crankshaft.speed_rad_s"
+    speed = SPEED
     connections = {
         **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
         **_port_injection(speed, air="air.air_flow_kg_s"),
@@ -182,16 +196,15 @@ def idle_engine() -> System:
     parts = [IdleSpeedControl("idle"), LinearThrottle("throttle"), IsothermalManifold("manifold"),
              MappedCylinderAir("air"), FeedforwardFuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
              SparkCombustion("combustion")]
-    return _on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], False,
-                     "idle-engine")
+    return _on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], "idle-engine")
 
 
-def turbo_diesel(on_dynamometer: bool = False) -> System:
+def turbo_diesel() -> System:
     """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
     intercooler, adiabatic intake manifold, speed-density air flow, combustion torque, exhaust
     manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
-    ``crankshaft.load_torque_nm``) or a dynamometer (``dynamometer.set_speed_rad_s``)."""
-    speed = "dynamometer.speed_rad_s" if on_dynamometer else "crankshaft.speed_rad_s"
+    ``crankshaft.load_torque_nm``)."""
+    speed = SPEED
     connections = {
         "compressor.shaft_speed_rad_s": "turbo.speed_rad_s",
         "compressor.boost_pressure_pa": "intake.pressure_pa",
@@ -222,4 +235,4 @@ def turbo_diesel(on_dynamometer: bool = False) -> System:
              ChargeAirManifold("intake"), CylinderAir("air"), CoupledCombustion("combustion"),
              ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
     inputs = ["fueling.pedal_frac"]
-    return _on_shaft(parts, connections, inputs, on_dynamometer, "turbo-diesel")
+    return _on_shaft(parts, connections, inputs, "turbo-diesel")

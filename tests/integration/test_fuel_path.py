@@ -99,7 +99,7 @@ def test_open_loop_lambda_is_the_ratio_of_the_engines_and_the_ecus_volumetric_ef
 def test_closed_loop_lambda_converges_to_one_despite_an_injector_error(bench):
     """The injectors flow 5 % more than the ECU believes: open loop λ = 1/1.05; the PI loop brings it to 1."""
     params = _exact_ecu(bench[1])
-    simulation = Simulation(assemblies.si_engine(on_dynamometer=True), step_s=1e-3, duration_s=6.0)
+    simulation = Simulation(assemblies.on_dynamometer(assemblies.si_engine()), step_s=1e-3, duration_s=6.0)
     bigger = {**params, "injectors": params["injectors"].replace(effective_area_m2=1.05 * 1.4e-7)}
     inputs = _inputs(np.radians(10.0))
     open_loop = simulation.run({**bigger, "ecu": bigger["ecu"].replace(proportional_gain_ratio=0.0)}, inputs)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from enginelab import presets
-from enginelab.errors import ParameterError
+from enginelab import assemblies, presets
+from enginelab.errors import ParameterError, WiringError
 from enginelab.physics import manifold
 from enginelab.simulation import Simulation
 
@@ -79,5 +79,16 @@ def test_dynamometer_variant_replaces_crankshaft_and_load():
     bench = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
     assert "crankshaft" not in bench.system.components and "crankshaft.load_torque_nm" not in bench.operating_point
     assert bench.operating_point["dynamometer.set_speed_rad_s"] == SPEED
-    with pytest.raises(ParameterError, match="has no dynamometer variant"):
-        presets.on_dynamometer(presets.preset("crossley-cook"), SPEED)
+    with pytest.raises(WiringError, match="has no crankshaft"):
+        assemblies.on_dynamometer(bench.system)
+
+
+def test_an_engine_held_at_its_own_steady_speed_makes_the_torque_of_its_free_steady_state():
+    """The generic test-bench rewrite on Crossley & Cook's engine: at the speed where the free
+    engine carries its 25 N·m, the dynamometer sees the same 25 N·m."""
+    engine = presets.preset("crossley-cook")
+    free = Simulation(engine.system, 1e-3, 8.0).run(engine.params, engine.operating_point).final()
+    bench = presets.on_dynamometer(engine, free["crankshaft.speed_rad_s"])
+    held = Simulation(bench.system, 1e-3, 8.0).run(bench.params, bench.operating_point).final()
+    assert held[bench.signals["torque"]] == pytest.approx(25.0, rel=1e-6)
+    assert held["manifold.pressure_pa"] == pytest.approx(free["manifold.pressure_pa"], rel=1e-6)

@@ -1,10 +1,7 @@
 """Fuel table and λ ↔ AFR (Kiencke & Nielsen eq. 3.16-3.18, Arifin et al. Table 1)."""
 
-from importlib import resources
-
 import numpy as np
 import pytest
-import yaml
 
 from enginelab import presets
 from enginelab.errors import ParameterError
@@ -82,16 +79,16 @@ def test_unknown_fuel_suggests_a_name():
 def test_every_preset_takes_its_fuels_properties_from_the_fuel_table_unless_its_file_cites_others():
     """One source for L_st and H_l: each component of a preset has its fuel's values, except those
     its data file states (idle-4's textbook σ0 = 14.7 and H_l = 42.5 MJ/kg)."""
+    stated = set()
     for name in presets.names():
-        chosen = presets.preset(name)
-        entry = presets._ENTRIES[name]
-        stated = {} if entry.data_file is None else yaml.safe_load(resources.files("enginelab").joinpath(
-            f"data/presets/{entry.data_file}").read_text())["parameters"]
-        table = f.fuel(chosen.fuel)
-        for component, values in chosen.params.items():
-            for field in presets.FUEL_PROPERTIES:
-                if hasattr(values, field):
-                    expected = stated.get(component, {}).get(field, getattr(table, field))
-                    assert getattr(values, field) == pytest.approx(float(expected)), (name, component, field)
+        table = f.fuel(presets.preset(name).fuel)
+        for row in presets.parameters(name):
+            field = row["parameter"].rsplit(".", 1)[-1]
+            if field in presets.FUEL_PROPERTIES and row["origin"] == "the preset's file":
+                stated.add((name, row["parameter"]))
+            elif field in presets.FUEL_PROPERTIES:
+                assert row["value"] == pytest.approx(getattr(table, field), rel=1e-15), (name, row)
+    assert stated == {("idle-4", "ecu.stoichiometric_afr_ratio"), ("idle-4", "combustion.stoichiometric_afr_ratio"),
+                      ("idle-4", "combustion.lower_heating_value_j_kg")}
     idle = presets.preset("idle-4").params
     assert idle["combustion"].stoichiometric_afr_ratio == idle["ecu"].stoichiometric_afr_ratio == 14.7

@@ -4,6 +4,20 @@ illustrative: true
 source: Displacement (4,300 cc), regulator 3-5 bar above the manifold and the structure from Arifin et al., State-space formulation for a CNG converted diesel engine (Fig. 1, eq. 23-58); throttle, volumetric efficiency, efficiency, injector and controller numbers are illustrative, chosen by the enginelab developers; not measured data.
 citation: Arifin et al.; Kiencke & Nielsen section 3.2.2 for the λ loop.
 licence: MIT (part of enginelab); the cited figures are facts from the paper.
+assembly: cng_engine
+fuel: natural_gas
+signals:
+  speed: crankshaft.speed_rad_s
+  torque: combustion.torque_nm
+  air_flow: backflow.trapped_air_kg_s
+  fuel_flow: gas_injectors.gas_flow_kg_s
+  manifold_pressure: manifold.pressure_pa
+operating_point:
+  idle.pedal_angle_rad: 20 deg
+  crankshaft.load_torque_nm: 120.0
+idle_point:
+  idle.pedal_angle_rad: 7 deg
+  crankshaft.load_torque_nm: 10.0
 parameters:
   throttle:
     bore_m: 0.070

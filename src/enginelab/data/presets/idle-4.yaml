@@ -4,6 +4,22 @@ illustrative: true
 source: Engine numbers from the Guzzella & Onder-style idle-speed set of Guzzella & Onder, Introduction to Modeling and Control of Internal Combustion Engine Systems (2nd ed., Springer 2010), ch. 2 — throttle α0 = 3e-6 m² and α1 = 6e-6 m² (read here per degree of command), V_m = 7 L, V_d = 2.48 L, V_c = 0.248 L, σ0 = 14.7, κ = 1.35, λ_l = 0.6 + 0.002 ω, H_l = 42.5 MJ/kg, η_e = 0.3 - 3e-4 ω, friction 7 N·m, Θ = 0.2 kg·m², ω0 = 190 rad/s. Ambient state, the pumping loss of enginelab's torque model, the wall film, the injectors and the idle controller are illustrative, chosen by the enginelab developers; not measured data.
 citation: Guzzella & Onder (2010), ch. 2; Kiencke & Nielsen section 3.2.2 for the idle-speed and injection functions.
 licence: MIT (part of enginelab); the cited figures are facts from the textbook.
+assembly: idle_engine
+fuel: gasoline
+signals:
+  speed: crankshaft.speed_rad_s
+  torque: combustion.torque_nm
+  air_flow: air.air_flow_kg_s
+  fuel_flow: film.cylinder_fuel_flow_kg_s
+  manifold_pressure: manifold.pressure_pa
+operating_point:
+  idle.pedal_angle_rad: 0.0
+  crankshaft.load_torque_nm: 10.0
+  injectors.battery_voltage_v: 14.0
+idle_point:
+  idle.pedal_angle_rad: 0.0
+  crankshaft.load_torque_nm: 10.0
+  injectors.battery_voltage_v: 14.0
 parameters:
   idle:
     idle_speed_rad_s: 190.0

@@ -4,6 +4,24 @@ illustrative: true
 source: Illustrative parameters chosen by the enginelab developers to be typical of a 2.0 L naturally aspirated SI engine (at full load 11.4 bar bmep, 182 N·m, at 3000-4000 rpm and 100 kW at 6000 rpm); not measured data.
 citation: Model structure after Arifin et al. eq. 1-14, Kiencke & Nielsen sections 3.2.2-3.2.6 and Aquino (SAE 810494) for the wall film; friction after Heywood (1988) ch. 13.
 licence: MIT (part of enginelab)
+assembly: si_engine
+fuel: gasoline
+signals:
+  speed: crankshaft.speed_rad_s
+  torque: combustion.torque_nm
+  air_flow: air.air_flow_kg_s
+  fuel_flow: film.cylinder_fuel_flow_kg_s
+  manifold_pressure: manifold.pressure_pa
+operating_point:
+  idle.pedal_angle_rad: 15 deg
+  crankshaft.load_torque_nm: 40.0
+  injectors.battery_voltage_v: 14.0
+  ecu.coolant_temperature_k: 363.0
+idle_point:
+  idle.pedal_angle_rad: 7 deg
+  crankshaft.load_torque_nm: 5.0
+  injectors.battery_voltage_v: 14.0
+  ecu.coolant_temperature_k: 363.0
 parameters:
   throttle:
     bore_m: 0.060

@@ -4,6 +4,17 @@ illustrative: true
 source: Geometry, rated point and rotor inertia (0.00085 kg m2) from Luo et al., Analysis of vehicle powertrain dynamic performance (Table 1 and section 3); the turbocharger, volumetric-efficiency, efficiency, friction and exhaust parameters are illustrative, chosen by the enginelab developers to reach about 300 kW at 2100 rpm with 2 bar boost and a full-load BSFC of 209-215 g/kWh from 1000 to 2100 rpm (within the 200-230 g/kWh of heavy-duty diesels); not measured data.
 citation: Luo et al.; Arifin et al. eq. 8-14 for the flows.
 licence: MIT (part of enginelab); the cited figures are facts from the paper.
+assembly: turbo_diesel
+fuel: diesel
+signals:
+  speed: crankshaft.speed_rad_s
+  torque: combustion.torque_nm
+  air_flow: air.air_flow_kg_s
+  fuel_flow: fueling.fuel_flow_kg_s
+  manifold_pressure: intake.pressure_pa
+operating_point:
+  fueling.pedal_frac: 0.6
+  crankshaft.load_torque_nm: 600.0
 parameters:
   fueling:
     full_load_fuel_kg: 1.03 g
