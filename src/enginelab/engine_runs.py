@@ -174,8 +174,8 @@ def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_rati
                 absent["lambda_ratio"] = f"λ = {lam:.4g} is outside {low:g}-{high:g}, no mixture an engine burns"
         power = figures["power_w"]
         if "power_w" in absent or "fuel_flow_kg_s" in absent or not power > 0.0:
-            absent["bsfc_kg_j"] = absent.get("power_w", absent.get("fuel_flow_kg_s",
-                                                                    "no brake power (the engine is motored or stopped)"))
+            motored = "no brake power (the engine is motored or stopped)"
+            absent["bsfc_kg_j"] = absent.get("power_w", absent.get("fuel_flow_kg_s", motored))
         else:
             figures["bsfc_kg_j"] = fuel_flow / power
     for name, value in figures.items():

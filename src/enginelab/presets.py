@@ -12,7 +12,7 @@ from functools import cache
 from importlib import resources
 from typing import TYPE_CHECKING
 
-from .errors import ParameterError, Problem, unknown_choice
+from .errors import ParameterError, unknown_choice
 from .io import load_yaml
 
 if TYPE_CHECKING:

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from enginelab import assemblies, presets
+from enginelab import simulation as simulation_module
 from enginelab.components.base import Component
 from enginelab.errors import ParameterError, SimulationError, WiringError
 from enginelab.params import Params, param
-from enginelab import simulation as simulation_module
 from enginelab.simulation import Simulation
 from enginelab.system import System
 

@@ -16,8 +16,24 @@ from ..cycle_params import SPECS
 from ..errors import ParameterError, unknown_key
 from ..io import atomic_write
 from ..params import bounds_text, load_mapping, parse_overrides
-from .common import (ConfigOption, FormatOption, OutOption, OutputFormat, OverwriteOption, PlotOption, SetOption,
-                     app, console, csv_text, json_text, print_json, results_folder, rich_table, run_guarded, versions)
+from .common import (
+    ConfigOption,
+    FormatOption,
+    OutOption,
+    OutputFormat,
+    OverwriteOption,
+    PlotOption,
+    SetOption,
+    app,
+    console,
+    csv_text,
+    json_text,
+    print_json,
+    results_folder,
+    rich_table,
+    run_guarded,
+    versions,
+)
 
 cycle_app = typer.Typer(help="Ideal thermodynamic cycles (Kiencke & Nielsen ch. 2).", no_args_is_help=True)
 app.add_typer(cycle_app, name="cycle")

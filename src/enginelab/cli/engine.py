@@ -15,9 +15,26 @@ from .. import units
 from ..errors import ParameterError, unknown_choice
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
-from .common import (ConfigOption, DataFormat, FormatOption, OutOption, OutputFormat, OverwriteOption, PlotOption,
-                     SetOption, app, console, csv_text, error_console, json_text, print_json, results_folder,
-                     rich_table, run_guarded, versions)
+from .common import (
+    ConfigOption,
+    DataFormat,
+    FormatOption,
+    OutOption,
+    OutputFormat,
+    OverwriteOption,
+    PlotOption,
+    SetOption,
+    app,
+    console,
+    csv_text,
+    error_console,
+    json_text,
+    print_json,
+    results_folder,
+    rich_table,
+    run_guarded,
+    versions,
+)
 
 
 def _same(value):

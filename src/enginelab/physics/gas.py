@@ -22,6 +22,7 @@ from importlib import resources
 import jax
 import jax.numpy as jnp
 import numpy as np
+
 from ..errors import ParameterError, Problem
 from ..io import load_yaml
 from ..units import MOLAR_GAS_CONSTANT_J_MOLK, STANDARD_PRESSURE_PA

@@ -1,75 +1,17 @@
-"""Engines assembled from components: the Systems behind the presets.
-
-Each function returns a :class:`~enginelab.system.System` with its components wired by name; the
-shipped parameter sets that go with them are in :mod:`enginelab.presets`.
-"""
+"""Throttled spark-ignition engines: port-injected gasoline (si-2l, with or without EGR), the
+CNG-converted engine of Arifin et al., and the four-state idle-speed engine."""
 
 from __future__ import annotations
 
-from .components import crossley_cook as cc
-from .components.crankshaft import Crankshaft
-from .components.cylinders import CoupledCombustion, CylinderAir, MappedCylinderAir, SparkCombustion
-from .components.dynamometer import Dynamometer
-from .components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
-from .components.egr import ChargeDilution, EgrValve
-from .components.fuel import FuelFilm, Injectors, LambdaSensor
-from .components.gas import Backflow, GasInjectors
-from .components.manifold import ChargeAirManifold, EgrManifold, IsothermalManifold
-from .components.throttle import LinearThrottle, Throttle
-from .components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Intercooler, Turbine, TurboShaft
-from .errors import WiringError
-from .system import System
-
-
-def crossley_cook_engine() -> System:
-    """Crossley & Cook's (1991) throttle-to-crankshaft SI engine (published coefficients).
-
-    External inputs: ``throttle.angle_rad`` and ``crankshaft.load_torque_nm``.
-    """
-    return System(
-        [cc.Throttle("throttle"), cc.Manifold("manifold"), cc.PortFlow("ports"), cc.Induction("induction"),
-         cc.Torque("torque"), Crankshaft("crankshaft")],
-        connections={
-            "throttle.manifold_pressure_pa": "manifold.pressure_pa",
-            "manifold.inflow_kg_s": "throttle.mass_flow_kg_s",
-            "manifold.outflow_kg_s": "ports.mass_flow_kg_s",
-            "ports.speed_rad_s": "crankshaft.speed_rad_s",
-            "ports.manifold_pressure_pa": "manifold.pressure_pa",
-            "induction.speed_rad_s": "crankshaft.speed_rad_s",
-            "induction.mass_flow_kg_s": "ports.mass_flow_kg_s",
-            "torque.charge_kg": "induction.charge_kg",
-            "torque.speed_rad_s": "crankshaft.speed_rad_s",
-            "torque.air_flow_kg_s": "ports.mass_flow_kg_s",
-            "crankshaft.engine_torque_nm": "torque.torque_nm",
-        },
-        inputs=["throttle.angle_rad", "crankshaft.load_torque_nm"],
-        name="crossley-cook")
-
-
-SPEED = "crankshaft.speed_rad_s"  # the engine speed, which every engine's parts read
-
-
-def _on_shaft(parts, connections, inputs, name: str) -> System:
-    """Finish an engine on its crankshaft, driven by ``combustion.torque_nm`` against the input
-    ``crankshaft.load_torque_nm``."""
-    return System([*parts, Crankshaft("crankshaft")], connections={**connections,
-                                                                   "crankshaft.engine_torque_nm": "combustion.torque_nm"},
-                  inputs=[*inputs, "crankshaft.load_torque_nm"], name=name)
-
-
-def on_dynamometer(system: System) -> System:
-    """The engine of ``system`` on a test bench: its crankshaft and load replaced by a dynamometer
-    that imposes the input ``dynamometer.set_speed_rad_s``, which every part that read the
-    crankshaft's speed now reads."""
-    shaft_signals = {source for source in system.connections.values() if source.startswith("crankshaft.")}
-    if "crankshaft" not in system.components or shaft_signals - {SPEED}:
-        raise WiringError(f"{system.name} has no crankshaft whose speed alone its parts read, to put on a "
-                          f"dynamometer (it reads {', '.join(sorted(shaft_signals)) or 'nothing of a crankshaft'})")
-    parts = [c for c in system.components.values() if c.name != "crankshaft"] + [Dynamometer("dynamometer")]
-    connections = {target: "dynamometer.speed_rad_s" if source == SPEED else source
-                   for target, source in system.connections.items() if not target.startswith("crankshaft.")}
-    inputs = [*(i for i in system.inputs if not i.startswith("crankshaft.")), "dynamometer.set_speed_rad_s"]
-    return System(parts, connections=connections, inputs=inputs, name=f"{system.name}-on-dynamometer")
+from ..components.cylinders import CylinderAir, MappedCylinderAir, SparkCombustion
+from ..components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
+from ..components.egr import ChargeDilution, EgrValve
+from ..components.fuel import FuelFilm, Injectors, LambdaSensor
+from ..components.gas import Backflow, GasInjectors
+from ..components.manifold import EgrManifold, IsothermalManifold
+from ..components.throttle import LinearThrottle, Throttle
+from ..system import System
+from .shaft import SPEED, on_shaft
 
 
 def _throttled_engine(speed: str, trapped_air: str, fuel: str, manifold_outflow: str | None = None) -> dict[str, str]:
@@ -152,7 +94,7 @@ def si_engine(egr: bool = False) -> System:
         parts = [EgrManifold("manifold") if part.name == "manifold" else part for part in parts]
         parts += [EgrValve("egr"), ChargeDilution("dilution"), ChargeDilution("ecu_dilution")]
         inputs.append("egr.command_frac")
-    return _on_shaft(parts, connections, inputs, "si-engine-egr" if egr else "si-engine")
+    return on_shaft(parts, connections, inputs, "si-engine-egr" if egr else "si-engine")
 
 
 def cng_engine() -> System:
@@ -177,7 +119,7 @@ def cng_engine() -> System:
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), SparkCombustion("combustion"),
              LambdaSensor("lambda_sensor")]
-    return _on_shaft(parts, connections, ["idle.pedal_angle_rad"], "cng-engine")
+    return on_shaft(parts, connections, ["idle.pedal_angle_rad"], "cng-engine")
 
 
 def idle_engine() -> System:
@@ -196,43 +138,4 @@ def idle_engine() -> System:
     parts = [IdleSpeedControl("idle"), LinearThrottle("throttle"), IsothermalManifold("manifold"),
              MappedCylinderAir("air"), FeedforwardFuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
              SparkCombustion("combustion")]
-    return _on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], "idle-engine")
-
-
-def turbo_diesel() -> System:
-    """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
-    intercooler, adiabatic intake manifold, speed-density air flow, combustion torque, exhaust
-    manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
-    ``crankshaft.load_torque_nm``)."""
-    speed = SPEED
-    connections = {
-        "compressor.shaft_speed_rad_s": "turbo.speed_rad_s",
-        "compressor.boost_pressure_pa": "intake.pressure_pa",
-        "intercooler.inlet_temperature_k": "compressor.outlet_temperature_k",
-        "intake.inflow_kg_s": "compressor.mass_flow_kg_s",
-        "intake.inflow_temperature_k": "intercooler.outlet_temperature_k",
-        "intake.outflow_kg_s": "air.air_flow_kg_s",
-        "air.speed_rad_s": speed,
-        "air.manifold_pressure_pa": "intake.pressure_pa",
-        "air.manifold_temperature_k": "intake.temperature_k",
-        "fueling.speed_rad_s": speed,
-        "fueling.air_flow_kg_s": "air.air_flow_kg_s",
-        "combustion.air_flow_kg_s": "air.air_flow_kg_s",
-        "combustion.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
-        "combustion.speed_rad_s": speed,
-        "combustion.manifold_pressure_pa": "intake.pressure_pa",
-        "combustion.exhaust_pressure_pa": "exhaust.pressure_pa",
-        "exhaust.air_flow_kg_s": "air.air_flow_kg_s",
-        "exhaust.fuel_flow_kg_s": "fueling.fuel_flow_kg_s",
-        "exhaust.outflow_kg_s": "turbine.mass_flow_kg_s",
-        "exhaust.intake_temperature_k": "intake.temperature_k",
-        "turbine.exhaust_pressure_pa": "exhaust.pressure_pa",
-        "turbine.exhaust_temperature_k": "exhaust.temperature_k",
-        "turbo.turbine_power_w": "turbine.power_w",
-        "turbo.compressor_power_w": "compressor.power_w",
-    }
-    parts = [DieselFueling("fueling"), Compressor("compressor"), Intercooler("intercooler"),
-             ChargeAirManifold("intake"), CylinderAir("air"), CoupledCombustion("combustion"),
-             ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
-    inputs = ["fueling.pedal_frac"]
-    return _on_shaft(parts, connections, inputs, "turbo-diesel")
+    return on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], "idle-engine")
