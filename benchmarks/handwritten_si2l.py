@@ -4,8 +4,8 @@ The baseline that enginelab is compared with at equal accuracy: scipy's ``solve_
 hand-written rhs of the same model. It adds no physics of its own: every equation is transcribed
 from the components that :func:`enginelab.assemblies.si_engine` wires together (IdleSpeedControl,
 Throttle, IsothermalManifold, CylinderAir, MappedCylinderAir (the ECU's air estimate), FuelControl,
-Injectors, FuelFilm, SparkCombustion, LambdaSensor, Crankshaft) and the :mod:`enginelab.physics` functions they call; the sources of the
-equations are in those docstrings. It must be kept in step with them: ``python
+Injectors, FuelFilm, SparkCombustion, LambdaSensor, Crankshaft) and the :mod:`enginelab.physics`
+functions they call; the sources of the equations are in those docstrings. It must be kept in step with them: ``python
 benchmarks/handwritten_si2l.py`` runs :func:`check`, which compares it with enginelab.
 
 States (enginelab's order): idle.speed_error_integral_rad, manifold.pressure_pa,
