@@ -200,6 +200,11 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
     params = spec.params() if params is None else params
     if not isinstance(params, spec.params):
         raise ParameterError(Problem("params", type(params).__name__, f"must be {spec.params.__name__}"))
+    arrays = [Problem(name, f"an array of shape {np.shape(value)}", "must be a number in evaluate (for many "
+                      "values: jax.vmap(cycle_function(kind)))") for name, value in params.to_dict().items()
+              if np.ndim(value) > 0]
+    if arrays:
+        raise ParameterError(arrays)
     cycle, closed = jax.tree.map(np.asarray, cycle_function(name, properties)(params))
     gas = _gas(properties, params)
     for state, t in zip(cycle.state_names, cycle.temperature_k):

@@ -447,7 +447,17 @@ class Simulation:
                      for name, value in inputs.items() if name not in self.system.inputs]
         arrays = {}
         for name in self.system.inputs:
-            value, shape = xp.asarray(inputs.get(name, 0.0), dtype=float), self.system.shapes.get(name, ())
+            given = inputs.get(name, 0.0)
+            if given is None or isinstance(given, (str, bool)):
+                problems.append(Problem(name, given, "must be a number (SI units) or an array of one per step"))
+                continue
+            try:
+                value = xp.asarray(given, dtype=float)
+            except (TypeError, ValueError):
+                problems.append(Problem(name, f"a {type(given).__name__}", "must be a number (SI units) or an array "
+                                        "of one per step"))
+                continue
+            shape = self.system.shapes.get(name, ())
             if value.shape not in (shape, (self.steps, *shape)):
                 problems.append(Problem(name, f"an array of shape {value.shape}",
                                         f"must have shape {shape} (a constant) or {(self.steps, *shape)} (one value "
@@ -493,8 +503,15 @@ class Simulation:
             return self.fixed_params
         if params is None:
             return self.system.default_params()
+        if not isinstance(params, Mapping):
+            raise ParameterError(Problem("params", f"a {type(params).__name__}", "must be a dict of component name "
+                                         "-> its Params (start from system.default_params() or a preset's params)"))
         names = list(self.system.components)
         problems = [unknown_choice("params", k, names) for k in params if k not in self.system.components]
+        problems += [Problem(f"params.{k}", f"{type(v).__module__}.{type(v).__qualname__}",
+                             f"must be {wanted.__module__}.{wanted.__qualname__}")
+                     for k, v in params.items() if k in self.system.components
+                     and not isinstance(v, wanted := self.system.components[k].Params)]
         problems += [Problem(f"params.{k}", "missing", "a parameter set of every component (start from "
                              "system.default_params() or a preset's params)") for k in names if k not in params]
         if not batch and any(np.ndim(leaf) > 0 and not isinstance(leaf, jax.core.Tracer)

@@ -176,3 +176,9 @@ def test_closed_form_equals_process_sum_over_random_parameter_sets(name):
     np.testing.assert_allclose(cycles.thermal_eff, closed, rtol=0, atol=1e-10)
     assert np.all(cycles.closure_ratio < 1e-11)
     assert np.all((cycles.thermal_eff > 0) & (cycles.thermal_eff < 1))
+
+
+def test_evaluate_takes_one_cycle_and_points_to_vmap_for_many():
+    with pytest.raises(ParameterError, match=r"compression_ratio = 'an array of shape \(2,\)': must be a number in "
+                                             r"evaluate \(for many values: jax.vmap"):
+        C.evaluate("otto", C.OttoParams(compression_ratio=np.array([8.0, 10.0])))

@@ -414,3 +414,20 @@ def test_batch_results_give_final_values_and_csv_per_member(tmp_path):
     batch.to_csv(tmp_path / "batch.csv")
     lines = (tmp_path / "batch.csv").read_text().splitlines()
     assert lines[0] == "member,time_s,tank.pressure_pa" and len(lines) == 1 + 2 * 3
+
+
+def test_api_arguments_of_the_wrong_type_are_parameter_errors():
+    engine = presets.preset("crossley-cook")
+    simulation = Simulation(engine.system, 1e-3, 0.01)
+    point = engine.operating_point
+    cases = [({**point, "throttle.angle_rad": "10 deg"}, engine.params, r"throttle.angle_rad = '10 deg': must be a "
+              r"number \(SI units\)"),
+             ({**point, "throttle.angle_rad": None}, engine.params, "throttle.angle_rad = None: must be a number"),
+             ({**point, "throttle.angle_rad": {"a": 1}}, engine.params, "throttle.angle_rad = 'a dict': must be"),
+             (point, "si-2l", "params = 'a str': must be a dict of component name"),
+             (point, {**engine.params, "manifold": presets.preset("si-2l").params["manifold"]},
+              "params.manifold = 'enginelab.components.manifold.ManifoldParams': must be "
+              "enginelab.components.crossley_cook.ManifoldParams")]
+    for inputs, params, message in cases:
+        with pytest.raises(ParameterError, match=message):
+            simulation.run(params, inputs)
