@@ -124,13 +124,14 @@ def _latency(out: str) -> list[Measurement]:
     cli = [sys.executable, "-m", "enginelab"]
     help_s = _wall_seconds([*cli, "--help"])
     jax_s = _wall_seconds([sys.executable, "-c", "import jax"])
-    engine = [*cli, "engine", "--preset", "si-2l", "--scenario", "steady", "--out", out]
+    # a tip-in: one 6 s run (steady now runs on until it settles, which takes si-2l two runs)
+    engine = [*cli, "engine", "--preset", "si-2l", "--scenario", "tip-in", "--out", out, "--overwrite"]
     subprocess.run(engine, capture_output=True, check=True)  # fills the cache
     warm_s = _wall_seconds(engine)
     cold_s = _wall_seconds(engine, {"ENGINELAB_CACHE_DIR": "off"}, repeats=1)
     return [Measurement("`enginelab --help` (no JAX import)", f"{help_s:.2f} s wall",
                         f"python -c 'import jax', {jax_s:.2f} s", jax_s / help_s),
-            Measurement("`enginelab engine --preset si-2l --scenario steady`, compilation cache warm",
+            Measurement("`enginelab engine --preset si-2l --scenario tip-in`, compilation cache warm",
                         f"{warm_s:.2f} s wall", f"the same with the cache off, {cold_s:.2f} s", cold_s / warm_s)]
 
 
