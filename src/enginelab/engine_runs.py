@@ -9,7 +9,7 @@ engine, and the run says when it stalled. Only runs that stall pay for the event
 diverged is run again too: if the engine slowed down to its stall speed and stalled, the divergence
 was that of equations run past the stall, and the stall is the result.
 
-A run asked to settle (the ``steady`` scenario) is run for four times as long while its key
+A run asked to settle (the ``steady`` scenario) is run again four times as long while its key
 signals still drift, up to :data:`LONGEST_SETTLING_S`, and says whether it settled."""
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ class EngineRun:
 def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5,
                settle: bool = False, progress=None) -> EngineRun:
     """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``; with
-    ``settle``, run for longer (four times, up to :data:`LONGEST_SETTLING_S`) until it settles.
+    ``settle``, run again four times as long (up to :data:`LONGEST_SETTLING_S`) until it settles.
     ``progress(plan, share)`` hears how far each run has come (see ``Simulation(progress=...)``)."""
     run = _run_engine(chosen, plan, params, method, window_s, progress)
     if not settle or run.stalled_at_s is not None:
@@ -65,9 +65,10 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
     while True:
         drift = drift_per_s(run.result, chosen.signals, window_s)
         settled = max(drift.values()) < SETTLED_DRIFT_PER_S
-        if settled or 4.0 * plan.duration_s > LONGEST_SETTLING_S or run.stalled_at_s is not None:
+        if settled or plan.duration_s >= LONGEST_SETTLING_S or run.stalled_at_s is not None:
             return dataclasses.replace(run, drift_per_s=drift, settled=settled)
-        plan = dataclasses.replace(plan, duration_s=4.0 * plan.duration_s)
+        longer = min(4.0 * plan.duration_s, LONGEST_SETTLING_S)
+        plan = dataclasses.replace(plan, duration_s=round(longer / plan.step_s) * plan.step_s)
         run = _run_engine(chosen, plan, params, method, window_s, progress)
 
 
@@ -144,7 +145,8 @@ def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_rati
     in ``absent`` with the reason. BSFC = ṁ_f / P (Arifin eq. 88 with sfc = ṁ_g/P).
 
     ``signals`` maps "speed", "torque", "air_flow", "fuel_flow" and "manifold_pressure" to the
-    model's dotted names. A stalled engine has none of its running figures."""
+    model's dotted names, and "fuel_cut" (optional) to the ECU's fuel cut-off, during which no λ is
+    given. A stalled engine has none of its running figures."""
     steady = result.mean_over_last(window_s)
     speed, torque = steady[signals["speed"]], steady[signals["torque"]]
     air, fuel_flow = steady[signals["air_flow"]], steady[signals["fuel_flow"]]
@@ -163,8 +165,11 @@ def engine_kpis(result: Result, signals: dict[str, str], stoichiometric_afr_rati
                 absent[name] = f"{reason} ({figures[name]:.4g} in SI units)"
         if "speed_rad_s" in absent:
             absent["power_w"] = absent["speed_rad_s"]
-        if "air_flow_kg_s" in absent or "fuel_flow_kg_s" in absent or not fuel_flow > 0.0:
-            absent["lambda_ratio"] = "no fuel is burnt (cut off)" if fuel_flow == 0.0 else "the flows are not possible"
+        cut = "fuel_cut" in signals and steady[signals["fuel_cut"]] > 0.0
+        if cut or "air_flow_kg_s" in absent or "fuel_flow_kg_s" in absent or not fuel_flow > 0.0:
+            absent["lambda_ratio"] = ("the fuel is cut off (only the wall film evaporates)" if cut
+                                      else "no fuel is burnt (cut off)" if fuel_flow == 0.0
+                                      else "the flows are not possible")
         else:
             lam = air / (fuel_flow * stoichiometric_afr_ratio)
             low, high = PLAUSIBLE_LAMBDA_RATIO

@@ -154,6 +154,10 @@ class Params:
                 problems.append(Problem(f.name, value, table + bounds_text(f.metadata)))
                 continue
             bad = _violates(array, f.metadata)
+            if f.name.endswith("_count") and not bad.any() and (array != np.round(array)).any():
+                problems.append(Problem(f.name, float(array[array != np.round(array)].flat[0]),
+                                        "must be a whole number (a count of things)"))
+                continue
             if bad.any():
                 shown = float(array[bad].flat[0])
                 where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""

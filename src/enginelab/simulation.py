@@ -187,8 +187,9 @@ class Simulation:
         if size > MAX_RECORDED_BYTES:
             raise ParameterError(Problem(duration, duration_s, f"would record {self.output_time_s.size:,} points of "
                                          f"{len(self.signal_names)} signals ({size / 2**30:.1f} GiB), more than the "
-                                         f"{MAX_RECORDED_BYTES / 2**30:g} GiB a run may hold: record fewer points "
-                                         "(output_step_s) or fewer signals (record)"))
+                                         f"{MAX_RECORDED_BYTES / 2**30:g} GiB a run may hold: a shorter run or a "
+                                         "longer step; in Python also fewer points (output_step_s) or signals "
+                                         "(record)"))
         self._states, self._discrete = _Layout(continuous, system.shapes), _Layout(system.discrete_states,
                                                                                    system.shapes)
         self._carried = _Layout(continuous + system.discrete_states, system.shapes)

@@ -42,6 +42,7 @@ SUFFIXES: dict[str, str] = {
     "kg_mol": "kg/mol",
     "kg_j": "kg/J",
     "s_rad": "s/rad",
+    "nm_s": "N·m·s",
     "m2_rad": "m²/rad",
     "v": "V",
 }

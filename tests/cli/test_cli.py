@@ -129,11 +129,13 @@ def test_engine_writes_its_time_series_as_parquet(tmp_path):
 
 def test_engine_with_a_scenario_file_and_overrides(tmp_path):
     plan = tmp_path / "plan.toml"
-    plan.write_text('duration_s = 2.0\n[inputs]\n"throttle.angle_rad" = [[0.0, "9 deg"], [1.0, "11 deg"]]\n')
+    plan.write_text('duration_s = 0.3\n[inputs]\n"throttle.angle_rad" = [[0.0, "9 deg"], [0.1, "11 deg"]]\n')
     done = run("engine", "--preset", "crossley-cook", "--scenario", str(plan), "--set", "crankshaft.inertia_kg_m2=0.2",
                "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
-    assert "speed [rpm]" in done.stdout
+    assert "speed [rpm]" in done.stdout and "last 0.3 s" in done.stdout  # the window is the whole run
+    record = json.loads((tmp_path / "crossley-cook-plan" / "crossley-cook-plan-kpis.json").read_text())
+    assert record["scenario_file"] == str(plan.resolve()) and record["overrides"] == {"crankshaft.inertia_kg_m2": "0.2"}
 
 
 @pytest.mark.parametrize("args, message", [

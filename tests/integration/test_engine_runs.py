@@ -39,6 +39,19 @@ def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
     load = run.result["crankshaft.load_torque_nm"]  # the scenario's input goes with the signals
     assert load[0] == chosen.operating_point["crankshaft.load_torque_nm"] and load[-1] == load[0] + 20.0
     assert "stalled at t = " in run.absent["bsfc_kg_j"]
+    assert np.all(run.result["ports.mass_flow_kg_s"] >= 0.0)  # a stopped engine pumps no air backwards
+    assert run.result["manifold.pressure_pa"][-1] == pytest.approx(1e5, rel=1e-4)  # it fills to ambient, no more
+
+
+def test_no_lambda_is_given_while_the_fuel_is_cut_off():
+    """The wall film still evaporates into the exhaust, so the λ of the flows (here 20) is not a
+    mixture the engine burns."""
+    time_s = np.linspace(0.0, 1.0, 11)
+    values = {"speed": 300.0, "torque": -20.0, "air": 5e-3, "fuel": 1.7e-5, "p": 0.1e5, "cut": 1.0}
+    cut = Result(time_s, {k: np.full(time_s.shape, v) for k, v in values.items()}, {})
+    kpis, absent = engine_kpis(cut, {**SIGNALS, "fuel_cut": "cut"}, 14.7)
+    assert "lambda_ratio" not in kpis and "the fuel is cut off" in absent["lambda_ratio"]
+    assert "lambda_ratio" in engine_kpis(cut, SIGNALS, 14.7)[0]  # without the cut-off signal: λ = 20
 
 
 def test_a_steady_run_goes_on_until_it_settles():
@@ -60,7 +73,7 @@ def test_a_run_that_cannot_settle_in_time_says_so():
     chosen = presets.preset("turbo-diesel-bf6m1015")
     heavy = chosen.system.params_from_dict({"crankshaft": {"inertia_kg_m2": 300.0}}, base=chosen.params)
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 1.0), heavy, settle=True)
-    assert run.settled is False and run.result.time_s[-1] == pytest.approx(64.0)  # 1, 4, 16, 64 s; 256 s is too long
+    assert run.settled is False and run.result.time_s[-1] == pytest.approx(100.0)  # 1, 4, 16, 64, then 100 s
     assert run.drift_per_s["speed"] > SETTLED_DRIFT_PER_S
 
 

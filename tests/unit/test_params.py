@@ -202,3 +202,11 @@ def test_non_tunable_fields_are_compiled_in_and_a_new_value_compiles_anew():
     assert float(jax.grad(isentropic)(_Gas()).pressure_pa) == pytest.approx((1 / 1.4) * 1.0e5 ** (1 / 1.4 - 1))
     with pytest.raises(ParameterError, match="heat_capacity_ratio = 0.9"):
         _Gas(heat_capacity_ratio=0.9)
+
+
+def test_a_count_is_a_whole_number():
+    from enginelab.components.fuel import InjectorsParams
+
+    assert InjectorsParams(cylinder_count=6).cylinder_count == 6.0
+    with pytest.raises(ParameterError, match="cylinder_count = 4.5: must be a whole number"):
+        InjectorsParams(cylinder_count=4.5)

@@ -35,7 +35,7 @@ def test_bad_scenarios_report_every_problem():
         scenarios.from_mapping({"duraton_s": 3, "step_s": -1, "inputs": {"throttle.angle_rad": [[1.0, 5], [0.5, 6]],
                                                                           "throtle.angle_rad": 3}}, POINT)
     paths = [p.path for p in info.value.problems]
-    assert paths == ["duraton_s", "inputs.throttle.angle_rad", "inputs", "step_s"]
+    assert paths == ["duraton_s", "inputs.throttle.angle_rad", "inputs", "duration_s", "step_s"]
     assert "did you mean 'throttle.angle_rad'" in str(info.value)
     with pytest.raises(ParameterError, match="did you mean 'tip-in'"):
         scenarios.built_in("tipin", POINT)
@@ -58,8 +58,19 @@ def test_tip_in_finds_a_pedal_angle_input():
 ])
 def test_a_schedule_that_is_not_one_names_its_input(schedule, complaint):
     with pytest.raises(ParameterError, match=complaint) as info:
-        scenarios.from_mapping({"inputs": {"throttle.angle_rad": schedule}}, POINT)
+        scenarios.from_mapping({"duration_s": 2.0, "inputs": {"throttle.angle_rad": schedule}}, POINT)
     assert [p.path for p in info.value.problems] == ["inputs.throttle.angle_rad"]
+
+
+def test_a_change_the_run_does_not_reach_and_a_file_without_a_duration_are_refused():
+    with pytest.raises(ParameterError, match=r"inputs.throttle.angle_rad = 5.0: changes at 5 s, not before the end "
+                                             r"of the run \(duration_s = 2 s\)"):
+        scenarios.from_mapping({"duration_s": 2.0, "inputs": {"throttle.angle_rad": [[0.0, 0.3], [5.0, 0.4]]}}, POINT)
+    with pytest.raises(ParameterError, match="duration_s = 'missing': a scenario file sets its duration"):
+        scenarios.from_mapping({"inputs": {}}, POINT)
+    with pytest.raises(ParameterError, match=r"--duration-s = 0.5: must be longer than 1 s: the tip-in scenario "
+                                             r"changes throttle.angle_rad at 1 s"):
+        scenarios.built_in("tip-in", POINT, 0.5)
 
 
 def test_an_input_keeps_its_operating_value_until_its_first_change_and_times_take_units():

@@ -10,6 +10,7 @@ def test_suffix_vocabulary_names_units():
     assert units.unit_of("speed_rad_s") == "rad/s"
     assert units.unit_of("gas_constant_j_kgk") == "J/(kg·K)"
     assert units.unit_of("compression_ratio") == "1"
+    assert units.unit_of("friction_nm_s") == "N·m·s"  # the longest suffix that fits, not "s"
     with pytest.raises(ValueError, match="no unit suffix"):
         units.unit_of("volume")
 

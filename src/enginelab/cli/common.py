@@ -49,7 +49,8 @@ class DataFormat(str, Enum):
 
 ConfigOption = Annotated[Optional[Path], typer.Option("--config", help="TOML or YAML file of parameters.")]
 SetOption = Annotated[Optional[list[str]], typer.Option("--set", help="Override a parameter: key=value, e.g. "
-                                                             "initial_pressure_pa='0.9 bar'. Repeatable.")]
+                                                             "manifold.volume_m3='2.5 L' (engine) or "
+                                                             "compression_ratio=11 (cycle). Repeatable.")]
 OutOption = Annotated[Optional[Path], typer.Option("--out", help="Folder of the results: each run writes a folder "
                                                         "of its own in it.")]
 OverwriteOption = Annotated[bool, typer.Option("--overwrite", help="Replace the results of an earlier run of the "

@@ -58,7 +58,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
                                                       "--preset NAME` lists a preset's inputs and scenarios.")]
            = "steady",
            duration_s: Annotated[Optional[float], typer.Option(
-               "--duration-s", help="Length of a built-in scenario [default: 6 s]; a scenario file sets its own.")]
+               "--duration-s", help="Length of a built-in scenario in s (default 6); a scenario file sets its own.")]
            = None,
            method: Annotated[str, typer.Option(help="Integrator: fixed steps rk4, heun or euler; adaptive (diffrax) "
                                                     "tsit5, dopri5, dopri8, bosh3, kvaerno3 or kvaerno5.")] = "rk4",
@@ -81,10 +81,11 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         stem = f"{chosen.name}-{plan.name}"
         with results_folder(out, stem, overwrite) as folder, _progress_bar(plan) as progress:
             # parameters as arguments: the persistent cache's one compilation serves every --set
-            run = run_engine(chosen, plan, params, method, settle=plan.name == "steady", progress=progress)
-            provenance = {"preset": chosen.name, "config": None if config is None else str(config),
-                          "overrides": overrides, "scenario": plan.name, "method": method, "step_s": plan.step_s,
-                          "duration_s": float(run.result.time_s[-1])}
+            run = run_engine(chosen, plan, params, method, settle=scenario == "steady", progress=progress)
+            provenance = {"preset": chosen.name, "config": None if config is None else str(config.resolve()),
+                          "overrides": overrides, "scenario": plan.name,
+                          "scenario_file": None if scenario in scenarios.BUILT_IN else str(Path(scenario).resolve()),
+                          "method": method, "step_s": plan.step_s, "duration_s": float(run.result.time_s[-1])}
             _report(chosen, plan, run, provenance, format, folder, stem, data, plot)
     run_guarded(act)
 
@@ -98,19 +99,22 @@ PROGRESS_MIN_STEPS = 50_000
 def _progress_bar(plan):
     """A progress bar on the error stream (not in the way of --format json), for a long run: the
     function that a run reports its share done to, or None for a short run."""
-    if plan.duration_s / plan.step_s < PROGRESS_MIN_STEPS:
+    if not (error_console.is_terminal and plan.duration_s / plan.step_s >= PROGRESS_MIN_STEPS):
         yield None
         return
     from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
 
-    with Progress(TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
-                  console=error_console, transient=True) as bar:
-        task = bar.add_task(f"{plan.name}, {plan.duration_s:g} s", total=1.0)
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
+                   console=error_console, transient=True)
+    task = bar.add_task(f"{plan.name}, {plan.duration_s:g} s", total=1.0)
 
-        def report(run_plan, share):
-            bar.update(task, description=f"{run_plan.name}, {run_plan.duration_s:g} s",
-                       completed=float(np.max(share)))
+    def report(run_plan, share):  # the bar appears with the run's first report, not before (nor for a refusal)
+        bar.start()
+        bar.update(task, description=f"{run_plan.name}, {run_plan.duration_s:g} s", completed=float(np.max(share)))
+    try:
         yield report
+    finally:
+        bar.stop()
 
 
 def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str,
@@ -132,7 +136,8 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
         sys.stdout.write(csv_text(["quantity", "value"], rows))
     else:
         note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
-        console.print(rich_table(f"{chosen.name}, {plan.name}{note}: last 0.5 s", ["quantity", "value"], rows))
+        window = f"last {min(0.5, provenance['duration_s']):g} s"
+        console.print(rich_table(f"{chosen.name}, {plan.name}{note}: {window}", ["quantity", "value"], rows))
         for reason in dict.fromkeys(run.absent.values()):  # each reason once, with the figures it removes
             labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
             console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
@@ -142,7 +147,7 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
             worst = max(run.drift_per_s, key=run.drift_per_s.get)
             console.print(f"— not settled within {provenance['duration_s']:g} s: the {worst.replace('_', ' ')} still "
                           f"changes {run.drift_per_s[worst]:.2%} per second (settled is under "
-                          f"{SETTLED_DRIFT_PER_S:.2%}); the figures are those of the last 0.5 s")
+                          f"{SETTLED_DRIFT_PER_S:.2%}); the figures are those of the {window}")
     if folder is None:
         return
     if data is DataFormat.parquet:
@@ -153,7 +158,7 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
     if plot:
         _engine_plot(chosen, plan, run, folder / f"{stem}.png")
     if fmt is OutputFormat.table:
-        console.print(f"wrote the time series, key figures{' and a plot' if plot else ''} to "
+        console.print(f"wrote the time series{', the key figures and a plot' if plot else ' and the key figures'} to "
                       f"{folder.parent / stem}/")
 
 

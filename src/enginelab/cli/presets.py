@@ -36,7 +36,13 @@ def list_presets(preset_name: Annotated[Optional[str], typer.Option(
         elif format is OutputFormat.csv:
             sys.stdout.write(csv_text(header, rows))
         else:
-            console.print(rich_table("engine presets", header, rows))
+            table = Table(title="engine presets", title_justify="left")
+            table.add_column("preset", no_wrap=True)  # the name to type is never cut
+            for column in header[1:]:
+                table.add_column(column)
+            for row in rows:
+                table.add_row(*(escape(str(cell)) for cell in row))
+            console.print(table)
     run_guarded(act)
 
 

@@ -57,14 +57,16 @@ class PortFlowParams(Params):
 
 
 class PortFlow(Component):
-    """ṁ_ao(N, p_m), the pumping regression."""
+    """ṁ_ao(N, p_m), the pumping regression, held at zero where it turns negative: fitted to a
+    running engine, its constant term (-0.366 g/s) would pump air out of the cylinders below
+    about 8 rad/s (at 0.5 bar) and out of a stalled engine for ever."""
 
     Params = PortFlowParams
     inputs = ("speed_rad_s", "manifold_pressure_pa")
     outputs = ("mass_flow_kg_s",)
 
     def output(self, time_s, x, u, p):
-        return {"mass_flow_kg_s": cc.port_flow_kg_s(u["speed_rad_s"], u["manifold_pressure_pa"])}
+        return {"mass_flow_kg_s": jnp.maximum(cc.port_flow_kg_s(u["speed_rad_s"], u["manifold_pressure_pa"]), 0.0)}
 
 
 _STEADY_CHARGE_KG = float(cc.port_flow_kg_s(cc.INITIAL_SPEED_RAD_S, cc.INITIAL_MANIFOLD_PRESSURE_PA)

@@ -53,6 +53,9 @@ def built_in(name: str, operating_point: Mapping[str, float], duration_s: float 
     for suffix, change in steps:
         target = next((k for k in schedules if k.rsplit(".", 1)[-1].endswith(suffix)), None)
         if target is not None:
+            if duration_s <= _CHANGE_AT_S:
+                raise ParameterError(Problem("--duration-s", duration_s, f"must be longer than {_CHANGE_AT_S:g} s: "
+                                             f"the {name} scenario changes {target} at {_CHANGE_AT_S:g} s"))
             start = schedules[target][0][1]
             after = min(start + change, 1.0) if suffix.endswith("_frac") else start + change
             schedules[target].append((_CHANGE_AT_S, after))
@@ -117,6 +120,9 @@ def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str 
             problems.append(Problem(f"inputs.{key}", value, str(exc)))
             continue
         schedules[key] = schedule if schedule[0][0] == 0.0 else [schedules[key][0], *schedule]
+    if "duration_s" not in data:
+        problems.append(Problem("duration_s", "missing", "a scenario file sets its duration (seconds, or a time "
+                                "with its unit)"))
     times = {}
     for key, default in (("duration_s", 6.0), ("step_s", 1e-3)):
         value = data.get(key, default)
@@ -127,6 +133,10 @@ def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str 
             continue
         if not _is_number(times[key]) or not (math.isfinite(times[key]) and times[key] > 0):
             problems.append(Problem(key, value, "must be a finite number > 0 (seconds, or a time with its unit)"))
+    if not problems:
+        problems = [Problem(f"inputs.{key}", schedule[-1][0], f"changes at {schedule[-1][0]:g} s, not before the end "
+                            f"of the run (duration_s = {times['duration_s']:g} s)")
+                    for key, schedule in schedules.items() if schedule[-1][0] >= times["duration_s"]]
     if problems:
         raise ParameterError(problems)
     return Scenario(name, float(times["duration_s"]), float(times["step_s"]), schedules)

@@ -15,6 +15,7 @@ signals:
   air_flow: dilution.fresh_air_flow_kg_s
   fuel_flow: film.cylinder_fuel_flow_kg_s
   manifold_pressure: manifold.pressure_pa
+  fuel_cut: ecu.fuel_cut_frac
 operating_point:
   idle.pedal_angle_rad: 15 deg
   crankshaft.load_torque_nm: 40.0
