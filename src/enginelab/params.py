@@ -59,7 +59,8 @@ def bounds_text(meta: dict) -> str:
 _VIOLATIONS = {"gt": np.less_equal, "ge": np.less, "lt": np.greater_equal, "le": np.greater}
 
 
-def _violates(values: np.ndarray, meta: dict) -> np.ndarray:
+def violates(values: np.ndarray, meta: dict) -> np.ndarray:
+    """Where ``values`` are not finite or break the bounds of ``meta`` (gt/ge/lt/le, None: no bound)."""
     bad = ~np.isfinite(values)
     with np.errstate(invalid="ignore"):
         for key, violation in _VIOLATIONS.items():
@@ -153,7 +154,7 @@ class Params:
                 table = "must be a rectangular table; each entry " if isinstance(value, tuple) else ""
                 problems.append(Problem(f.name, value, table + bounds_text(f.metadata)))
                 continue
-            bad = _violates(array, f.metadata)
+            bad = violates(array, f.metadata)
             if f.name.endswith("_count") and not bad.any() and (array != np.round(array)).any():
                 problems.append(Problem(f.name, float(array[array != np.round(array)].flat[0]),
                                         "must be a whole number (a count of things)"))

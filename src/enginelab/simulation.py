@@ -29,6 +29,7 @@ import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step
+from .params import bounds_text, violates
 from .preparation import prepared
 from .results import Result
 from .system import System, SystemParams
@@ -465,6 +466,14 @@ class Simulation:
                                         "per step); in run_batch also (B, 1) or (B, steps) per member"))
             elif xp is np and not np.isfinite(value).all():
                 problems.append(Problem(name, float(value.flat[np.argmin(np.isfinite(value))]), "must be finite"))
+            elif xp is np and name in self.system.input_bounds:
+                bounds = {"gt": None, "ge": None, "lt": None, "le": None, **self.system.input_bounds[name]}
+                bad = violates(value, bounds)
+                if bad.any():
+                    first = int(np.flatnonzero(bad)[0])
+                    when = f" (at t = {first // max(1, math.prod(shape)) * self.step_s:g} s)" if value.ndim else ""
+                    problems.append(Problem(name, float(value.flat[first]), bounds_text(bounds) + when))
+                arrays[name] = value
             else:
                 arrays[name] = value
         if problems:

@@ -46,6 +46,9 @@ class System(Component):
         self.events = {f"{c.name}.{e}": way for c in self.components.values() for e, way in c.events.items()}
         #: the shape of every array-valued signal (dotted name); the others are scalars
         self.shapes = {f"{c.name}.{k}": tuple(v) for c in self.components.values() for k, v in c.shapes.items()}
+        #: the allowed range of each bounded input (dotted name -> bounds, see Component.input_bounds)
+        self.input_bounds = {f"{c.name}.{k}": dict(v) for c in self.components.values()
+                             for k, v in c.input_bounds.items()}
         self._check_wiring()
         self.order = self._evaluation_order()
 

@@ -431,3 +431,13 @@ def test_api_arguments_of_the_wrong_type_are_parameter_errors():
     for inputs, params, message in cases:
         with pytest.raises(ParameterError, match=message):
             simulation.run(params, inputs)
+
+
+def test_an_input_outside_its_range_is_refused_with_the_time_it_leaves_it():
+    engine = presets.preset("turbo-diesel-bf6m1015")
+    simulation = Simulation(engine.system, 1e-3, 2.0)
+    pedal = np.where(simulation.time_s >= 1.5, 1.2, 0.6)
+    with pytest.raises(ParameterError, match=r"fueling.pedal_frac = 1.2: must be a finite number ≥ 0 and ≤ 1 "
+                                             r"\(at t = 1.5 s\)"):
+        simulation.run(engine.params, {**engine.operating_point, "fueling.pedal_frac": pedal})
+    assert engine.system.input_bounds["fueling.pedal_frac"] == {"ge": 0.0, "le": 1.0}

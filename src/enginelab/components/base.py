@@ -39,6 +39,10 @@ class Component:
     value per cylinder: ``{"pressure_pa": (4,)}``); the others are scalars. A component whose shapes
     depend on its construction (a number of cylinders) sets ``self.shapes`` in ``__init__``.
 
+    ``input_bounds`` gives the range of an input that the outside world may set (a pedal between 0
+    and 1, a battery voltage above 0): input name -> bounds as :func:`~enginelab.params.param`
+    takes them (``{"ge": 0.0, "le": 1.0}``). A run refuses an external input outside them.
+
     ``feedthrough`` says which inputs ``output`` reads directly (Simulink's direct feedthrough),
     which fixes the order in which a System evaluates outputs: True, every output may read every
     input; False, the outputs read states only; or a mapping of output name to the inputs it reads
@@ -53,6 +57,7 @@ class Component:
     feedthrough: ClassVar[bool | Mapping[str, tuple[str, ...]]] = True
     events: ClassVar[Mapping[str, str]] = {}
     shapes: ClassVar[Mapping[str, tuple[int, ...]]] = {}
+    input_bounds: ClassVar[Mapping[str, Mapping[str, float]]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

@@ -22,6 +22,7 @@ class Throttle(Component):
     Params = ThrottleParams
     inputs = ("angle_rad", "manifold_pressure_pa")
     outputs = ("mass_flow_kg_s",)
+    input_bounds = {"angle_rad": {"ge": 0.0, "le": 1.5708}}  # 0-90°
 
     def output(self, time_s, x, u, p):
         return {"mass_flow_kg_s": cc.throttle_flow_kg_s(u["angle_rad"], u["manifold_pressure_pa"],

@@ -17,6 +17,7 @@ class Dynamometer(Component):
     Params = DynamometerParams
     inputs = ("set_speed_rad_s",)
     outputs = ("speed_rad_s",)
+    input_bounds = {"set_speed_rad_s": {"gt": 0.0}}
 
     def output(self, time_s, x, u, p):
         return {"speed_rad_s": u["set_speed_rad_s"]}

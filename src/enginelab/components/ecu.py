@@ -109,6 +109,7 @@ class FuelControl(Component):
     inputs = ("air_flow_kg_s", "speed_rad_s", "battery_voltage_v", "measured_lambda_ratio", "throttle_angle_rad",
               "coolant_temperature_k")
     outputs = ("injection_time_s", "commanded_flow_kg_s", "correction_ratio", "fuel_cut_frac", "enrichment_frac")
+    input_bounds = {"coolant_temperature_k": {"gt": 0.0}}
 
     def initial_state(self, p):
         return {"film_estimate_kg": p.initial_film_estimate_kg, "lambda_error_integral_s": 0.0}
@@ -182,6 +183,7 @@ class IdleSpeedControl(Component):
     states = ("speed_error_integral_rad",)
     inputs = ("pedal_angle_rad", "speed_rad_s")
     outputs = ("throttle_angle_rad", "idle_opening_rad", "spark_retard_rad")
+    input_bounds = {"pedal_angle_rad": {"ge": 0.0, "le": 1.5708}}  # 0-90°
 
     def initial_state(self, p):
         # the integral that holds initial_opening_rad at zero speed error

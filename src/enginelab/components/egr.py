@@ -27,6 +27,7 @@ class EgrValve(Component):
     Params = EgrValveParams
     inputs = ("command_frac", "manifold_pressure_pa", "manifold_temperature_k")
     outputs = ("mass_flow_kg_s", "temperature_k")
+    input_bounds = {"command_frac": {"ge": 0.0, "le": 1.0}}
 
     def output(self, time_s, x, u, p):
         area = p.max_area_m2 * jnp.clip(u["command_frac"], 0.0, 1.0)

@@ -26,6 +26,7 @@ class Injectors(Component):
     Params = InjectorsParams
     inputs = ("injection_time_s", "speed_rad_s", "battery_voltage_v")
     outputs = ("injected_flow_kg_s",)
+    input_bounds = {"battery_voltage_v": {"gt": 0.0}}
 
     def output(self, time_s, x, u, p):
         open_flow = injection.injector_flow_kg_s(p.effective_area_m2, p.fuel_density_kg_m3, p.pressure_difference_pa)

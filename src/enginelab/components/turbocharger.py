@@ -175,6 +175,7 @@ class DieselFueling(Component):
     Params = DieselFuelingParams
     inputs = ("pedal_frac", "speed_rad_s", "air_flow_kg_s")
     outputs = ("fuel_flow_kg_s", "smoke_limited_frac")
+    input_bounds = {"pedal_frac": {"ge": 0.0, "le": 1.0}}
 
     def output(self, time_s, x, u, p):
         governor = diesel_fueling.droop_governor_frac(u["speed_rad_s"], p.rated_speed_rad_s, p.high_idle_speed_rad_s)
