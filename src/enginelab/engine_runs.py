@@ -9,8 +9,9 @@ engine, and the run says when it stalled. Only runs that stall pay for the event
 diverged is run again too: if the engine slowed down to its stall speed and stalled, the divergence
 was that of equations run past the stall, and the stall is the result.
 
-A run asked to settle (the ``steady`` scenario) is run again four times as long while its key
-signals still drift, up to :data:`LONGEST_SETTLING_S`, and says whether it settled."""
+A run asked to settle (the built-in scenarios) first runs at the scenario's first inputs, again and
+again from where it ended, until its key signals no longer drift (or :data:`LONGEST_SETTLING_S`
+have passed), and starts from there; it says whether the engine settled."""
 
 from __future__ import annotations
 
@@ -39,37 +40,73 @@ DRIFTING = ("speed", "torque", "manifold_pressure")
 
 
 @dataclasses.dataclass(frozen=True)
+class Settling:
+    """How an engine settled at constant inputs: whether it did, after how much simulated time,
+    and the drift of its key signals at the end (share of their value per second)."""
+
+    settled: bool
+    after_s: float
+    drift_per_s: dict[str, float]
+
+
+@dataclasses.dataclass(frozen=True)
 class EngineRun:
     """A run (its signals and the scenario's inputs) with its key figures (SI units, averaged over
     the last ``window_s``), each either in ``kpis`` or, with the reason it cannot be given, in
     ``absent``; ``stalled_at_s`` is the located time at which the speed fell through the stall
-    speed, or None. A run asked to settle has ``drift_per_s``, the drift of its key signals at
-    the end (share of their value per second), and ``settled``; otherwise both are None."""
+    speed, or None. ``settling`` says how the engine settled before the run (at the steady
+    scenario's inputs, or at a transient's first inputs), None if it was not asked to."""
 
     result: Result
     kpis: dict[str, float]
     absent: dict[str, str]
     stalled_at_s: float | None
-    drift_per_s: dict[str, float] | None = None
-    settled: bool | None = None
+    settling: Settling | None = None
 
 
 def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5,
                settle: bool = False, progress=None) -> EngineRun:
-    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``; with
-    ``settle``, run again four times as long (up to :data:`LONGEST_SETTLING_S`) until it settles.
-    ``progress(plan, share)`` hears how far each run has come (see ``Simulation(progress=...)``)."""
-    run = _run_engine(chosen, plan, params, method, window_s, progress)
-    if not settle or run.stalled_at_s is not None:
-        return run
+    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``. With
+    ``settle``, the engine first settles at the plan's first input values (runs of the plan's
+    length, each from where the last ended, until the drift is under :data:`SETTLED_DRIFT_PER_S`
+    or :data:`LONGEST_SETTLING_S` have passed), and the plan starts from there: a steady run is
+    then steady throughout, a tip-in starts from equilibrium. ``progress(plan, share)`` hears how
+    far each run has come (see ``Simulation(progress=...)``)."""
+    simulations = {}
+
+    def simulation(system) -> Simulation:  # one per system: a continued run reuses its compilation
+        if system not in simulations:
+            simulations[system] = Simulation(system, plan.step_s, plan.duration_s, method=method,
+                                              progress=None if progress is None else functools.partial(progress, plan))
+        return simulations[system]
+    start, settling = _settled_state(chosen, plan, params, window_s, simulation) if settle else (None, None)
+    return dataclasses.replace(_run_engine(chosen, plan, params, window_s, simulation, start), settling=settling)
+
+
+def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation) -> tuple[dict | None, Settling]:
+    """The states (continuous and discrete) where the engine settles at the plan's first input
+    values, or None if it stalls or diverges there, with how it settled."""
+    system = chosen.system
+    run = simulation(system)
+    first = {name: schedule[0][1] for name, schedule in plan.schedules.items()}
+    inputs = {name: np.full(run.time_s.shape, value) for name, value in first.items()}
+    state = {**system.initial_state(params), **system.initial_discrete_state(params)}  # the keys of every run
+    stall = params["crankshaft"].stall_speed_rad_s if "crankshaft" in system.components else -math.inf
+    elapsed = 0.0
     while True:
-        drift = drift_per_s(run.result, chosen.signals, window_s)
+        try:
+            result = run.run(params, inputs, initial_state=state)
+        except SimulationError:
+            return None, Settling(False, elapsed + plan.duration_s, {key: math.inf for key in DRIFTING})
+        elapsed += plan.duration_s
+        drift = drift_per_s(result, chosen.signals, window_s)
+        if np.min(result[chosen.signals["speed"]]) < stall:
+            return None, Settling(False, elapsed, drift)
+        final = result.final()
+        state = {name: final[name] for name in state}
         settled = max(drift.values()) < SETTLED_DRIFT_PER_S
-        if settled or plan.duration_s >= LONGEST_SETTLING_S or run.stalled_at_s is not None:
-            return dataclasses.replace(run, drift_per_s=drift, settled=settled)
-        longer = min(4.0 * plan.duration_s, LONGEST_SETTLING_S)
-        plan = dataclasses.replace(plan, duration_s=round(longer / plan.step_s) * plan.step_s)
-        run = _run_engine(chosen, plan, params, method, window_s, progress)
+        if settled or elapsed >= LONGEST_SETTLING_S:
+            return state, Settling(settled, elapsed, drift)
 
 
 def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
@@ -91,11 +128,12 @@ def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dic
     return drift
 
 
-def _run_engine(chosen, plan: Scenario, params, method: str, window_s: float, progress) -> EngineRun:
+def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None) -> EngineRun:
     def run(system):
-        simulation = Simulation(system, plan.step_s, plan.duration_s, method=method,
-                                progress=None if progress is None else functools.partial(progress, plan))
-        return simulation.run(params, inputs=plan.input_arrays(simulation.time_s))
+        known = system.states + system.discrete_states
+        initial = None if start is None else {k: v for k, v in start.items() if k in known}
+        return simulation(system).run(params, inputs=plan.input_arrays(simulation(system).time_s),
+                                      initial_state=initial)
     shaft = chosen.system.components.get("crankshaft")
     can_stall = isinstance(shaft, Crankshaft) and not shaft.events
     try:

@@ -482,11 +482,13 @@ class Simulation:
 
     def _initial_state(self, initial_state: Mapping[str, object] | None, xp=np,
                        batch: bool = False) -> dict[str, object]:
-        """The initial states given (the others come from the parameters), as arrays of ``xp``; concrete
-        values are checked (finite, of the state's shape, or (B,) per member of a batch)."""
-        unknown = [k for k in (initial_state or {}) if k not in self.system.states]
+        """The initial states given, continuous or discrete (the others come from the parameters), as
+        arrays of ``xp``; concrete values are checked (finite, of the state's shape, or (B,) per
+        member of a batch). A run continues another from its final states."""
+        known = self.system.states + self.system.discrete_states
+        unknown = [k for k in (initial_state or {}) if k not in known]
         if unknown:
-            raise ParameterError([unknown_choice("initial_state", k, list(self.system.states)) for k in unknown])
+            raise ParameterError([unknown_choice("initial_state", k, list(known)) for k in unknown])
         values = {k: xp.asarray(v, dtype=float) for k, v in (initial_state or {}).items()}
         if xp is np:
             problems = []

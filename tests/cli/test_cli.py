@@ -104,10 +104,11 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     record = json.loads(done.stdout)
     kpis = record["kpis"]
     assert record["simulation"]["integrator"] == "rk4" and record["simulation"]["step_s"] == 1e-3
-    assert record["settling"]["settled"] is True  # run on from 4 s until it settled
-    assert record["duration_s"] > 4.0 and record["scenario"] == "steady" and record["method"] == "rk4"
+    assert record["settling"]["settled"] is True and record["settling"]["after_s"] > 4.0  # runs of 4 s until then
+    assert record["duration_s"] == 4.0 and record["scenario"] == "steady" and record["method"] == "rk4"
     assert kpis["torque_nm"] == pytest.approx(40.0, rel=1e-5)  # steady: engine torque = load
-    assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-6)  # the λ loop's integral takes the map error out
+    assert kpis["lambda_ratio"] == pytest.approx(1.0, rel=1e-5)  # the λ loop has taken the map error out, to the
+    # resolution of the settling criterion (drift < 1e-4 per second)
     table = pd.read_csv(tmp_path / "si-2l-steady" / "si-2l-steady.csv")
     last = table[table["time_s"] >= table["time_s"].iloc[-1] - 0.5]  # the figures' window
     shaft_power = last["crankshaft.speed_rad_s"] * last["combustion.torque_nm"]

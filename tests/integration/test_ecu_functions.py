@@ -28,9 +28,28 @@ def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):
     assert result["film.cylinder_fuel_flow_kg_s"][np.searchsorted(t, 1.99)] < 0.02 * result[
         "film.cylinder_fuel_flow_kg_s"][np.searchsorted(t, 0.99)]  # the film has evaporated
     assert result["combustion.torque_nm"][np.searchsorted(t, 1.9)] < 0.0  # the engine drags
-    assert result["lambda_sensor.measured_lambda_ratio"][coasting].max() <= 4.0  # sensor saturates
     assert result["ecu.fuel_cut_frac"][-1] == 0.0 and result["combustion.lambda_ratio"][-1] == pytest.approx(1.0,
                                                                                                               abs=0.02)
+
+
+def test_lambda_sensor_saturates_at_its_limit_in_the_lean_exhaust_of_a_long_fuel_cut(engine):
+    """Throttle closed from 1 s on at 3000 rpm: fuel is cut and the wall film dries out, so the cylinder λ
+    climbs past 4 (at about 1.86 s; the evaporating film first makes it rich) towards infinity. The sensor
+    reads at most its max_lambda_ratio = 4.0 and settles there: with its 50 ms delay and 0.1 s lag the
+    remaining error by 3.5 s is about 3·e^(-(3.5 - 1.91)/0.1) = 4e-7."""
+    bench = presets.on_dynamometer(engine, 3000 * np.pi / 30)
+    simulation = Simulation(bench.system, 1e-3, 4.0)
+    pedal = np.where(simulation.time_s >= 1.0, CLOSED, np.radians(15.0))
+    result = simulation.run(bench.params, {"idle.pedal_angle_rad": pedal,
+                                           "dynamometer.set_speed_rad_s": 3000 * np.pi / 30,
+                                           "injectors.battery_voltage_v": 14.0, "ecu.coolant_temperature_k": 363.0})
+    limit = bench.params["lambda_sensor"].max_lambda_ratio
+    assert limit == 4.0
+    late = result.time_s > 3.5
+    assert np.all(result["ecu.fuel_cut_frac"][late] == 1.0)
+    assert np.all(result["combustion.lambda_ratio"][late] > 1000.0)  # the exhaust is nearly pure air
+    np.testing.assert_allclose(result["lambda_sensor.measured_lambda_ratio"][late], limit, rtol=1e-6)
+    assert result["lambda_sensor.measured_lambda_ratio"].max() <= limit
 
 
 def test_fuel_cut_holds_the_speed_limit(engine):

@@ -54,27 +54,42 @@ def test_no_lambda_is_given_while_the_fuel_is_cut_off():
     assert "lambda_ratio" in engine_kpis(cut, SIGNALS, 14.7)[0]  # without the cut-off signal: λ = 20
 
 
-def test_a_steady_run_goes_on_until_it_settles():
+def test_a_steady_run_starts_where_the_engine_has_settled():
     """turbo-diesel's steady point still drifts at 6 s (its speed finds the load slowly): asked to
-    settle, the run goes on until the drift is under 1e-4 per second, where the engine carries its
-    load (brake torque = load torque, which the drift criterion does not test) 5000 times closer."""
+    settle, the engine runs on in 6 s runs, each from where the last ended, until the drift is under
+    1e-4 per second, and the run starts there: steady throughout, carrying its load (brake torque
+    = load torque, which the drift criterion does not test) thousands of times closer."""
     chosen = presets.preset("turbo-diesel-bf6m1015")
     plan = scenarios.built_in("steady", chosen.operating_point, 6.0)
     first = run_engine(chosen, plan, chosen.params)
-    assert first.settled is None and first.drift_per_s is None
+    assert first.settling is None
     assert max(drift_per_s(first.result, chosen.signals, 0.5).values()) > SETTLED_DRIFT_PER_S
     run = run_engine(chosen, plan, chosen.params, settle=True)
-    assert run.settled and max(run.drift_per_s.values()) < SETTLED_DRIFT_PER_S
-    assert run.result.time_s[-1] == pytest.approx(24.0)
+    assert run.settling.settled and max(run.settling.drift_per_s.values()) < SETTLED_DRIFT_PER_S
+    assert run.settling.after_s in (12.0, 18.0, 24.0) and run.result.time_s[-1] == pytest.approx(6.0)
+    speed = run.result["crankshaft.speed_rad_s"]
+    assert np.ptp(speed) < 1e-3 * speed[-1]  # steady from the start
     assert abs(run.kpis["torque_nm"] - 600.0) < 2e-4 * abs(first.kpis["torque_nm"] - 600.0)
+
+
+def test_a_transient_starts_from_the_steady_state_of_its_first_inputs():
+    """si-2l's tip-in: before the step at 1 s the engine holds its speed, where a run from the
+    preset's initial state (1500 rpm) would still be speeding up towards 2400 rpm."""
+    chosen = presets.preset("si-2l")
+    plan = scenarios.built_in("tip-in", chosen.operating_point, 2.0)
+    run = run_engine(chosen, plan, chosen.params, settle=True)
+    before = run.result["crankshaft.speed_rad_s"][np.asarray(run.result.time_s) < 1.0]
+    assert run.settling.settled and np.ptp(before) < 1e-3 * before[-1]
+    assert before[0] * 30 / np.pi > 2300.0
+    assert run.result["crankshaft.speed_rad_s"][-1] > 1.1 * before[-1]  # and the tip-in speeds it up
 
 
 def test_a_run_that_cannot_settle_in_time_says_so():
     chosen = presets.preset("turbo-diesel-bf6m1015")
     heavy = chosen.system.params_from_dict({"crankshaft": {"inertia_kg_m2": 300.0}}, base=chosen.params)
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 1.0), heavy, settle=True)
-    assert run.settled is False and run.result.time_s[-1] == pytest.approx(100.0)  # 1, 4, 16, 64, then 100 s
-    assert run.drift_per_s["speed"] > SETTLED_DRIFT_PER_S
+    assert run.settling.settled is False and run.settling.after_s == pytest.approx(100.0)  # 100 runs of 1 s
+    assert run.settling.drift_per_s["speed"] > SETTLED_DRIFT_PER_S
 
 
 def test_a_run_that_does_not_stall_keeps_the_presets_system():

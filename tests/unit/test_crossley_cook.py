@@ -1,14 +1,16 @@
 """Crossley & Cook (1991) sub-models evaluated at sample points against the published equations."""
 
+import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
 from enginelab.physics import crossley_cook as cc
 
 
+# f(8.97°) by hand: 2.821 - 0.469221 + 0.10299·80.4609 - 0.00063·721.7343 = 2.821 - 0.469221 + 8.286668 - 0.454693
 @pytest.mark.parametrize("angle_deg, expected_g_s", [(0.0, 2.821), (10.0, 2.821 - 0.5231 + 10.299 - 0.63),
-                                                     (8.97, 2.821 - 0.05231 * 8.97 + 0.10299 * 8.97 ** 2
-                                                      - 0.00063 * 8.97 ** 3)])
+                                                     (8.97, 10.183754)])
 def test_crossley_cook_angle_factor(angle_deg, expected_g_s):
     assert float(cc.angle_factor_kg_s(np.radians(angle_deg))) * 1e3 == pytest.approx(expected_g_s)
 
@@ -37,12 +39,38 @@ def test_manifold_rate_is_0_41328_bar_per_gram():
     assert float(cc.manifold_pressure_rate_pa_s(2e-3, 1e-3)) == pytest.approx(0.41328e5, rel=1e-12)
 
 
-@pytest.mark.parametrize("m_g, afr, sigma, n", [(0.2, 14.6, 15.0, 209.0), (0.35, 13.0, 25.0, 300.0),
-                                                 (0.1, 16.0, 5.0, 100.0)])
-def test_torque_regression_at_sample_points(m_g, afr, sigma, n):
-    expected = (-181.3 + 379.36 * m_g + 21.91 * afr - 0.85 * afr ** 2 + 0.26 * sigma - 0.0028 * sigma ** 2
-                + 0.027 * n - 0.000107 * n ** 2 + 0.00048 * n * sigma + 2.55 * sigma * m_g - 0.05 * sigma ** 2 * m_g)
-    assert float(cc.torque_nm(m_g * 1e-3, afr, np.radians(sigma), n)) == pytest.approx(expected, rel=1e-12)
+def test_torque_regression_at_a_sample_point():
+    """T(0.2 g, AFR 14.6, σ = 15°, 209 rad/s) term by term: -181.3 + 75.872 + 319.886 - 181.186 + 3.9 - 0.63
+    + 5.643 - 4.673867 + 1.5048 + 7.65 - 2.25 = 44.415933 N·m."""
+    assert float(cc.torque_nm(0.2e-3, 14.6, np.radians(15.0), 209.0)) == pytest.approx(44.415933, rel=1e-7)
+
+
+def test_torque_at_the_published_initial_state_is_the_25_nm_load():
+    """Steady charge m_a = ṁ_ao π/ω = 10.1192 g/s·π/209 = 0.152107 g (209 rad/s, 0.543 bar), AFR 14.6,
+    σ = 15°: T = 24.954 N·m, the 25 N·m load the engine tests run the published initial state with."""
+    charge = float(cc.port_flow_kg_s(cc.INITIAL_SPEED_RAD_S, cc.INITIAL_MANIFOLD_PRESSURE_PA)) * np.pi / 209.0
+    assert charge * 1e3 == pytest.approx(0.152107, rel=1e-5)
+    assert float(cc.torque_nm(charge, 14.6, np.radians(15.0), 209.0)) == pytest.approx(24.954, abs=1e-3)
+
+
+@pytest.mark.parametrize("m_g, sigma, n", [(0.2, 15.0, 209.0), (0.35, 25.0, 300.0), (0.1, 5.0, 100.0)])
+def test_best_torque_mixture_is_afr_12_89_at_every_charge_spark_and_speed(m_g, sigma, n):
+    """∂T/∂AFR = 21.91 - 2·0.85 AFR = 0 at AFR = 21.91/1.7 = 12.888 (no cross terms with m, σ, N): the
+    torque peaks there, by autodiff and against neighbours."""
+    def torque(afr):
+        return cc.torque_nm(m_g * 1e-3, afr, np.radians(sigma), n)
+    best = 21.91 / 1.7
+    assert float(jax.grad(torque)(best)) == pytest.approx(0.0, abs=1e-12)
+    assert float(torque(best)) > max(float(torque(best - 0.5)), float(torque(best + 0.5)))
+
+
+def test_mbt_spark_advance_is_34_degrees_at_0_2_g_and_209_rad_s():
+    """∂T/∂σ = 0.26 - 0.0056 σ + 0.00048 N + 2.55 m - 0.1 σ m = 0 gives
+    σ* = (0.26 + 0.00048·209 + 2.55·0.2)/(2(0.0028 + 0.05·0.2)) = 0.87032/0.0256 = 33.996875°."""
+    def torque(sigma_deg):
+        return cc.torque_nm(0.2e-3, 14.6, jnp.radians(sigma_deg), 209.0)
+    assert float(jax.grad(torque)(33.996875)) == pytest.approx(0.0, abs=1e-10)
+    assert float(torque(33.996875)) > max(float(torque(30.0)), float(torque(38.0)))
 
 
 def test_torque_rises_with_charge_at_the_nominal_point():

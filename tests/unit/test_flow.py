@@ -4,6 +4,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from enginelab.physics import flow
 
@@ -31,9 +32,9 @@ def test_throttle_area_matches_the_geometry(angle_deg):
 def test_throttle_area_is_zero_closed_and_maximal_open():
     bore, shaft, closed = 0.06, 0.008, np.radians(7.0)
     assert float(flow.throttle_open_area_m2(closed, bore, shaft, closed)) == pytest.approx(0.0, abs=1e-15)
-    a = shaft / bore
-    strip = 2 * (a * np.sqrt(1 - a * a) + np.arcsin(a)) * (bore / 2) ** 2
-    full = np.pi * bore ** 2 / 4 - strip
+    radius = bore / 2  # fully open: the bore minus the shaft's strip |y| ≤ d/2, whose area is ∫2√(R² - y²) dy
+    strip, _ = quad(lambda y: 2.0 * np.sqrt(radius ** 2 - y ** 2), -shaft / 2, shaft / 2, epsabs=0, epsrel=1e-13)
+    full = np.pi * radius ** 2 - strip
     assert float(flow.throttle_open_area_m2(np.pi / 2, bore, shaft, closed)) == pytest.approx(full, rel=1e-12)
     angles = jnp.radians(jnp.linspace(7.0, 90.0, 200))
     areas = np.asarray(flow.throttle_open_area_m2(angles, bore, shaft, closed))

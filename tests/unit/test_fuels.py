@@ -21,11 +21,27 @@ ARIFIN_TABLE_1 = np.array([
 COLUMNS = ["Gasoline", "Alcohol", "Gas", "Diesel"]
 
 
-def test_table_holds_every_fuel_with_physical_values():
+# Lower heating values of the source fuels.yaml cites, the U.S. DOE AFDC "Properties of Fuels" table, in
+# Btu/lb (1 Btu/lb = 2326 J/kg exactly, International Table Btu); CNG is the AFDC's pipeline gas, not pure methane.
+AFDC_LHV_BTU_LB = {"gasoline": 18676, "diesel": 18394, "natural_gas": 20263, "methanol": 8637, "ethanol": 11585,
+                   "lpg": 19900, "hydrogen": 51585}
+# Liquid densities from the AFDC specific gravities (gasoline: the middle of 0.72-0.78), times 1000 kg/m³.
+AFDC_SPECIFIC_GRAVITY = {"gasoline": 0.75, "diesel": 0.85, "methanol": 0.796, "ethanol": 0.794, "lpg": 0.508}
+
+
+def test_table_holds_every_fuel_with_its_sources_values():
+    """H_l = AFDC Btu/lb · 2326 J/kg to the table's 0.01 MJ/kg (e.g. gasoline 18 676·2326 = 43.440 MJ/kg);
+    liquid density = AFDC specific gravity · 1000 kg/m³; gas density from the ideal-gas law at 0 °C and
+    1.01325 bar, ρ = pM/(R_u T): CH4 101325·0.016043/(8.314463·273.15) = 0.7158, H2 (2.016 g/mol) 0.08994 kg/m³."""
     assert sorted(f.fuels()) == sorted(NAMES)
+    for name, btu_per_lb in AFDC_LHV_BTU_LB.items():
+        assert f.fuel(name).lower_heating_value_j_kg == pytest.approx(btu_per_lb * 2326.0, abs=5e3), name
+    for name, gravity in AFDC_SPECIFIC_GRAVITY.items():
+        assert f.fuel(name).density_kg_m3 == pytest.approx(gravity * 1000.0, rel=1e-12), name
+    assert f.fuel("natural_gas").density_kg_m3 == pytest.approx(0.7158, abs=5e-4)  # the table gives 3 digits
+    assert f.fuel("hydrogen").density_kg_m3 == pytest.approx(0.08994, abs=5e-5)
     for fuel in f.fuels().values():
-        assert 15e6 < fuel.lower_heating_value_j_kg < 125e6
-        assert 0.0 <= fuel.carbon_mass_frac < 0.9 and fuel.density_kg_m3 > 0
+        assert 0.0 <= fuel.carbon_mass_frac < 0.9
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -42,9 +58,11 @@ def test_gasoline_uses_the_seed_value():
 
 
 def test_lambda_afr_conversion_is_eq_3_18():
-    assert f.air_fuel_ratio(1.0, 14.66) == 14.66
+    """Away from λ = 1, where an inverted formula would agree: 20 g of air on 1 g of fuel is
+    λ = 20/(14.66·1) = 1.36426 (lean), and λ = 1.2 is AFR = 1.2·14.66 = 17.592."""
+    assert f.air_fuel_ratio(1.2, 14.66) == pytest.approx(17.592, rel=1e-12)
     assert f.lambda_from_afr(16.126, 14.66) == pytest.approx(1.1)
-    assert f.lambda_from_masses(14.66e-3, 1e-3, 14.66) == pytest.approx(1.0)
+    assert f.lambda_from_masses(20e-3, 1e-3, 14.66) == pytest.approx(1.364256, rel=1e-6)
 
 
 def _fitted_stoichiometric_afr(column):

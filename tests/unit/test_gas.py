@@ -6,7 +6,8 @@ import pytest
 
 from enginelab.errors import ParameterError
 from enginelab.physics import gas as g
-from enginelab.physics.fuels import burned_gas, fuel
+from enginelab.physics.fuels import burned_gas, fuel, stoichiometric_afr_from_formula
+from enginelab.units import MOLAR_GAS_CONSTANT_J_MOLK
 
 TEMPERATURES_K = np.array([200.0, 300.0, 600.0, 999.0, 1001.0, 1500.0, 2500.0, 3500.0])
 
@@ -22,6 +23,7 @@ def test_constant_property_gas_is_the_air_standard():
 def test_ideal_gas_law_round_trip():
     air = g.air()
     m = g.mass_kg(air, 1.0e5, 300.0, 5e-4)  # eq. 2.1
+    assert float(m) == pytest.approx(5.8063e-4, rel=1e-4)  # 1e5·5e-4/(287.045·300) = 50/86113.5 kg
     assert float(g.pressure_pa(air, m, 300.0, 5e-4)) == pytest.approx(1.0e5)
     assert float(g.temperature_k(air, m, 1.0e5, 5e-4)) == pytest.approx(300.0)
     assert float(air.gas_constant_j_kgk) == pytest.approx(287.05, abs=0.01)
@@ -63,11 +65,6 @@ def test_outside_the_range_is_a_clear_error_or_nan_under_jit():
     assert np.isnan(jax.jit(lambda t: g.cp_j_kgk(air, t))(150.0))
 
 
-def _formula(name):
-    f = fuel(name).formula
-    return {"carbon_atoms": f["C"], "hydrogen_atoms": f["H"], "oxygen_atoms": f["O"]}
-
-
 @pytest.fixture(scope="module")
 def cantera():
     """Cantera, for the comparisons with it (only these are skipped where it is not installed)."""
@@ -107,13 +104,33 @@ def _h300(solution, x):
     return h
 
 
+def test_burned_gas_conserves_mass_and_counts_its_moles():
+    """R of the products = R_u n_p / (M_f (1 + L_st)): the products weigh fuel plus air (L_st from the
+    fuel formula, fuels.py), and their moles are counted by hand for CH1.87 with a = 1 + 1.87/4 = 1.4675
+    mol O2 in 1.4675/0.20946 = 7.006111 mol air: n_p = 1 (CO2 of the fuel) + 0.935 (H2O) + all the air but
+    its O2, 7.006111·(1 - 0.20946) = 5.538611, so n_p = 7.473611 mol per 13.89596 g of fuel."""
+    products = burned_gas("gasoline")
+    stoichiometric = stoichiometric_afr_from_formula(fuel("gasoline").formula)
+    expected = MOLAR_GAS_CONSTANT_J_MOLK * 7.473611 / (13.89596e-3 * (1.0 + stoichiometric))
+    assert float(products.gas_constant_j_kgk) == pytest.approx(expected, rel=1e-6)  # 286.576 J/(kg·K)
+
+
+def test_methane_products_are_the_hand_counted_mixture():
+    """CH4 + 2 O2 in 2/0.20946 = 9.548362 mol air → CO2 1 + 9.548362·0.00036 = 1.003437, H2O 2,
+    N2 9.548362·0.78084 = 7.455743, Ar 9.548362·0.00934 = 0.089182 (no dissociation)."""
+    products = g.burned_gas(1.0, 4.0)
+    hand = g.mixture({"CO2": 1.003437, "H2O": 2.0, "N2": 7.455743, "Ar": 0.089182}, "CH4 products by hand")
+    assert float(products.gas_constant_j_kgk) == pytest.approx(float(hand.gas_constant_j_kgk), rel=1e-6)
+    for t in (400.0, 1200.0, 2800.0):
+        assert float(g.cp_j_kgk(products, t)) == pytest.approx(float(g.cp_j_kgk(hand, t)), rel=1e-6)
+
+
 def test_burned_gas_against_cantera(cantera):
+    """Cantera's NASA data for the products of CH1.87 counted by hand (see the mass-conservation test):
+    CO2 1 + 7.006111·0.00036 = 1.002522, H2O 0.935, N2 7.006111·0.78084 = 5.470652, Ar 7.006111·0.00934
+    = 0.065437 mol."""
     gas = burned_gas("gasoline")
-    f = _formula("gasoline")
-    o2 = f["carbon_atoms"] + f["hydrogen_atoms"] / 4
-    air_moles = o2 / g.DRY_AIR_MOLE_FRAC["O2"]
-    x = {"CO2": f["carbon_atoms"] + air_moles * g.DRY_AIR_MOLE_FRAC["CO2"], "H2O": f["hydrogen_atoms"] / 2,
-         "N2": air_moles * g.DRY_AIR_MOLE_FRAC["N2"], "Ar": air_moles * g.DRY_AIR_MOLE_FRAC["Ar"]}
+    x = {"CO2": 1.002522, "H2O": 0.935, "N2": 5.470652, "Ar": 0.065437}
     ref = _cantera_mixture(cantera, "nasa_gas.yaml", list(x), x)
     for t in (400.0, 1200.0, 2800.0):
         ref.TPX = t, 1e5, ref.X

@@ -1,11 +1,13 @@
-"""Ideal cycles: process sums against closed forms, cyclic integrals, limits, cp(T) closure."""
+"""Ideal cycles: process sums against closed forms, ∮p dV and ∫cv dϑ by quadrature, limits, cp(T) closure."""
 
 import jax
 import numpy as np
 import pytest
+from scipy.integrate import quad, simpson
 
 from enginelab import cycles as C
 from enginelab.errors import ParameterError
+from enginelab.physics import gas as g
 from enginelab.physics import ideal_cycles as ic
 
 ALL = list(C.KINDS)
@@ -20,14 +22,68 @@ def test_closed_form_equals_sum_of_processes_to_1e_10(constant):
     assert constant.thermal_eff == pytest.approx(constant.closed_form_eff, abs=1e-10)
 
 
-def test_cycle_closes_and_its_cyclic_integrals_vanish(constant):
-    c = constant.cycle
-    scale = float(np.abs(c.heat_j).max())
+_CV = jax.jit(g.cv_j_kgk)
+
+
+def _temperature_dependent(name):
+    params = C.kind(name).params()
+    if name == "steam":
+        params = params.replace(pressure_ratio=5.0)  # the book's χ = 10 leaves the 3500 K range
+    return C.evaluate(name, params, "temperature-dependent")
+
+
+def _process_ends(result):
+    """(ϑ_start, ϑ_end) of every process, from the state table."""
+    c = result.cycle
+    index = {name: i for i, name in enumerate(c.state_names)}
+    return [tuple(float(c.temperature_k[index[s]]) for s in name.split("→")) for name in c.process_names]
+
+
+def _fit_jump_allowance_j(result):
+    """Energy by which the NASA low and high fits of air disagree where they meet (1000 K),
+    m R (|Δh/R| + 1000 K·|Δs°/R|) per process that crosses it (zero for constant properties): the
+    states of a cp(T) path carry that jump, a quadrature of the smooth cp does not."""
+    gas, c = result.gas, result.cycle
+    below, at, r = np.nextafter(gas.t_mid_k, 0.0), gas.t_mid_k, float(gas.gas_constant_j_kgk)
+    jump_h = abs(float(g.enthalpy_j_kg(gas, at) - g.enthalpy_j_kg(gas, below))) / r
+    jump_s = abs(float(g.entropy_j_kgk(gas, at, 1e5) - g.entropy_j_kgk(gas, below, 1e5))) / r
+    crossing = sum(min(a, b) < gas.t_mid_k < max(a, b) for a, b in _process_ends(result))
+    return crossing * float(c.mass_kg) * r * (jump_h + gas.t_mid_k * jump_s)
+
+
+def _work_by_quadrature_j(result):
+    """∫p dV of every process, by Simpson's rule over 2001 states along ``processes.path``:
+    independent of the work formulas of the processes."""
+    return np.array([simpson(line["pressure_pa"], x=line["volume_m3"]) for line in result.paths(2001)])
+
+
+def _check_cyclic_work(result):
+    c = result.cycle
     assert float(c.closure_ratio) < 1e-12
-    assert float(c.heat_j.sum() - c.work_j.sum()) == pytest.approx(0.0, abs=1e-12 * scale)  # ∮dq = ∮dw
-    assert float(c.internal_energy_change_j.sum()) == pytest.approx(0.0, abs=1e-12 * scale)  # ∮du = 0
-    assert float(c.entropy_change_j_k.sum()) == pytest.approx(0.0, abs=1e-12 * scale / 300.0)  # ∮dS = 0
-    assert 0.0 < constant.thermal_eff < 1.0 and float(c.net_work_j) > 0.0
+    tol = 1e-10 * float(np.abs(c.heat_j).max()) + _fit_jump_allowance_j(result)
+    assert float(c.net_work_j) == pytest.approx(_work_by_quadrature_j(result).sum(), abs=tol)  # w = ∮p dV
+    assert 0.0 < result.thermal_eff < 1.0 and float(c.net_work_j) > 0.0
+
+
+def _check_first_law_by_quadrature(result):
+    """q of each process = m ∫cv dϑ (quad between its state temperatures) + ∫p dV along its path."""
+    c = result.cycle
+    work = _work_by_quadrature_j(result)
+    tol = 1e-10 * float(np.abs(c.heat_j).max()) + _fit_jump_allowance_j(result)
+    for name, (t_a, t_b), q, w in zip(c.process_names, _process_ends(result), np.asarray(c.heat_j), work):
+        points = [result.gas.t_mid_k] if min(t_a, t_b) < result.gas.t_mid_k < max(t_a, t_b) else None
+        cv_dt = 0.0  # isothermal
+        if t_a != t_b:
+            cv_dt = quad(lambda t: float(_CV(result.gas, t)), t_a, t_b, points=points, epsabs=0, epsrel=1e-12)[0]
+        assert float(q) == pytest.approx(float(c.mass_kg) * cv_dt + w, abs=tol), name
+
+
+def test_cycle_closes_and_its_net_work_is_the_cyclic_integral_of_p_dv(constant):
+    _check_cyclic_work(constant)
+
+
+def test_heat_of_every_process_is_du_by_quadrature_plus_p_dv_work(constant):
+    _check_first_law_by_quadrature(constant)
 
 
 def test_efficiency_is_below_carnot_between_the_same_extremes(constant):
@@ -37,16 +93,25 @@ def test_efficiency_is_below_carnot_between_the_same_extremes(constant):
 
 
 @pytest.mark.parametrize("name", ALL)
-def test_temperature_dependent_cycles_close(name):
-    params = C.kind(name).params()
-    if name == "steam":
-        params = params.replace(pressure_ratio=5.0)  # the book's χ = 10 leaves the 3500 K range
-    result = C.evaluate(name, params, "temperature-dependent")
+def test_temperature_dependent_cycles_close_and_their_net_work_is_the_cyclic_integral_of_p_dv(name):
+    _check_cyclic_work(_temperature_dependent(name))
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_temperature_dependent_heat_of_every_process_is_du_by_quadrature_plus_p_dv_work(name):
+    _check_first_law_by_quadrature(_temperature_dependent(name))
+
+
+def test_temperature_dependent_otto_heat_input_is_m_times_the_integral_of_cv():
+    """q23 (isochoric, w = 0) = m ∫cv dϑ from ϑ2 to ϑ3 with cp(T), by quad."""
+    result = _temperature_dependent("otto")
     c = result.cycle
-    assert float(c.closure_ratio) < 1e-12
-    assert float(c.heat_j.sum() - c.work_j.sum()) == pytest.approx(0.0, abs=1e-11 * float(np.abs(c.heat_j).max()))
-    assert abs(float(c.entropy_change_j_k.sum())) < 1e-12
-    assert 0.0 < result.thermal_eff < 1.0
+    t2, t3 = (float(c.temperature_k[list(c.state_names).index(s)]) for s in ("2", "3"))
+    points = [1000.0] if t2 < 1000.0 < t3 else None
+    integral = quad(lambda t: float(_CV(result.gas, t)), t2, t3, points=points, epsabs=0, epsrel=1e-13)[0]
+    # exact up to the 1e-10-level mismatch of the NASA low/high fits where they meet at 1000 K
+    assert float(c.heat_j[1]) == pytest.approx(float(c.mass_kg) * integral, rel=1e-9)
+    assert float(c.heat_input_j) == pytest.approx(float(c.heat_j[1]), rel=1e-15)  # the only heat input
 
 
 @pytest.mark.parametrize("name", ["otto", "diesel", "seiliger", "brayton"])
@@ -91,11 +156,15 @@ def test_recuperation_beats_the_simple_brayton_only_at_low_pressure_ratio():
     assert ic.brayton_recuperated_efficiency(4.0, 1400.0, 300.0, 1.4) > ic.brayton_efficiency(4.0, 1.4)
 
 
-def test_mean_effective_pressure_is_net_work_over_displacement():
-    r = C.evaluate("otto")
-    c = r.cycle
-    assert float(c.mean_effective_pressure_pa) == pytest.approx(
-        float(c.net_work_j) / (5e-4 * (1 - 1 / 10.0)), rel=1e-12)
+def test_otto_mean_effective_pressure_is_the_closed_form():
+    """q_in = m cv ϑ2 (χ - 1) with ϑ2 = ϑ1 ε^(κ-1) and m cv ϑ1 = p1V1/(κ - 1); w = η q_in and
+    V_d = V1 (ε - 1)/ε give mep = p1 ε^κ (χ - 1) η_Otto / ((κ - 1)(ε - 1)). Defaults p1 = 1 bar, ε = 10,
+    χ = 3, κ = 1.4: η = 1 - 10^-0.4 = 0.601893, mep = 1e5·25.1189·2·0.601893/3.6 = 8.3994 bar."""
+    c = C.evaluate("otto").cycle
+    eta = 1.0 - 10.0 ** -0.4
+    closed = 1e5 * 10.0 ** 1.4 * (3.0 - 1.0) * eta / (0.4 * (10.0 - 1.0))
+    assert float(c.mean_effective_pressure_pa) == pytest.approx(closed, rel=1e-12)
+    assert float(c.mean_effective_pressure_pa) == pytest.approx(8.3994e5, rel=1e-4)
 
 
 def test_vmap_over_parameter_sets_matches_single_evaluations():

@@ -18,7 +18,7 @@ def test_fuel_per_injection_is_eq_3_31():
 def test_injection_time_scales_with_the_square_root_of_pressure_and_with_lambda_0_over_lambda():
     """eq. 3.32: m_f ∝ t_inj √Δp; eq. 3.35: t_inj = (λ0/λ) t_0 (without dead time)."""
     flow_3bar = injection.injector_flow_kg_s(1.4e-7, 750.0, 3e5)
-    assert flow_3bar == pytest.approx(1.4e-7 * np.sqrt(2 * 750 * 3e5))
+    assert flow_3bar == pytest.approx(2.96985e-3, rel=1e-5)  # 1.4e-7 m²·√(2·750·3e5 = 4.5e8) = 2.96985e-3 kg/s
     assert float(injection.injector_flow_kg_s(1.4e-7, 750.0, 12e5) / flow_3bar) == pytest.approx(2.0)
     def time_at(lam):
         return injection.injection_time_s(injection.fuel_per_injection_kg(30e-3, 314.16, 4, lam, 14.66), flow_3bar, 0.0)
@@ -26,8 +26,11 @@ def test_injection_time_scales_with_the_square_root_of_pressure_and_with_lambda_
 
 
 def test_dead_time_and_its_compensation_3_36():
+    """Δt·U_B is constant: the nominal 1 ms at 14 V, twice that at 7 V, (14/11) ms = 1.27273 ms at 11 V."""
+    assert injection.dead_time_s(14.0, 1e-3, 14.0) == pytest.approx(1e-3, rel=1e-15)
+    assert injection.dead_time_s(7.0, 1e-3, 14.0) == pytest.approx(2.0 * injection.dead_time_s(14.0, 1e-3, 14.0))
     dead = injection.dead_time_s(11.0, 1e-3, 14.0)
-    assert dead == pytest.approx(14 / 11 * 1e-3)
+    assert dead == pytest.approx(1.27273e-3, rel=1e-5)
     t = injection.injection_time_s(20e-6, 3e-3, dead)
     assert float(injection.injected_fuel_kg(t, 3e-3, dead)) == pytest.approx(20e-6)
     assert float(injection.injected_fuel_kg(0.5e-3, 3e-3, dead)) == 0.0  # shorter than the dead time

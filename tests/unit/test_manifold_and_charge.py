@@ -2,6 +2,7 @@
 86-98, 131; Kiencke & Nielsen eq. 3.37, 3.42-3.46)."""
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -10,6 +11,8 @@ from scipy.interpolate import RegularGridInterpolator
 from enginelab.components.cylinders import MappedCylinderAir
 from enginelab.errors import ParameterError
 from enginelab.physics import crankshaft, cylinder_charge, manifold, performance
+from enginelab.physics import gas as g
+from enginelab.physics import processes as pr
 
 R, KAPPA, VOLUME, T_AMB = 287.05, 1.4, 2.0e-3, 298.0
 
@@ -121,9 +124,19 @@ def test_volumetric_map_interpolates_bilinearly_and_holds_its_edges():
         assert eta(speed, pressure) == pytest.approx(float(reference([speed, pressure])[0]), rel=1e-12)
 
 
-def test_residual_gas_factor_is_guzzella_onder_and_one_without_clearance():
+def test_residual_gas_factor_is_the_clearance_gas_expanded_isentropically_to_the_manifold():
+    """Derived with processes.py, not the closed form: the residual gas fills V_c = 0.1 V_d at p_e = 1 bar
+    and expands isentropically (κ = 1.35) to p_m = 0.35 bar; the fresh charge gets what is left of
+    V_c + V_d, λ = (V_c + V_d - V_end)/V_d = 0.88237. The factor falls as the manifold pressure falls."""
+    v_d, v_c = 1.0e-3, 1.0e-4
+    clearance_gas = pr.GasState(jnp.asarray(1.0e5), jnp.asarray(v_c), jnp.asarray(900.0))
+    expanded = pr.isentropic_to_pressure(g.constant_property_gas(1.35, R), clearance_gas, 0.35e5)
+    left_for_fresh_charge = (v_c + v_d - float(expanded.end.volume_m3)) / v_d
     factor = cylinder_charge.residual_gas_factor(0.35e5, 1.0e5, 0.1, 1.35)
-    assert factor == pytest.approx(1.1 - 0.1 * (1.0 / 0.35) ** (1 / 1.35), rel=1e-12)
+    assert factor == pytest.approx(left_for_fresh_charge, rel=1e-12)
+    assert factor == pytest.approx(0.88237, rel=1e-5)
+    pressures = np.linspace(0.2e5, 1.0e5, 41)
+    assert np.all(np.diff(np.asarray(cylinder_charge.residual_gas_factor(pressures, 1.0e5, 0.1, 1.35))) > 0.0)
     assert cylinder_charge.residual_gas_factor(0.35e5, 1.0e5, 0.0, 1.35) == 1.0
     assert cylinder_charge.residual_gas_factor(1.0e5, 1.0e5, 0.1, 1.35) == 1.0  # nothing to expand
 

@@ -22,24 +22,35 @@ def _inputs(**changes):
             "manifold_pressure_pa": 0.8e5, **changes}
 
 
+# Losses at 300 rad/s = 2864.79 rpm, worked by hand: fmep = 0.97 + 0.15·2.864789 + 0.05·2.864789² = 1.810069 bar,
+# pmep = 1.05 - 0.8 = 0.25 bar, so (fmep + pmep) V_d/(4π) = 2.060069e5·2e-3/(4π) = 32.7870 N·m.
+LOSS_TORQUE_NM = 32.7870
+
+
 def test_indicated_torque_is_fuel_energy_times_efficiency_per_two_revolutions():
+    """Power balance, no cycle bookkeeping: T_i ω = η ṁ_f H_l with η = 0.36 - 3e-4·300 = 0.27 and
+    ṁ_f = 0.02/14.66 = 1.364256e-3 kg/s, so T_i = 0.27·1.364256e-3·43.44e6/300 = 53.3370 N·m and
+    T_b = 53.3370 - 32.7870 = 20.5500 N·m."""
     p = Combustion.Params(best_lambda_ratio=1.0, efficiency_slope_s_rad=-3e-4)  # Guzzella & Onder's η_1
-    u = _inputs()
-    out = Combustion("c").output(0.0, {}, u, p)
-    fuel_per_cycle = u["fuel_flow_kg_s"] * 4.0 * np.pi / u["speed_rad_s"]
-    losses = torque.friction_mep_pa(300.0) + (p.exhaust_pressure_pa - 0.8e5)
-    energy = (p.indicated_eff - 3e-4 * 300.0) * fuel_per_cycle * p.lower_heating_value_j_kg
-    expected = (energy - losses * p.displacement_m3) / (4 * np.pi)
-    assert out["torque_nm"] == pytest.approx(expected, rel=1e-12)
+    out = Combustion("c").output(0.0, {}, _inputs(), p)
+    assert out["torque_nm"] == pytest.approx(20.5500, rel=1e-5)
     assert out["lambda_ratio"] == pytest.approx(1.0, rel=1e-12)
 
 
 def test_lean_and_rich_mixtures_lose_efficiency_and_rich_ones_burn_only_what_the_air_allows():
+    """Best λ 1.0, width 1.5: η_λ(0.8) = η_λ(1.2) = 1 - (0.2/1.5)² = 0.982222. Rich, the fuel burnt is
+    capped at ṁ_a/L_st, so T_i,rich/T_i,st = 0.982222; lean, all the fuel burns, 1/1.2 of it:
+    T_i,lean/T_i,st = 0.982222/1.2 = 0.818519 (T_i = T_b + 32.7870 N·m of losses)."""
     p, engine = Combustion.Params(best_lambda_ratio=1.0), Combustion("c")
-    stoichiometric = engine.output(0.0, {}, _inputs(), p)["torque_nm"]
-    lean = engine.output(0.0, {}, _inputs(fuel_flow_kg_s=0.02 / 14.66 / 1.2), p)["torque_nm"]
-    rich = engine.output(0.0, {}, _inputs(fuel_flow_kg_s=0.02 / 14.66 / 0.8), p)["torque_nm"]
-    assert lean < stoichiometric and rich < stoichiometric
+    stoichiometric = engine.output(0.0, {}, _inputs(), p)
+    lean = engine.output(0.0, {}, _inputs(fuel_flow_kg_s=0.02 / 14.66 / 1.2), p)
+    rich = engine.output(0.0, {}, _inputs(fuel_flow_kg_s=0.02 / 14.66 / 0.8), p)
+    assert lean["lambda_ratio"] == pytest.approx(1.2, rel=1e-12) and rich["lambda_ratio"] == pytest.approx(0.8)
+    indicated = {name: float(out["torque_nm"]) + LOSS_TORQUE_NM
+                 for name, out in (("st", stoichiometric), ("lean", lean), ("rich", rich))}
+    assert indicated["st"] == pytest.approx(0.36 * 0.02 / 14.66 * 43.44e6 / 300.0, rel=1e-5)  # 71.1160 N·m
+    assert indicated["rich"] / indicated["st"] == pytest.approx(0.982222, rel=1e-5)
+    assert indicated["lean"] / indicated["st"] == pytest.approx(0.818519, rel=1e-5)
 
 
 def test_spark_retard_costs_torque_by_the_spark_factor_and_mbt_changes_nothing():

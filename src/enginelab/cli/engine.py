@@ -81,7 +81,8 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
         stem = f"{chosen.name}-{plan.name}"
         with results_folder(out, stem, overwrite) as folder, _progress_bar(plan) as progress:
             # parameters as arguments: the persistent cache's one compilation serves every --set
-            run = run_engine(chosen, plan, params, method, settle=scenario == "steady", progress=progress)
+            # a built-in scenario starts from the steady state at its first inputs (steady: stays there)
+            run = run_engine(chosen, plan, params, method, settle=scenario in scenarios.BUILT_IN, progress=progress)
             provenance = {"preset": chosen.name, "config": None if config is None else str(config.resolve()),
                           "overrides": overrides, "scenario": plan.name,
                           "scenario_file": None if scenario in scenarios.BUILT_IN else str(Path(scenario).resolve()),
@@ -124,10 +125,11 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
     if run.stalled_at_s is not None:
         rows.insert(0, ["stalled at t [s]", round(run.stalled_at_s, 4)])
     settling = None
-    if run.settled is not None:
-        rows.insert(0, ["settled", f"yes, within {provenance['duration_s']:g} s" if run.settled else "no"])
-        settling = {"settled": run.settled,  # an unmeasured drift (a run too short) is null
-                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in run.drift_per_s.items()}}
+    if run.settling is not None:
+        done = run.settling
+        rows.insert(0, ["settled first", f"{'yes' if done.settled else 'no'}, after {done.after_s:g} s"])
+        settling = {"settled": done.settled, "after_s": done.after_s,  # an unmeasured drift is null
+                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in done.drift_per_s.items()}}
     record = {**provenance, "stalled_at_s": run.stalled_at_s, "settling": settling, "kpis": kpis,
               "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata, "versions": versions()}
     if fmt is OutputFormat.json:
@@ -141,13 +143,14 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
         for reason in dict.fromkeys(run.absent.values()):  # each reason once, with the figures it removes
             labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
             console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
-        if run.settled is False:
+        if run.settling is not None and not run.settling.settled:
             from ..engine_runs import SETTLED_DRIFT_PER_S
 
-            worst = max(run.drift_per_s, key=run.drift_per_s.get)
-            console.print(f"— not settled within {provenance['duration_s']:g} s: the {worst.replace('_', ' ')} still "
-                          f"changes {run.drift_per_s[worst]:.2%} per second (settled is under "
-                          f"{SETTLED_DRIFT_PER_S:.2%}); the figures are those of the {window}")
+            drift = run.settling.drift_per_s
+            worst = max(drift, key=drift.get)
+            console.print(f"— the engine did not settle at the first inputs within {run.settling.after_s:g} s: its "
+                          f"{worst.replace('_', ' ')} still changed {drift[worst]:.2%} per second (settled is under "
+                          f"{SETTLED_DRIFT_PER_S:.2%}); the run starts from where it got to")
     if folder is None:
         return
     if data is DataFormat.parquet:
