@@ -99,6 +99,23 @@ def _kind_problems(f: dataclasses.Field, value) -> list[Problem]:
     return []
 
 
+def _field_problems(f: dataclasses.Field, value) -> list[Problem]:
+    """The Problems of one field's value against its bounds (a table entry by entry; a count whole)."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        table = "must be a rectangular table; each entry " if isinstance(value, tuple) else ""
+        return [Problem(f.name, value, table + bounds_text(f.metadata))]
+    bad = violates(array, f.metadata)
+    if f.name.endswith("_count") and not bad.any() and (array != np.round(array)).any():
+        return [Problem(f.name, float(array[array != np.round(array)].flat[0]),
+                        "must be a whole number (a count of things)")]
+    if bad.any():
+        where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
+        return [Problem(f.name, float(array[bad].flat[0]), bounds_text(f.metadata) + where)]
+    return []
+
+
 def _normalised(value):
     """11 and 11.0 are one parameter set (and one compilation); a table is a tuple of tuples."""
     if isinstance(value, (tuple, list)):
@@ -143,27 +160,8 @@ class Params:
             raise ParameterError(problems)
 
     def _bound_problems(self) -> list[Problem]:
-        problems = []
-        for f in dataclasses.fields(self):
-            if _is_nested(f):
-                continue
-            value = getattr(self, f.name)
-            try:
-                array = np.asarray(value, dtype=float)
-            except (TypeError, ValueError):
-                table = "must be a rectangular table; each entry " if isinstance(value, tuple) else ""
-                problems.append(Problem(f.name, value, table + bounds_text(f.metadata)))
-                continue
-            bad = violates(array, f.metadata)
-            if f.name.endswith("_count") and not bad.any() and (array != np.round(array)).any():
-                problems.append(Problem(f.name, float(array[array != np.round(array)].flat[0]),
-                                        "must be a whole number (a count of things)"))
-                continue
-            if bad.any():
-                shown = float(array[bad].flat[0])
-                where = f" (and {bad.sum() - 1} more)" if bad.sum() > 1 else ""
-                problems.append(Problem(f.name, shown, bounds_text(f.metadata) + where))
-        return problems
+        return [problem for f in dataclasses.fields(self) if not _is_nested(f)
+                for problem in _field_problems(f, getattr(self, f.name))]
 
     def check(self) -> list[Problem]:
         """Problems that involve several fields; override in subclasses. Runs on valid bounds."""
@@ -195,6 +193,8 @@ class Params:
                 else:
                     nested.setdefault(head, {}).update({rest: raw} if rest else raw)
             else:
+                if isinstance(fields[key].default, tuple) and isinstance(raw, str) and raw.lstrip().startswith("["):
+                    raw = load_yaml(raw)  # a table on the command line: --set "map_speed_rad_s=[100, 300, 600]"
                 try:
                     values[key] = _to_float(raw, unit_of(key))
                 except ValueError as exc:
@@ -204,11 +204,10 @@ class Params:
                 values[head] = type(fields[head].default).from_dict(mapping)
             except ParameterError as exc:
                 problems += [Problem(f"{head}.{p.path}", p.value, p.allowed) for p in exc.problems]
-        if problems:
-            try:
-                cls(**values)
-            except ParameterError as exc:
-                problems += exc.problems
+        if problems:  # and those of the other values, each against its own bounds (checks between fields would
+            # compare them with defaults standing in for the values that failed)
+            problems += [problem for key, value in values.items() if not _is_nested(fields[key])
+                         for problem in _kind_problems(fields[key], value) or _field_problems(fields[key], value)]
             raise ParameterError(problems)
         return cls(**values)
 

@@ -210,3 +210,13 @@ def test_a_count_is_a_whole_number():
     assert InjectorsParams(cylinder_count=6).cylinder_count == 6.0
     with pytest.raises(ParameterError, match="cylinder_count = 4.5: must be a whole number"):
         InjectorsParams(cylinder_count=4.5)
+
+
+def test_a_table_from_the_command_line_and_no_false_second_error():
+    from enginelab.components.cylinders import MappedCylinderAirParams
+
+    params = MappedCylinderAirParams.from_dict({"map_speed_rad_s": "[1000 rpm, 3000 rpm, 6000 rpm]"})
+    assert params.map_speed_rad_s == pytest.approx((104.71976, 314.15927, 628.31853), rel=1e-6)
+    with pytest.raises(ParameterError) as info:  # a speed axis that cannot be read, beside a 3 × 3 table
+        MappedCylinderAirParams.from_dict({"map_speed_rad_s": "100,300,600", "displacement_m3": -1.0})
+    assert [p.path for p in info.value.problems] == ["map_speed_rad_s", "displacement_m3"]
