@@ -47,8 +47,9 @@ class MappedCylinderAirParams(Params):
     map_volumetric_eff: tuple = param(((0.70, 0.76, 0.78), (0.80, 0.85, 0.87), (0.74, 0.80, 0.83)),
                                       doc="η_v at each speed (row) and manifold pressure (column); illustrative "
                                       "default", gt=0.0, le=1.5)
-    clearance_ratio: float = param(0.0, doc="V_c/V_d of the residual-gas factor (0: off, as for a measured map)",
-                                   ge=0.0)
+    clearance_ratio: float = param(0.0, doc="V_c/V_d of the residual-gas factor (0: off, as for a measured map; a "
+                                   "constant of the compiled run, so that a map without it costs no power law)",
+                                   ge=0.0, tunable=False)
     exhaust_pressure_pa: float = param(1.0e5, doc="exhaust pressure the residual gas expands from", gt=0.0)
     heat_capacity_ratio: float = param(1.35, doc="κ of the residual gas expansion", gt=1.0, tunable=False)
     gas_constant_j_kgk: float = param(287.05, doc="gas constant R of the charge", gt=0.0)
@@ -84,10 +85,11 @@ class MappedCylinderAir(Component):
 
     def output(self, time_s, x, u, p):
         speed, pressure = u["speed_rad_s"], u["manifold_pressure_pa"]
-        eta_v = (cylinder_charge.mapped_volumetric_efficiency(speed, pressure, p.map_speed_rad_s, p.map_pressure_pa,
-                                                              p.map_volumetric_eff)
-                 * cylinder_charge.residual_gas_factor(pressure, p.exhaust_pressure_pa, p.clearance_ratio,
-                                                       p.heat_capacity_ratio))
+        eta_v = cylinder_charge.mapped_volumetric_efficiency(speed, pressure, p.map_speed_rad_s, p.map_pressure_pa,
+                                                             p.map_volumetric_eff)
+        if p.clearance_ratio != 0.0:
+            eta_v = eta_v * cylinder_charge.residual_gas_factor(pressure, p.exhaust_pressure_pa, p.clearance_ratio,
+                                                                p.heat_capacity_ratio)
         flow = cylinder_charge.speed_density_flow_kg_s(pressure, u["manifold_temperature_k"], speed,
                                                        p.displacement_m3, eta_v, p.gas_constant_j_kgk)
         return {"air_flow_kg_s": flow, "volumetric_eff": eta_v}

@@ -39,25 +39,28 @@ def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):
     return peak_eff - droop_ratio * ((speed_rad_s - peak_speed_rad_s) / peak_speed_rad_s) ** 2
 
 
-def _hat_weights(value, nodes) -> list:
-    """Weights of linear interpolation at ``value`` (held at the ends) on increasing ``nodes``:
-    the hat functions w_i, 1 at node i and 0 from its neighbours on, summing to 1. Scalar
-    arithmetic over the (static) nodes, so that inside a compiled step a map adds no lookup,
-    gather or reduction kernel."""
-    x = jnp.clip(value, nodes[0], nodes[-1])
-    weights = []
-    for i, node in enumerate(nodes):
-        rising = jnp.clip((x - nodes[i - 1]) / (node - nodes[i - 1]), 0.0, 1.0) if i > 0 else 1.0
-        falling = jnp.clip((nodes[i + 1] - x) / (nodes[i + 1] - node), 0.0, 1.0) if i + 1 < len(nodes) else 1.0
-        weights.append(rising * falling)
-    return weights
+def _ramps(value, nodes) -> list:
+    """clip(x - x_i, 0, x_{i+1} - x_i) for each interval of the increasing ``nodes``: with them a
+    piecewise-linear function held at the ends is f_0 + Σ s_i ramp_i, s_i its slope on interval i.
+    Scalar arithmetic over the (static) nodes, so that inside a compiled step a map adds no lookup,
+    gather or reduction kernel, and one clip per interval (half the work of hat functions)."""
+    return [jnp.clip(value - low, 0.0, high - low) for low, high in zip(nodes[:-1], nodes[1:])]
+
+
+def _piecewise_linear(ramps, nodes, values):
+    """f_0 + Σ (f_{i+1} - f_i)/(x_{i+1} - x_i) ramp_i: the interpolant through (nodes, values)."""
+    return values[0] + sum((b - a) / (high - low) * ramp for ramp, a, b, low, high
+                           in zip(ramps, values[:-1], values[1:], nodes[:-1], nodes[1:]))
 
 
 def mapped_volumetric_efficiency(speed_rad_s, manifold_pressure_pa, speeds_rad_s, pressures_pa, table_eff):
     """η_v(ω, p_m) interpolated bilinearly in a map over speed (rows) and manifold pressure
-    (columns), held at the map's edges outside it (the map form of Arifin eq. 14 and 17)."""
-    by_speed, by_pressure = _hat_weights(speed_rad_s, speeds_rad_s), _hat_weights(manifold_pressure_pa, pressures_pa)
-    return sum(ws * wp * value for ws, row in zip(by_speed, table_eff) for wp, value in zip(by_pressure, row))
+    (columns), held at the map's edges outside it (the map form of Arifin eq. 14 and 17): along
+    speed in each pressure column, then along pressure."""
+    by_speed = _ramps(speed_rad_s, speeds_rad_s)
+    columns = [_piecewise_linear(by_speed, speeds_rad_s, [row[j] for row in table_eff])
+               for j in range(len(pressures_pa))]
+    return _piecewise_linear(_ramps(manifold_pressure_pa, pressures_pa), pressures_pa, columns)
 
 
 def residual_gas_factor(manifold_pressure_pa, exhaust_pressure_pa, clearance_ratio, heat_capacity_ratio):
