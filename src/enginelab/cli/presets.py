@@ -10,6 +10,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
+from ..params import bounds_text
 from ..units import unit_of
 from .common import FormatOption, OutputFormat, app, console, csv_text, print_json, rich_table, run_guarded
 
@@ -54,6 +55,14 @@ def _shown(value) -> str:
     return f"{value:g}"
 
 
+def _allowed(bounds) -> str:
+    """An input's range as a table cell ("any" without bounds)."""
+    if not bounds:
+        return "any"
+    return bounds_text({"gt": None, "ge": None, "lt": None, "le": None, **bounds}).removeprefix("must be a finite "
+                                                                                                "number ")
+
+
 def _describe(name: str, fmt: OutputFormat) -> None:
     """One preset: provenance, external inputs at the operating point, scenarios, parameters."""
     from .. import presets, scenarios
@@ -64,7 +73,7 @@ def _describe(name: str, fmt: OutputFormat) -> None:
     header = ["parameter", "value", "unit", "default", "allowed", "origin", "meaning"]
     if fmt is OutputFormat.json:
         print_json({"preset": name, "metadata": chosen.metadata, "inputs": chosen.operating_point,
-                    "scenarios": supported, "parameters": rows})
+                    "input_bounds": chosen.system.input_bounds, "scenarios": supported, "parameters": rows})
         return
     table = [[row["parameter"], _shown(row["value"]), row["unit"], _shown(row["default"]), row["allowed"],
               row["origin"], row["meaning"]] for row in rows]
@@ -73,8 +82,10 @@ def _describe(name: str, fmt: OutputFormat) -> None:
         return
     console.print(f"[bold]{escape(name)}[/]: {escape(chosen.metadata.get('description', ''))}")
     console.print(f"source: {escape(chosen.metadata.get('source', ''))}")
-    console.print(rich_table("external inputs (at the operating point)", ["input", "value", "unit"],
-                             [[key, value, unit_of(key)] for key, value in chosen.operating_point.items()]))
+    bounds = chosen.system.input_bounds
+    console.print(rich_table("external inputs (at the operating point)", ["input", "value", "unit", "allowed"],
+                             [[key, value, unit_of(key), _allowed(bounds.get(key))]
+                              for key, value in chosen.operating_point.items()]))
     console.print(f"scenarios: {', '.join(supported)}, or a TOML/YAML file (docs/scenarios.md)")
     listing = Table(title="parameters (for --set KEY=VALUE and --config)", title_justify="left", show_lines=True)
     longest = max(len(row["parameter"]) for row in rows)  # a name is not broken; what it means wraps below it
