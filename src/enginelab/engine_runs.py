@@ -99,7 +99,7 @@ def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation) 
         except SimulationError:
             return None, Settling(False, elapsed + plan.duration_s, {key: math.inf for key in DRIFTING})
         elapsed += plan.duration_s
-        drift = drift_per_s(result, chosen.signals, window_s)
+        drift = drift_per_s(result, chosen.signals, min(window_s, plan.duration_s / 2.0))  # two windows a run
         if np.min(result[chosen.signals["speed"]]) < stall:
             return None, Settling(False, elapsed, drift)
         final = result.final()

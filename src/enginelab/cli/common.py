@@ -75,8 +75,9 @@ def exit_on_interrupt() -> None:
     signal.signal(signal.SIGINT, lambda number, frame: None)  # the thread acts, nothing is raised
 
     def wait():
-        while reader.recv(1) != bytes([signal.SIGINT]):
-            pass
+        while (received := reader.recv(1)) != bytes([signal.SIGINT]):
+            if not received:  # the socket closed: the process is ending anyway
+                return
         discard_unfinished()
         os.write(2, b"interrupted\n")
         os._exit(INTERRUPTED_EXIT)

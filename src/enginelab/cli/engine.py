@@ -150,7 +150,8 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
             worst = max(drift, key=drift.get)
             console.print(f"— the engine did not settle at the first inputs within {run.settling.after_s:g} s: its "
                           f"{worst.replace('_', ' ')} still changed {drift[worst]:.2%} per second (settled is under "
-                          f"{SETTLED_DRIFT_PER_S:.2%}); the run starts from where it got to")
+                          f"{SETTLED_DRIFT_PER_S:.2%}); the run starts from where it got to (from the preset's initial "
+                          "state if the engine stalled or diverged there)")
     if folder is None:
         return
     if data is DataFormat.parquet:
