@@ -208,7 +208,8 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
     cycle, closed = jax.tree.map(np.asarray, cycle_function(name, properties)(params))
     gas = _gas(properties, params)
     for state, t in zip(cycle.state_names, cycle.temperature_k):
-        if np.isfinite(t) and not gas.t_min_k <= t <= gas.t_max_k:
+        # a temperature that overflowed is outside a finite range too (a gas without one: SimulationError below)
+        if not gas.t_min_k <= t <= gas.t_max_k and (np.isfinite(t) or np.isfinite(gas.t_max_k)):
             raise ParameterError(Problem(f"state {state} temperature_k", float(t),
                                          f"outside {gas.t_min_k:g}-{gas.t_max_k:g} K, the range of the "
                                          f"{gas.name} properties; change the cycle parameters or use "

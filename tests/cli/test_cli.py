@@ -178,7 +178,7 @@ def test_presets_lists_sources_and_licences():
     assert done.returncode == 0, done.stderr
     listed = {row["preset"]: row for row in json.loads(done.stdout)}
     assert set(listed) == {"crossley-cook", "si-2l", "cng-4hf1", "turbo-diesel-bf6m1015", "idle-4", "si-2l-egr"}
-    assert listed["si-2l"]["illustrative"] == "yes" and listed["crossley-cook"]["illustrative"] == "no"
+    assert listed["si-2l"]["illustrative"] is True and listed["crossley-cook"]["illustrative"] is False
     assert all(row["source"] and row["licence"] for row in listed.values())
 
 
@@ -264,6 +264,9 @@ def test_a_stalling_engine_says_when_and_reports_no_running_figures(tmp_path):
     table = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--out", str(tmp_path / "again"))
     speed_row = next(line for line in table.stdout.splitlines() if "speed [rpm]" in line)
     assert "stalled at t [s]" in table.stdout and speed_row.split("│")[2].strip() == "—"  # no speed, no -5013 rpm
+    csv_rows = run("engine", "--preset", "crossley-cook", "--scenario", "load-step", "--format", "csv", "--out",
+                   str(tmp_path / "csv")).stdout.splitlines()
+    assert "speed [rpm]," in csv_rows  # an empty field: no figure
 
 
 def test_no_plot_writes_the_data_without_plots(tmp_path):

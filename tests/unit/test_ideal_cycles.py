@@ -251,3 +251,10 @@ def test_evaluate_takes_one_cycle_and_points_to_vmap_for_many():
     with pytest.raises(ParameterError, match=r"compression_ratio = 'an array of shape \(2,\)': must be a number in "
                                              r"evaluate \(for many values: jax.vmap"):
         C.evaluate("otto", C.OttoParams(compression_ratio=np.array([8.0, 10.0])))
+
+
+def test_a_cycle_whose_temperature_overflows_the_property_range_is_bad_input():
+    """ε = 10⁶ with cp(T): the compression leaves the NASA polynomials' range and overflows; that is
+    the parameters' fault (ParameterError, exit 2), named by the state."""
+    with pytest.raises(ParameterError, match="state 2 temperature_k = nan: outside 200-3500 K"):
+        C.evaluate("otto", C.OttoParams(compression_ratio=1e6), "temperature-dependent")

@@ -134,8 +134,8 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
               "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata, "versions": versions()}
     if fmt is OutputFormat.json:
         print_json(record)
-    elif fmt is OutputFormat.csv:
-        sys.stdout.write(csv_text(["quantity", "value"], rows))
+    elif fmt is OutputFormat.csv:  # an absent figure is an empty field, as data tools expect
+        sys.stdout.write(csv_text(["quantity", "value"], [[q, "" if v == "—" else v] for q, v in rows]))
     else:
         note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
         window = f"last {min(0.5, provenance['duration_s']):g} s"

@@ -32,8 +32,8 @@ def list_presets(preset_name: Annotated[Optional[str], typer.Option(
             rows.append([name, "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
                          metadata.get("licence", "")])
         header = ["preset", "illustrative", "source", "licence"]
-        if format is OutputFormat.json:
-            print_json([dict(zip(header, row)) for row in rows])
+        if format is OutputFormat.json:  # whether illustrative as a JSON boolean
+            print_json([{**dict(zip(header, row)), "illustrative": row[1] == "yes"} for row in rows])
         elif format is OutputFormat.csv:
             sys.stdout.write(csv_text(header, rows))
         else:
