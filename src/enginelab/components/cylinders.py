@@ -148,7 +148,7 @@ class Combustion(Component):
 
 class SparkCombustionParams(CombustionParams):
     spark_width_rad: float = param(0.8727, doc="spark retard from MBT at which the spark efficiency parabola "
-                                   "reaches 0 (50°)", gt=0.0)
+                                   "reaches 0 (default 50°)", gt=0.0)
 
 
 class SparkCombustion(Combustion):

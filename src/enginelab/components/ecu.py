@@ -73,14 +73,15 @@ class FuelControlParams(LambdaLoopParams):
     film_compensation_frac: float = param(1.0, doc="share of the transient film compensation used (0: off)",
                                           ge=0.0, le=1.0)
     initial_film_estimate_kg: float = param(0.0, doc="the ECU's film estimate at t = 0", ge=0.0)
-    speed_limit_rad_s: float = param(680.0, doc="fuel is cut above this speed (about 6500 rpm)", gt=0.0)
+    speed_limit_rad_s: float = param(680.0, doc="fuel is cut above this speed (default about 6500 rpm)", gt=0.0)
     coasting_cutoff_speed_rad_s: float = param(160.0, doc="with the throttle closed, fuel is cut above this "
                                                "speed (coasting; about 1530 rpm)", gt=0.0)
     cutoff_hysteresis_rad_s: float = param(20.0, doc="fuel returns this far below a cut-off speed", ge=0.0)
-    closed_throttle_angle_rad: float = param(0.1396, doc="throttle angles up to this count as closed (8°)", ge=0.0)
+    closed_throttle_angle_rad: float = param(0.1396, doc="throttle angles up to this count as closed (default 8°)",
+                                             ge=0.0)
     warm_temperature_k: float = param(353.0, doc="coolant temperature from which no warm-up enrichment is "
-                                      "needed (80 °C)", gt=0.0)
-    cold_temperature_k: float = param(253.0, doc="coolant temperature of the full enrichment (-20 °C)", gt=0.0)
+                                      "needed (default 80 °C)", gt=0.0)
+    cold_temperature_k: float = param(253.0, doc="coolant temperature of the full enrichment (default -20 °C)", gt=0.0)
     cold_enrichment_frac: float = param(0.3, doc="extra fuel at the cold temperature (0: no enrichment)", ge=0.0,
                                         lt=1.0)
 
@@ -158,12 +159,12 @@ class FuelControl(Component):
 
 
 class IdleSpeedControlParams(Params):
-    idle_speed_rad_s: float = param(83.8, doc="idle speed set point (800 rpm)", gt=0.0)
-    closed_angle_rad: float = param(0.1222, doc="throttle angle of the closed plate (7°)", ge=0.0)
+    idle_speed_rad_s: float = param(83.8, doc="idle speed set point (default 800 rpm)", gt=0.0)
+    closed_angle_rad: float = param(0.1222, doc="throttle angle of the closed plate (default 7°)", ge=0.0)
     proportional_gain_s: float = param(0.004, doc="throttle opening per unit speed error (rad per rad/s; 0: off)",
                                        ge=0.0)
     integral_time_s: float = param(0.5, doc="integral time T_i of the PI idle controller", gt=0.0)
-    max_opening_rad: float = param(0.1745, doc="largest idle opening beyond the closed angle (10°)", gt=0.0)
+    max_opening_rad: float = param(0.1745, doc="largest idle opening beyond the closed angle (default 10°)", gt=0.0)
     initial_opening_rad: float = param(0.0, doc="idle opening at t = 0 (start at an operating point)", ge=0.0)
     spark_reserve_rad: float = param(0.0, doc="spark retard from MBT held while idling, the torque reserve "
                                      "(0: spark path off)", ge=0.0)

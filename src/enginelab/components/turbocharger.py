@@ -162,8 +162,9 @@ class DieselFuelingParams(Params):
     smoke_limit_lambda_ratio: float = param(1.3, doc="smallest λ the fuel limiter allows", gt=1.0)
     stoichiometric_afr_ratio: float = param(DIESEL.stoichiometric_afr_ratio, doc="L_st of the fuel (default "
                                             "diesel's, data/fuels.yaml)", gt=0.0)
-    rated_speed_rad_s: float = param(219.9, doc="speed from which the governor takes fuel away (2100 rpm)", gt=0.0)
-    high_idle_speed_rad_s: float = param(240.9, doc="speed at which the governor has cut all fuel (2300 rpm)",
+    rated_speed_rad_s: float = param(219.9, doc="speed from which the governor takes fuel away (default 2100 rpm)",
+                                     gt=0.0)
+    high_idle_speed_rad_s: float = param(240.9, doc="speed at which the governor has cut all fuel (default 2300 rpm)",
                                          gt=0.0)
 
 
