@@ -180,9 +180,12 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
                 efficiency_vs_compression(efficiency_curves(eps, results[0].params.heat_capacity_ratio), eps,
                                           folder / "efficiency-vs-compression.png")
                 plots += 1
-        comparison = (["cycle", "η_th (processes)", "η_th (closed form)", "mep [bar]"],
-                      [[r.kind.title, r.thermal_eff, r.closed_form_eff, r.summary()["mean_effective_pressure_pa"] / 1e5]
-                       for r in results])
+        def ratio(result, field):  # a ratio the cycle has, or "—"
+            return float(getattr(result.params, field)) if hasattr(result.params, field) else "—"
+        comparison = (["cycle", "ε", "ρ", "χ or π", "η_th (processes)", "η_th (closed form)", "mep [bar]"],
+                      [[r.kind.title, ratio(r, "compression_ratio"), ratio(r, "cutoff_ratio"),
+                        ratio(r, "pressure_ratio"), r.thermal_eff, r.closed_form_eff,
+                        r.summary()["mean_effective_pressure_pa"] / 1e5] for r in results])
         if format is OutputFormat.table:
             console.print(rich_table("comparison", *comparison))
         elif format is OutputFormat.csv:
