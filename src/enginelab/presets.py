@@ -32,10 +32,14 @@ class Preset:
     operating_point: dict[str, float]
     fuel: str
     idle_point: dict[str, float] | None  # pedal released, light load; None without idle control
+    #: the names every preset gives the same user input (``pedal_angle_rad``, ``load_torque_nm``, …)
+    #: -> this model's dotted input
+    inputs: dict[str, str] = dataclasses.field(default_factory=dict)
 
 
 #: what a preset's file says besides its provenance
-_KEYS = ("assembly", "options", "fuel", "signals", "operating_point", "idle_point", "extends", "parameters")
+_KEYS = ("assembly", "options", "fuel", "signals", "inputs", "operating_point", "idle_point", "extends",
+         "parameters")
 
 
 @cache
@@ -106,7 +110,7 @@ def preset(name: str) -> Preset:
     params = system.params_from_dict(_parameters_in_file(data), base=params)
     idle = data.get("idle_point")
     return Preset(name, system, params, describe(name), dict(data["signals"]), _inputs(data["operating_point"]),
-                  data["fuel"], None if idle is None else _inputs(idle))
+                  data["fuel"], None if idle is None else _inputs(idle), dict(data.get("inputs", {})))
 
 
 def parameters(name: str) -> list[dict]:
@@ -149,5 +153,7 @@ def on_dynamometer(chosen: Preset, speed_rad_s: float) -> Preset:
     point = {**{k: v for k, v in chosen.operating_point.items() if k in system.inputs},
              "dynamometer.set_speed_rad_s": float(speed_rad_s)}
     signals = {k: "dynamometer.speed_rad_s" if v == "crankshaft.speed_rad_s" else v for k, v in chosen.signals.items()}
+    inputs = {**{k: v for k, v in chosen.inputs.items() if v in system.inputs},
+              "set_speed_rad_s": "dynamometer.set_speed_rad_s"}
     return dataclasses.replace(chosen, system=system, params=params, signals=signals, operating_point=point,
-                               idle_point=None)
+                               idle_point=None, inputs=inputs)

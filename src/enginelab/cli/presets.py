@@ -73,7 +73,8 @@ def _describe(name: str, fmt: OutputFormat) -> None:
     header = ["parameter", "value", "unit", "default", "allowed", "origin", "meaning"]
     if fmt is OutputFormat.json:
         print_json({"preset": name, "metadata": chosen.metadata, "inputs": chosen.operating_point,
-                    "input_bounds": chosen.system.input_bounds, "scenarios": supported, "parameters": rows})
+                    "input_names": chosen.inputs, "input_bounds": chosen.system.input_bounds,
+                    "scenarios": supported, "parameters": rows})
         return
     table = [[row["parameter"], _shown(row["value"]), row["unit"], _shown(row["default"]), row["allowed"],
               row["origin"], row["meaning"]] for row in rows]
@@ -83,8 +84,10 @@ def _describe(name: str, fmt: OutputFormat) -> None:
     console.print(f"[bold]{escape(name)}[/]: {escape(chosen.metadata.get('description', ''))}")
     console.print(f"source: {escape(chosen.metadata.get('source', ''))}")
     bounds = chosen.system.input_bounds
-    console.print(rich_table("external inputs (at the operating point)", ["input", "value", "unit", "allowed"],
-                             [[key, value, unit_of(key), _allowed(bounds.get(key))]
+    short = {dotted: name for name, dotted in chosen.inputs.items()}
+    console.print(rich_table("external inputs (at the operating point; a scenario file may use either name)",
+                             ["input", "name in every preset", "value", "unit", "allowed"],
+                             [[key, short.get(key, "—"), value, unit_of(key), _allowed(bounds.get(key))]
                               for key, value in chosen.operating_point.items()]))
     console.print(f"scenarios: {', '.join(supported)}, or a TOML/YAML file (docs/scenarios.md)")
     listing = Table(title="parameters (for --set KEY=VALUE and --config)", title_justify="left", show_lines=True)

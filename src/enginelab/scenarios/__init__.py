@@ -86,20 +86,23 @@ def resolve(scenario: str, chosen, duration_s: float | None = None) -> Scenario:
     if duration_s is not None:
         raise ParameterError(Problem("--duration-s", duration_s, "applies to a built-in scenario; a scenario "
                                      "file sets its own (duration_s in the file)"))
-    return from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point, Path(scenario).stem)
+    return from_mapping(load_mapping(Path(scenario), "--scenario"), chosen.operating_point, Path(scenario).stem,
+                        chosen.inputs)
 
 
-def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str = "file") -> Scenario:
+def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str = "file",
+                 names: Mapping[str, str] | None = None) -> Scenario:
     """A scenario from a file's contents::
 
         duration_s = 5.0
         step_s = 1e-3
         [inputs]
-        "throttle.angle_rad" = [[0.0, "10 deg"], [1.0, "25 deg"]]   # (time_s, value) changes
-        "crankshaft.load_torque_nm" = 40.0                          # constant
+        pedal_angle_rad = [[0.0, "10 deg"], [1.0, "25 deg"]]   # (time_s, value) changes
+        "crankshaft.load_torque_nm" = 40.0                     # constant
 
-    Inputs not named keep the operating-point value, and so does an input until its first change.
-    Every problem is reported at once.
+    An input is named by its dotted name or by the name every preset gives it (``names``: that
+    name -> the dotted one, :attr:`Preset.inputs`). Inputs not named keep the operating-point value,
+    and so does an input until its first change. Every problem is reported at once.
     """
     problems = []
     known = {"duration_s", "step_s", "inputs"}
@@ -110,16 +113,23 @@ def from_mapping(data: Mapping, operating_point: Mapping[str, float], name: str 
     if not isinstance(inputs, Mapping):
         problems.append(Problem("inputs", inputs, "must be a table of input name = value or [[time_s, value], …]"))
         inputs = {}
+    names = dict(names or {})
+    given = {}
     for key, value in inputs.items():
-        if key not in schedules:
-            problems.append(unknown_choice("inputs", key, list(schedules)))
+        dotted = names.get(key, key)
+        if dotted not in schedules:
+            problems.append(unknown_choice("inputs", key, [*names, *schedules]))
             continue
+        if dotted in given:
+            problems.append(Problem(f"inputs.{key}", value, f"is the same input as {given[dotted]!r}, given twice"))
+            continue
+        given[dotted] = key
         try:
-            schedule = _schedule(key, value)
+            schedule = _schedule(dotted, value)
         except ValueError as exc:
-            problems.append(Problem(f"inputs.{key}", value, str(exc)))
+            problems.append(Problem(f"inputs.{key}", value, str(exc)))  # blamed as the file writes it
             continue
-        schedules[key] = schedule if schedule[0][0] == 0.0 else [schedules[key][0], *schedule]
+        schedules[dotted] = schedule if schedule[0][0] == 0.0 else [schedules[dotted][0], *schedule]
     if "duration_s" not in data:
         problems.append(Problem("duration_s", "missing", "a scenario file sets its duration (seconds, or a time "
                                 "with its unit)"))

@@ -12,6 +12,9 @@ signals:
   air_flow: backflow.trapped_air_kg_s
   fuel_flow: gas_injectors.gas_flow_kg_s
   manifold_pressure: manifold.pressure_pa
+inputs:                             # the names every preset gives the same user input
+  pedal_angle_rad: idle.pedal_angle_rad
+  load_torque_nm: crankshaft.load_torque_nm
 operating_point:
   idle.pedal_angle_rad: 20 deg
   crankshaft.load_torque_nm: 120.0

@@ -12,6 +12,9 @@ signals:
   air_flow: ports.mass_flow_kg_s
   fuel_flow: torque.fuel_flow_kg_s
   manifold_pressure: manifold.pressure_pa
+inputs:                             # the names every preset gives the same user input
+  pedal_angle_rad: throttle.angle_rad
+  load_torque_nm: crankshaft.load_torque_nm
 operating_point:
   throttle.angle_rad: 8.97 deg
   crankshaft.load_torque_nm: 25.0

@@ -12,6 +12,10 @@ signals:
   air_flow: air.air_flow_kg_s
   fuel_flow: film.cylinder_fuel_flow_kg_s
   manifold_pressure: manifold.pressure_pa
+inputs:                             # the names every preset gives the same user input
+  pedal_angle_rad: idle.pedal_angle_rad
+  load_torque_nm: crankshaft.load_torque_nm
+  battery_voltage_v: injectors.battery_voltage_v
 operating_point:
   idle.pedal_angle_rad: 0.0
   crankshaft.load_torque_nm: 10.0

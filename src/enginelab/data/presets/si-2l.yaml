@@ -13,6 +13,11 @@ signals:
   fuel_flow: film.cylinder_fuel_flow_kg_s
   manifold_pressure: manifold.pressure_pa
   fuel_cut: ecu.fuel_cut_frac
+inputs:                             # the names every preset gives the same user input
+  pedal_angle_rad: idle.pedal_angle_rad
+  load_torque_nm: crankshaft.load_torque_nm
+  battery_voltage_v: injectors.battery_voltage_v
+  coolant_temperature_k: ecu.coolant_temperature_k
 operating_point:
   idle.pedal_angle_rad: 15 deg
   crankshaft.load_torque_nm: 40.0

@@ -12,6 +12,9 @@ signals:
   air_flow: air.air_flow_kg_s
   fuel_flow: fueling.fuel_flow_kg_s
   manifold_pressure: intake.pressure_pa
+inputs:                             # the names every preset gives the same user input
+  pedal_frac: fueling.pedal_frac
+  load_torque_nm: crankshaft.load_torque_nm
 operating_point:
   fueling.pedal_frac: 0.6
   crankshaft.load_torque_nm: 600.0
