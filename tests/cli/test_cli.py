@@ -72,6 +72,8 @@ def test_compare_overlays_and_plots_figure_2_13(tmp_path):
     (["cycle", "otto", "--set", "compresion_ratio=9"], "did you mean 'compression_ratio'"),
     (["cycle", "compare", "otto", "sterling"], "did you mean 'stirling'"),
     (["cycle", "otto", "--config", "missing.toml"], "file not found"),
+    (["cycle", "otto", "--compression-ratio", "14", "--set", "compression_ratio=12"],
+     "--compression-ratio = 14.0: and --set compression_ratio=12 give it twice"),
 ])
 def test_bad_input_exits_2_and_names_the_problem(tmp_path, args, message):
     done = run(*args, "--out", str(tmp_path), cwd=tmp_path)

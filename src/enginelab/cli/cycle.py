@@ -13,7 +13,7 @@ import numpy as np
 import typer
 
 from ..cycle_params import SPECS
-from ..errors import ParameterError, unknown_key
+from ..errors import ParameterError, Problem, unknown_key
 from ..io import atomic_write
 from ..params import bounds_text, load_mapping, parse_overrides
 from .common import (
@@ -67,6 +67,17 @@ def _number_option(help_text: str):
     return Annotated[Optional[float], typer.Option(help=help_text)]
 
 
+def _options_and_overrides(options: dict, sets: Optional[list[str]]) -> dict:
+    """The parameters given by option and by --set; one given both ways is refused, not overridden."""
+    given = {k: v for k, v in options.items() if v is not None}
+    overrides = parse_overrides(sets or [])
+    twice = [Problem(f"--{k.replace('_', '-')}", given[k], f"and --set {k}={overrides[k]} give it twice; give one")
+             for k in given if k in overrides]
+    if twice:
+        raise ParameterError(twice)
+    return {**given, **overrides}
+
+
 def _report(results, fmt: OutputFormat, folder: Optional[Path], stem: str, table: Optional[CycleTable],
             plot: bool) -> int:
     """Print the cycles' tables (or JSON, or the one ``table`` as CSV) and write them into ``folder``;
@@ -108,8 +119,7 @@ def _make_cycle_command(name: str):
 
         def act():
             values = dict(load_mapping(options["config"])) if options["config"] else {}
-            values.update({k: options[k] for k in shortcuts if options[k] is not None})
-            values.update(parse_overrides(options["set_"] or []))
+            values.update(_options_and_overrides({k: options[k] for k in shortcuts}, options["set_"]))
             params = spec.params.from_dict(values)
             with results_folder(options["out"], name, options["overwrite"]) as folder:
                 result = evaluate(name, params, options["properties"].value)
@@ -164,9 +174,8 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
     def act():
         specs = [kind(name) for name in kinds or ["otto", "diesel", "seiliger"]]
         known = sorted({f for spec in specs for f in spec.params.field_names()})
-        values = {k: v for k, v in dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
-                                        pressure_ratio=pressure_ratio, t_hot_k=t_hot_k).items() if v is not None}
-        values.update(parse_overrides(set_ or []))
+        values = _options_and_overrides(dict(compression_ratio=compression_ratio, cutoff_ratio=cutoff_ratio,
+                                             pressure_ratio=pressure_ratio, t_hot_k=t_hot_k), set_)
         unknown = [unknown_key(k, v, known) for k, v in values.items() if k not in known]
         if unknown:
             raise ParameterError(unknown)
