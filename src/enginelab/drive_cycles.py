@@ -1,0 +1,193 @@
+"""Drive cycles: the vehicle speed over time that a vehicle run follows.
+
+``bundled("udds")`` gives a shipped regulatory cycle (``data/cycles``, each with its source and
+licence): the EPA's UDDS and HWFET, FTP-75 (UDDS followed by its first 505 s again, the hot-start
+phase after the 10-minute soak, 40 CFR 86), and the WLTC of UN GTR No. 15 for vehicle classes 1,
+2, 3a and 3b. ``from_csv(path)`` reads a user's cycle (US06 and others): a time column, a speed
+column and optionally a grade column, each with its unit in the header (``time_s``, ``time [s]``,
+``speed_km_h``, ``speed [mph]``, ``grade_frac``, ``grade [%]``), checked row by row.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .errors import DataError, ParameterError, Problem, unknown_choice
+from .io import load_yaml
+from .units import parse_quantity
+
+#: the largest acceleration or deceleration a cycle may ask of a road vehicle (about 1 g; the
+#: steepest regulatory cycle, US06, reaches 3.8 m/s²)
+MAX_ACCELERATION_M_S2 = 10.0
+#: the steepest grade a cycle may carry (50 %)
+MAX_GRADE_FRAC = 0.5
+#: FTP-75's third phase repeats UDDS's first 505 s (its "transient" phase)
+FTP75_REPEATED_S = 505
+
+
+@dataclasses.dataclass(frozen=True)
+class DriveCycle:
+    """A speed schedule: times (strictly increasing, from 0 or later), speeds ≥ 0 and grades
+    (rise over run) at those times, with its title, source and licence."""
+
+    name: str
+    time_s: np.ndarray
+    speed_m_s: np.ndarray
+    grade_frac: np.ndarray
+    title: str
+    source: str
+    licence: str
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+    @property
+    def distance_m(self) -> float:
+        """The distance driven, ∫v dt with the speed linear between the points."""
+        return float(np.trapezoid(self.speed_m_s, self.time_s))
+
+    @property
+    def max_speed_m_s(self) -> float:
+        return float(np.max(self.speed_m_s))
+
+    @property
+    def mean_speed_m_s(self) -> float:
+        return self.distance_m / self.duration_s
+
+    def acceleration_m_s2(self) -> np.ndarray:
+        """dv/dt between successive points."""
+        return np.diff(self.speed_m_s) / np.diff(self.time_s)
+
+
+BUNDLED = ("udds", "ftp75", "hwfet", "wltc_class1", "wltc_class2", "wltc_class3a", "wltc_class3b")
+
+
+@cache
+def _provenance() -> dict:
+    return load_yaml(resources.files("enginelab").joinpath("data/cycles/cycles.yaml").read_text())
+
+
+def bundled(name: str) -> DriveCycle:
+    """One of :data:`BUNDLED`."""
+    if name not in BUNDLED:
+        raise ParameterError(unknown_choice("cycle", name, list(BUNDLED)))
+    if name == "ftp75":
+        udds = bundled("udds")
+        again = slice(1, FTP75_REPEATED_S + 1)
+        return DriveCycle("ftp75", np.concatenate([udds.time_s, udds.time_s[-1] + udds.time_s[again]]),
+                          np.concatenate([udds.speed_m_s, udds.speed_m_s[again]]),
+                          np.zeros(udds.time_s.size + FTP75_REPEATED_S), "EPA Federal Test Procedure (FTP-75)",
+                          f"UDDS followed by its first {FTP75_REPEATED_S} s again (40 CFR Part 86); " + udds.source,
+                          udds.licence)
+    with resources.files("enginelab").joinpath(f"data/cycles/{name}.csv").open() as handle:
+        cycle = _read(handle, name)
+    about = _provenance()[name]
+    return dataclasses.replace(cycle, title=about["title"], source=about["source"], licence=about["licence"])
+
+
+def from_csv(path: str | Path) -> DriveCycle:
+    """A user's cycle from a CSV file (see the module docstring); every problem names its row."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(Problem("cycle", str(path), "is a folder, not a file" if path.is_dir()
+                                     else "file not found"))
+    try:
+        with path.open(encoding="utf-8") as handle:
+            cycle = _read(handle, path.stem)
+    except UnicodeDecodeError as exc:
+        raise DataError(f"{path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at position {exc.start})") \
+            from None
+    return dataclasses.replace(cycle, title=path.stem, source=str(path), licence="the user's")
+
+
+#: a column's name and its unit: ``speed_km_h``, ``speed [km/h]``, ``speed (mph)``
+_COLUMN = re.compile(r"\s*(time|speed|grade)\s*(?:[\[(]\s*(.+?)\s*[\])]|_(.+))?\s*$", re.IGNORECASE)
+_UNIT_WORDS = {"s": "s", "ms": "ms", "min": "min", "m_s": "m/s", "km_h": "km/h", "kmh": "km/h", "kph": "km/h",
+               "mph": "mph", "frac": "1", "ratio": "1", "pct": "%", "percent": "%"}
+_SI = {"time": "s", "speed": "m/s", "grade": "1"}
+
+
+def _read(handle, name: str) -> DriveCycle:
+    import pandas as pd
+
+    try:
+        table = pd.read_csv(handle)
+    except (ValueError, pd.errors.ParserError) as exc:
+        raise DataError(f"cycle {name}: cannot be read as CSV: {exc}") from None
+    columns = {}
+    for column in table.columns:
+        match = _COLUMN.fullmatch(str(column))
+        if match is None:
+            continue
+        quantity, unit = match.group(1).lower(), match.group(2) or match.group(3)
+        if quantity in columns:
+            if unit is not None and unit.lower() in ("m_s", "m/s", "s", "frac"):  # prefer the SI column
+                columns[quantity] = (column, unit)
+            continue
+        columns[quantity] = (column, unit)
+    missing = [q for q in ("time", "speed") if q not in columns]
+    if missing:
+        raise DataError(f"cycle {name}: needs a {' and a '.join(missing)} column with its unit in the header "
+                        f"(e.g. time_s, speed_km_h); it has {', '.join(map(str, table.columns))}")
+    values = {}
+    for quantity, (column, unit) in columns.items():
+        if unit is None:
+            raise DataError(f"cycle {name}: column {column!r} has no unit; write it as {quantity}_UNIT or "
+                            f"{quantity} [UNIT]")
+        word = _UNIT_WORDS.get(unit.lower(), unit)
+        try:
+            factor = 1.0 if word == "1" else parse_quantity(f"1 {word}", _SI[quantity])
+        except ValueError as exc:
+            raise DataError(f"cycle {name}: column {column!r}: {exc}") from None
+        numbers = pd.to_numeric(table[column], errors="coerce").to_numpy(dtype=float)
+        values[quantity] = numbers * factor
+    time_s, speed = values["time"], values["speed"]
+    grade = values.get("grade", np.zeros_like(time_s))
+    _check(name, time_s, speed, grade)
+    return DriveCycle(name, time_s, speed, grade, name, "", "")
+
+
+def _check(name: str, time_s, speed_m_s, grade_frac) -> None:
+    """Refuse a schedule a vehicle cannot follow, naming the first bad row (the file's line)."""
+    def row(index) -> str:
+        return f"row {int(index) + 2}"  # the header is line 1
+
+    problems = []
+    if time_s.size < 2:
+        problems.append(Problem(f"cycle {name}", f"{time_s.size} rows", "needs at least 2 rows"))
+    for label, values in (("time", time_s), ("speed", speed_m_s), ("grade", grade_frac)):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            problems.append(Problem(f"cycle {name} {row(bad[0])}", label, "is missing or not a finite number"))
+    if not problems:
+        if time_s[0] < 0.0:
+            problems.append(Problem(f"cycle {name} {row(0)}", float(time_s[0]), "time must be ≥ 0 s"))
+        step = np.flatnonzero(np.diff(time_s) <= 0.0)
+        if step.size:
+            problems.append(Problem(f"cycle {name} {row(step[0] + 1)}", float(time_s[step[0] + 1]),
+                                    f"time must increase strictly (after {time_s[step[0]]:g} s)"))
+        negative = np.flatnonzero(speed_m_s < 0.0)
+        if negative.size:
+            problems.append(Problem(f"cycle {name} {row(negative[0])}", float(speed_m_s[negative[0]]),
+                                    "speed must be ≥ 0 m/s"))
+        steep = np.flatnonzero(np.abs(grade_frac) > MAX_GRADE_FRAC)
+        if steep.size:
+            problems.append(Problem(f"cycle {name} {row(steep[0])}", float(grade_frac[steep[0]]),
+                                    f"grade must be within ±{MAX_GRADE_FRAC:g} (rise over run)"))
+    if not problems:
+        hard = np.flatnonzero(np.abs(np.diff(speed_m_s) / np.diff(time_s)) > MAX_ACCELERATION_M_S2)
+        if hard.size:
+            i = hard[0]
+            rate = (speed_m_s[i + 1] - speed_m_s[i]) / (time_s[i + 1] - time_s[i])
+            problems.append(Problem(f"cycle {name} {row(i + 1)}", float(speed_m_s[i + 1]),
+                                    f"changes speed by {rate:.3g} m/s² from the row before; a vehicle manages at "
+                                    f"most ±{MAX_ACCELERATION_M_S2:g}"))
+    if problems:
+        raise ParameterError(problems)
