@@ -49,9 +49,10 @@ def param(default: float | tuple, *, doc: str, gt: float | None = None, ge: floa
 
 
 def bounds_text(meta: dict) -> str:
-    """What a field with these bounds allows, as error messages and help texts say it."""
+    """What a field with these bounds allows, as error messages and help texts say it (a bound
+    left out or None is none)."""
     parts = [f"{op} {meta[key]:g}" for key, op in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤"))
-             if meta[key] is not None]
+             if meta.get(key) is not None]
     return "must be a finite number" + (" " + " and ".join(parts) if parts else "")
 
 
@@ -60,11 +61,12 @@ _VIOLATIONS = {"gt": np.less_equal, "ge": np.less, "lt": np.greater_equal, "le":
 
 
 def violates(values: np.ndarray, meta: dict) -> np.ndarray:
-    """Where ``values`` are not finite or break the bounds of ``meta`` (gt/ge/lt/le, None: no bound)."""
+    """Where ``values`` are not finite or break the bounds of ``meta`` (gt/ge/lt/le; left out or
+    None: no bound)."""
     bad = ~np.isfinite(values)
     with np.errstate(invalid="ignore"):
         for key, violation in _VIOLATIONS.items():
-            if meta[key] is not None:
+            if meta.get(key) is not None:
                 bad |= violation(values, meta[key])
     return bad
 

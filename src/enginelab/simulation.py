@@ -467,7 +467,7 @@ class Simulation:
             elif xp is np and not np.isfinite(value).all():
                 problems.append(Problem(name, float(value.flat[np.argmin(np.isfinite(value))]), "must be finite"))
             elif xp is np and name in self.system.input_bounds:
-                bounds = {"gt": None, "ge": None, "lt": None, "le": None, **self.system.input_bounds[name]}
+                bounds = self.system.input_bounds[name]
                 bad = violates(value, bounds)
                 if bad.any():
                     first = int(np.flatnonzero(bad)[0])

@@ -59,8 +59,7 @@ def _allowed(bounds) -> str:
     """An input's range as a table cell ("any" without bounds)."""
     if not bounds:
         return "any"
-    return bounds_text({"gt": None, "ge": None, "lt": None, "le": None, **bounds}).removeprefix("must be a finite "
-                                                                                                "number ")
+    return bounds_text(bounds).removeprefix("must be a finite number ")
 
 
 def _describe(name: str, fmt: OutputFormat) -> None:

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import yaml
 
+from ..errors import ParameterError, Problem
+
 
 class _UniqueKeyLoader(yaml.SafeLoader):
     """YAML's safe loader, refusing a key written twice in one mapping (YAML says keys are unique;
@@ -61,8 +63,6 @@ _SYSTEM_FOLDERS = (Path("/dev"), Path("/proc"), Path("/sys"))
 def check_output_place(parent: Path, name: str, overwrite: bool, option: str = "--out") -> list:
     """Problems with writing the run folder ``parent/name``: a parent that is a file or a device,
     one that cannot be written, or a run folder that exists (unless ``overwrite``)."""
-    from ..errors import Problem
-
     parent = Path(parent)
     resolved = parent.resolve()
     if any(resolved == folder or folder in resolved.parents for folder in _SYSTEM_FOLDERS):
@@ -89,8 +89,6 @@ def run_folder(parent: str | Path, name: str, overwrite: bool = False, option: s
     folder beside it, which replaces the old folder (with ``overwrite``) only once the run has
     finished, so that no folder mixes the files of two runs and a failed run leaves the old results
     as they were. The place is checked on entry, before the run: a ParameterError names the problem."""
-    from ..errors import ParameterError
-
     parent = Path(parent)
     if problems := check_output_place(parent, name, overwrite, option):
         raise ParameterError(problems)

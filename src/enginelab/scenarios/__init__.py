@@ -13,10 +13,12 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 
 from ..errors import ParameterError, Problem, unknown_choice
+from ..params import load_mapping
 from ..units import parse_quantity, unit_of
 
 
@@ -72,10 +74,6 @@ def resolve(scenario: str, chosen, duration_s: float | None = None) -> Scenario:
     """The scenario a user names for ``chosen`` (a preset): a built-in one around its operating point
     (``idle`` around its idle point), ``duration_s`` long (default 6 s), or a TOML/YAML file, which
     sets its own duration."""
-    from pathlib import Path
-
-    from ..params import load_mapping
-
     if scenario in BUILT_IN:
         if scenario == "idle" and chosen.idle_point is None:
             raise ParameterError(Problem("--scenario", scenario, f"preset {chosen.name!r} has no idle-speed control"))
