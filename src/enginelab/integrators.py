@@ -115,7 +115,10 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
                            options={"lower": EVENT_TIME_TOLERANCE_S, "upper": span}, throw=False).value
         event_s = start + h
         at = step_from(start, y, d, event_s)  # the state at the event by the method itself
-        first = jnp.argmin(jnp.stack(list(ahead(h).values())))
+        # the crossed event whose condition is furthest past zero (a condition that jumps, as at an
+        # input's switch, may not have reached zero at the located time: it is still the one crossed)
+        values = ahead(h)
+        first = jnp.argmin(jnp.stack([jnp.where(crossed[name], values[name], jnp.inf) for name in events]))
         for index, name in enumerate(events):
             new_x, new_d = effect(name, event_s, at, inputs_at(event_s), d)
             at = jnp.where(first == index, new_x, at)

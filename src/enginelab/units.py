@@ -43,6 +43,8 @@ SUFFIXES: dict[str, str] = {
     "kg_j": "kg/J",
     "s_rad": "s/rad",
     "nm_s": "N·m·s",
+    "nm_s2": "N·m·s²",
+    "nm_rad": "N·m/rad",
     "m2_rad": "m²/rad",
     "v": "V",
 }

@@ -13,6 +13,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from .four_stroke import CYCLE_ANGLE_RAD
+from .interpolation import bilinear
 
 
 def speed_density_flow_kg_s(manifold_pressure_pa, manifold_temperature_k, speed_rad_s, displacement_m3,
@@ -39,28 +40,11 @@ def volumetric_efficiency(speed_rad_s, peak_eff, peak_speed_rad_s, droop_ratio):
     return peak_eff - droop_ratio * ((speed_rad_s - peak_speed_rad_s) / peak_speed_rad_s) ** 2
 
 
-def _ramps(value, nodes) -> list:
-    """clip(x - x_i, 0, x_{i+1} - x_i) for each interval of the increasing ``nodes``: with them a
-    piecewise-linear function held at the ends is f_0 + Σ s_i ramp_i, s_i its slope on interval i.
-    Scalar arithmetic over the (static) nodes, so that inside a compiled step a map adds no lookup,
-    gather or reduction kernel, and one clip per interval (half the work of hat functions)."""
-    return [jnp.clip(value - low, 0.0, high - low) for low, high in zip(nodes[:-1], nodes[1:])]
-
-
-def _piecewise_linear(ramps, nodes, values):
-    """f_0 + Σ (f_{i+1} - f_i)/(x_{i+1} - x_i) ramp_i: the interpolant through (nodes, values)."""
-    return values[0] + sum((b - a) / (high - low) * ramp for ramp, a, b, low, high
-                           in zip(ramps, values[:-1], values[1:], nodes[:-1], nodes[1:]))
-
-
 def mapped_volumetric_efficiency(speed_rad_s, manifold_pressure_pa, speeds_rad_s, pressures_pa, table_eff):
     """η_v(ω, p_m) interpolated bilinearly in a map over speed (rows) and manifold pressure
     (columns), held at the map's edges outside it (the map form of Arifin eq. 14 and 17): along
     speed in each pressure column, then along pressure."""
-    by_speed = _ramps(speed_rad_s, speeds_rad_s)
-    columns = [_piecewise_linear(by_speed, speeds_rad_s, [row[j] for row in table_eff])
-               for j in range(len(pressures_pa))]
-    return _piecewise_linear(_ramps(manifold_pressure_pa, pressures_pa), pressures_pa, columns)
+    return bilinear(speed_rad_s, manifold_pressure_pa, speeds_rad_s, pressures_pa, table_eff)
 
 
 def residual_gas_factor(manifold_pressure_pa, exhaust_pressure_pa, clearance_ratio, heat_capacity_ratio):

@@ -1,0 +1,29 @@
+"""Gear choice of an automatic transmission: a shift schedule over vehicle speed and pedal, with
+hysteresis (the shift map of a transmission control unit; Eriksson & Nielsen 2014, section 14.8;
+Simulink Powertrain Blockset's ``Transmission Controller`` has the same form). Shared by the
+forward driver's controller and the quasi-static mode, so that both choose the same gears."""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+
+def upshift_speed_m_s(pedal_frac, light_m_s, full_m_s):
+    """The speed above which a gear shifts up: from its light-pedal value to its full-pedal value
+    in proportion to the pedal (arrays of one value per gear but the last)."""
+    pedal = jnp.clip(pedal_frac, 0.0, 1.0)
+    return jnp.asarray(light_m_s) + pedal[..., None] * (jnp.asarray(full_m_s) - jnp.asarray(light_m_s))
+
+
+def scheduled_gear_count(gear_count, speed_m_s, pedal_frac, upshift_light_m_s, upshift_full_m_s, hysteresis_m_s):
+    """The next gear (1 … n): one up when the speed exceeds the gear's upshift speed, one down when
+    it falls below the lower gear's upshift speed less the hysteresis, otherwise the same."""
+    up = upshift_speed_m_s(pedal_frac, upshift_light_m_s, upshift_full_m_s)  # [..., n - 1]
+    count = up.shape[-1] + 1
+    index = jnp.clip(gear_count.astype(int) - 1, 0, count - 1)
+    up_at = jnp.take_along_axis(jnp.concatenate([up, jnp.full(up.shape[:-1] + (1,), jnp.inf)], -1),
+                                index[..., None], -1)[..., 0]
+    down_at = jnp.take_along_axis(jnp.concatenate([jnp.full(up.shape[:-1] + (1,), -jnp.inf), up], -1),
+                                  index[..., None], -1)[..., 0] - hysteresis_m_s
+    return jnp.clip(gear_count + jnp.where(speed_m_s > up_at, 1.0, 0.0) - jnp.where(speed_m_s < down_at, 1.0, 0.0),
+                    1.0, count)
