@@ -1,8 +1,9 @@
-"""The shipped engine presets: an assembly of :mod:`enginelab.assemblies` with its parameter set.
+"""The shipped presets: an assembly of :mod:`enginelab.assemblies` with its parameter set.
 
 ``preset("si-2l")`` returns a :class:`Preset`: the System, its parameters (from the bundled YAML
 file, which states source, licence and whether the numbers are illustrative) and that metadata.
 :func:`names` and :func:`describe` list the presets without building them (nor importing JAX).
+Engines are in ``data/presets``; vehicles (``kind="vehicle"``) in ``data/vehicles``, the same way.
 """
 
 from __future__ import annotations
@@ -42,32 +43,36 @@ _KEYS = ("assembly", "options", "fuel", "signals", "inputs", "operating_point", 
          "parameters")
 
 
-@cache
-def _preset_file(file: str) -> dict:
-    return load_yaml(resources.files("enginelab").joinpath(f"data/presets/{file}").read_text())
+#: kind of preset -> its folder in the package
+FOLDERS = {"engine": "data/presets", "vehicle": "data/vehicles"}
 
 
 @cache
-def _files() -> dict[str, str]:
-    """Preset name -> its file in ``data/presets``."""
-    folder = resources.files("enginelab").joinpath("data/presets")
-    return {_preset_file(entry.name)["name"]: entry.name for entry in sorted(folder.iterdir(), key=lambda e: e.name)
-            if entry.name.endswith(".yaml")}
+def _preset_file(file: str, kind: str = "engine") -> dict:
+    return load_yaml(resources.files("enginelab").joinpath(f"{FOLDERS[kind]}/{file}").read_text())
 
 
-def names() -> list[str]:
-    return list(_files())
+@cache
+def _files(kind: str = "engine") -> dict[str, str]:
+    """Preset name -> its file in the kind's folder."""
+    folder = resources.files("enginelab").joinpath(FOLDERS[kind])
+    return {_preset_file(entry.name, kind)["name"]: entry.name
+            for entry in sorted(folder.iterdir(), key=lambda e: e.name) if entry.name.endswith(".yaml")}
 
 
-def _data(name: str) -> dict:
-    if name not in _files():
-        raise ParameterError(unknown_choice("preset", name, names()))
-    return _preset_file(_files()[name])
+def names(kind: str = "engine") -> list[str]:
+    return list(_files(kind))
 
 
-def describe(name: str) -> dict:
+def _data(name: str, kind: str = "engine") -> dict:
+    if name not in _files(kind):
+        raise ParameterError(unknown_choice("preset" if kind == "engine" else kind, name, names(kind)))
+    return _preset_file(_files(kind)[name], kind)
+
+
+def describe(name: str, kind: str = "engine") -> dict:
     """A preset's provenance (source, citation, licence, whether illustrative) without building it."""
-    return {k: v for k, v in _data(name).items() if k not in _KEYS}
+    return {k: v for k, v in _data(name, kind).items() if k not in _KEYS}
 
 
 def _inputs(values: dict) -> dict[str, float]:
@@ -91,26 +96,27 @@ def _fuel_parameters(system: System, fuel_name: str) -> dict[str, dict[str, floa
     return {name: fields for name, fields in values.items() if fields}
 
 
-def _parameters_in_file(data: dict) -> dict:
+def _parameters_in_file(data: dict, kind: str = "engine") -> dict:
     """The parameters a file gives: those of the file it extends, then its own."""
-    inherited = _parameters_in_file(_preset_file(data["extends"])) if "extends" in data else {}
+    inherited = _parameters_in_file(_preset_file(data["extends"], kind), kind) if "extends" in data else {}
     merged = {name: dict(values) for name, values in inherited.items()}
     for name, values in (data.get("parameters") or {}).items():
         merged.setdefault(name, {}).update(values)
     return merged
 
 
-def preset(name: str) -> Preset:
-    """The named engine with its shipped parameters; unknown names raise ParameterError."""
+def preset(name: str, kind: str = "engine") -> Preset:
+    """The named engine (or vehicle) with its shipped parameters; unknown names raise ParameterError."""
     from . import assemblies
 
-    data = _data(name)
+    data = _data(name, kind)
     system = getattr(assemblies, data["assembly"])(**data.get("options", {}))
     params = system.params_from_dict(_fuel_parameters(system, data["fuel"]))
-    params = system.params_from_dict(_parameters_in_file(data), base=params)
+    params = system.params_from_dict(_parameters_in_file(data, kind), base=params)
     idle = data.get("idle_point")
-    return Preset(name, system, params, describe(name), dict(data["signals"]), _inputs(data["operating_point"]),
-                  data["fuel"], None if idle is None else _inputs(idle), dict(data.get("inputs", {})))
+    return Preset(name, system, params, describe(name, kind), dict(data.get("signals", {})),
+                  _inputs(data.get("operating_point", {})), data["fuel"], None if idle is None else _inputs(idle),
+                  dict(data.get("inputs", {})))
 
 
 def parameters(name: str) -> list[dict]:

@@ -35,7 +35,7 @@ def automatic_vehicle(stall: bool = True) -> System:
         "pcm.torque_ratio": "converter.torque_ratio", "pcm.full_load_torque_nm": "engine.full_load_torque_nm",
         "pcm.motoring_torque_nm": "engine.motoring_torque_nm",
         "engine.pedal_frac": "pcm.pedal_frac", "engine.speed_rad_s": SPEED,
-        "crankshaft.engine_torque_nm": "engine.torque_nm", "crankshaft.load_torque_nm": "converter.pump_torque_nm",
+        "crankshaft.engine_torque_nm": "engine.shaft_torque_nm", "crankshaft.load_torque_nm": "converter.pump_torque_nm",
         "converter.pump_speed_rad_s": SPEED, "converter.turbine_speed_rad_s": "gearbox.input_speed_rad_s",
         "converter.lockup_command_frac": "pcm.lockup_command_frac",
         "gearbox.gear_count": "pcm.gear_count", "gearbox.output_speed_rad_s": "body.wheel_speed_rad_s",

@@ -23,21 +23,26 @@ class MappedEngineParams(Params):
                                       doc="brake torque of the unfired engine, fuel cut (illustrative)", le=0.0)
     torque_time_constant_s: float = param(0.15, doc="time constant of the torque's response to the pedal", gt=0.0)
     idle_speed_rad_s: float = param(rpm_to_rad_s(750.0), doc="speed the idle governor holds", gt=0.0)
-    idle_gain_nm_s: float = param(4.0, doc="idle governor: torque added per rad/s below the idle speed", ge=0.0)
+    idle_gain_nm_s: float = param(20.0, doc="idle governor: torque per rad/s below the idle speed", ge=0.0)
+    accessory_power_w: float = param(0.0, doc="power the accessories (alternator, pumps) take from the crankshaft",
+                                     ge=0.0)
     rated_speed_rad_s: float = param(rpm_to_rad_s(6500.0), doc="highest speed allowed; above it is over-speed",
                                      gt=0.0)
 
 
 class MappedEngine(Component):
-    """Brake torque T follows the demand with a first-order lag (τ dT/dt = T_demand - T). The demand
-    is the pedal's share of the torque range, T_motor + pedal (T_full - T_motor), raised by an idle
-    governor below the idle speed; fuel follows the torque reached, and is cut at the motoring
-    torque (overrun). Subclasses say how fuel is burnt (:class:`FuelMapEngine`)."""
+    """Brake torque T follows the demand with a first-order lag (τ dT/dt = T_demand - T); the
+    crankshaft gets T less the accessories' load (``shaft_torque_nm``). The demand is the pedal's
+    share of the torque range, T_motor + pedal (T_full - T_motor). Below the idle speed an idle
+    governor raises the torque at once (by the spark, faster than the air path) in proportion to the
+    speed's shortfall. Fuel follows the torque given, and is cut at the motoring torque (overrun). Subclasses say how fuel is burnt (:class:`FuelMapEngine`)."""
 
     states = ("torque_nm",)
     inputs = ("pedal_frac", "speed_rad_s")
-    outputs = ("torque_nm", "fuel_flow_kg_s", "full_load_torque_nm", "motoring_torque_nm", "overspeed_frac")
+    outputs = ("torque_nm", "shaft_torque_nm", "fuel_flow_kg_s", "full_load_torque_nm", "motoring_torque_nm",
+               "overspeed_frac")
     feedthrough = {"full_load_torque_nm": ("speed_rad_s",), "motoring_torque_nm": ("speed_rad_s",),
+                   "shaft_torque_nm": ("speed_rad_s",), "torque_nm": ("speed_rad_s",),
                    "fuel_flow_kg_s": ("speed_rad_s",), "overspeed_frac": ("speed_rad_s",)}
     input_bounds = {"pedal_frac": {"ge": 0.0, "le": 1.0}}
 
@@ -50,17 +55,23 @@ class MappedEngine(Component):
 
     def rhs(self, time_s, x, u, p):
         full, motoring = self._curves(u["speed_rad_s"], p)
-        governor = motoring + p.idle_gain_nm_s * (p.idle_speed_rad_s - u["speed_rad_s"])
-        demand = jnp.clip(jnp.maximum(engine_map.torque_demand_nm(u["pedal_frac"], full, motoring), governor),
-                          motoring, full)
+        demand = engine_map.torque_demand_nm(u["pedal_frac"], full, motoring)
         return {"torque_nm": engine_map.torque_rate_nm_s(x["torque_nm"], demand, p.torque_time_constant_s)}
 
     def output(self, time_s, x, u, p):
         full, motoring = self._curves(u["speed_rad_s"], p)
-        fired = jnp.clip((x["torque_nm"] - motoring) / FUEL_CUT_BAND_NM, 0.0, 1.0)  # 0: overrun, fuel cut
-        return {"torque_nm": x["torque_nm"], "fuel_flow_kg_s": fired * self.fuel_flow_kg_s(u["speed_rad_s"], x["torque_nm"], p),
+        governor = motoring + p.idle_gain_nm_s * (p.idle_speed_rad_s - u["speed_rad_s"])
+        torque = jnp.clip(jnp.maximum(x["torque_nm"], governor), motoring, full)
+        fired = jnp.clip((torque - motoring) / FUEL_CUT_BAND_NM, 0.0, 1.0)  # 0: overrun, fuel cut
+        return {"torque_nm": torque, "shaft_torque_nm": torque - self.accessory_torque_nm(u, p),
+                "fuel_flow_kg_s": fired * self.fuel_flow_kg_s(u["speed_rad_s"], torque, p),
                 "full_load_torque_nm": full, "motoring_torque_nm": motoring,
                 "overspeed_frac": jnp.where(u["speed_rad_s"] > p.rated_speed_rad_s, 1.0, 0.0)}
+
+    @staticmethod
+    def accessory_torque_nm(u, p):
+        """The accessories' load, P_acc / ω (ω held above 1 rad/s)."""
+        return p.accessory_power_w / jnp.maximum(u["speed_rad_s"], 1.0)
 
     def fuel_flow_kg_s(self, speed_rad_s, torque_nm, p):
         raise NotImplementedError

@@ -1,0 +1,129 @@
+"""A vehicle through a drive cycle, forward (dynamic, with a driver) or quasi-static (backward),
+and the figures a drive-cycle run is judged by.
+
+Both modes give the same columns (:data:`COLUMNS`), one row per recorded time (forward) or per
+interval of the cycle (quasi-static), so that the key figures, the tables and the plots are the
+same for both. Fuel economy is given as L/100 km, US mpg and g/km of CO₂ from the fuel's density
+and carbon fraction (``data/fuels.yaml``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .drive_cycles import DriveCycle
+from .physics.fuels import fuel as fuel_properties
+from .presets import Preset
+
+#: the columns of every drive run: name -> the forward system's signal that gives it
+COLUMNS = {"speed_m_s": "body.speed_m_s", "engine_speed_rad_s": "crankshaft.speed_rad_s",
+           "engine_torque_nm": "engine.torque_nm", "fuel_flow_kg_s": "engine.fuel_flow_kg_s",
+           "gear_count": "pcm.gear_count", "locked_frac": "converter.locked_frac",
+           "speed_ratio": "converter.speed_ratio", "brake_force_n": "body.brake_force_n"}
+#: the default step of the forward mode
+FORWARD_STEP_S = 0.01
+#: a speed error beyond this for longer than MISSED_FOR_S is a missed trace (the ±2 mph, 1 s
+#: tolerance of US dynamometer tests, 40 CFR 86.115-78)
+MISSED_SPEED_M_S = 2.0 * 0.44704
+MISSED_FOR_S = 1.0
+_CO2_PER_CARBON = 44.0095 / 12.011  # molar masses of CO2 and C, g/mol (IUPAC)
+_US_GALLON_M3 = 3.785411784e-3
+_MILE_M = 1609.344
+
+
+@dataclasses.dataclass(frozen=True)
+class DriveRun:
+    """A run's columns (SI, numpy arrays: ``time_s``, ``target_speed_m_s`` and :data:`COLUMNS`), its
+    key figures (SI) and what went wrong (a missed trace, a stall, an over-speed), in words."""
+
+    mode: str
+    vehicle: str
+    cycle: DriveCycle
+    columns: dict[str, np.ndarray]
+    kpis: dict[str, float]
+    warnings: list[str]
+
+
+def cycle_inputs(cycle: DriveCycle, time_s: np.ndarray) -> dict[str, np.ndarray]:
+    """The driver's inputs at ``time_s``: the trace's speed (linear between its points), its
+    acceleration (the slope of the segment ahead) and the grade."""
+    index = np.clip(np.searchsorted(cycle.time_s, time_s, side="right") - 1, 0, len(cycle.time_s) - 2)
+    slope = np.diff(cycle.speed_m_s) / np.diff(cycle.time_s)
+    return {"driver.target_speed_m_s": np.interp(time_s, cycle.time_s, cycle.speed_m_s),
+            "driver.target_acceleration_m_s2": slope[index],
+            "body.grade_frac": np.interp(time_s, cycle.time_s, cycle.grade_frac)}
+
+
+def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float = FORWARD_STEP_S,
+                output_step_s: float = 0.1, progress=None) -> DriveRun:
+    """The vehicle driven through the cycle by its driver, integrated with fixed steps of ``step_s``."""
+    from .simulation import Simulation
+
+    params = vehicle.params if params is None else params
+    duration = round(cycle.duration_s / step_s) * step_s
+    simulation = Simulation(vehicle.system, step_s, duration, output_step_s=output_step_s, progress=progress,
+                            max_events=3)
+    result = simulation.run(params, cycle_inputs(cycle, simulation.time_s))
+    columns = {"time_s": result.time_s, "target_speed_m_s": np.interp(result.time_s, cycle.time_s, cycle.speed_m_s),
+               **{name: np.asarray(result[signal]) for name, signal in COLUMNS.items()}}
+    distance = float(result["body.distance_m"][-1])
+    fuel_kg = float(np.trapezoid(columns["fuel_flow_kg_s"], columns["time_s"]))
+    warnings = []
+    if (stalled := float(result["crankshaft.stalled_frac"][-1])) > 0.5:
+        warnings.append(f"the engine stalled at {float(result['crankshaft.stall_time_s'][-1]):.2f} s")
+    if np.any(over := np.asarray(result["engine.overspeed_frac"]) > 0.5):
+        warnings.append(f"the engine over-sped at {columns['time_s'][np.argmax(over)]:.1f} s")
+    del stalled
+    return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings)
+
+
+def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
+    """The powertrain worked back from the cycle (:mod:`enginelab.quasi_static`)."""
+    import jax
+
+    from . import quasi_static
+
+    params = vehicle.params if params is None else params
+    table = jax.jit(quasi_static.run, static_argnums=0)(vehicle.system, params, cycle.time_s, cycle.speed_m_s,
+                                                        cycle.grade_frac)
+    table = {k: np.asarray(v) for k, v in table.items()}
+    columns = {"time_s": table["time_s"], "target_speed_m_s": table["speed_m_s"],
+               **{name: table[name] for name in ("speed_m_s", "fuel_flow_kg_s", "gear_count", "locked_frac",
+                                                 "speed_ratio", "brake_force_n")},
+               "engine_speed_rad_s": table["engine_speed_rad_s"], "engine_torque_nm": table["engine_torque_nm"]}
+    distance = float(np.sum(table["speed_m_s"] * table["duration_s"]))
+    fuel_kg = float(np.sum(table["fuel_flow_kg_s"] * table["duration_s"]))
+    warnings = []
+    if np.any(missed := table["missed_frac"] > 0.5):
+        times = table["time_s"][missed]
+        warnings.append(f"the engine could not give the trace's power in {missed.sum()} intervals, from "
+                        f"{times[0]:.0f} s to {times[-1]:.0f} s")
+    return _finished("quasi-static", vehicle, cycle, columns, distance, fuel_kg, warnings)
+
+
+def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: float, fuel_kg: float,
+              warnings: list[str]) -> DriveRun:
+    properties = fuel_properties(vehicle.fuel)
+    volume_m3 = fuel_kg / properties.density_kg_m3
+    error = columns["speed_m_s"] - columns["target_speed_m_s"]
+    kpis = {"distance_m": distance_m, "fuel_kg": fuel_kg,
+            "fuel_l_100km": volume_m3 * 1e3 / (distance_m / 1e5),
+            "fuel_economy_mpg": (distance_m / _MILE_M) / (volume_m3 / _US_GALLON_M3),
+            "co2_g_km": fuel_kg * properties.carbon_mass_frac * _CO2_PER_CARBON * 1e3 / (distance_m / 1e3),
+            "trace_rms_error_m_s": float(np.sqrt(np.mean(error ** 2))), "trace_max_error_m_s": float(np.abs(error).max()),
+            "shifts_count": float(np.count_nonzero(np.diff(columns["gear_count"])))}
+    if mode == "forward" and (where := _missed_at(columns["time_s"], error)):
+        warnings = [*warnings, f"trace missed (speed off by more than {MISSED_SPEED_M_S * 3.6:.1f} km/h for over "
+                    f"{MISSED_FOR_S:g} s) at " + ", ".join(f"{t:.0f} s" for t in where[:5])
+                    + (f" and {len(where) - 5} more" if len(where) > 5 else "")]
+    return DriveRun(mode, vehicle.name, cycle, columns, kpis, warnings)
+
+
+def _missed_at(time_s: np.ndarray, error_m_s: np.ndarray) -> list[float]:
+    """The start of each stretch longer than MISSED_FOR_S where the speed error exceeds MISSED_SPEED_M_S."""
+    outside = np.abs(error_m_s) > MISSED_SPEED_M_S
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], outside.astype(int), [0]])))
+    starts, ends = edges[::2], edges[1::2] - 1
+    return [float(time_s[s]) for s, e in zip(starts, ends) if time_s[e] - time_s[s] > MISSED_FOR_S]

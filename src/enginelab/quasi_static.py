@@ -1,0 +1,118 @@
+"""Quasi-static (backward) mode: the powertrain worked back from the cycle's own speeds.
+
+On each interval of the cycle's time grid (FASTSim's method, Brooker et al., NREL/CP-5400-63623,
+2015) the vehicle is taken to follow the trace exactly: the mean speed and the speed's change give
+the wheel force (inertia of vehicle, wheels and driveline plus the road load, Arifin et al. eq.
+93), the gearbox (Luo et al. eq. 5-6) the turbine's speed and torque, the torque converter's
+steady characteristics (or its locked clutch) the engine's speed and torque, and the engine its
+fuel. The same parameters, component functions and shift schedule serve the forward mode, so the
+two modes differ only in their dynamics. What the engine cannot give is reported as a missed
+trace; what it cannot take back at its motoring torque goes to the brakes.
+
+Simplifications against the forward mode, each small on a drive cycle: the converter is at its
+steady point (no slip dynamics), the engine's inertia counts only with the lock-up clutch closed,
+and the lock-up clutch is closed at once in its gears and speeds (no apply time, no time after a
+shift).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import optimistix as optx
+
+from .components.gearbox import Gearbox
+from .physics import driveline, road_load, shifting
+from .system import System, SystemParams
+
+#: highest engine speed the converter's steady point is looked for below, rad/s above the turbine's
+_PUMP_SEARCH_RAD_S = 2000.0
+
+
+def _pump_speed_rad_s(turbine_speed_rad_s, turbine_torque_nm, p):
+    """The pump speed at which the converter gives ``turbine_torque_nm`` (> 0) at this turbine speed:
+    μ(ν) C(ν) ω_P² = T_T, ν = ω_T/ω_P, by bisection (optimistix) between ω_T and ω_T + 2000 rad/s."""
+    def residual(pump, _):
+        _, turbine_torque = driveline.converter_torques_nm(pump, turbine_speed_rad_s, p.ratio_nodes_ratio,
+                                                           p.capacity_nm_s2, p.torque_ratio)
+        return turbine_torque - turbine_torque_nm
+    solver = optx.Bisection(rtol=0.0, atol=1e-9)
+    return optx.root_find(residual, solver, turbine_speed_rad_s + 100.0, throw=False,
+                          options={"lower": turbine_speed_rad_s, "upper": turbine_speed_rad_s + _PUMP_SEARCH_RAD_S}
+                          ).value
+
+
+def _interval(system: System, params: SystemParams, gear_count, speed_m_s, acceleration_m_s2, grade_frac):
+    """Everything on each interval (arrays of them) at its mean speed, in this gear."""
+    body, engine, shaft = params["body"], params["engine"], params["crankshaft"]
+    converter, gearbox, pcm = params["converter"], params["gearbox"], params["pcm"]
+    ratio = Gearbox.overall_ratio(gear_count, gearbox)
+    locked = (gear_count >= pcm.lockup_gear_count) & (speed_m_s > pcm.lockup_speed_m_s)
+    wheel_speed = speed_m_s / body.wheel_radius_m
+    turbine_speed = driveline.gearbox_input_speed_rad_s(wheel_speed, ratio)
+    rigid_inertia = body.wheel_inertia_kg_m2 + gearbox.input_inertia_kg_m2 * ratio ** 2
+    inertial_mass = body.mass_kg + (rigid_inertia + jnp.where(locked, shaft.inertia_kg_m2 * ratio ** 2, 0.0)
+                                    ) / body.wheel_radius_m ** 2
+    road = road_load.road_load_force_n(speed_m_s, body.mass_kg, body.rolling_resistance_ratio,
+                                       body.drag_coefficient_ratio, body.frontal_area_m2, body.air_density_kg_m3,
+                                       grade_frac)
+    wheel_torque = (inertial_mass * acceleration_m_s2 + road) * body.wheel_radius_m
+    # the gearbox's input torque for this output torque (eq. 5 inverted, the efficiency on the power's way)
+    input_torque = jnp.where(wheel_torque >= 0.0, wheel_torque / (ratio * gearbox.efficiency_frac),
+                             wheel_torque * gearbox.efficiency_frac / ratio)
+    # unlocked: the converter's steady point, the engine no slower than its idle speed
+    idle = engine.idle_speed_rad_s
+    _, idle_turbine_torque = driveline.converter_torques_nm(idle, turbine_speed, converter.ratio_nodes_ratio,
+                                                            converter.capacity_nm_s2, converter.torque_ratio)
+    above_idle = input_torque > idle_turbine_torque
+    steady_pump = jax.vmap(_pump_speed_rad_s, (0, 0, None))(turbine_speed, jnp.maximum(input_torque, 1e-9), converter)
+    pump_speed = jnp.where(above_idle, steady_pump, idle)
+    pump_torque, turbine_torque = driveline.converter_torques_nm(pump_speed, turbine_speed,
+                                                                 converter.ratio_nodes_ratio, converter.capacity_nm_s2,
+                                                                 converter.torque_ratio)
+    engine_speed = jnp.where(locked, turbine_speed, pump_speed)
+    delivered = jnp.where(locked, input_torque, turbine_torque)  # at the gearbox input
+    model = system.components["engine"]
+    u = {"pedal_frac": 0.0, "speed_rad_s": engine_speed}
+    curves = model.output(0.0, {"torque_nm": 0.0}, u, engine)
+    needed = jnp.where(locked, input_torque, pump_torque) + model.accessory_torque_nm(u, engine)
+    torque = jnp.clip(needed, curves["motoring_torque_nm"], curves["full_load_torque_nm"])
+    delivered = delivered + jnp.where(locked, torque - needed, 0.0)  # what the engine could not take back
+    out_torque = driveline.gearbox_output_torque_nm(delivered, 0.0, ratio, gearbox.efficiency_frac, 0.0)
+    pedal = (torque - curves["motoring_torque_nm"]) / (curves["full_load_torque_nm"] - curves["motoring_torque_nm"])
+    return {"engine_speed_rad_s": engine_speed, "engine_torque_nm": torque,
+            "fuel_flow_kg_s": model.output(0.0, {"torque_nm": torque}, u, engine)["fuel_flow_kg_s"],
+            "brake_force_n": jnp.maximum(out_torque - wheel_torque, 0.0) / body.wheel_radius_m,
+            "road_load_force_n": road, "wheel_torque_nm": wheel_torque, "overall_ratio": ratio,
+            "locked_frac": jnp.where(locked, 1.0, 0.0), "missed_frac": jnp.where(needed > torque + 1e-9, 1.0, 0.0),
+            "pedal_frac": pedal, "speed_ratio": driveline.converter_speed_ratio(engine_speed, turbine_speed)}
+
+
+def run(system: System, params: SystemParams, time_s, speed_m_s, grade_frac):
+    """The quasi-static run over a cycle given at ``time_s`` (speeds and grades there): a dict of
+    arrays, one value per interval (its mean speed ``speed_m_s``, its ``gear_count`` and every
+    quantity of :func:`_interval`), with the interval's ``duration_s``. Every interval is worked out
+    in every gear at once (vectorised); a scan then follows the shift schedule through them. Pure:
+    works under ``jit`` and ``vmap`` (over parameter sets)."""
+    time_s, speed_m_s, grade_frac = (jnp.asarray(a, dtype=float) for a in (time_s, speed_m_s, grade_frac))
+    duration = jnp.diff(time_s)
+    mean_speed, acceleration = 0.5 * (speed_m_s[1:] + speed_m_s[:-1]), jnp.diff(speed_m_s) / duration
+    grade = 0.5 * (grade_frac[1:] + grade_frac[:-1])
+    pcm = params["pcm"]
+    gears = jnp.arange(1.0, len(params["gearbox"].gear_ratio) + 1.0)
+    in_gear = jax.vmap(lambda gear: _interval(system, params, gear, mean_speed, acceleration, grade))
+    table = jax.tree.map(lambda v: jnp.broadcast_to(v.reshape(len(gears), -1), (len(gears), len(duration))),
+                         in_gear(gears))  # [gear, interval]
+
+    def step(carry, xs):
+        gear, since = carry
+        speed, pedals, dt = xs
+        pedal = pedals[gear.astype(int) - 1]
+        scheduled = shifting.scheduled_gear_count(gear, speed, pedal, pcm.upshift_light_m_s, pcm.upshift_full_m_s,
+                                                  pcm.hysteresis_m_s)
+        new_gear = jnp.where(since >= pcm.gear_time_s, scheduled, gear)
+        return (new_gear, jnp.where(new_gear != gear, 0.0, since + dt)), gear
+    start = (jnp.asarray(pcm.initial_gear_count, dtype=float), jnp.asarray(pcm.gear_time_s, dtype=float))
+    _, gear = jax.lax.scan(step, start, (mean_speed, table["pedal_frac"].T, duration))
+    chosen = jax.tree.map(lambda values: jnp.take_along_axis(values, gear.astype(int)[None] - 1, 0)[0], table)
+    return {**chosen, "gear_count": gear, "speed_m_s": mean_speed, "duration_s": duration, "time_s": time_s[1:]}
