@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml constraints.txt
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/enginelab cycle compare --out demo-output --overwrite
+	$(BIN)/enginelab drive --out demo-output --overwrite
 
 # pytest exits 5 when it collects no tests: a suite that runs nothing is a failure here.
 test: $(STAMP)

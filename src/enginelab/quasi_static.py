@@ -107,7 +107,7 @@ def run(system: System, params: SystemParams, time_s, speed_m_s, grade_frac):
     def step(carry, xs):
         gear, since = carry
         speed, pedals, dt = xs
-        pedal = pedals[gear.astype(int) - 1]
+        pedal = jnp.sum(jnp.where(gears == gear, pedals, 0.0))
         scheduled = shifting.scheduled_gear_count(gear, speed, pedal, pcm.upshift_light_m_s, pcm.upshift_full_m_s,
                                                   pcm.hysteresis_m_s)
         new_gear = jnp.where(since >= pcm.gear_time_s, scheduled, gear)

@@ -1,4 +1,4 @@
-"""The ``enginelab`` command line: one module per verb (``cycle``, ``engine``, ``presets``) on the
+"""The ``enginelab`` command line: one module per verb (``cycle``, ``drive``, ``engine``, ``presets``) on the
 shared pieces of :mod:`enginelab.cli.common`.
 
 Exit codes: 0 success, 2 bad input (the message names the field, value and allowed range),
@@ -12,7 +12,7 @@ from __future__ import annotations
 import typer
 
 from .. import __version__
-from . import cycle, engine, presets  # noqa: F401  (each registers its commands on the app)
+from . import cycle, drive, engine, presets  # noqa: F401  (each registers its commands on the app)
 from .common import app, console, exit_on_interrupt
 
 

@@ -19,16 +19,18 @@ from .common import FormatOption, OutputFormat, app, console, csv_text, print_js
 def list_presets(preset_name: Annotated[Optional[str], typer.Option(
                      "--preset", help="List this preset's parameters (units, defaults, bounds, origin), its inputs "
                                       "and the scenarios it supports.")] = None,
-                 format: FormatOption = OutputFormat.table):
-    """The bundled engine presets with their source, licence and whether the numbers are illustrative."""
+                 vehicles: Annotated[bool, typer.Option("--vehicles", help="List the vehicle presets instead.")]
+                 = False, format: FormatOption = OutputFormat.table):
+    """The bundled engine (or vehicle) presets with their source, licence and whether the numbers are illustrative."""
     from .. import presets
 
     def act():
         if preset_name is not None:
             return _describe(preset_name, format)
         rows = []
-        for name in presets.names():
-            metadata = presets.describe(name)
+        kind = "vehicle" if vehicles else "engine"
+        for name in presets.names(kind):
+            metadata = presets.describe(name, kind)
             rows.append([name, "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
                          metadata.get("licence", "")])
         header = ["preset", "illustrative", "source", "licence"]
@@ -37,7 +39,7 @@ def list_presets(preset_name: Annotated[Optional[str], typer.Option(
         elif format is OutputFormat.csv:
             sys.stdout.write(csv_text(header, rows))
         else:
-            table = Table(title="engine presets", title_justify="left")
+            table = Table(title=f"{kind} presets", title_justify="left")
             table.add_column("preset", no_wrap=True)  # the name to type is never cut
             for column in header[1:]:
                 table.add_column(column)

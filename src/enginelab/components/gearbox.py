@@ -32,8 +32,11 @@ class Gearbox(Component):
 
     @staticmethod
     def overall_ratio(gear_count, p):
-        index = jnp.clip(jnp.asarray(gear_count).astype(int) - 1, 0, len(p.gear_ratio) - 1)
-        return jnp.asarray(p.gear_ratio)[index] * p.final_drive_ratio
+        """i = i_g i_fd of the engaged gear (1 … n, held in that range)."""
+        ratio = p.gear_ratio[0]
+        for gear, value in enumerate(p.gear_ratio[1:], start=2):
+            ratio = jnp.where(gear_count >= gear, value, ratio)
+        return ratio * p.final_drive_ratio
 
     def output(self, time_s, x, u, p):
         ratio = self.overall_ratio(u["gear_count"], p)

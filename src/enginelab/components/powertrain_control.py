@@ -33,11 +33,11 @@ class PowertrainControl(Component):
     schedule (:mod:`enginelab.physics.shifting`) picks the gear, no sooner than ``gear_time_s`` after
     the last shift, and the lock-up clutch is applied
     in the gears and speeds of the schedule, its pressure rising over ``lockup_apply_time_s``, and
-    released during a shift. Built with its ``sample_period_s``, the period of its task."""
+    released during a shift. ``sample_period_s`` is the period of its task (default 10 ms)."""
 
     Params = PowertrainControlParams
 
-    def __init__(self, name: str, sample_period_s: float):
+    def __init__(self, name: str, sample_period_s: float = 0.01):
         super().__init__(name, sample_period_s)
     discrete_states = ("gear_count", "since_shift_s", "lockup_command_frac")
     inputs = ("wheel_force_demand_n", "target_speed_m_s", "speed_m_s", "wheel_radius_m", "max_brake_force_n",

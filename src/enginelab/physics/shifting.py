@@ -10,20 +10,17 @@ import jax.numpy as jnp
 
 def upshift_speed_m_s(pedal_frac, light_m_s, full_m_s):
     """The speed above which a gear shifts up: from its light-pedal value to its full-pedal value
-    in proportion to the pedal (arrays of one value per gear but the last)."""
+    in proportion to the pedal (one value per gear but the last)."""
     pedal = jnp.clip(pedal_frac, 0.0, 1.0)
-    return jnp.asarray(light_m_s) + pedal[..., None] * (jnp.asarray(full_m_s) - jnp.asarray(light_m_s))
+    return [low + pedal * (high - low) for low, high in zip(light_m_s, full_m_s)]
 
 
 def scheduled_gear_count(gear_count, speed_m_s, pedal_frac, upshift_light_m_s, upshift_full_m_s, hysteresis_m_s):
     """The next gear (1 … n): one up when the speed exceeds the gear's upshift speed, one down when
     it falls below the lower gear's upshift speed less the hysteresis, otherwise the same."""
-    up = upshift_speed_m_s(pedal_frac, upshift_light_m_s, upshift_full_m_s)  # [..., n - 1]
-    count = up.shape[-1] + 1
-    index = jnp.clip(gear_count.astype(int) - 1, 0, count - 1)
-    up_at = jnp.take_along_axis(jnp.concatenate([up, jnp.full(up.shape[:-1] + (1,), jnp.inf)], -1),
-                                index[..., None], -1)[..., 0]
-    down_at = jnp.take_along_axis(jnp.concatenate([jnp.full(up.shape[:-1] + (1,), -jnp.inf), up], -1),
-                                  index[..., None], -1)[..., 0] - hysteresis_m_s
+    up_at, down_at = jnp.inf, -jnp.inf
+    for gear, speed in enumerate(upshift_speed_m_s(pedal_frac, upshift_light_m_s, upshift_full_m_s), start=1):
+        up_at = jnp.where(gear_count == gear, speed, up_at)
+        down_at = jnp.where(gear_count == gear + 1, speed - hysteresis_m_s, down_at)
     return jnp.clip(gear_count + jnp.where(speed_m_s > up_at, 1.0, 0.0) - jnp.where(speed_m_s < down_at, 1.0, 0.0),
-                    1.0, count)
+                    1.0, len(upshift_light_m_s) + 1.0)

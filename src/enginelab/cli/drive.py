@@ -1,0 +1,157 @@
+"""``enginelab drive``: a vehicle through a drive cycle, the main job."""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import numpy as np
+import typer
+from rich.markup import escape
+
+from ..errors import ParameterError, Problem
+from ..io import atomic_write
+from ..params import load_mapping, parse_overrides
+from .common import (
+    ConfigOption,
+    DataFormat,
+    FormatOption,
+    OutOption,
+    OutputFormat,
+    OverwriteOption,
+    PlotOption,
+    SetOption,
+    app,
+    console,
+    csv_text,
+    error_console,
+    json_text,
+    print_json,
+    results_folder,
+    rich_table,
+    run_guarded,
+    versions,
+)
+
+
+class Mode(str, Enum):
+    forward = "forward"
+    quasi_static = "quasi-static"
+
+
+#: the key figures: table label, key of ``DriveRun.kpis``, conversion from SI
+DRIVE_KPIS = [("distance [km]", "distance_m", lambda v: v / 1e3), ("fuel [kg]", "fuel_kg", lambda v: v),
+              ("fuel [L/100 km]", "fuel_l_100km", lambda v: v), ("fuel economy [mpg US]", "fuel_economy_mpg",
+                                                                 lambda v: v),
+              ("CO₂ [g/km]", "co2_g_km", lambda v: v),
+              ("trace error, RMS [km/h]", "trace_rms_error_m_s", lambda v: v * 3.6),
+              ("trace error, max [km/h]", "trace_max_error_m_s", lambda v: v * 3.6),
+              ("gear shifts", "shifts_count", int)]
+
+
+def _cycle(name: str):
+    from .. import drive_cycles
+
+    if name.lower().endswith(".csv"):
+        return drive_cycles.from_csv(Path(name))
+    return drive_cycles.bundled(name)
+
+
+@app.command("drive")
+def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginelab presets --vehicles` lists "
+                                                      "them).")] = "midsize-6at",
+          cycle: Annotated[str, typer.Option(help="A bundled cycle (udds, ftp75, hwfet, wltc_class1 … "
+                                                  "wltc_class3b) or a CSV file (time and speed with their units in "
+                                                  "the header, e.g. time [s], speed [km/h]).")] = "wltc_class3b",
+          mode: Annotated[Mode, typer.Option(help="forward: the driver follows the trace (dynamic, fixed steps); "
+                                                  "quasi-static: the powertrain worked back from the trace.")]
+          = Mode.forward,
+          engine: Annotated[str, typer.Option(help="The engine model: map (the vehicle's mapped engine).")] = "map",
+          step_s: Annotated[float, typer.Option("--step-s", help="Step of the forward mode in s.")] = 0.01,
+          config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+          overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table,
+          data: Annotated[DataFormat, typer.Option(help="File format of the time series.")] = DataFormat.csv,
+          plot: PlotOption = True):
+    """Drive a vehicle through a cycle: fuel, CO₂ and trace error; time series and plots."""
+    from .. import drives, presets
+
+    def act():
+        if engine != "map":
+            raise ParameterError(Problem("engine", engine, "must be map (the mean-value engines in a vehicle are "
+                                                           "not available yet)"))
+        chosen = presets.preset(vehicle, "vehicle")
+        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
+        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        trace = _cycle(cycle)
+        stem = f"{chosen.name}-{trace.name}-{mode.value}"
+        with results_folder(out, stem, overwrite) as folder, _progress_bar(f"{trace.name}, {mode.value}") as progress:
+            if mode is Mode.forward:
+                run = drives.run_forward(chosen, trace, params, step_s=step_s, progress=progress)
+            else:
+                run = drives.run_quasi_static(chosen, trace, params)
+            provenance = {"vehicle": chosen.name, "cycle": trace.name, "cycle_source": trace.source,
+                          "mode": mode.value, "engine": engine, "overrides": overrides,
+                          "config": None if config is None else str(config.resolve()),
+                          "step_s": step_s if mode is Mode.forward else None}
+            _report(chosen, run, provenance, format, folder, stem, data, plot)
+    run_guarded(act)
+
+
+@contextlib.contextmanager
+def _progress_bar(description: str):
+    """A progress bar on the error stream for the forward run (none when not on a terminal)."""
+    if not error_console.is_terminal:
+        yield None
+        return
+    from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
+                   console=error_console, transient=True)
+    task = bar.add_task(description, total=1.0)
+
+    def report(share):
+        bar.start()
+        bar.update(task, completed=float(np.max(share)))
+    try:
+        yield report
+    finally:
+        bar.stop()
+
+
+def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str, data: DataFormat,
+            plot: bool):
+    rows = [[label, convert(run.kpis[key])] for label, key, convert in DRIVE_KPIS]
+    record = {**provenance, "kpis": run.kpis, "warnings": run.warnings, "metadata": chosen.metadata,
+              "versions": versions()}
+    if fmt is OutputFormat.json:
+        print_json(record)
+    elif fmt is OutputFormat.csv:
+        sys.stdout.write(csv_text(["quantity", "value"], rows))
+    else:
+        note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
+        console.print(rich_table(f"{chosen.name} on {run.cycle.name}, {run.mode}{note}", ["quantity", "value"], rows))
+        for warning in run.warnings:
+            console.print(f"[bold yellow]warning:[/] {escape(warning)}")
+    if folder is None:
+        return
+    import pandas as pd
+
+    frame = pd.DataFrame(run.columns)
+    if data is DataFormat.parquet:
+        buffer = frame.to_parquet()
+        atomic_write(folder / f"{stem}.parquet", buffer)
+    else:
+        atomic_write(folder / f"{stem}.csv", frame.to_csv(index=False))
+    atomic_write(folder / f"{stem}-kpis.json", json_text(record))
+    written = "the time series and the key figures"
+    if plot:
+        from ..plotting import drive_trace, operating_points
+
+        drive_trace(run, folder / f"{stem}-trace.png")
+        operating_points(run, chosen.params["engine"], folder / f"{stem}-operating-points.png")
+        written = "the time series, the key figures and the plots"
+    if fmt is OutputFormat.table:
+        console.print(f"wrote {written} to {folder.parent / stem}/")
