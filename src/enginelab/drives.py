@@ -112,7 +112,8 @@ def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: flo
             "fuel_l_100km": volume_m3 * 1e3 / (distance_m / 1e5),
             "fuel_economy_mpg": (distance_m / _MILE_M) / (volume_m3 / _US_GALLON_M3),
             "co2_g_km": fuel_kg * properties.carbon_mass_frac * _CO2_PER_CARBON * 1e3 / (distance_m / 1e3),
-            "trace_rms_error_m_s": float(np.sqrt(np.mean(error ** 2))), "trace_max_error_m_s": float(np.abs(error).max()),
+            "trace_rms_error_m_s": float(np.sqrt(np.mean(error ** 2))),
+            "trace_max_error_m_s": float(np.abs(error).max()),
             "shifts_count": float(np.count_nonzero(np.diff(columns["gear_count"])))}
     if mode == "forward" and (where := _missed_at(columns["time_s"], error)):
         warnings = [*warnings, f"trace missed (speed off by more than {MISSED_SPEED_M_S * 3.6:.1f} km/h for over "

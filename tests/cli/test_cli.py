@@ -299,3 +299,34 @@ def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
     assert process.returncode == 130, stderr
     assert time.perf_counter() - sent < 1.0
     assert not list(tmp_path.rglob("*")), "the unfinished run left files"
+
+
+def test_drive_quasi_static_prints_fuel_and_writes_its_files(tmp_path):
+    done = run("drive", "--cycle", "hwfet", "--mode", "quasi-static", "--out", str(tmp_path), "--format", "json")
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert record["kpis"]["distance_m"] == pytest.approx(16.5e3, rel=0.01) and 3 < record["kpis"]["fuel_l_100km"] < 8
+    folder = tmp_path / "midsize-6at-hwfet-quasi-static"
+    for name in ("midsize-6at-hwfet-quasi-static.csv", "midsize-6at-hwfet-quasi-static-kpis.json",
+                 "midsize-6at-hwfet-quasi-static-trace.png", "midsize-6at-hwfet-quasi-static-operating-points.png"):
+        assert (folder / name).stat().st_size > 0
+    assert len(pd.read_csv(folder / "midsize-6at-hwfet-quasi-static.csv")) == 765
+
+
+@pytest.mark.parametrize("args, names", [
+    (["--cycle", "wltp"], "cycle = 'wltp'"),
+    (["--vehicle", "car"], "vehicle = 'car'"),
+    (["--set", "gearbox.gear_ratio=[4, 0, 1]"], "gearbox.gear_ratio"),
+    (["--set", "body.mass_kg=-5"], "body.mass_kg"),
+    (["--engine", "mean-value"], "engine = 'mean-value'"),
+])
+def test_drive_refuses_bad_input_naming_it(args, names, tmp_path):
+    done = run("drive", "--mode", "quasi-static", "--out", str(tmp_path), *args)
+    assert done.returncode == 2 and names in done.stderr, done.stderr
+
+
+def test_drive_refuses_a_cycle_file_with_a_nan(tmp_path):
+    path = tmp_path / "route.csv"
+    path.write_text("time [s],speed [km/h]\n0,0\n1,nan\n2,5\n")
+    done = run("drive", "--cycle", str(path), "--mode", "quasi-static", "--out", str(tmp_path))
+    assert done.returncode == 2 and "row" in done.stderr, done.stderr

@@ -11,5 +11,6 @@ from .shaft import SPEED, on_dynamometer
 from .spark_ignition import cng_engine, idle_engine, si_engine
 from .vehicle import automatic_vehicle
 
-__all__ = ["SPEED", "automatic_vehicle", "cng_engine", "crossley_cook_engine", "idle_engine", "on_dynamometer", "si_engine",
+__all__ = ["SPEED", "automatic_vehicle", "cng_engine", "crossley_cook_engine", "idle_engine", "on_dynamometer",
+           "si_engine",
            "turbo_diesel"]

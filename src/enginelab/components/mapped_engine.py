@@ -35,7 +35,8 @@ class MappedEngine(Component):
     crankshaft gets T less the accessories' load (``shaft_torque_nm``). The demand is the pedal's
     share of the torque range, T_motor + pedal (T_full - T_motor). Below the idle speed an idle
     governor raises the torque at once (by the spark, faster than the air path) in proportion to the
-    speed's shortfall. Fuel follows the torque given, and is cut at the motoring torque (overrun). Subclasses say how fuel is burnt (:class:`FuelMapEngine`)."""
+    speed's shortfall. Fuel follows the torque given, and is cut at the motoring torque (overrun).
+    Subclasses say how fuel is burnt (:class:`FuelMapEngine`)."""
 
     states = ("torque_nm",)
     inputs = ("pedal_frac", "speed_rad_s")

@@ -10,8 +10,6 @@ in speed, a map over speed and manifold pressure, and the residual-gas factor of
 
 from __future__ import annotations
 
-import jax.numpy as jnp
-
 from .four_stroke import CYCLE_ANGLE_RAD
 from .interpolation import bilinear
 

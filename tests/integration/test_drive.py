@@ -1,0 +1,62 @@
+"""A vehicle through drive cycles: the forward mode follows the trace, and the forward and
+quasi-static modes agree on fuel; the quasi-static mode batches over vehicles."""
+
+import dataclasses
+
+import jax
+import numpy as np
+import pytest
+
+from enginelab import drive_cycles, drives, presets, quasi_static
+
+
+@pytest.fixture(scope="module")
+def car():
+    return presets.preset("midsize-6at", "vehicle")
+
+
+@pytest.fixture(scope="module", params=["hwfet", "wltc_class3b"])
+def both_modes(request, car):
+    cycle = drive_cycles.bundled(request.param)
+    return drives.run_forward(car, cycle), drives.run_quasi_static(car, cycle)
+
+
+def test_forward_and_quasi_static_agree_on_fuel_within_two_percent(both_modes):
+    forward, backward = both_modes
+    assert forward.kpis["fuel_kg"] == pytest.approx(backward.kpis["fuel_kg"], rel=0.02)
+    assert forward.kpis["fuel_kg"] != backward.kpis["fuel_kg"]  # two models, not one number twice
+
+
+def test_the_driver_follows_the_trace_without_stalling(both_modes):
+    forward, _ = both_modes
+    c = forward.columns
+    assert forward.warnings == []  # no missed trace, stall or over-speed
+    assert forward.kpis["trace_rms_error_m_s"] < 0.5 / 3.6
+    assert forward.kpis["distance_m"] == pytest.approx(forward.cycle.distance_m, rel=2e-3)
+    assert np.all(c["speed_m_s"] >= 0.0) and np.all(c["engine_speed_rad_s"] > 600 * np.pi / 30)
+    top = c["gear_count"] == 6
+    assert np.mean(c["locked_frac"][top]) > 0.9  # the lock-up clutch closes in top gear
+
+
+def test_a_car_at_rest_is_held_by_its_brakes(car):
+    cycle = drive_cycles.bundled("wltc_class3b")
+    run = drives.run_forward(car, dataclasses.replace(cycle, time_s=cycle.time_s[:40], speed_m_s=cycle.speed_m_s[:40],
+                                                      grade_frac=cycle.grade_frac[:40]))
+    c = run.columns
+    idle = c["time_s"] < 11.0  # WLTC 3b stands for its first 11 s
+    assert np.all(c["speed_m_s"][idle] == 0.0)
+    assert c["fuel_flow_kg_s"][idle].min() > 0.0  # the engine idles against the converter
+
+
+def test_quasi_static_batches_over_vehicles_as_single_runs(car):
+    cycle = drive_cycles.bundled("udds")
+
+    def fuel_kg(mass_kg):
+        params = {**car.params, "body": dataclasses.replace(car.params["body"], mass_kg=mass_kg)}
+        table = quasi_static.run(car.system, params, cycle.time_s, cycle.speed_m_s, cycle.grade_frac)
+        return (table["fuel_flow_kg_s"] * table["duration_s"]).sum()
+    masses = np.array([1200.0, 1500.0, 1800.0])
+    batch = np.asarray(jax.jit(jax.vmap(fuel_kg))(masses))
+    assert batch == pytest.approx([float(fuel_kg(m)) for m in masses], rel=1e-12)
+    assert batch[0] < batch[1] < batch[2]  # a heavier car burns more
+    assert float(batch[1]) == pytest.approx(drives.run_quasi_static(car, cycle).kpis["fuel_kg"], rel=1e-12)

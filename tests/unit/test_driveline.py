@@ -1,0 +1,83 @@
+"""Driveline physics: gearbox (Luo eq. 5-6), torque converter characteristics, shift schedule and
+the mapped engine's torque and fuel."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from enginelab.physics import driveline, engine_map, shifting
+from enginelab.physics.interpolation import bilinear, curve
+
+NODES = (0.0, 0.5, 0.9, 1.0)
+CAPACITY = (4e-3, 3.5e-3, 2e-3, 0.0)
+TORQUE_RATIO = (2.0, 1.5, 1.0, 1.0)
+
+
+def test_gearbox_passes_power_less_its_losses_in_either_direction():
+    ratio, eff = 3.0, 0.9
+    driving = driveline.gearbox_output_torque_nm(100.0, 0.0, ratio, eff, 0.0)
+    coasting = driveline.gearbox_output_torque_nm(-100.0, 0.0, ratio, eff, 0.0)
+    speed_out = 50.0
+    speed_in = driveline.gearbox_input_speed_rad_s(speed_out, ratio)
+    assert float(driving) * speed_out == pytest.approx(eff * 100.0 * speed_in)  # power out = η × power in
+    assert -100.0 * speed_in == pytest.approx(eff * float(coasting) * speed_out)  # the engine gets η of the wheels'
+    # the input inertia's torque J dN_i/dt is taken off before the ratio (eq. 5)
+    assert float(driveline.gearbox_output_torque_nm(100.0, 20.0, ratio, 1.0, 0.5)) == pytest.approx(3.0 * 90.0)
+
+
+def test_converter_stall_multiplies_torque_and_coupling_carries_none():
+    pump, turbine = driveline.converter_torques_nm(200.0, 0.0, NODES, CAPACITY, TORQUE_RATIO)
+    assert float(pump) == pytest.approx(4e-3 * 200.0 ** 2) and float(turbine) == pytest.approx(2.0 * float(pump))
+    pump, turbine = driveline.converter_torques_nm(200.0, 200.0, NODES, CAPACITY, TORQUE_RATIO)
+    assert float(pump) == 0.0 and float(turbine) == 0.0
+
+
+def test_converter_reverses_when_the_wheels_drive_the_engine():
+    pump, turbine = driveline.converter_torques_nm(100.0, 200.0, NODES, CAPACITY, TORQUE_RATIO)
+    # ν' = 0.5 seen from the turbine, which now pumps: both torques brake the turbine and drive the engine
+    assert float(pump) == pytest.approx(-3.5e-3 * 200.0 ** 2) and float(turbine) == pytest.approx(float(pump))
+
+
+def test_converter_efficiency_is_never_above_one():
+    pumps = np.full(50, 250.0)
+    turbines = np.linspace(0.0, 249.0, 50)
+    pump, turbine = driveline.converter_torques_nm(pumps, turbines, NODES, CAPACITY, TORQUE_RATIO)
+    efficiency = np.asarray(turbine) * turbines / (np.asarray(pump) * pumps)
+    assert np.all(efficiency <= 1.0 + 1e-12) and efficiency[0] == 0.0
+
+
+def test_shift_schedule_steps_one_gear_with_hysteresis():
+    light, full = (4.0, 7.0, 10.0), (8.0, 14.0, 20.0)
+
+    def next_gear(gear, speed, pedal):
+        return float(shifting.scheduled_gear_count(jnp.asarray(gear), speed, pedal, light, full, 1.0))
+    assert next_gear(1.0, 5.0, 0.0) == 2.0  # past 4 m/s at a light pedal
+    assert next_gear(1.0, 5.0, 1.0) == 1.0  # at full pedal not before 8 m/s
+    assert next_gear(2.0, 3.5, 0.0) == 2.0  # inside the hysteresis band (down below 3 m/s)
+    assert next_gear(2.0, 2.9, 0.0) == 1.0
+    assert next_gear(4.0, 50.0, 0.0) == 4.0  # the top gear stays
+    assert next_gear(1.0, 50.0, 0.0) == 2.0  # one gear a sample
+
+
+def test_tables_interpolate_linearly_and_hold_at_their_ends():
+    assert float(curve(1.5, (1.0, 2.0, 4.0), (10.0, 20.0, 0.0))) == pytest.approx(15.0)
+    assert float(curve(9.0, (1.0, 2.0, 4.0), (10.0, 20.0, 0.0))) == 0.0
+    table = ((0.0, 1.0), (2.0, 5.0))
+    assert float(bilinear(0.5, 0.5, (0.0, 1.0), (0.0, 1.0), table)) == pytest.approx(2.0)
+    assert float(jax.grad(lambda x: bilinear(x, 0.5, (0.0, 1.0), (0.0, 1.0), table))(0.3)) == pytest.approx(3.0)
+
+
+def test_pedal_and_torque_demand_are_inverse():
+    full, motoring = 180.0, -20.0
+    for pedal in (0.0, 0.25, 1.0):
+        torque = engine_map.torque_demand_nm(pedal, full, motoring)
+        assert float(engine_map.pedal_for_torque_frac(torque, full, motoring)) == pytest.approx(pedal)
+    assert float(engine_map.pedal_for_torque_frac(500.0, full, motoring)) == 1.0
+
+
+def test_efficiency_curve_engine_burns_power_over_efficiency():
+    fractions, efficiencies = (0.0, 0.5, 1.0), (0.1, 0.35, 0.3)
+    fuel = engine_map.fuel_power_from_efficiency_w(50e3, 100e3, fractions, efficiencies, 0.0)
+    assert float(fuel) == pytest.approx(50e3 / 0.35)
+    assert float(engine_map.fuel_power_from_efficiency_w(-5e3, 100e3, fractions, efficiencies, 800.0)) == 800.0
