@@ -71,11 +71,10 @@ def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float =
     distance = float(result["body.distance_m"][-1])
     fuel_kg = float(np.trapezoid(columns["fuel_flow_kg_s"], columns["time_s"]))
     warnings = []
-    if (stalled := float(result["crankshaft.stalled_frac"][-1])) > 0.5:
+    if float(result["crankshaft.stalled_frac"][-1]) > 0.5:
         warnings.append(f"the engine stalled at {float(result['crankshaft.stall_time_s'][-1]):.2f} s")
     if np.any(over := np.asarray(result["engine.overspeed_frac"]) > 0.5):
         warnings.append(f"the engine over-sped at {columns['time_s'][np.argmax(over)]:.1f} s")
-    del stalled
     return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings)
 
 
