@@ -14,7 +14,7 @@ import functools
 
 import numpy as np
 
-from .assemblies.vehicle import vehicle_coupling
+from .assemblies.vehicle import engine_kind, vehicle_coupling
 from .drive_cycles import DriveCycle
 from .errors import ParameterError, Problem
 from .physics.fuels import fuel as fuel_properties
@@ -182,6 +182,9 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
     if cycle.name == WOT_NAME:
         raise ParameterError(Problem("mode", "quasi-static", "a wide-open-throttle pull runs forward only: the "
                                      "quasi-static mode follows a trace, and a pull has none"))
+    if engine_kind(vehicle.system) == "mean-value":
+        raise ParameterError(Problem("mode", "quasi-static", "a mean-value engine runs forward only: the "
+                                     "quasi-static mode reads fuel from a mapped engine's map at each point"))
     params = vehicle.params if params is None else params
     table = jax.jit(quasi_static.run, static_argnums=0)(vehicle.system, params, cycle.time_s, cycle.speed_m_s,
                                                         cycle.grade_frac)

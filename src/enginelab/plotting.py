@@ -144,23 +144,24 @@ def drive_trace(run, path: Path) -> Path:
 
 def operating_points(run, engine, engine_params, path: Path) -> Path:
     """The engine's operating points of a drive run over its BSFC map (g/kWh contours, from the
-    engine's own fuel flow, ``engine.fuel_flow_kg_s``), with the full-load and motoring curves; the
-    time spent at each point as the dots' weight."""
+    engine's own fuel flow, ``engine.fuel_flow_kg_s``, where it is a mapped engine), with the
+    full-load and motoring curves; the time spent at each point as the dots' weight."""
     plt = _pyplot()
     p = engine_params
     full = np.asarray(p.full_load_torque_nm)
     grid_speed = np.linspace(p.curve_speed_rad_s[0], p.curve_speed_rad_s[-1], 80)
     grid_torque = np.linspace(1.0, full.max(), 80)
-    speed_mesh, torque_mesh = np.meshgrid(grid_speed, grid_torque)
-    flow = np.asarray(engine.fuel_flow_kg_s(speed_mesh, torque_mesh, p))
-    bsfc = flow / (speed_mesh * torque_mesh) * 3.6e9
     full = np.interp(grid_speed, p.curve_speed_rad_s, p.full_load_torque_nm)
-    bsfc = np.where(grid_torque[:, None] <= full[None, :], bsfc, np.nan)
     fig, ax = plt.subplots(figsize=(8, 5.5))
     rpm = grid_speed * 60 / (2 * np.pi)
-    levels = [230, 240, 250, 260, 280, 300, 350, 400, 500, 700]
-    contours = ax.contour(rpm, grid_torque, bsfc, levels=levels, colors="0.5", linewidths=0.7)
-    ax.clabel(contours, fontsize=7, fmt="%d")
+    mapped = hasattr(engine, "fuel_flow_kg_s")  # a mean-value engine's fuel is its own dynamics', no map
+    if mapped:
+        speed_mesh, torque_mesh = np.meshgrid(grid_speed, grid_torque)
+        bsfc = np.asarray(engine.fuel_flow_kg_s(speed_mesh, torque_mesh, p)) / (speed_mesh * torque_mesh) * 3.6e9
+        bsfc = np.where(grid_torque[:, None] <= full[None, :], bsfc, np.nan)
+        levels = [200, 210, 220, 230, 240, 250, 260, 280, 300, 350, 400, 500, 700]
+        contours = ax.contour(rpm, grid_torque, bsfc, levels=levels, colors="0.5", linewidths=0.7)
+        ax.clabel(contours, fontsize=7, fmt="%d")
     ax.plot(rpm, full, color="k", lw=1.5, label="full load")
     ax.plot(rpm, np.interp(grid_speed, p.curve_speed_rad_s, p.motoring_torque_nm), color="k", lw=1, ls="--",
             label="motoring")
@@ -168,7 +169,7 @@ def operating_points(run, engine, engine_params, path: Path) -> Path:
     ax.scatter(c["engine_speed_rad_s"] * 60 / (2 * np.pi), c["engine_torque_nm"], s=3, alpha=0.15, color="C0",
                label=f"operating points ({run.mode})")
     ax.set(xlabel="engine speed [rpm]", ylabel="brake torque [N·m]",
-           title=f"{run.vehicle} on {run.cycle.name}: operating points over BSFC [g/kWh]")
+           title=f"{run.vehicle} on {run.cycle.name}: operating points" + (" over BSFC [g/kWh]" if mapped else ""))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     return _save(fig, path)

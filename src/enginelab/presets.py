@@ -40,7 +40,7 @@ class Preset:
 
 #: what a preset's file says besides its provenance
 _KEYS = ("assembly", "options", "fuel", "signals", "inputs", "operating_point", "idle_point", "extends",
-         "parameters")
+         "engine_preset", "parameters")
 
 
 #: kind of preset -> its folder in the package
@@ -107,11 +107,17 @@ def _extended_file(data: dict, kind: str) -> dict:
 
 
 def _parameters_in_file(data: dict, kind: str = "engine") -> dict:
-    """The parameters a file gives: those of the file it extends, then its own."""
-    inherited = _parameters_in_file(_extended_file(data, kind), kind) if "extends" in data else {}
-    merged = {name: dict(values) for name, values in inherited.items()}
-    for name, values in (data.get("parameters") or {}).items():
-        merged.setdefault(name, {}).update(values)
+    """The parameters a file gives: those of the engine preset its vehicle carries, those of the
+    file it extends, then its own."""
+    given = []
+    if "engine_preset" in data:
+        given.append(_parameters_in_file(_data(str(data["engine_preset"]))))
+    if "extends" in data:
+        given.append(_parameters_in_file(_extended_file(data, kind), kind))
+    merged = {}
+    for parameters in [*given, data.get("parameters") or {}]:
+        for name, values in parameters.items():
+            merged.setdefault(name, {}).update(values)
     return merged
 
 
@@ -123,9 +129,11 @@ def preset(name: str, kind: str = "engine") -> Preset:
 def _built(name: str, data: dict, kind: str) -> Preset:
     from . import assemblies
 
-    system = getattr(assemblies, data["assembly"])(**data.get("options", {}))
+    parameters = _parameters_in_file(data, kind)
+    options = _vehicle_options(data, parameters) if kind == "vehicle" else data.get("options", {})
+    system = getattr(assemblies, data["assembly"])(**options)
     params = system.params_from_dict(_fuel_parameters(system, data["fuel"]))
-    params = system.params_from_dict(_parameters_in_file(data, kind), base=params)
+    params = system.params_from_dict(parameters, base=params)
     idle = data.get("idle_point")
     return Preset(name, system, params, _provenance(data),
                   dict(data.get("signals", {})), _inputs(data.get("operating_point", {})), data["fuel"],
@@ -143,15 +151,58 @@ VEHICLE_REQUIRED = ("body.mass_kg", "body.drag_coefficient_ratio", "body.frontal
 ENGINE_REQUIRED = {"fuel-map": ("engine.map_speed_rad_s", "engine.map_torque_nm", "engine.map_fuel_flow_kg_s"),
                    "efficiency-curve": ("engine.rated_power_w", "engine.power_nodes_frac",
                                         "engine.brake_efficiency_frac")}
+#: the engines a vehicle run may choose: ``map``, the vehicle's mapped engine (its file's, or a fuel
+#: map where its file's engine is a mean-value one); ``mean-value``, the engine preset it carries
+ENGINE_CHOICES = ("map", "mean-value")
+
+
+def _missing(keys, parameters: dict) -> list[str]:
+    return [key for key in keys if key.split(".")[1] not in (parameters.get(key.split(".")[0]) or {})]
+
+
+def _vehicle_options(data: dict, parameters: dict) -> dict:
+    """A vehicle file's ``options`` with its engine resolved: a mean-value engine is that of the
+    file's ``engine_preset``, and a mapped engine's figures must all be given."""
+    options = dict(data.get("options") or {})
+    engine = options.setdefault("engine", "fuel-map")
+    if engine == "mean-value":
+        if "engine_preset" not in data:
+            raise ParameterError(Problem("engine_preset", None, "missing: a vehicle with a mean-value engine names "
+                                         f"the engine preset it carries, one of {', '.join(names())}"))
+        options["mean_value_engine"] = _data(str(data["engine_preset"]))["assembly"]
+    missing = _missing(ENGINE_REQUIRED.get(engine, ()), parameters)
+    if missing:
+        raise ParameterError([Problem(key, None, f"missing: the {engine} engine needs it") for key in missing])
+    return options
+
+
+def vehicle(name_or_file: str, engine: str | None = None) -> Preset:
+    """A vehicle preset by name, or a vehicle file (:func:`vehicle_from_file`), with the engine of
+    :data:`ENGINE_CHOICES` chosen (None: the vehicle's own)."""
+    from pathlib import Path
+
+    is_file = name_or_file.lower().endswith((".yaml", ".yml", ".toml"))
+    name, data = _vehicle_file(Path(name_or_file)) if is_file else (name_or_file, _data(name_or_file, "vehicle"))
+    if engine is not None:
+        own = (data.get("options") or {}).get("engine", "fuel-map")
+        if engine not in ENGINE_CHOICES:
+            raise ParameterError(unknown_choice("engine", engine, list(ENGINE_CHOICES)))
+        chosen = "mean-value" if engine == "mean-value" else own if own != "mean-value" else "fuel-map"
+        data = {**data, "options": {**(data.get("options") or {}), "engine": chosen}}
+    return _built(name, data, "vehicle")
 _PROVENANCE = ("name", "description", "illustrative", "source", "citation", "licence")
 
 
 def vehicle_from_file(path, field: str = "--vehicle") -> Preset:
     """A vehicle from a YAML or TOML file of the presets' form (``assembly``, ``options``, ``fuel``,
-    ``parameters`` with units, and its provenance), or one that ``extends`` a vehicle preset by name
-    and changes some of its parameters. Unknown keys, an unknown assembly, engine or fuel, and a
-    figure of :data:`VEHICLE_REQUIRED` (or the engine's :data:`ENGINE_REQUIRED`) left out raise
-    ParameterError naming them."""
+    ``engine_preset`` for a mean-value engine, ``parameters`` with units, and its provenance), or
+    one that ``extends`` a vehicle preset by name and changes some of its parameters. Unknown keys,
+    an unknown assembly, engine or fuel, and a figure of :data:`VEHICLE_REQUIRED` (or the engine's
+    :data:`ENGINE_REQUIRED`) left out raise ParameterError naming them."""
+    return _built(*_vehicle_file(path, field), "vehicle")
+
+
+def _vehicle_file(path, field: str = "--vehicle") -> tuple[str, dict]:
     from pathlib import Path
 
     from .params import load_mapping
@@ -167,16 +218,14 @@ def vehicle_from_file(path, field: str = "--vehicle") -> Preset:
     else:
         missing = [key for key in ("assembly", "fuel") if key not in data]
         engine = (data.get("options") or {}).get("engine", "fuel-map")
-        given = data.get("parameters") or {}
-        missing += [key for key in VEHICLE_REQUIRED + ENGINE_REQUIRED.get(engine, ())
-                    if key.split(".")[1] not in (given.get(key.split(".")[0]) or {})]
+        missing += _missing(VEHICLE_REQUIRED + ENGINE_REQUIRED.get(engine, ()), data.get("parameters") or {})
         if missing:
             raise ParameterError([Problem(key, None, "missing: a vehicle file that extends no preset must give it")
                                   for key in missing])
     if data["assembly"] not in VEHICLE_ASSEMBLIES:
         raise ParameterError(unknown_choice("assembly", data["assembly"], list(VEHICLE_ASSEMBLIES)))
     fuel(data["fuel"])  # an unknown fuel is refused, with the known ones
-    return _built(str(data.get("name", Path(path).stem)), data, "vehicle")
+    return str(data.get("name", Path(path).stem)), data
 
 
 def parameters(name: str) -> list[dict]:

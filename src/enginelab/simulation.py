@@ -645,11 +645,16 @@ class Simulation:
                             **{f"initial_state.{k}": v for k, v in initial.items()},
                             **{k: v[:, 0] for k, v in per_member.items()}})
         initial = {k: np.broadcast_to(v, (size,)) for k, v in initial.items()}
-        arrays = self._input_arrays({**inputs, **{k: 0.0 for k in per_member}})
+        arrays = self._input_arrays({**inputs, **{k: v.flat[0] for k, v in per_member.items()}})
         for name, value in per_member.items():
             if value.shape[1] not in (1, self.steps):
                 raise ParameterError(Problem(name, f"an array of shape {value.shape}",
                                              f"must have shape ({size}, 1) or ({size}, {self.steps})"))
+            bounds = self.system.input_bounds.get(name, {})
+            if (bad := violates(value, bounds)).any():
+                member, step = np.unravel_index(np.flatnonzero(bad)[0], value.shape)
+                raise ParameterError(Problem(f"{name}[{member}]", float(value[member, step]),
+                                             f"{bounds_text(bounds)} (at t = {step * self.step_s:g} s)"))
             arrays[name] = np.broadcast_to(value, (size, self.steps)).T  # the batch last, as in the states
         if self.method in METHODS and not self.system.events:
             table = np.moveaxis(np.asarray(self._compiled[False](params, initial, arrays)), -1, 0)

@@ -321,7 +321,10 @@ def test_drive_quasi_static_prints_fuel_and_writes_its_files(tmp_path):
     (["--vehicle", "car"], "vehicle = 'car'"),
     (["--set", "gearbox.gear_ratio=[4, 0, 1]"], "gearbox.gear_ratio"),
     (["--set", "body.mass_kg=-5"], "body.mass_kg"),
-    (["--engine", "mean-value"], "engine = 'mean-value'"),
+    (["--engine", "diesel"], "engine = 'diesel'"),
+    (["--engine", "mean-value"], "engine_preset"),  # midsize-6at carries no mean-value engine
+    (["--vehicle", "luo-tracked-vehicle", "--engine", "map"], "engine.map_fuel_flow_kg_s"),
+    (["--vehicle", "luo-tracked-vehicle"], "mode = 'quasi-static'"),  # a mean-value engine runs forward only
     (["--cycle", "wot"], "mode = 'quasi-static'"),
 ])
 def test_drive_refuses_bad_input_naming_it(args, names, tmp_path):

@@ -9,11 +9,10 @@ from ..system import System
 from .shaft import SPEED, on_shaft
 
 
-def turbo_diesel() -> System:
-    """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
-    intercooler, adiabatic intake manifold, speed-density air flow, combustion torque, exhaust
-    manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
-    ``crankshaft.load_torque_nm``)."""
+def turbo_diesel_parts() -> tuple[list, dict]:
+    """The parts of the mean-value turbocharged diesel and their wiring, without the crankshaft
+    they read (``crankshaft.speed_rad_s``) and drive (``combustion.torque_nm``); the input is
+    ``fueling.pedal_frac``."""
     speed = SPEED
     connections = {
         "compressor.shaft_speed_rad_s": "turbo.speed_rad_s",
@@ -44,5 +43,13 @@ def turbo_diesel() -> System:
     parts = [DieselFueling("fueling"), Compressor("compressor"), Intercooler("intercooler"),
              ChargeAirManifold("intake"), CylinderAir("air"), CoupledCombustion("combustion"),
              ExhaustManifold("exhaust"), Turbine("turbine"), TurboShaft("turbo")]
-    inputs = ["fueling.pedal_frac"]
-    return on_shaft(parts, connections, inputs, "turbo-diesel")
+    return parts, connections
+
+
+def turbo_diesel() -> System:
+    """Mean-value turbocharged diesel: pedal-commanded fuel with smoke limiter, compressor,
+    intercooler, adiabatic intake manifold, speed-density air flow, combustion torque, exhaust
+    manifold, turbine with wastegate and turbo shaft, on a crankshaft (inputs ``fueling.pedal_frac``,
+    ``crankshaft.load_torque_nm``)."""
+    parts, connections = turbo_diesel_parts()
+    return on_shaft(parts, connections, ["fueling.pedal_frac"], "turbo-diesel")

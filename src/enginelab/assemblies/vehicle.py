@@ -2,14 +2,18 @@
 clutch, gearbox and body, and the energy audit that watches them, wired by name. The engine is
 interchangeable: any engine System whose crankshaft (``crankshaft.speed_rad_s``,
 ``crankshaft.load_torque_nm``) turns the driveline and whose pedal and torque curves the
-controller reads; the mapped engines are named in :data:`ENGINES`."""
+controller reads: the mapped engines of :data:`ENGINES`, or a mean-value engine of
+:data:`MEAN_VALUE_ENGINES` behind a :class:`~enginelab.components.engine_curves.MeanValueEngineInterface`."""
 
 from __future__ import annotations
+
+from typing import Callable, NamedTuple
 
 from ..components.clutch import FrictionClutch
 from ..components.crankshaft import Crankshaft
 from ..components.driver import Driver
 from ..components.energy_audit import EnergyAudit
+from ..components.engine_curves import MeanValueEngineInterface
 from ..components.gearbox import Gearbox
 from ..components.mapped_engine import EfficiencyCurveEngine, FuelMapEngine
 from ..components.powertrain_control import AutomatedManualControl, PowertrainControl
@@ -17,6 +21,7 @@ from ..components.torque_converter import TorqueConverter
 from ..components.vehicle_body import VehicleBody
 from ..errors import ParameterError, unknown_choice
 from ..system import System
+from .diesel import turbo_diesel_parts
 from .shaft import SPEED
 
 #: the sample period of the powertrain controller (shift schedule and clutch)
@@ -26,6 +31,21 @@ INPUTS = ("driver.target_speed_m_s", "driver.target_acceleration_m_s2", "body.gr
 #: the mapped engines a vehicle can have: fuel from a map over speed and torque, or from an
 #: efficiency curve over the share of rated power
 ENGINES = {"fuel-map": FuelMapEngine, "efficiency-curve": EfficiencyCurveEngine}
+
+
+class MeanValueEngine(NamedTuple):
+    """A mean-value engine's parts and wiring without their crankshaft (whose torque is
+    ``combustion.torque_nm``), the input its pedal sets and the signal of its fuel flow."""
+
+    parts: Callable[[], tuple[list, dict]]
+    pedal: str
+    fuel_flow: str
+
+
+#: the mean-value engines a vehicle can have (``engine="mean-value"``), by their engine assembly's
+#: name; their parameters come from an engine preset of that assembly
+MEAN_VALUE_ENGINES = {"turbo_diesel": MeanValueEngine(turbo_diesel_parts, "fueling.pedal_frac",
+                                                      "fueling.fuel_flow_kg_s")}
 #: the wiring every vehicle shares
 _CONNECTIONS = {
     "driver.speed_m_s": "body.speed_m_s", "driver.road_load_force_n": "body.road_load_force_n",
@@ -48,18 +68,34 @@ _CONNECTIONS = {
 }
 
 
-def _vehicle(name: str, controller, coupling, engine: str, stall: bool, connections: dict) -> System:
-    if engine not in ENGINES:
-        raise ParameterError(unknown_choice("engine", engine, list(ENGINES)))
-    parts = [Driver("driver"), controller, ENGINES[engine]("engine"), Crankshaft("crankshaft", stall=stall), coupling,
+def _engine(engine: str, mean_value_engine: str) -> tuple[list, dict]:
+    """The parts of the named engine, its face to the controller named ``engine``, and their wiring."""
+    if engine in ENGINES:
+        return [ENGINES[engine]("engine")], {}
+    if engine != "mean-value":
+        raise ParameterError(unknown_choice("engine", engine, [*ENGINES, "mean-value"]))
+    if mean_value_engine not in MEAN_VALUE_ENGINES:
+        raise ParameterError(unknown_choice("mean_value_engine", mean_value_engine, list(MEAN_VALUE_ENGINES)))
+    chosen = MEAN_VALUE_ENGINES[mean_value_engine]
+    parts, connections = chosen.parts()
+    return [MeanValueEngineInterface("engine"), *parts], {
+        **connections, chosen.pedal: "engine.fuel_pedal_frac", "engine.combustion_torque_nm": "combustion.torque_nm",
+        "engine.injected_fuel_flow_kg_s": chosen.fuel_flow}
+
+
+def _vehicle(name: str, controller, coupling, engine: tuple[str, str], stall: bool, connections: dict) -> System:
+    engine_parts, engine_connections = _engine(*engine)
+    parts = [Driver("driver"), controller, *engine_parts, Crankshaft("crankshaft", stall=stall), coupling,
              Gearbox("gearbox"), VehicleBody("body"), EnergyAudit("audit")]
-    return System(parts, connections={**_CONNECTIONS, **connections}, inputs=INPUTS, name=name)
+    return System(parts, connections={**_CONNECTIONS, **engine_connections, **connections}, inputs=INPUTS, name=name)
 
 
-def automatic_vehicle(stall: bool = True, engine: str = "fuel-map") -> System:
-    """A mapped engine with a torque converter (lock-up clutch) and an automatic gearbox."""
+def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel") -> System:
+    """An engine (mapped, of :data:`ENGINES`, or ``"mean-value"``, the one of
+    :data:`MEAN_VALUE_ENGINES` named by ``mean_value_engine``) with a torque converter (lock-up
+    clutch) and an automatic gearbox."""
     return _vehicle("automatic-vehicle", PowertrainControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    TorqueConverter("converter"), engine, stall, {
+                    TorqueConverter("converter"), (engine, mean_value_engine), stall, {
                         "pcm.torque_ratio": "converter.torque_ratio",
                         "crankshaft.load_torque_nm": "converter.pump_torque_nm",
                         "converter.pump_speed_rad_s": SPEED,
@@ -70,10 +106,11 @@ def automatic_vehicle(stall: bool = True, engine: str = "fuel-map") -> System:
                         "audit.coupling_output_torque_nm": "converter.turbine_torque_nm"})
 
 
-def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map") -> System:
-    """A mapped engine with a dry clutch and an automated manual gearbox."""
+def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map",
+                             mean_value_engine: str = "turbo_diesel") -> System:
+    """An engine (as :func:`automatic_vehicle`'s) with a dry clutch and an automated manual gearbox."""
     return _vehicle("automated-manual-vehicle", AutomatedManualControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    FrictionClutch("clutch"), engine, stall, {
+                    FrictionClutch("clutch"), (engine, mean_value_engine), stall, {
                         "pcm.clutch_capacity_nm": "clutch.capacity_nm",
                         "crankshaft.load_torque_nm": "clutch.torque_nm",
                         "clutch.input_speed_rad_s": SPEED, "clutch.output_speed_rad_s": "gearbox.input_speed_rad_s",
@@ -81,6 +118,13 @@ def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map") -> Sy
                         "gearbox.input_torque_nm": "clutch.torque_nm",
                         "audit.coupling_input_torque_nm": "clutch.torque_nm",
                         "audit.coupling_output_torque_nm": "clutch.torque_nm"})
+
+
+def engine_kind(system: System) -> str:
+    """The kind of a vehicle's engine: a key of :data:`ENGINES`, or ``mean-value``."""
+    engine = system.components["engine"]
+    return "mean-value" if isinstance(engine, MeanValueEngineInterface) else next(
+        kind for kind, kind_class in ENGINES.items() if type(engine) is kind_class)
 
 
 def vehicle_coupling(system: System) -> str:

@@ -10,7 +10,6 @@ from typing import Annotated, Optional
 import typer
 from rich.markup import escape
 
-from ..errors import ParameterError, Problem
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
 from .common import (
@@ -87,7 +86,10 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
           grade: Annotated[Optional[Path], typer.Option(help="A route's grade over distance, added to the cycle's: "
                                                          "a CSV file with distance and grade columns, their units in "
                                                          "the header (distance [m], grade [%]).")] = None,
-          engine: Annotated[str, typer.Option(help="The engine model: map (the vehicle's mapped engine).")] = "map",
+          engine: Annotated[Optional[str], typer.Option(help="The engine model: map (the vehicle's mapped engine) or "
+                                                            "mean-value (the engine preset its file names, as "
+                                                            "luo-tracked-vehicle's turbo-diesel); default: the "
+                                                            "vehicle's own.")] = None,
           step_s: Annotated[float, typer.Option("--step-s", help="Step of the forward mode in s.")] = 0.01,
           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
           overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table,
@@ -95,13 +97,10 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
           plot: PlotOption = True):
     """Drive a vehicle through a cycle: fuel, CO₂ and trace error; time series and plots."""
     from .. import drive_cycles, drives, presets
+    from ..assemblies.vehicle import engine_kind
 
     def act():
-        if engine != "map":
-            raise ParameterError(Problem("engine", engine, "must be map (the mean-value engines in a vehicle are "
-                                                           "not available yet)"))
-        chosen = (presets.vehicle_from_file(Path(vehicle)) if vehicle.lower().endswith((".yaml", ".yml", ".toml"))
-                  else presets.preset(vehicle, "vehicle"))
+        chosen = presets.vehicle(vehicle, engine)
         overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
         params = chosen.system.params_from_dict(overrides, base=chosen.params)
         if grade is not None:
@@ -117,7 +116,7 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
             else:
                 run = drives.run_quasi_static(chosen, trace, params)
             provenance = {"vehicle": chosen.name, "cycle": trace.name, "cycle_source": trace.source,
-                          "mode": mode.value, "engine": engine, "overrides": overrides,
+                          "mode": mode.value, "engine": engine_kind(chosen.system), "overrides": overrides,
                           "grade_profile": None if grade is None else str(grade.resolve()),
                           "config": None if config is None else str(config.resolve()),
                           "step_s": step_s if mode is Mode.forward else None}

@@ -5,34 +5,21 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-from ..params import Params, param
+from ..params import param
 from ..physics import engine_map
 from ..physics.fuels import fuel
-from ..units import rpm_to_rad_s
-from .base import Component
+from .engine_curves import DEFAULT_SPEEDS_RAD_S, CurveEngine, EngineCurveParams
 
 GASOLINE = fuel("gasoline")  # the defaults' fuel
 #: torque above the motoring curve within which the fuel is cut in (an engine at its motoring torque burns nothing)
 FUEL_CUT_BAND_NM = 1.0
-_RPM = tuple(rpm_to_rad_s(n) for n in (800, 1000, 1500, 2000, 3000, 4000, 5000, 6000, 6500))
 
 
-class MappedEngineParams(Params):
-    curve_speed_rad_s: tuple = param(_RPM, doc="speeds of the full-load and motoring curves", ge=0.0)
-    full_load_torque_nm: tuple = param((120.0, 140.0, 165.0, 180.0, 190.0, 195.0, 190.0, 170.0, 150.0),
-                                       doc="brake torque at full load at the curve's speeds (illustrative)", gt=0.0)
-    motoring_torque_nm: tuple = param((-12.0, -13.0, -15.0, -17.0, -21.0, -26.0, -31.0, -37.0, -40.0),
-                                      doc="brake torque of the unfired engine, fuel cut (illustrative)", le=0.0)
+class MappedEngineParams(EngineCurveParams):
     torque_time_constant_s: float = param(0.15, doc="time constant of the torque's response to the pedal", gt=0.0)
-    idle_speed_rad_s: float = param(rpm_to_rad_s(750.0), doc="speed the idle governor holds", gt=0.0)
-    idle_gain_nm_s: float = param(20.0, doc="idle governor: torque per rad/s below the idle speed", ge=0.0)
-    accessory_power_w: float = param(0.0, doc="power the accessories (alternator, pumps) take from the crankshaft",
-                                     ge=0.0)
-    rated_speed_rad_s: float = param(rpm_to_rad_s(6500.0), doc="highest speed allowed; above it is over-speed",
-                                     gt=0.0)
 
 
-class MappedEngine(Component):
+class MappedEngine(CurveEngine):
     """Brake torque T follows the demand with a first-order lag (τ dT/dt = T_demand - T); the
     crankshaft gets T less the accessories' load (``shaft_torque_nm``). The demand is the pedal's
     share of the torque range, T_motor + pedal (T_full - T_motor). Below the idle speed an idle
@@ -47,41 +34,31 @@ class MappedEngine(Component):
     feedthrough = {"full_load_torque_nm": ("speed_rad_s",), "motoring_torque_nm": ("speed_rad_s",),
                    "shaft_torque_nm": ("speed_rad_s",), "torque_nm": ("speed_rad_s",),
                    "fuel_flow_kg_s": ("speed_rad_s",), "overspeed_frac": ("speed_rad_s",)}
-    input_bounds = {"pedal_frac": {"ge": 0.0, "le": 1.0}}
 
     def initial_state(self, p):
         return {"torque_nm": 0.0}
 
-    def _curves(self, speed, p):
-        return (engine_map.curve_torque_nm(speed, p.curve_speed_rad_s, p.full_load_torque_nm),
-                engine_map.curve_torque_nm(speed, p.curve_speed_rad_s, p.motoring_torque_nm))
-
     def rhs(self, time_s, x, u, p):
-        full, motoring = self._curves(u["speed_rad_s"], p)
+        full, motoring = self.curves_nm(u["speed_rad_s"], p)
         demand = engine_map.torque_demand_nm(u["pedal_frac"], full, motoring)
         return {"torque_nm": engine_map.torque_rate_nm_s(x["torque_nm"], demand, p.torque_time_constant_s)}
 
     def output(self, time_s, x, u, p):
-        full, motoring = self._curves(u["speed_rad_s"], p)
-        governor = motoring + p.idle_gain_nm_s * (p.idle_speed_rad_s - u["speed_rad_s"])
+        full, motoring = self.curves_nm(u["speed_rad_s"], p)
+        governor = self.governor_torque_nm(u["speed_rad_s"], motoring, p)
         torque = jnp.clip(jnp.maximum(x["torque_nm"], governor), motoring, full)
         fired = jnp.clip((torque - motoring) / FUEL_CUT_BAND_NM, 0.0, 1.0)  # 0: overrun, fuel cut
         return {"torque_nm": torque, "shaft_torque_nm": torque - self.accessory_torque_nm(u, p),
                 "fuel_flow_kg_s": fired * self.fuel_flow_kg_s(u["speed_rad_s"], torque, p),
                 "full_load_torque_nm": full, "motoring_torque_nm": motoring,
-                "overspeed_frac": jnp.where(u["speed_rad_s"] > p.rated_speed_rad_s, 1.0, 0.0)}
-
-    @staticmethod
-    def accessory_torque_nm(u, p):
-        """The accessories' load, P_acc / ω (ω held above 1 rad/s)."""
-        return p.accessory_power_w / jnp.maximum(u["speed_rad_s"], 1.0)
+                "overspeed_frac": self.overspeed_frac(u["speed_rad_s"], p)}
 
     def fuel_flow_kg_s(self, speed_rad_s, torque_nm, p):
         raise NotImplementedError
 
 
 class FuelMapEngineParams(MappedEngineParams):
-    map_speed_rad_s: tuple = param(_RPM, doc="speeds (rows) of the fuel map", ge=0.0)
+    map_speed_rad_s: tuple = param(DEFAULT_SPEEDS_RAD_S, doc="speeds (rows) of the fuel map", ge=0.0)
     map_torque_nm: tuple = param((-40.0, 0.0, 50.0, 100.0, 150.0, 200.0), doc="brake torques (columns) of the fuel map")
     map_fuel_flow_kg_s: tuple = param(((0.0,) * 6,) * 9, doc="fuel flow at each speed and torque", ge=0.0)
 

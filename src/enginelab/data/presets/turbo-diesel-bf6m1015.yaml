@@ -48,8 +48,9 @@ parameters:
     friction_constant_pa: 0.6 bar
     friction_linear_pa: 0.3 bar
     friction_quadratic_pa: 0.2 bar
-    best_lambda_ratio: 1.8    # lean diesel combustion: efficiency nearly flat over λ 1.3-3
-    lambda_width_ratio: 5.0
+    # lean diesel combustion: efficiency nearly flat over λ (within 1 % over 1.3-6, 7 % at λ 10 near idle)
+    best_lambda_ratio: 1.8
+    lambda_width_ratio: 30.0
   exhaust:
     volume_m3: 8 L
     exhaust_energy_frac: 0.35
