@@ -220,6 +220,16 @@ def test_a_batch_gives_each_member_its_single_run():
             np.testing.assert_allclose(batch[name][i], single[name], rtol=1e-12, atol=1e-9)
 
 
+def test_each_members_inputs_are_checked_against_the_inputs_bounds():
+    """A dynamometer's set speed must be > 0: a batch of speeds is taken, one with a zero refused by member."""
+    bench = presets.on_dynamometer(presets.preset("idle-4"), 100.0)
+    simulation = Simulation(bench.system, 1e-3, 0.01, output_step_s=0.01)
+    point = {**bench.operating_point, "dynamometer.set_speed_rad_s": np.array([[80.0], [120.0]])}
+    assert simulation.run_batch(bench.params, point)["dynamometer.speed_rad_s"][:, -1] == pytest.approx([80.0, 120.0])
+    with pytest.raises(ParameterError, match=r"dynamometer.set_speed_rad_s\[1\] = 0.0: must be a finite number > 0"):
+        simulation.run_batch(bench.params, {**point, "dynamometer.set_speed_rad_s": np.array([[80.0], [0.0]])})
+
+
 def test_batch_sizes_must_agree_and_a_diverging_member_is_named():
     simulation = Simulation(System([_Decay("tank")]), 1e-3, 1.0)
     with pytest.raises(ParameterError, match=r"initial_state.tank.pressure_pa = 'an array of shape \(2,\)'"):
