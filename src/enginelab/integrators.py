@@ -2,7 +2,8 @@
 
 A step goes from t to t + Δt with the external inputs linear in between. ``derivative(t, x, u, d)``
 gives the rates of the continuous state vector x for discrete states d; ``conditions(t, x, u, d)``
-the events' conditions (name -> number), and ``effect(name, t, x, u, d)`` an event's new (x, d).
+the events' conditions (name -> number), and ``effects(t, x, u, d)`` each event's new (x, d)
+(name -> (x, d)), all from one evaluation of the system's signals.
 
 - Fixed steps (:data:`METHODS`): an explicit Runge-Kutta step. If an event's condition changed sign
   in its direction over the step, the crossing is located by bisection (optimistix), to 1e-12 s, on
@@ -75,7 +76,7 @@ def crossed_any(before: dict, after: dict, events: dict[str, str]):
     return jnp.any(jnp.stack([_crossed(before[name], after[name], way) for name, way in events.items()]))
 
 
-def switched_by_update(conditions, effect, events: dict[str, str], time_s, before, after, inputs, apply: bool):
+def switched_by_update(conditions, effects, events: dict[str, str], time_s, before, after, inputs, apply: bool):
     """The events whose conditions a discrete update made cross (``before`` and ``after`` are the
     (x, d) on either side of the update at ``time_s``): with ``apply``, their effects, in the order of
     ``events``, on ``after``; and whether any crossed. (A sampled controller's command can switch a
@@ -84,14 +85,15 @@ def switched_by_update(conditions, effect, events: dict[str, str], time_s, befor
     crossed = {name: _crossed(old[name], new[name], way) for name, way in events.items()}
     x, d = after
     if apply:
+        effect = effects(time_s, x, inputs, d)
         for name in events:
-            new_x, new_d = effect(name, time_s, x, inputs, d)
+            new_x, new_d = effect[name]
             x = jnp.where(crossed[name], new_x, x)
             d = jax.tree.map(lambda a, b, hit=crossed[name]: jnp.where(hit, a, b), new_d, d)
     return (x, d), jnp.any(jnp.stack(list(crossed.values())))
 
 
-def fixed_step(method: str, derivative, conditions, effect, events: dict[str, str], time_s, x, discrete, inputs,
+def fixed_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,
                next_inputs, step_s, max_events: int):
     """A Runge-Kutta step that locates the events crossed in it, up to ``max_events`` (see the module
     docstring)."""
@@ -136,20 +138,23 @@ def fixed_step(method: str, derivative, conditions, effect, events: dict[str, st
         # input's switch, may not have reached zero at the located time: it is still the one crossed)
         values = ahead(h)
         first = jnp.argmin(jnp.stack([jnp.where(crossed[name], values[name], jnp.inf) for name in events]))
+        effect = effects(event_s, at, inputs_at(event_s), d)
         for index, name in enumerate(events):
-            new_x, new_d = effect(name, event_s, at, inputs_at(event_s), d)
+            new_x, new_d = effect[name]
             at = jnp.where(first == index, new_x, at)
             d = jax.tree.map(lambda a, b, index=index: jnp.where(first == index, a, b), new_d, d)
         at_end = step_from(event_s, at, d, end_s)
         return event_s, at, d, at_end, crossings(event_s, at, d, at_end)
 
+    def next_event(_, carry):
+        return jax.lax.cond(jnp.any(jnp.stack(list(carry[4][0].values()))), resolve, lambda c: c, carry)
     carry = (jnp.asarray(time_s, dtype=float), x, discrete, end, crossings(time_s, x, discrete, end))
-    for _ in range(max_events):
-        carry = jax.lax.cond(jnp.any(jnp.stack(list(carry[4][0].values()))), resolve, lambda c: c, carry)
+    # a loop, not ``max_events`` copies of ``resolve``: a vehicle's compilation took 3 times longer unrolled
+    carry = jax.lax.fori_loop(0, max_events, next_event, carry)
     return carry[3], carry[2]
 
 
-def adaptive_step(method: str, derivative, conditions, effect, events: dict[str, str], time_s, x, discrete, inputs,
+def adaptive_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,
                   next_inputs, step_s, rtol: float, atol: float, max_events: int, forward_mode: bool = False):
     """The step from ``time_s`` to ``time_s + step_s`` by a diffrax solver of :data:`ADAPTIVE` (see
     the module docstring); ``forward_mode``: differentiable by ``jax.jvp`` (diffrax's
@@ -178,8 +183,9 @@ def adaptive_step(method: str, derivative, conditions, effect, events: dict[str,
                                        saveat=diffrax.SaveAt(t1=True), throw=False,
                                        adjoint=adjoint)
         stop, y = solution.ts[-1], jnp.where(diffrax.is_okay(solution.result), solution.ys[-1], jnp.nan)
+        effect = effects(stop, y, inputs_at(stop), d)
         for name in events:
-            new_y, new_d = effect(name, stop, y, inputs_at(stop), d)
+            new_y, new_d = effect[name]
             hit = solution.event_mask[name]
             y = jnp.where(hit, new_y, y)
             d = jax.tree.map(lambda a, b, hit=hit: jnp.where(hit, a, b), new_d, d)

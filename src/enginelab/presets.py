@@ -132,6 +132,8 @@ def _built(name: str, data: dict, kind: str) -> Preset:
     parameters = _parameters_in_file(data, kind)
     options = _vehicle_options(data, parameters) if kind == "vehicle" else data.get("options", {})
     system = getattr(assemblies, data["assembly"])(**options)
+    if kind == "vehicle":
+        parameters = _for_its_engine(parameters, data, system)
     params = system.params_from_dict(_fuel_parameters(system, data["fuel"]))
     params = system.params_from_dict(parameters, base=params)
     idle = data.get("idle_point")
@@ -174,6 +176,20 @@ def _vehicle_options(data: dict, parameters: dict) -> dict:
     if missing:
         raise ParameterError([Problem(key, None, f"missing: the {engine} engine needs it") for key in missing])
     return options
+
+
+def _for_its_engine(parameters: dict, data: dict, system: System) -> dict:
+    """A vehicle's parameters without those of the engine it does not run: the parts of its
+    carried engine preset when it runs its mapped engine, the mapped engines' own figures when it
+    runs another (a file may give both engines)."""
+    from .assemblies.vehicle import ENGINES
+
+    carried = _parameters_in_file(_data(str(data["engine_preset"]))) if "engine_preset" in data else {}
+    parameters = {k: v for k, v in parameters.items() if k in system.components or k not in carried}
+    mapped = set().union(*(kind.Params.field_names() for kind in ENGINES.values()))
+    own = system.components["engine"].Params.field_names()
+    return {**parameters, "engine": {k: v for k, v in parameters.get("engine", {}).items()
+                                     if k in own or k not in mapped}}
 
 
 def vehicle(name_or_file: str, engine: str | None = None) -> Preset:

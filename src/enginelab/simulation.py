@@ -294,17 +294,17 @@ class Simulation:
                 states = named(x, discrete)
                 return system.event_conditions(time_of(point, states), states, u, params)
 
-            def effect(event, point, x, u, discrete):
+            def effects(point, x, u, discrete):
                 states = self._states.unpack(x)
-                new_x, new_d = system.on_event(event, time_of(point, states), states, discrete, u, params)
-                return self._states.pack({**states, **new_x}, batch), new_d
+                return {event: (self._states.pack({**states, **new_x}, batch), new_d) for event, (new_x, new_d)
+                        in system.on_events(time_of(point, states), states, discrete, u, params).items()}
 
             def advance(t, x, discrete, u, u_next, located):
                 if self.method in ADAPTIVE:
-                    return adaptive_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
+                    return adaptive_step(self.method, derivative, conditions, effects, system.events, t, x, discrete, u,
                                          u_next, dt, **self._tolerances, forward_mode=forward_mode), False
                 if located:
-                    return fixed_step(self.method, derivative, conditions, effect, system.events, t, x, discrete, u,
+                    return fixed_step(self.method, derivative, conditions, effects, system.events, t, x, discrete, u,
                                       u_next, dt, self._tolerances["max_events"]), False
                 end = runge_kutta_step(self.method, derivative, t, x, discrete, u, u_next, dt)
                 if not system.events:
@@ -321,7 +321,7 @@ class Simulation:
             x, discrete = system.update(time_of(t + dt, self._states.unpack(x)), self._states.unpack(x), discrete,
                                         u_next, params, due)
             if system.events and self.method in METHODS:
-                (x, discrete), switched = switched_by_update(conditions, effect, system.events, t + dt, before,
+                (x, discrete), switched = switched_by_update(conditions, effects, system.events, t + dt, before,
                                                              (self._states.pack(x, batch), discrete), u_next, located)
                 x, crossed = self._states.unpack(x), crossed | switched
             return self._carried.pack({**x, **discrete}, batch), crossed

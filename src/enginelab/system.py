@@ -225,15 +225,20 @@ class System(Component):
                 conditions.update({f"{name}.{k}": v for k, v in c.items()})
         return conditions
 
-    def on_event(self, event: str, time_s, states: Signals, discrete: Signals, inputs: Signals,
-                 params: SystemParams):
-        """The effect of the dotted ``event``: new (continuous, discrete) states."""
-        name, local = event.split(".", 1)
+    def on_events(self, time_s, states: Signals, discrete: Signals, inputs: Signals,
+                  params: SystemParams) -> dict[str, tuple[Signals, Signals]]:
+        """The effect of each (dotted) event, were it to happen now: new (continuous, discrete)
+        states, from one evaluation of the signals."""
         values = self._signals(time_s, {**states, **discrete}, inputs, params)
-        x, d = self.components[name].on_event(local, time_s, self._local(states, name), self._local(discrete, name),
-                                              self._inputs_of(name, values), params[name])
-        return ({**states, **{f"{name}.{k}": v for k, v in x.items()}},
-                {**discrete, **{f"{name}.{k}": v for k, v in d.items()}})
+        effects = {}
+        for event in self.events:
+            name, local = event.split(".", 1)
+            x, d = self.components[name].on_event(local, time_s, self._local(states, name),
+                                                  self._local(discrete, name), self._inputs_of(name, values),
+                                                  params[name])
+            effects[event] = ({**states, **{f"{name}.{k}": v for k, v in x.items()}},
+                              {**discrete, **{f"{name}.{k}": v for k, v in d.items()}})
+        return effects
 
     def connection_table(self) -> list[tuple[str, str]]:
         """(input, source) for every component input: another output or "external"."""

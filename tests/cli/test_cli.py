@@ -323,7 +323,6 @@ def test_drive_quasi_static_prints_fuel_and_writes_its_files(tmp_path):
     (["--set", "body.mass_kg=-5"], "body.mass_kg"),
     (["--engine", "diesel"], "engine = 'diesel'"),
     (["--engine", "mean-value"], "engine_preset"),  # midsize-6at carries no mean-value engine
-    (["--vehicle", "luo-tracked-vehicle", "--engine", "map"], "engine.map_fuel_flow_kg_s"),
     (["--vehicle", "luo-tracked-vehicle"], "mode = 'quasi-static'"),  # a mean-value engine runs forward only
     (["--cycle", "wot"], "mode = 'quasi-static'"),
 ])

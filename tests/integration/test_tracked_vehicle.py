@@ -5,13 +5,19 @@ rotor's inertia and of the intake air's temperature (section 4.1, Figures 7-12).
 import numpy as np
 import pytest
 
-from enginelab import drives, presets
-from enginelab.simulation import Simulation
+from enginelab import drives, engine_maps, presets
+from enginelab.drive_cycles import DriveCycle
 
 
 @pytest.fixture(scope="module")
 def tracked():
     return presets.vehicle("luo-tracked-vehicle")
+
+
+@pytest.fixture(scope="module")
+def mapped():
+    """The same vehicle with its mapped engine (``--engine map``)."""
+    return presets.vehicle("luo-tracked-vehicle", "map")
 
 
 @pytest.fixture(scope="module")
@@ -28,20 +34,20 @@ def standard(pull):
     return pull()
 
 
-def test_the_torque_curves_are_the_engine_presets_steady_torques(tracked):
-    """The curves the controller reads (the vehicle file's) against the engine preset on a
-    dynamometer at zero and full pedal, 25 s at each speed: a change of the engine that leaves
-    the curves behind fails here."""
+def test_the_curves_and_the_fuel_map_are_the_engine_presets_steady_running(tracked, mapped):
+    """The curves the controller reads and the mapped engine's fuel map (the vehicle file's)
+    against the engine preset on a dynamometer, 50 s at each speed and pedal: a change of the
+    engine that leaves them behind fails here."""
     curves = tracked.params["engine"]
-    engine = presets.on_dynamometer(presets.preset("turbo-diesel-bf6m1015"), 1000.0)
-    speeds = np.repeat(np.asarray(curves.curve_speed_rad_s), 2)
-    pedals = np.tile([0.0, 1.0], len(curves.curve_speed_rad_s))
-    simulation = Simulation(engine.system, 1e-3, 25.0, output_step_s=25.0)
-    result = simulation.run_batch(engine.params, {"dynamometer.set_speed_rad_s": speeds[:, None],
-                                                  "fueling.pedal_frac": pedals[:, None]})
-    torque = np.asarray(result["combustion.torque_nm"])[:, -1].reshape(-1, 2)
-    np.testing.assert_allclose(torque[:, 0], curves.motoring_torque_nm, atol=0.5)
-    np.testing.assert_allclose(torque[:, 1], curves.full_load_torque_nm, rtol=2e-3)
+    table = engine_maps.steady_map(presets.preset("turbo-diesel-bf6m1015"), curves.curve_speed_rad_s,
+                                   np.linspace(0.0, 1.0, 11), "fueling.pedal_frac")
+    torque = np.asarray(table["brake_torque_nm"])
+    np.testing.assert_allclose(torque[:, 0], curves.motoring_torque_nm, atol=0.06)  # the file's one decimal
+    np.testing.assert_allclose(torque[:, -1], curves.full_load_torque_nm, atol=0.06)
+    fuel_map = mapped.params["engine"]
+    np.testing.assert_allclose(engine_maps.fuel_map_over_torque(table, fuel_map.map_torque_nm),
+                               fuel_map.map_fuel_flow_kg_s, atol=6e-7)  # three decimals of g/s
+    assert np.all(np.diff(torque, axis=1) >= -1e-9)  # more pedal, never less torque
 
 
 def test_the_pull_reaches_32_km_h_with_its_turbo_lagging_and_the_audit_closes(standard):
@@ -71,3 +77,19 @@ def test_hotter_intake_air_slows_the_pull(pull):
         run = pull(**{"intercooler.effectiveness_eff": 1.0, "intercooler.coolant_temperature_k": temperature_k})
         return run.kpis["time_0_32_km_h_s"]
     assert time_to_32_s(370.0) > time_to_32_s(330.0) + 0.5
+
+
+def test_the_mapped_engine_of_the_same_steady_running_has_no_turbo_lag(mapped, standard):
+    """``--engine map``: the fuel map and curves of the same engine at steady state, its torque a
+    first-order lag: without the turbo's lag and the smoke limiter it pulls away sooner; and the
+    quasi-static mode, which the mean-value engine cannot run, agrees with the forward one on a
+    short trip (UDDS asks more power of a 20 t vehicle than its 300 kW)."""
+    pull = drives.run_forward(mapped, drives.wide_open_throttle())
+    assert pull.kpis["time_0_32_km_h_s"] < standard.kpis["time_0_32_km_h_s"] - 0.5
+    time_s = drives.wide_open_throttle().time_s  # as long as the pull: one compilation for both
+    speed_m_s = np.interp(time_s, [0.0, 2.0, 17.0, 45.0, 56.0], [0.0, 0.0, 25 / 3.6, 25 / 3.6, 0.0])
+    trip = DriveCycle("short-trip", time_s, speed_m_s, np.zeros_like(time_s), "to 25 km/h and back to rest",
+                      "enginelab tests", "MIT (part of enginelab)")
+    forward, backward = drives.run_forward(mapped, trip), drives.run_quasi_static(mapped, trip)
+    assert forward.warnings == [] and backward.warnings == []
+    assert forward.kpis["fuel_kg"] == pytest.approx(backward.kpis["fuel_kg"], rel=0.025)  # -1.9 % measured
