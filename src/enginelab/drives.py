@@ -28,6 +28,9 @@ COLUMNS = {"speed_m_s": "body.speed_m_s", "engine_speed_rad_s": "crankshaft.spee
            "slip_speed_rad_s": "coupling.slip_speed_rad_s", "brake_force_n": "body.brake_force_n"}
 #: the default step of the forward mode
 FORWARD_STEP_S = 0.01
+#: a forward run's energy audit that leaves more than this share of the fuel's energy unaccounted
+#: for is reported: the step is too coarse for the model's fastest dynamics
+AUDIT_CLOSURE_FRAC = 0.01
 #: a speed error beyond this for longer than MISSED_FOR_S is a missed trace (the ±2 mph, 1 s
 #: tolerance of US dynamometer tests, 40 CFR 86.115-78)
 MISSED_SPEED_M_S = 2.0 * 0.44704
@@ -63,18 +66,18 @@ class DriveRun:
 
 
 def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupling_out_j, coupling_stored_j,
-           wheel_j, road_j, brakes_j, vehicle_kinetic_j) -> dict[str, float]:
+           wheel_j, road_j, brakes_j, tyre_slip_j, vehicle_kinetic_j) -> dict[str, float]:
     """The audit from the work crossing each part: the engine turns fuel into brake work (less its
     losses), which feeds the accessories, the crankshaft's kinetic energy and the coupling; what
     leaves the coupling (less its losses and what its damper holds) enters the gearbox, whose
-    output drives the wheels against the road load and the brakes and speeds the vehicle up.
-    ``unaccounted_j`` is the fuel's energy less all the others: the model's (and the
+    output drives the wheels against the road load, the brakes and the tyres' slip and speeds the
+    vehicle up. ``unaccounted_j`` is the fuel's energy less all the others: the model's (and the
     integration's) energy error."""
     terms = {"fuel_energy_j": fuel_j, "engine_loss_j": fuel_j - brake_j, "accessory_j": accessory_j,
              "engine_kinetic_j": engine_kinetic_j,
              "coupling_loss_j": coupling_in_j - coupling_out_j - coupling_stored_j,
              "gearbox_loss_j": coupling_out_j - wheel_j, "road_load_j": road_j, "brakes_j": brakes_j,
-             "vehicle_kinetic_j": vehicle_kinetic_j}
+             "tyre_slip_j": tyre_slip_j, "vehicle_kinetic_j": vehicle_kinetic_j}
     terms = {k: float(v) for k, v in terms.items()}
     return {**terms, "unaccounted_j": terms["fuel_energy_j"] - sum(v for k, v in terms.items() if k != "fuel_energy_j")}
 
@@ -152,6 +155,11 @@ def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float =
         warnings.append(f"the engine stalled at {float(result['crankshaft.stall_time_s'][-1]):.2f} s")
     if np.any(over := np.asarray(result["engine.overspeed_frac"]) > 0.5):
         warnings.append(f"the engine over-sped at {columns['time_s'][np.argmax(over)]:.1f} s")
+    if abs(audit["unaccounted_j"]) > AUDIT_CLOSURE_FRAC * max(audit["fuel_energy_j"], 1.0):
+        share = 100 * audit["unaccounted_j"] / audit["fuel_energy_j"]
+        warnings.append(f"the energy audit does not close ({share:+.1f} % of the fuel's energy): the step of "
+                        f"{step_s:g} s is too coarse for the model's fastest dynamics; run with a smaller step "
+                        "(--step-s)")
     return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings, audit)
 
 
@@ -163,14 +171,12 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
     def work(name):
         return float(np.asarray(result[f"audit.{name}"])[-1])
     damper = params[coupling].damper_stiffness_nm_rad
-    inertial_mass = np.asarray(result["body.inertial_mass_kg"])
-    speed = np.asarray(result["body.speed_m_s"])
     return _audit(work("fuel_energy_j"), work("brake_work_j"), work("accessory_work_j"),
                   change("crankshaft.speed_rad_s", lambda w: 0.5 * params["crankshaft"].inertia_kg_m2 * w ** 2),
                   work("coupling_input_work_j"), work("coupling_output_work_j"),
                   change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), work("wheel_work_j"),
-                  work("road_load_work_j"), work("braking_work_j"),
-                  0.5 * (inertial_mass[-1] * speed[-1] ** 2 - inertial_mass[0] * speed[0] ** 2))
+                  work("road_load_work_j"), work("braking_work_j"), work("tyre_slip_work_j"),
+                  change("body.kinetic_energy_j", lambda energy: energy))
 
 
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
@@ -200,7 +206,8 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
     audit = _audit(fuel_kg * params["audit"].lower_heating_value_j_kg, np.sum(power * table["duration_s"]),
                    work("accessory_power_w"), 0.0, work("coupling_input_power_w"), work("coupling_output_power_w"), 0.0,
                    work("wheel_power_w"), np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
-                   np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), work("kinetic_power_w"))
+                   np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), 0.0,  # wheels rolling
+                   work("kinetic_power_w"))
     warnings = []
     if np.any(missed := table["missed_frac"] > 0.5):
         times = table["time_s"][missed]

@@ -18,7 +18,7 @@ from ..components.gearbox import Gearbox
 from ..components.mapped_engine import EfficiencyCurveEngine, FuelMapEngine
 from ..components.powertrain_control import AutomatedManualControl, PowertrainControl
 from ..components.torque_converter import TorqueConverter
-from ..components.vehicle_body import VehicleBody
+from ..components.vehicle_body import SlippingVehicleBody, VehicleBody
 from ..errors import ParameterError, unknown_choice
 from ..system import System
 from .diesel import turbo_diesel_parts
@@ -63,8 +63,8 @@ _CONNECTIONS = {
     "audit.shaft_torque_nm": "engine.shaft_torque_nm", "audit.engine_speed_rad_s": SPEED,
     "audit.gearbox_input_speed_rad_s": "gearbox.input_speed_rad_s",
     "audit.wheel_torque_nm": "gearbox.output_torque_nm",
-    "audit.wheel_speed_rad_s": "body.wheel_speed_rad_s", "audit.road_load_force_n": "body.road_load_force_n",
-    "audit.brake_force_n": "body.brake_force_n", "audit.speed_m_s": "body.speed_m_s",
+    "audit.wheel_speed_rad_s": "body.wheel_speed_rad_s", "audit.road_load_power_w": "body.road_load_power_w",
+    "audit.brake_power_w": "body.brake_power_w", "audit.tyre_slip_power_w": "body.tyre_slip_power_w",
 }
 
 
@@ -83,19 +83,23 @@ def _engine(engine: str, mean_value_engine: str) -> tuple[list, dict]:
         "engine.injected_fuel_flow_kg_s": chosen.fuel_flow}
 
 
-def _vehicle(name: str, controller, coupling, engine: tuple[str, str], stall: bool, connections: dict) -> System:
-    engine_parts, engine_connections = _engine(*engine)
+def _vehicle(name: str, controller, coupling, connections: dict, stall: bool, engine: str, mean_value_engine: str,
+             tyre_slip: bool) -> System:
+    engine_parts, engine_connections = _engine(engine, mean_value_engine)
+    body = SlippingVehicleBody("body") if tyre_slip else VehicleBody("body")
     parts = [Driver("driver"), controller, *engine_parts, Crankshaft("crankshaft", stall=stall), coupling,
-             Gearbox("gearbox"), VehicleBody("body"), EnergyAudit("audit")]
+             Gearbox("gearbox"), body, EnergyAudit("audit")]
     return System(parts, connections={**_CONNECTIONS, **engine_connections, **connections}, inputs=INPUTS, name=name)
 
 
-def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel") -> System:
+def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
+                      tyre_slip: bool = False) -> System:
     """An engine (mapped, of :data:`ENGINES`, or ``"mean-value"``, the one of
     :data:`MEAN_VALUE_ENGINES` named by ``mean_value_engine``) with a torque converter (lock-up
-    clutch) and an automatic gearbox."""
+    clutch) and an automatic gearbox; with ``tyre_slip``, driven wheels that slip
+    (:class:`~enginelab.components.vehicle_body.SlippingVehicleBody`) instead of rolling."""
     return _vehicle("automatic-vehicle", PowertrainControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    TorqueConverter("converter"), (engine, mean_value_engine), stall, {
+                    TorqueConverter("converter"), {
                         "pcm.torque_ratio": "converter.torque_ratio",
                         "crankshaft.load_torque_nm": "converter.pump_torque_nm",
                         "converter.pump_speed_rad_s": SPEED,
@@ -103,21 +107,24 @@ def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_e
                         "converter.lockup_command_frac": "pcm.clutch_command_frac",
                         "gearbox.input_torque_nm": "converter.turbine_torque_nm",
                         "audit.coupling_input_torque_nm": "converter.pump_torque_nm",
-                        "audit.coupling_output_torque_nm": "converter.turbine_torque_nm"})
+                        "audit.coupling_output_torque_nm": "converter.turbine_torque_nm"},
+                    stall, engine, mean_value_engine, tyre_slip)
 
 
-def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map",
-                             mean_value_engine: str = "turbo_diesel") -> System:
-    """An engine (as :func:`automatic_vehicle`'s) with a dry clutch and an automated manual gearbox."""
+def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
+                             tyre_slip: bool = False) -> System:
+    """An engine and wheels (as :func:`automatic_vehicle`'s) with a dry clutch and an automated
+    manual gearbox."""
     return _vehicle("automated-manual-vehicle", AutomatedManualControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    FrictionClutch("clutch"), (engine, mean_value_engine), stall, {
+                    FrictionClutch("clutch"), {
                         "pcm.clutch_capacity_nm": "clutch.capacity_nm",
                         "crankshaft.load_torque_nm": "clutch.torque_nm",
                         "clutch.input_speed_rad_s": SPEED, "clutch.output_speed_rad_s": "gearbox.input_speed_rad_s",
                         "clutch.command_frac": "pcm.clutch_command_frac",
                         "gearbox.input_torque_nm": "clutch.torque_nm",
                         "audit.coupling_input_torque_nm": "clutch.torque_nm",
-                        "audit.coupling_output_torque_nm": "clutch.torque_nm"})
+                        "audit.coupling_output_torque_nm": "clutch.torque_nm"},
+                    stall, engine, mean_value_engine, tyre_slip)
 
 
 def engine_kind(system: System) -> str:

@@ -25,8 +25,10 @@ class EngineCurveParams(Params):
     idle_gain_nm_s: float = param(20.0, doc="idle governor: torque per rad/s below the idle speed", ge=0.0)
     accessory_power_w: float = param(0.0, doc="power the accessories (alternator, pumps) take from the crankshaft",
                                      ge=0.0)
-    rated_speed_rad_s: float = param(rpm_to_rad_s(6500.0), doc="highest speed allowed; above it is over-speed",
-                                     gt=0.0)
+    rated_speed_rad_s: float = param(rpm_to_rad_s(6500.0), doc="highest speed allowed; above it is over-speed, and "
+                                     "the rev limiter cuts the fuel", gt=0.0)
+    limiter_band_rad_s: float = param(rpm_to_rad_s(100.0), doc="speed above the rated speed over which the rev "
+                                      "limiter brings the full-load torque down to the motoring torque", gt=0.0)
 
 
 class CurveEngine(Component):
@@ -37,9 +39,12 @@ class CurveEngine(Component):
 
     @staticmethod
     def curves_nm(speed_rad_s, p):
-        """The full-load and motoring torques at this speed."""
-        return (engine_map.curve_torque_nm(speed_rad_s, p.curve_speed_rad_s, p.full_load_torque_nm),
-                engine_map.curve_torque_nm(speed_rad_s, p.curve_speed_rad_s, p.motoring_torque_nm))
+        """The full-load and motoring torques at this speed, the full-load torque brought down to
+        the motoring torque over the limiter's band above the rated speed (the rev limiter)."""
+        full = engine_map.curve_torque_nm(speed_rad_s, p.curve_speed_rad_s, p.full_load_torque_nm)
+        motoring = engine_map.curve_torque_nm(speed_rad_s, p.curve_speed_rad_s, p.motoring_torque_nm)
+        cut = jnp.clip((speed_rad_s - p.rated_speed_rad_s) / p.limiter_band_rad_s, 0.0, 1.0)
+        return full - cut * (full - motoring), motoring
 
     @staticmethod
     def governor_torque_nm(speed_rad_s, motoring_torque_nm, p):
