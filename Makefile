@@ -15,9 +15,11 @@ $(STAMP): pyproject.toml constraints.txt
 demo: $(STAMP)
 	$(BIN)/enginelab drive --out demo-output --overwrite
 
-# pytest exits 5 when it collects no tests: a suite that runs nothing is a failure here.
+# pytest exits 5 when it collects no tests: a suite that runs nothing is a failure here. The test
+# files run in parallel, one process per core, each file's tests in one process (their shared,
+# compiled runs made once).
 test: $(STAMP)
-	@$(BIN)/python -m pytest; rc=$$?; \
+	@$(BIN)/python -m pytest -n auto --dist loadfile; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests: failing"; exit 1; fi; exit $$rc
 
 bench: $(STAMP)

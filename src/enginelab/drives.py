@@ -66,18 +66,20 @@ class DriveRun:
 
 
 def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupling_out_j, coupling_stored_j,
-           wheel_j, road_j, brakes_j, tyre_slip_j, vehicle_kinetic_j) -> dict[str, float]:
+           wheel_j, shaft_energy_j, drive_j, road_j, brakes_j, tyre_slip_j, vehicle_kinetic_j) -> dict[str, float]:
     """The audit from the work crossing each part: the engine turns fuel into brake work (less its
     losses), which feeds the accessories, the crankshaft's kinetic energy and the coupling; what
     leaves the coupling (less its losses and what its damper holds) enters the gearbox, whose
-    output drives the wheels against the road load, the brakes and the tyres' slip and speeds the
-    vehicle up. ``unaccounted_j`` is the fuel's energy less all the others: the model's (and the
-    integration's) energy error."""
+    output drives the wheels (through an elastic drive shaft, less its losses and the change of
+    its energy, counted with the vehicle's kinetic energy) against the road load, the brakes and
+    the tyres' slip and speeds the vehicle up. ``unaccounted_j`` is the fuel's energy less all the
+    others: the model's (and the integration's) energy error."""
     terms = {"fuel_energy_j": fuel_j, "engine_loss_j": fuel_j - brake_j, "accessory_j": accessory_j,
              "engine_kinetic_j": engine_kinetic_j,
              "coupling_loss_j": coupling_in_j - coupling_out_j - coupling_stored_j,
-             "gearbox_loss_j": coupling_out_j - wheel_j, "road_load_j": road_j, "brakes_j": brakes_j,
-             "tyre_slip_j": tyre_slip_j, "vehicle_kinetic_j": vehicle_kinetic_j}
+             "gearbox_loss_j": coupling_out_j - wheel_j, "shaft_loss_j": wheel_j - drive_j - shaft_energy_j,
+             "road_load_j": road_j, "brakes_j": brakes_j, "tyre_slip_j": tyre_slip_j,
+             "vehicle_kinetic_j": vehicle_kinetic_j + shaft_energy_j}
     terms = {k: float(v) for k, v in terms.items()}
     return {**terms, "unaccounted_j": terms["fuel_energy_j"] - sum(v for k, v in terms.items() if k != "fuel_energy_j")}
 
@@ -155,12 +157,18 @@ def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float =
         warnings.append(f"the engine stalled at {float(result['crankshaft.stall_time_s'][-1]):.2f} s")
     if np.any(over := np.asarray(result["engine.overspeed_frac"]) > 0.5):
         warnings.append(f"the engine over-sped at {columns['time_s'][np.argmax(over)]:.1f} s")
-    if abs(audit["unaccounted_j"]) > AUDIT_CLOSURE_FRAC * max(audit["fuel_energy_j"], 1.0):
-        share = 100 * audit["unaccounted_j"] / audit["fuel_energy_j"]
-        warnings.append(f"the energy audit does not close ({share:+.1f} % of the fuel's energy): the step of "
-                        f"{step_s:g} s is too coarse for the model's fastest dynamics; run with a smaller step "
-                        "(--step-s)")
-    return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings, audit)
+    return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings + audit_warnings(audit, step_s),
+                     audit)
+
+
+def audit_warnings(audit: dict[str, float], step_s: float) -> list[str]:
+    """A forward run's audit that leaves more than :data:`AUDIT_CLOSURE_FRAC` of the fuel's energy
+    unaccounted for, said in a warning: the step is too coarse for the model's fastest dynamics."""
+    if abs(audit["unaccounted_j"]) <= AUDIT_CLOSURE_FRAC * max(audit["fuel_energy_j"], 1.0):
+        return []
+    share = 100 * audit["unaccounted_j"] / audit["fuel_energy_j"]
+    return [f"the energy audit does not close ({share:+.1f} % of the fuel's energy): the step of {step_s:g} s is "
+            "too coarse for the model's fastest dynamics; run with a smaller step (--step-s)"]
 
 
 def _forward_audit(result, params, coupling: str) -> dict[str, float]:
@@ -175,7 +183,8 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
                   change("crankshaft.speed_rad_s", lambda w: 0.5 * params["crankshaft"].inertia_kg_m2 * w ** 2),
                   work("coupling_input_work_j"), work("coupling_output_work_j"),
                   change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), work("wheel_work_j"),
-                  work("road_load_work_j"), work("braking_work_j"), work("tyre_slip_work_j"),
+                  change("shaft.energy_j", lambda energy: energy) if "shaft.energy_j" in result.names else 0.0,
+                  work("drive_work_j"), work("road_load_work_j"), work("braking_work_j"), work("tyre_slip_work_j"),
                   change("body.kinetic_energy_j", lambda energy: energy))
 
 
@@ -205,7 +214,8 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
     power = table["engine_torque_nm"] * table["engine_speed_rad_s"]
     audit = _audit(fuel_kg * params["audit"].lower_heating_value_j_kg, np.sum(power * table["duration_s"]),
                    work("accessory_power_w"), 0.0, work("coupling_input_power_w"), work("coupling_output_power_w"), 0.0,
-                   work("wheel_power_w"), np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
+                   work("wheel_power_w"), 0.0, work("wheel_power_w"),  # a rigid shaft
+                   np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
                    np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), 0.0,  # wheels rolling
                    work("kinetic_power_w"))
     warnings = []

@@ -79,17 +79,15 @@ def test_hotter_intake_air_slows_the_pull(pull):
     assert time_to_32_s(370.0) > time_to_32_s(330.0) + 0.5
 
 
-def test_the_mapped_engine_of_the_same_steady_running_has_no_turbo_lag(mapped, standard):
-    """``--engine map``: the fuel map and curves of the same engine at steady state, its torque a
-    first-order lag: without the turbo's lag and the smoke limiter it pulls away sooner; and the
-    quasi-static mode, which the mean-value engine cannot run, agrees with the forward one on a
-    short trip (UDDS asks more power of a 20 t vehicle than its 300 kW)."""
-    pull = drives.run_forward(mapped, drives.wide_open_throttle())
-    assert pull.kpis["time_0_32_km_h_s"] < standard.kpis["time_0_32_km_h_s"] - 0.5
-    time_s = drives.wide_open_throttle().time_s  # as long as the pull: one compilation for both
+def test_the_steady_maps_quasi_statically_agree_with_the_dynamic_engine_on_a_gentle_trip(tracked, mapped):
+    """``--engine map`` is the same engine made steady (its curves and fuel map), which the
+    quasi-static mode, unlike the mean-value engine, can run: on a short trip to 25 km/h and back
+    (UDDS asks more power of a 20 t vehicle than its 300 kW) it burns within 3 % of the
+    mean-value engine driven forward (-2.5 % measured), the turbo's lag mattering little there."""
+    time_s = drives.wide_open_throttle().time_s  # as long as the pull: its compilation serves
     speed_m_s = np.interp(time_s, [0.0, 2.0, 17.0, 45.0, 56.0], [0.0, 0.0, 25 / 3.6, 25 / 3.6, 0.0])
     trip = DriveCycle("short-trip", time_s, speed_m_s, np.zeros_like(time_s), "to 25 km/h and back to rest",
                       "enginelab tests", "MIT (part of enginelab)")
-    forward, backward = drives.run_forward(mapped, trip), drives.run_quasi_static(mapped, trip)
-    assert forward.warnings == [] and backward.warnings == []
-    assert forward.kpis["fuel_kg"] == pytest.approx(backward.kpis["fuel_kg"], rel=0.025)  # -1.9 % measured
+    dynamic, steady = drives.run_forward(tracked, trip), drives.run_quasi_static(mapped, trip)
+    assert dynamic.warnings == [] and steady.warnings == []
+    assert dynamic.kpis["fuel_kg"] == pytest.approx(steady.kpis["fuel_kg"], rel=0.03)

@@ -11,6 +11,7 @@ from typing import Callable, NamedTuple
 
 from ..components.clutch import FrictionClutch
 from ..components.crankshaft import Crankshaft
+from ..components.drive_shaft import DriveShaft
 from ..components.driver import Driver
 from ..components.energy_audit import EnergyAudit
 from ..components.engine_curves import MeanValueEngineInterface
@@ -56,14 +57,12 @@ _CONNECTIONS = {
     "pcm.full_load_torque_nm": "engine.full_load_torque_nm", "pcm.motoring_torque_nm": "engine.motoring_torque_nm",
     "engine.pedal_frac": "pcm.pedal_frac", "engine.speed_rad_s": SPEED,
     "crankshaft.engine_torque_nm": "engine.shaft_torque_nm",
-    "gearbox.gear_count": "pcm.gear_count", "gearbox.output_speed_rad_s": "body.wheel_speed_rad_s",
-    "body.wheel_torque_nm": "gearbox.output_torque_nm", "body.brake_frac": "pcm.brake_frac",
-    "body.reflected_inertia_kg_m2": "gearbox.reflected_inertia_kg_m2",
+    "gearbox.gear_count": "pcm.gear_count", "body.brake_frac": "pcm.brake_frac",
     "audit.fuel_flow_kg_s": "engine.fuel_flow_kg_s", "audit.engine_torque_nm": "engine.torque_nm",
     "audit.shaft_torque_nm": "engine.shaft_torque_nm", "audit.engine_speed_rad_s": SPEED,
     "audit.gearbox_input_speed_rad_s": "gearbox.input_speed_rad_s",
     "audit.wheel_torque_nm": "gearbox.output_torque_nm",
-    "audit.wheel_speed_rad_s": "body.wheel_speed_rad_s", "audit.road_load_power_w": "body.road_load_power_w",
+    "audit.drive_speed_rad_s": "body.wheel_speed_rad_s", "audit.road_load_power_w": "body.road_load_power_w",
     "audit.brake_power_w": "body.brake_power_w", "audit.tyre_slip_power_w": "body.tyre_slip_power_w",
 }
 
@@ -83,21 +82,36 @@ def _engine(engine: str, mean_value_engine: str) -> tuple[list, dict]:
         "engine.injected_fuel_flow_kg_s": chosen.fuel_flow}
 
 
+#: the gearbox's output straight on the wheels, or through an elastic drive shaft (``shaft``)
+_RIGID = {"gearbox.output_speed_rad_s": "body.wheel_speed_rad_s", "body.wheel_torque_nm": "gearbox.output_torque_nm",
+          "body.reflected_inertia_kg_m2": "gearbox.reflected_inertia_kg_m2",
+          "audit.wheel_speed_rad_s": "body.wheel_speed_rad_s", "audit.drive_torque_nm": "gearbox.output_torque_nm"}
+_ELASTIC = {"gearbox.output_speed_rad_s": "shaft.speed_rad_s", "shaft.input_torque_nm": "gearbox.output_torque_nm",
+            "shaft.input_inertia_kg_m2": "gearbox.reflected_inertia_kg_m2",
+            "shaft.wheel_speed_rad_s": "body.wheel_speed_rad_s", "body.wheel_torque_nm": "shaft.torque_nm",
+            "body.reflected_inertia_kg_m2": "shaft.reflected_inertia_kg_m2",
+            "audit.wheel_speed_rad_s": "shaft.speed_rad_s", "audit.drive_torque_nm": "shaft.torque_nm"}
+
+
 def _vehicle(name: str, controller, coupling, connections: dict, stall: bool, engine: str, mean_value_engine: str,
-             tyre_slip: bool) -> System:
+             tyre_slip: bool, elastic_shaft: bool) -> System:
     engine_parts, engine_connections = _engine(engine, mean_value_engine)
     body = SlippingVehicleBody("body") if tyre_slip else VehicleBody("body")
+    shaft = [DriveShaft("shaft")] if elastic_shaft else []
     parts = [Driver("driver"), controller, *engine_parts, Crankshaft("crankshaft", stall=stall), coupling,
-             Gearbox("gearbox"), body, EnergyAudit("audit")]
-    return System(parts, connections={**_CONNECTIONS, **engine_connections, **connections}, inputs=INPUTS, name=name)
+             Gearbox("gearbox"), *shaft, body, EnergyAudit("audit")]
+    return System(parts, connections={**_CONNECTIONS, **(_ELASTIC if elastic_shaft else _RIGID), **engine_connections,
+                                      **connections}, inputs=INPUTS, name=name)
 
 
 def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
-                      tyre_slip: bool = False) -> System:
+                      tyre_slip: bool = False, elastic_shaft: bool = False) -> System:
     """An engine (mapped, of :data:`ENGINES`, or ``"mean-value"``, the one of
     :data:`MEAN_VALUE_ENGINES` named by ``mean_value_engine``) with a torque converter (lock-up
     clutch) and an automatic gearbox; with ``tyre_slip``, driven wheels that slip
-    (:class:`~enginelab.components.vehicle_body.SlippingVehicleBody`) instead of rolling."""
+    (:class:`~enginelab.components.vehicle_body.SlippingVehicleBody`) instead of rolling; with
+    ``elastic_shaft``, an elastic drive shaft (:class:`~enginelab.components.drive_shaft.DriveShaft`)
+    between the gearbox and the wheels."""
     return _vehicle("automatic-vehicle", PowertrainControl("pcm", sample_period_s=CONTROL_PERIOD_S),
                     TorqueConverter("converter"), {
                         "pcm.torque_ratio": "converter.torque_ratio",
@@ -108,11 +122,11 @@ def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_e
                         "gearbox.input_torque_nm": "converter.turbine_torque_nm",
                         "audit.coupling_input_torque_nm": "converter.pump_torque_nm",
                         "audit.coupling_output_torque_nm": "converter.turbine_torque_nm"},
-                    stall, engine, mean_value_engine, tyre_slip)
+                    stall, engine, mean_value_engine, tyre_slip, elastic_shaft)
 
 
 def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
-                             tyre_slip: bool = False) -> System:
+                             tyre_slip: bool = False, elastic_shaft: bool = False) -> System:
     """An engine and wheels (as :func:`automatic_vehicle`'s) with a dry clutch and an automated
     manual gearbox."""
     return _vehicle("automated-manual-vehicle", AutomatedManualControl("pcm", sample_period_s=CONTROL_PERIOD_S),
@@ -124,7 +138,7 @@ def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map", mean_
                         "gearbox.input_torque_nm": "clutch.torque_nm",
                         "audit.coupling_input_torque_nm": "clutch.torque_nm",
                         "audit.coupling_output_torque_nm": "clutch.torque_nm"},
-                    stall, engine, mean_value_engine, tyre_slip)
+                    stall, engine, mean_value_engine, tyre_slip, elastic_shaft)
 
 
 def engine_kind(system: System) -> str:

@@ -56,6 +56,7 @@ DRIVE_KPIS = [("distance [km]", "distance_m", lambda v: v / 1e3), ("fuel [kg]", 
 AUDIT_ROWS = [("fuel energy", "fuel_energy_j"), ("engine losses", "engine_loss_j"), ("accessories", "accessory_j"),
               ("engine's kinetic energy, change", "engine_kinetic_j"),
               ("converter or clutch losses", "coupling_loss_j"), ("gearbox losses", "gearbox_loss_j"),
+              ("drive shaft losses", "shaft_loss_j"),
               ("road load (rolling, air, grade)", "road_load_j"), ("brakes", "brakes_j"), ("tyre slip", "tyre_slip_j"),
               ("vehicle's kinetic energy, change", "vehicle_kinetic_j"), ("not accounted for", "unaccounted_j")]
 
