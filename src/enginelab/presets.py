@@ -206,6 +206,8 @@ def vehicle(name_or_file: str, engine: str | None = None) -> Preset:
         chosen = "mean-value" if engine == "mean-value" else own if own != "mean-value" else "fuel-map"
         data = {**data, "options": {**(data.get("options") or {}), "engine": chosen}}
     return _built(name, data, "vehicle")
+
+
 _PROVENANCE = ("name", "description", "illustrative", "source", "citation", "licence")
 
 
@@ -230,7 +232,8 @@ def _vehicle_file(path, field: str = "--vehicle") -> tuple[str, dict]:
             raise ParameterError(unknown_key(key, data[key], list(_PROVENANCE + _KEYS)))
     if "extends" in data:
         base = _data(str(data["extends"]), "vehicle")
-        data = {**{k: v for k, v in base.items() if k not in ("name", "parameters")}, **data}
+        options = {**(base.get("options") or {}), **(data.get("options") or {})}  # a file's options add to its base's
+        data = {**{k: v for k, v in base.items() if k not in ("name", "parameters")}, **data, "options": options}
     else:
         missing = [key for key in ("assembly", "fuel") if key not in data]
         engine = (data.get("options") or {}).get("engine", "fuel-map")

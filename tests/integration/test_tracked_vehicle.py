@@ -91,3 +91,12 @@ def test_the_steady_maps_quasi_statically_agree_with_the_dynamic_engine_on_a_gen
     dynamic, steady = drives.run_forward(tracked, trip), drives.run_quasi_static(mapped, trip)
     assert dynamic.warnings == [] and steady.warnings == []
     assert dynamic.kpis["fuel_kg"] == pytest.approx(steady.kpis["fuel_kg"], rel=0.03)
+
+
+def test_a_file_that_extends_the_vehicle_adds_to_its_options_and_keeps_its_engine(tmp_path):
+    path = tmp_path / "on-tyres.yaml"
+    path.write_text("name: tracked-on-tyres\nextends: luo-tracked-vehicle\noptions:\n  tyre_slip: true\n")
+    chosen = presets.vehicle(str(path))
+    assert type(chosen.system.components["engine"]).__name__ == "MeanValueEngineInterface"
+    assert "turbo" in chosen.system.components and "slip_ratio" in chosen.system.components["body"].states
+    assert chosen.params["turbo"].inertia_kg_m2 == pytest.approx(0.00085)  # the carried engine preset's
