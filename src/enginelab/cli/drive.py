@@ -59,6 +59,8 @@ AUDIT_ROWS = [("fuel energy", "fuel_energy_j"), ("engine losses", "engine_loss_j
               ("drive shaft losses", "shaft_loss_j"),
               ("road load (rolling, air, grade)", "road_load_j"), ("brakes", "brakes_j"), ("tyre slip", "tyre_slip_j"),
               ("vehicle's kinetic energy, change", "vehicle_kinetic_j"), ("not accounted for", "unaccounted_j")]
+#: the rows of parts a vehicle may not have (an elastic drive shaft, slipping tyres), left out where they are nil
+PART_AUDIT_ROWS = ("shaft_loss_j", "tyre_slip_j")
 
 
 def _cycle(name: str):
@@ -143,7 +145,7 @@ def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[P
         fuel = run.audit["fuel_energy_j"]
         if fuel > 0.0:
             audit = [[label, round(run.audit[key] / 1e6, 3) + 0.0, round(100.0 * run.audit[key] / fuel, 2) + 0.0]
-                     for label, key in AUDIT_ROWS]
+                     for label, key in AUDIT_ROWS if key not in PART_AUDIT_ROWS or run.audit[key] != 0.0]
             console.print(rich_table("where the fuel's energy went", ["term", "MJ", "% of fuel"], audit))
         for warning in run.warnings:
             console.print(f"[bold yellow]warning:[/] {escape(warning)}")
