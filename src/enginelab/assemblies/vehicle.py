@@ -127,8 +127,8 @@ def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_e
 
 def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
                              tyre_slip: bool = False, elastic_shaft: bool = False) -> System:
-    """An engine and wheels (as :func:`automatic_vehicle`'s) with a dry clutch and an automated
-    manual gearbox."""
+    """An engine, wheels and drive shaft (as :func:`automatic_vehicle`'s) with a dry clutch and an
+    automated manual gearbox."""
     return _vehicle("automated-manual-vehicle", AutomatedManualControl("pcm", sample_period_s=CONTROL_PERIOD_S),
                     FrictionClutch("clutch"), {
                         "pcm.clutch_capacity_nm": "clutch.capacity_nm",
