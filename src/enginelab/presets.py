@@ -168,9 +168,14 @@ def _vehicle_options(data: dict, parameters: dict) -> dict:
     options = dict(data.get("options") or {})
     engine = options.setdefault("engine", "fuel-map")
     if engine == "mean-value":
-        if "engine_preset" not in data:
-            raise ParameterError(Problem("engine_preset", None, "missing: a vehicle with a mean-value engine names "
-                                         f"the engine preset it carries, one of {', '.join(names())}"))
+        from .assemblies.vehicle import MEAN_VALUE_ENGINES
+
+        carried = [name for name in names() if _data(name)["assembly"] in MEAN_VALUE_ENGINES]
+        if str(data.get("engine_preset")) not in carried:
+            given = data.get("engine_preset")
+            raise ParameterError(Problem("engine_preset", given, ("missing: a vehicle with a mean-value engine names "
+                                         "the engine preset it carries" if given is None else "must be an engine "
+                                         "preset a vehicle can carry") + f", one of {', '.join(carried)}"))
         options["mean_value_engine"] = _data(str(data["engine_preset"]))["assembly"]
     missing = _missing(ENGINE_REQUIRED.get(engine, ()), parameters)
     if missing:

@@ -7,6 +7,7 @@ import pytest
 
 from enginelab import drives, engine_maps, presets
 from enginelab.drive_cycles import DriveCycle
+from enginelab.errors import ParameterError
 
 
 @pytest.fixture(scope="module")
@@ -100,3 +101,11 @@ def test_a_file_that_extends_the_vehicle_adds_to_its_options_and_keeps_its_engin
     assert type(chosen.system.components["engine"]).__name__ == "MeanValueEngineInterface"
     assert "turbo" in chosen.system.components and "slip_ratio" in chosen.system.components["body"].states
     assert chosen.params["turbo"].inertia_kg_m2 == pytest.approx(0.00085)  # the carried engine preset's
+
+
+def test_an_engine_preset_a_vehicle_cannot_carry_is_refused_by_name(tmp_path):
+    path = tmp_path / "spark.yaml"
+    path.write_text("name: tracked-spark\nextends: luo-tracked-vehicle\nengine_preset: si-2l\n")
+    with pytest.raises(ParameterError, match=r"engine_preset = 'si-2l': must be an engine preset a vehicle can carry, "
+                                             r"one of turbo-diesel-bf6m1015"):
+        presets.vehicle(str(path))
