@@ -10,8 +10,10 @@ import numpy as np
 from .errors import ParameterError, Problem
 from .presets import Preset, on_dynamometer
 
-#: a map point has settled when its torque drifts by less than this over its run's last second, N·m/s
+#: a map point has settled when its torque drifts by less than this over its run's last window, N·m/s
 SETTLED_TORQUE_DRIFT_NM_S = 0.05
+#: the window the drift is measured over, the last of the run, s
+DRIFT_WINDOW_S = 1.0
 
 
 def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s: float = 50.0,
@@ -19,7 +21,7 @@ def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s
     """Brake torque and fuel flow of the engine preset ``chosen`` at each speed (rows) and value of
     its pedal input ``pedal`` (columns), each held for ``duration_s`` from the preset's initial
     state, as an ``xarray.Dataset``. A point whose torque still drifts (by more than
-    :data:`SETTLED_TORQUE_DRIFT_NM_S` over the last second) is refused, naming it."""
+    :data:`SETTLED_TORQUE_DRIFT_NM_S` over the last :data:`DRIFT_WINDOW_S`) is refused, naming it."""
     import xarray as xr
 
     from .simulation import Simulation
@@ -30,12 +32,12 @@ def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s
         raise ParameterError(Problem("pedal", pedal, f"must be an input of {chosen.name}: "
                                      f"{', '.join(bench.system.inputs)}"))
     grid_speed, grid_pedal = np.meshgrid(speeds, pedals, indexing="ij")
-    simulation = Simulation(bench.system, step_s, duration_s, output_step_s=1.0)
+    simulation = Simulation(bench.system, step_s, duration_s, output_step_s=DRIFT_WINDOW_S)
     result = simulation.run_batch(bench.params, {**bench.operating_point,
                                                  "dynamometer.set_speed_rad_s": grid_speed.reshape(-1, 1),
                                                  pedal: grid_pedal.reshape(-1, 1)})
     torque = np.asarray(result[chosen.signals["torque"]])
-    drift = np.abs(torque[:, -1] - torque[:, -2]) / 1.0
+    drift = np.abs(torque[:, -1] - torque[:, -2]) / DRIFT_WINDOW_S
     if (unsettled := drift > SETTLED_TORQUE_DRIFT_NM_S).any():
         first = int(np.flatnonzero(unsettled)[0])
         raise ParameterError(Problem("duration_s", duration_s, f"too short: at {grid_speed.flat[first]:.1f} rad/s "

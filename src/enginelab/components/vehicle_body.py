@@ -79,8 +79,13 @@ class VehicleBody(Component):
     def _wheel_speed_rad_s(self, x, p):
         return x["speed_m_s"] / p.wheel_radius_m
 
+    @staticmethod
+    def _rotating_inertia_kg_m2(u, p):
+        """The wheels' inertia and the driveline's reflected to them."""
+        return p.wheel_inertia_kg_m2 + u["reflected_inertia_kg_m2"]
+
     def _inertial_mass_kg(self, u, p):
-        return p.mass_kg + (p.wheel_inertia_kg_m2 + u["reflected_inertia_kg_m2"]) / p.wheel_radius_m ** 2
+        return p.mass_kg + self._rotating_inertia_kg_m2(u, p) / p.wheel_radius_m ** 2
 
     def rhs(self, time_s, x, u, p):
         road, brake = self._road_load_n(x, u, p), self._brake_force_n(x["speed_m_s"], u, p)
@@ -164,7 +169,7 @@ class SlippingVehicleBody(VehicleBody):
         wheel_speed, radius = x["wheel_speed_rad_s"], p.wheel_radius_m
         force = self._tyre_force_n(x, u, p)
         brake = self._brake_force_n(wheel_speed * radius, u, p)
-        rotating = p.wheel_inertia_kg_m2 + u["reflected_inertia_kg_m2"]
+        rotating = self._rotating_inertia_kg_m2(u, p)
         rates = {"speed_m_s": (force - self._road_load_n(x, u, p)) / p.mass_kg, "distance_m": x["speed_m_s"],
                  "wheel_speed_rad_s": (u["wheel_torque_nm"] - (force + brake) * radius) / rotating,
                  "slip_ratio": tyre.slip_rate_per_s(wheel_speed, radius, x["speed_m_s"], x["slip_ratio"],
@@ -173,7 +178,7 @@ class SlippingVehicleBody(VehicleBody):
 
     def _energies(self, x, u, p):
         speed, wheel_speed = x["speed_m_s"], x["wheel_speed_rad_s"]
-        rotating = p.wheel_inertia_kg_m2 + u["reflected_inertia_kg_m2"]
+        rotating = self._rotating_inertia_kg_m2(u, p)
         rim_speed = wheel_speed * p.wheel_radius_m
         return {"kinetic_energy_j": 0.5 * p.mass_kg * speed ** 2 + 0.5 * rotating * wheel_speed ** 2,
                 "road_load_power_w": self._road_load_n(x, u, p) * speed,
