@@ -185,7 +185,9 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
                   change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), work("wheel_work_j"),
                   change("shaft.energy_j", lambda energy: energy) if "shaft.energy_j" in result.names else 0.0,
                   work("drive_work_j"), work("road_load_work_j"), work("braking_work_j"), work("tyre_slip_work_j"),
-                  change("body.kinetic_energy_j", lambda energy: energy))
+                  change("body.kinetic_energy_j", lambda energy: energy)
+                  + (change("gearbox.input_kinetic_energy_j", lambda energy: energy)
+                     if "gearbox.input_kinetic_energy_j" in result.names else 0.0))
 
 
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:

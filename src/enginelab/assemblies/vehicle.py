@@ -15,10 +15,10 @@ from ..components.drive_shaft import DriveShaft
 from ..components.driver import Driver
 from ..components.energy_audit import EnergyAudit
 from ..components.engine_curves import MeanValueEngineInterface
-from ..components.gearbox import Gearbox
+from ..components.gearbox import AutomaticGearbox, Gearbox
 from ..components.mapped_engine import EfficiencyCurveEngine, FuelMapEngine
 from ..components.powertrain_control import AutomatedManualControl, PowertrainControl
-from ..components.torque_converter import TorqueConverter
+from ..components.torque_converter import FluidTorqueConverter, TorqueConverter
 from ..components.vehicle_body import SlippingVehicleBody, VehicleBody
 from ..errors import ParameterError, unknown_choice
 from ..system import System
@@ -93,27 +93,30 @@ _ELASTIC = {"gearbox.output_speed_rad_s": "shaft.speed_rad_s", "shaft.input_torq
             "audit.wheel_speed_rad_s": "shaft.speed_rad_s", "audit.drive_torque_nm": "shaft.torque_nm"}
 
 
-def _vehicle(name: str, controller, coupling, connections: dict, stall: bool, engine: str, mean_value_engine: str,
-             tyre_slip: bool, elastic_shaft: bool) -> System:
+def _vehicle(name: str, controller, coupling, gearbox, connections: dict, stall: bool, engine: str,
+             mean_value_engine: str, tyre_slip: bool, elastic_shaft: bool) -> System:
     engine_parts, engine_connections = _engine(engine, mean_value_engine)
     body = SlippingVehicleBody("body") if tyre_slip else VehicleBody("body")
     shaft = [DriveShaft("shaft")] if elastic_shaft else []
     parts = [Driver("driver"), controller, *engine_parts, Crankshaft("crankshaft", stall=stall), coupling,
-             Gearbox("gearbox"), *shaft, body, EnergyAudit("audit")]
+             gearbox, *shaft, body, EnergyAudit("audit")]
     return System(parts, connections={**_CONNECTIONS, **(_ELASTIC if elastic_shaft else _RIGID), **engine_connections,
                                       **connections}, inputs=INPUTS, name=name)
 
 
 def automatic_vehicle(stall: bool = True, engine: str = "fuel-map", mean_value_engine: str = "turbo_diesel",
-                      tyre_slip: bool = False, elastic_shaft: bool = False) -> System:
+                      tyre_slip: bool = False, elastic_shaft: bool = False, converter_fluid: bool = False) -> System:
     """An engine (mapped, of :data:`ENGINES`, or ``"mean-value"``, the one of
     :data:`MEAN_VALUE_ENGINES` named by ``mean_value_engine``) with a torque converter (lock-up
-    clutch) and an automatic gearbox; with ``tyre_slip``, driven wheels that slip
+    clutch) and an automatic gearbox that shifts in a torque and an inertia phase; with
+    ``tyre_slip``, driven wheels that slip
     (:class:`~enginelab.components.vehicle_body.SlippingVehicleBody`) instead of rolling; with
     ``elastic_shaft``, an elastic drive shaft (:class:`~enginelab.components.drive_shaft.DriveShaft`)
-    between the gearbox and the wheels."""
-    return _vehicle("automatic-vehicle", PowertrainControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    TorqueConverter("converter"), {
+    between the gearbox and the wheels; with ``converter_fluid``, a converter whose circulation flow
+    takes time (:class:`~enginelab.components.torque_converter.FluidTorqueConverter`)."""
+    converter = FluidTorqueConverter("converter") if converter_fluid else TorqueConverter("converter")
+    controller = PowertrainControl("pcm", sample_period_s=CONTROL_PERIOD_S)
+    return _vehicle("automatic-vehicle", controller, converter, AutomaticGearbox("gearbox"), {
                         "pcm.torque_ratio": "converter.torque_ratio",
                         "crankshaft.load_torque_nm": "converter.pump_torque_nm",
                         "converter.pump_speed_rad_s": SPEED,
@@ -130,7 +133,7 @@ def automated_manual_vehicle(stall: bool = True, engine: str = "fuel-map", mean_
     """An engine, wheels and drive shaft (as :func:`automatic_vehicle`'s) with a dry clutch and an
     automated manual gearbox."""
     return _vehicle("automated-manual-vehicle", AutomatedManualControl("pcm", sample_period_s=CONTROL_PERIOD_S),
-                    FrictionClutch("clutch"), {
+                    FrictionClutch("clutch"), Gearbox("gearbox"), {
                         "pcm.clutch_capacity_nm": "clutch.capacity_nm",
                         "crankshaft.load_torque_nm": "clutch.torque_nm",
                         "clutch.input_speed_rad_s": SPEED, "clutch.output_speed_rad_s": "gearbox.input_speed_rad_s",

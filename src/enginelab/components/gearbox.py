@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 
 from ..params import Params, param
@@ -44,3 +45,133 @@ class Gearbox(Component):
                 "output_torque_nm": driveline.gearbox_output_torque_nm(u["input_torque_nm"], 0.0, ratio,
                                                                        p.efficiency_frac, 0.0),
                 "overall_ratio": ratio, "reflected_inertia_kg_m2": p.input_inertia_kg_m2 * ratio ** 2}
+
+
+#: the phases of an :class:`AutomaticGearbox`: in a gear, handing the torque over, changing the speed
+ENGAGED, TORQUE_PHASE, INERTIA_PHASE = 0.0, 1.0, 2.0
+
+
+class AutomaticGearboxParams(GearboxParams):
+    torque_phase_s: float = param(0.15, doc="time in which a shift hands the torque from one gear's clutch to the "
+                                  "other's (illustrative)", gt=0.0)
+    inertia_phase_s: float = param(0.35, doc="time in which a shift brings the input's speed to the new gear's "
+                                   "(illustrative)", gt=0.0)
+
+
+class AutomaticGearbox(Gearbox):
+    """A gearbox whose clutches shift it (a planetary automatic), in a torque phase and an inertia
+    phase (:mod:`enginelab.physics.driveline`). A new gear from the controller starts a shift: an
+    upshift under drive (or a downshift on the overrun) first hands the input torque over to the
+    new gear in ``torque_phase_s`` (the output torque falls to the new gear's), then lets the
+    input shaft turn free (``input_speed_rad_s``, a state) while a clutch slips and brings its
+    speed to the new gear's at a steady rate in ``inertia_phase_s``; a downshift under drive does
+    the same the other way round. The input is synchronous with the new gear at a located event.
+    The heat of the slipping clutches is part of the gearbox's loss. A gear the controller asks
+    for during a shift waits until the shift is over."""
+
+    Params = AutomaticGearboxParams
+    states = ("input_speed_rad_s",)
+    discrete_states = ("from_gear_count", "to_gear_count", "shift_phase_count", "torque_first_frac", "phase_start_s",
+                       "sync_rate_rad_s2")
+    outputs = (*Gearbox.outputs, "shift_phase_count", "input_kinetic_energy_j")
+    events = {"synchronous": "falling"}
+
+    def initial_state(self, p):
+        return {"input_speed_rad_s": 0.0}
+
+    def initial_discrete_state(self, p):
+        return {"from_gear_count": 0.0, "to_gear_count": 0.0, "shift_phase_count": ENGAGED, "torque_first_frac": 1.0,
+                "phase_start_s": 0.0, "sync_rate_rad_s2": 0.0}
+
+    def _ratios(self, x, u, p):
+        """The old gear's ratio and the new one's (the controller's gear before the first update)."""
+        def gear(name):
+            return jnp.where(x[name] >= 1.0, x[name], u["gear_count"])
+        return self.overall_ratio(gear("from_gear_count"), p), self.overall_ratio(gear("to_gear_count"), p)
+
+    def _locked_ratio(self, x, u, p):
+        """The ratio of the gear the input is locked to: the old one in a torque phase before the
+        inertia phase, the new one otherwise."""
+        old, new = self._ratios(x, u, p)
+        before = (x["shift_phase_count"] == TORQUE_PHASE) & (x["torque_first_frac"] > 0.5)
+        return jnp.where(before, old, new)
+
+    def _synchronism_rad_s(self, x, u, p):
+        """How far the input's speed has yet to go to the new gear's, positive while it is on its way."""
+        old, new = self._ratios(x, u, p)
+        return (x["input_speed_rad_s"] - new * u["output_speed_rad_s"]) * jnp.sign(old - new)
+
+    def output(self, time_s, x, u, p):
+        old, new = self._ratios(x, u, p)
+        phase, torque = x["shift_phase_count"], u["input_torque_nm"]
+        handed_over = jnp.clip((time_s - x["phase_start_s"]) / p.torque_phase_s, 0.0, 1.0)
+        _, slipping = driveline.inertia_phase_torques_nm(torque, p.input_inertia_kg_m2, x["sync_rate_rad_s2"], old, new)
+        through = jnp.where(phase == INERTIA_PHASE, slipping, torque * jnp.where(
+            phase == TORQUE_PHASE, driveline.handover_ratio(old, new, handed_over), new))
+        free = phase == INERTIA_PHASE
+        locked = self._locked_ratio(x, u, p)
+        return {"input_speed_rad_s": jnp.where(free, x["input_speed_rad_s"], locked * u["output_speed_rad_s"]),
+                "output_torque_nm": driveline.with_efficiency_nm(through, p.efficiency_frac),
+                "overall_ratio": self.overall_ratio(u["gear_count"], p),
+                "reflected_inertia_kg_m2": jnp.where(free, 0.0, p.input_inertia_kg_m2 * locked ** 2),
+                "shift_phase_count": phase,
+                "input_kinetic_energy_j": jnp.where(free, 0.5 * p.input_inertia_kg_m2 * x["input_speed_rad_s"] ** 2,
+                                                    0.0)}
+
+    def rhs(self, time_s, x, u, p):
+        return {"input_speed_rad_s": jnp.where(x["shift_phase_count"] == INERTIA_PHASE, x["sync_rate_rad_s2"], 0.0)}
+
+    def _inertia_phase(self, time_s, x, d, u, p):
+        """The input shaft let go at the old gear's speed, to reach the new gear's in ``inertia_phase_s``."""
+        old, new = self._ratios(d, u, p)
+        speed = old * u["output_speed_rad_s"]
+        return ({"input_speed_rad_s": speed},
+                {**d, "shift_phase_count": INERTIA_PHASE, "phase_start_s": time_s,
+                 "sync_rate_rad_s2": (new * u["output_speed_rad_s"] - speed) / p.inertia_phase_s})
+
+    def _after_inertia_phase(self, time_s, x, d, u, p):
+        """Synchronous with the new gear: in it, or handing the torque over to it."""
+        first = d["torque_first_frac"] > 0.5
+        return x, {**d, "shift_phase_count": jnp.where(first, ENGAGED, TORQUE_PHASE), "phase_start_s": time_s,
+                   "from_gear_count": jnp.where(first, d["to_gear_count"], d["from_gear_count"])}
+
+    def _started(self, time_s, x, d, u, p):
+        """A shift to the controller's gear begun: by the torque phase, or by the inertia phase
+        when the power flows the other way (a downshift under drive, an upshift on the overrun)."""
+        upshift = u["gear_count"] > d["to_gear_count"]
+        torque_first = upshift == (u["input_torque_nm"] >= 0.0)
+        d = {**d, "from_gear_count": d["to_gear_count"], "to_gear_count": u["gear_count"],
+             "shift_phase_count": TORQUE_PHASE, "phase_start_s": time_s,
+             "torque_first_frac": jnp.where(torque_first, 1.0, 0.0)}
+        return _where(torque_first, (x, d), self._inertia_phase(time_s, x, d, u, p))
+
+    def _handed_over(self, time_s, x, d, u, p):
+        """The torque phase over: the inertia phase next, or in the new gear."""
+        engaged = {**d, "shift_phase_count": ENGAGED, "from_gear_count": d["to_gear_count"]}
+        return _where(d["torque_first_frac"] > 0.5, self._inertia_phase(time_s, x, d, u, p), (x, engaged))
+
+    def update(self, time_s, x, d, u, p):
+        """Each step: a shift begun, or its phase ended (the inertia phase also when its event was
+        missed, or after twice its time: the input then jumps to the new gear's speed)."""
+        first = d["to_gear_count"] < 1.0  # the controller's first gear is taken as it is
+        d = {**d, "from_gear_count": jnp.where(first, u["gear_count"], d["from_gear_count"]),
+             "to_gear_count": jnp.where(first, u["gear_count"], d["to_gear_count"])}
+        phase, elapsed = d["shift_phase_count"], time_s - d["phase_start_s"]
+        synchronous = (self._synchronism_rad_s({**x, **d}, u, p) <= 0.0) | (elapsed >= 2.0 * p.inertia_phase_s)
+        new = _where((phase == INERTIA_PHASE) & synchronous, self._after_inertia_phase(time_s, x, d, u, p), (x, d))
+        new = _where((phase == TORQUE_PHASE) & (elapsed >= p.torque_phase_s), self._handed_over(time_s, x, d, u, p),
+                     new)
+        return _where((phase == ENGAGED) & (u["gear_count"] != d["to_gear_count"]),
+                      self._started(time_s, x, d, u, p), new)
+
+    def event_conditions(self, time_s, x, u, p):
+        free = x["shift_phase_count"] == INERTIA_PHASE
+        return {"synchronous": jnp.where(free, self._synchronism_rad_s(x, u, p), 1.0)}
+
+    def on_event(self, name, time_s, x, d, u, p):
+        return self._after_inertia_phase(time_s, x, d, u, p)
+
+
+def _where(condition, if_true, if_false):
+    """The (states, discrete states) of one branch or the other."""
+    return jax.tree.map(lambda a, b: jnp.where(condition, a, b), if_true, if_false)

@@ -35,10 +35,14 @@ class TorqueConverter(FrictionClutch):
                                 "speed_ratio", "slip_speed_rad_s")}
     _driving, _driven, _command = "pump_speed_rad_s", "turbine_speed_rad_s", "lockup_command_frac"
 
+    def _fluid_torques_nm(self, x, u, p):
+        """(pump, turbine) torques of the fluid: the steady characteristics."""
+        return driveline.converter_torques_nm(u["pump_speed_rad_s"], u["turbine_speed_rad_s"], p.ratio_nodes_ratio,
+                                              p.capacity_nm_s2, p.torque_ratio)
+
     def output(self, time_s, x, u, p):
         pump, turbine = u["pump_speed_rad_s"], u["turbine_speed_rad_s"]
-        fluid_pump, fluid_turbine = driveline.converter_torques_nm(pump, turbine, p.ratio_nodes_ratio,
-                                                                   p.capacity_nm_s2, p.torque_ratio)
+        fluid_pump, fluid_turbine = self._fluid_torques_nm(x, u, p)
         clutch = self._clutch_torque_nm(x, u, p)
         return {"pump_torque_nm": fluid_pump + clutch, "turbine_torque_nm": fluid_turbine + clutch,
                 "clutch_torque_nm": clutch,
@@ -46,3 +50,51 @@ class TorqueConverter(FrictionClutch):
                     pump, turbine, p.ratio_nodes_ratio, p.torque_ratio)),
                 "speed_ratio": driveline.converter_speed_ratio(pump, turbine), "slip_speed_rad_s": pump - turbine,
                 "locked_frac": x["locked_frac"]}
+
+
+class FluidTorqueConverterParams(TorqueConverterParams):
+    # of the order of an automatic transmission fluid and a passenger car's converter (illustrative)
+    fluid_density_kg_m3: float = param(860.0, doc="density of the working fluid ρ", gt=0.0)
+    pump_radius_m: float = param(0.12, doc="outlet radius R of the pump's blades", gt=0.0)
+    circulation_time_s: float = param(0.05, doc="time constant τ_Q in which the circulation flow follows its "
+                                      "steady value (illustrative)", gt=0.0)
+    pump_shape_factor_m2: float = param(0.01, doc="shape factor F_Py of the pump's flow channel (illustrative)",
+                                        ge=0.0)
+    turbine_shape_factor_m2: float = param(0.01, doc="shape factor F_Ty of the turbine's flow channel "
+                                           "(illustrative)", ge=0.0)
+
+
+class FluidTorqueConverter(TorqueConverter):
+    """A torque converter whose fluid takes time (Luo et al. eq. 3-4, :mod:`enginelab.physics.driveline`):
+    the circulation flow Q (``circulation_flow_m3_s``, a state) follows its steady value with the
+    time constant τ_Q and carries the hydraulic torques, M_HP = ρ R² ω Q on the pump and μ M_HP on
+    the turbine; accelerating the flow takes ρ F_Py dQ/dt more from the pump and gives the turbine
+    ρ F_Ty dQ/dt less. Settled, it is the steady converter."""
+
+    Params = FluidTorqueConverterParams
+    states = (*TorqueConverter.states, "circulation_flow_m3_s")
+    outputs = (*TorqueConverter.outputs, "circulation_flow_m3_s")
+
+    def initial_state(self, p):
+        return {**super().initial_state(p), "circulation_flow_m3_s": 0.0}
+
+    def _circulation_rate_m3_s2(self, x, u, p):
+        steady_pump, _ = super()._fluid_torques_nm(x, u, p)
+        return driveline.circulation_rate_m3_s2(x["circulation_flow_m3_s"], steady_pump, u["pump_speed_rad_s"],
+                                                u["turbine_speed_rad_s"], p.fluid_density_kg_m3, p.pump_radius_m,
+                                                p.circulation_time_s)
+
+    def _fluid_torques_nm(self, x, u, p):
+        pump, turbine = u["pump_speed_rad_s"], u["turbine_speed_rad_s"]
+        rate = self._circulation_rate_m3_s2(x, u, p)
+        hydraulic = driveline.circulation_torque_nm(x["circulation_flow_m3_s"], pump, turbine, p.fluid_density_kg_m3,
+                                                    p.pump_radius_m)
+        ratio = driveline.converter_torque_ratio(pump, turbine, p.ratio_nodes_ratio, p.torque_ratio)
+        return (hydraulic + p.fluid_density_kg_m3 * p.pump_shape_factor_m2 * rate,
+                ratio * hydraulic - p.fluid_density_kg_m3 * p.turbine_shape_factor_m2 * rate)
+
+    def rhs(self, time_s, x, u, p):
+        return {**super().rhs(time_s, x, u, p), "circulation_flow_m3_s": self._circulation_rate_m3_s2(x, u, p)}
+
+    def output(self, time_s, x, u, p):
+        return {**super().output(time_s, x, u, p), "circulation_flow_m3_s": x["circulation_flow_m3_s"]}

@@ -9,7 +9,20 @@ Torque converter, steady characteristics (Luo et al. eq. 3-4 without their fluid
 terms): the pump absorbs T_P = C(ν) ω_P², C the capacity factor over the speed ratio ν = ω_T/ω_P,
 and the turbine gives T_T = μ(ν) T_P, μ the torque ratio (Eriksson & Nielsen, Modeling and Control
 of Engines and Drivelines, 2014, section 14.8).
-Luo's fluid inertias J_Py, J_Ty add to the pump's and the turbine's inertias.
+Torque converter, dynamic (Luo et al. eq. 3-4): M_DP = M_HP + ρ F_Py dQ/dt + (J_P + J_Py) dω_P/dt
+and M_DT = M_HT - ρ F_Ty dQ/dt - (J_T + J_Ty) dω_T/dt. The fluid inertias J_Py, J_Ty act as the
+shafts' own (they multiply the same accelerations), so they are part of the engine's and the
+gearbox input's inertias. The seed gives no law for the circulation flow Q; here it follows its
+steady value with a time constant τ_Q, the steady value being that of Euler's turbomachine
+equation for the pump with the swirl at its inlet neglected, M_HP = ρ Q R² ω_P (R the pump's
+outlet radius), so that M_HP = ρ R² ω_P Q is the steady C(ν) ω_P² once Q has settled.
+
+Shifts of an automatic gearbox, clutch to clutch: in the torque phase the input stays locked to
+one gear while the torque passes from the off-going gear's clutch to the on-coming one's; in the
+inertia phase one clutch slips and brings the input's speed from one gear's to the other's
+(Kulkarni, Shim & Zhang, Shift dynamics and control of dual-clutch transmissions, Mechanism and
+Machine Theory 42, 2007, section 3). Which comes first depends on the power's direction: an
+upshift under drive hands the torque over first, a downshift under drive changes the speed first.
 
 """
 
@@ -28,8 +41,13 @@ def gearbox_input_speed_rad_s(output_speed_rad_s, ratio):
 def gearbox_output_torque_nm(input_torque_nm, input_acceleration_rad_s2, ratio, efficiency_frac, inertia_kg_m2):
     """T_o = i_g (T_i - J dN_i/dt) (Luo eq. 5) times η when power flows to the output, divided by η
     when it flows back (a coasting vehicle turning the engine)."""
-    through = ratio * (input_torque_nm - inertia_kg_m2 * input_acceleration_rad_s2)
-    return jnp.where(through >= 0.0, through * efficiency_frac, through / efficiency_frac)
+    return with_efficiency_nm(ratio * (input_torque_nm - inertia_kg_m2 * input_acceleration_rad_s2), efficiency_frac)
+
+
+def with_efficiency_nm(through_torque_nm, efficiency_frac):
+    """A loss-free gearbox's output torque with the efficiency η on the power's direction: times η
+    when power flows to the output, divided by η when it flows back."""
+    return jnp.where(through_torque_nm >= 0.0, through_torque_nm * efficiency_frac, through_torque_nm / efficiency_frac)
 
 
 def converter_speed_ratio(pump_speed_rad_s, turbine_speed_rad_s):
@@ -56,3 +74,39 @@ def converter_torques_nm(pump_speed_rad_s, turbine_speed_rad_s, ratio_nodes, cap
     magnitude = curve(nu, ratio_nodes, capacity_nodes_nm_s2) * faster ** 2
     pump_torque = jnp.where(driving, magnitude, -magnitude)
     return pump_torque, jnp.where(driving, curve(nu, ratio_nodes, torque_ratio_nodes), 1.0) * pump_torque
+
+
+def handover_ratio(from_ratio, to_ratio, handed_over_frac):
+    """The torque ratio of a gearbox in its torque phase, T_o/T_i = i_from + f (i_to - i_from),
+    with a share f of the input torque carried by the on-coming gear's clutch (slipping, or
+    locked with the off-going one slipping) and the rest by the off-going gear's."""
+    return from_ratio + handed_over_frac * (to_ratio - from_ratio)
+
+
+def inertia_phase_torques_nm(input_torque_nm, inertia_kg_m2, input_acceleration_rad_s2, from_ratio, to_ratio):
+    """(T_c, T_o) in the inertia phase: the slipping clutch carries T_c = T_i - J dN_i/dt, so that
+    the input's speed changes at the rate asked for (Luo eq. 5 for the free input shaft), and
+    T_o = i T_c. A clutch between two gears' speeds can only pass torque from the faster side to
+    the slower: T_c ≥ 0 goes through the gear of the smaller ratio, T_c < 0 through the larger."""
+    clutch = input_torque_nm - inertia_kg_m2 * input_acceleration_rad_s2
+    ratio = jnp.where(clutch >= 0.0, jnp.minimum(from_ratio, to_ratio), jnp.maximum(from_ratio, to_ratio))
+    return clutch, ratio * clutch
+
+
+def circulation_rate_m3_s2(flow_m3_s, pump_torque_nm, pump_speed_rad_s, turbine_speed_rad_s, density_kg_m3,
+                           radius_m, time_constant_s):
+    """dQ/dt = (Q_ss - Q) / τ_Q with Q_ss = M_P / (ρ R² ω) from the steady torque M_P of
+    :func:`converter_torques_nm`, ω the faster of pump and turbine (the turbine pumps when the
+    wheels drive the engine, and the flow then runs the other way)."""
+    steady = pump_torque_nm / (density_kg_m3 * radius_m ** 2 * _driving_speed_rad_s(pump_speed_rad_s,
+                                                                                  turbine_speed_rad_s))
+    return (steady - flow_m3_s) / time_constant_s
+
+
+def circulation_torque_nm(flow_m3_s, pump_speed_rad_s, turbine_speed_rad_s, density_kg_m3, radius_m):
+    """M_H = ρ R² ω Q: the hydraulic torque that the circulation Q carries (Euler's equation)."""
+    return density_kg_m3 * radius_m ** 2 * _driving_speed_rad_s(pump_speed_rad_s, turbine_speed_rad_s) * flow_m3_s
+
+
+def _driving_speed_rad_s(pump_speed_rad_s, turbine_speed_rad_s):
+    return jnp.maximum(jnp.maximum(pump_speed_rad_s, turbine_speed_rad_s), 1.0)
