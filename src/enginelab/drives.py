@@ -66,18 +66,21 @@ class DriveRun:
 
 
 def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupling_out_j, coupling_stored_j,
-           wheel_j, shaft_energy_j, drive_j, road_j, brakes_j, tyre_slip_j, vehicle_kinetic_j) -> dict[str, float]:
+           gearbox_input_kinetic_j, wheel_j, shaft_energy_j, drive_j, road_j, brakes_j, tyre_slip_j,
+           vehicle_kinetic_j) -> dict[str, float]:
     """The audit from the work crossing each part: the engine turns fuel into brake work (less its
     losses), which feeds the accessories, the crankshaft's kinetic energy and the coupling; what
     leaves the coupling (less its losses and what its damper holds) enters the gearbox, whose
-    output drives the wheels (through an elastic drive shaft, less its losses and the change of
+    output (less the work that sped up its input while it turned free in a shift, counted with the
+    vehicle's kinetic energy) drives the wheels (through an elastic drive shaft, less its losses and the change of
     its energy, counted with the vehicle's kinetic energy) against the road load, the brakes and
     the tyres' slip and speeds the vehicle up. ``unaccounted_j`` is the fuel's energy less all the
     others: the model's (and the integration's) energy error."""
     terms = {"fuel_energy_j": fuel_j, "engine_loss_j": fuel_j - brake_j, "accessory_j": accessory_j,
              "engine_kinetic_j": engine_kinetic_j,
              "coupling_loss_j": coupling_in_j - coupling_out_j - coupling_stored_j,
-             "gearbox_loss_j": coupling_out_j - wheel_j, "shaft_loss_j": wheel_j - drive_j - shaft_energy_j,
+             "gearbox_loss_j": coupling_out_j - wheel_j - gearbox_input_kinetic_j,
+             "shaft_loss_j": wheel_j - drive_j - shaft_energy_j,
              "road_load_j": road_j, "brakes_j": brakes_j, "tyre_slip_j": tyre_slip_j,
              "vehicle_kinetic_j": vehicle_kinetic_j + shaft_energy_j}
     terms = {k: float(v) for k, v in terms.items()}
@@ -178,16 +181,23 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
 
     def work(name):
         return float(np.asarray(result[f"audit.{name}"])[-1])
+
+    def same(energy):
+        return energy
     damper = params[coupling].damper_stiffness_nm_rad
+    # a shift's free input takes its kinetic energy from the part that carries its inertia (the body,
+    # or an elastic shaft) and gives it back at synchronism: what it took and gave, less its own
+    # change while free, is the shaft's, not a loss of it
+    free_input_j, free_input_work_j = change("gearbox.input_kinetic_energy_j", same), work("gearbox_input_kinetic_j")
+    handed_j = free_input_j - free_input_work_j if "shaft.energy_j" in result.names else 0.0
+    shaft_j = change("shaft.energy_j", same) + handed_j if "shaft.energy_j" in result.names else 0.0
     return _audit(work("fuel_energy_j"), work("brake_work_j"), work("accessory_work_j"),
                   change("crankshaft.speed_rad_s", lambda w: 0.5 * params["crankshaft"].inertia_kg_m2 * w ** 2),
                   work("coupling_input_work_j"), work("coupling_output_work_j"),
-                  change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), work("wheel_work_j"),
-                  change("shaft.energy_j", lambda energy: energy) if "shaft.energy_j" in result.names else 0.0,
-                  work("drive_work_j"), work("road_load_work_j"), work("braking_work_j"), work("tyre_slip_work_j"),
-                  change("body.kinetic_energy_j", lambda energy: energy)
-                  + (change("gearbox.input_kinetic_energy_j", lambda energy: energy)
-                     if "gearbox.input_kinetic_energy_j" in result.names else 0.0))
+                  change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), free_input_work_j,
+                  work("wheel_work_j"), shaft_j, work("drive_work_j"), work("road_load_work_j"),
+                  work("braking_work_j"), work("tyre_slip_work_j"),
+                  change("body.kinetic_energy_j", same) + free_input_j - handed_j)
 
 
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
@@ -216,7 +226,7 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
     power = table["engine_torque_nm"] * table["engine_speed_rad_s"]
     audit = _audit(fuel_kg * params["audit"].lower_heating_value_j_kg, np.sum(power * table["duration_s"]),
                    work("accessory_power_w"), 0.0, work("coupling_input_power_w"), work("coupling_output_power_w"), 0.0,
-                   work("wheel_power_w"), 0.0, work("wheel_power_w"),  # a rigid shaft
+                   0.0, work("wheel_power_w"), 0.0, work("wheel_power_w"),  # a rigid shaft
                    np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
                    np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), 0.0,  # wheels rolling
                    work("kinetic_power_w"))

@@ -27,7 +27,7 @@ def forward_runs(car):
     return run
 
 
-@pytest.fixture(scope="module", params=["hwfet", "wltc_class3b"])
+@pytest.fixture(scope="module", params=["udds", "hwfet", "wltc_class3b"])
 def both_modes(request, car, forward_runs):
     return forward_runs(request.param), drives.run_quasi_static(car, drive_cycles.bundled(request.param))
 
@@ -40,9 +40,8 @@ def test_forward_and_quasi_static_agree_on_fuel_within_two_percent(both_modes):
 
 def test_the_energy_audit_closes_and_its_losses_are_losses(both_modes):
     """Fuel = engine, converter and gearbox losses + accessories + road load + brakes + the change
-    of kinetic energy: within 0.5 % of the fuel's energy forward (the gearbox input's inertia
-    changes speed at each shift with no work done: the model's own error), to round-off
-    quasi-statically (its terms are one balance)."""
+    of kinetic energy: within 0.5 % of the fuel's energy forward (the 10 ms step's error), to
+    round-off quasi-statically (its terms are one balance)."""
     forward, backward = both_modes
     for run, tolerance in ((forward, 5e-3), (backward, 1e-9)):
         audit, fuel = run.audit, run.audit["fuel_energy_j"]

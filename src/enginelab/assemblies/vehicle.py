@@ -64,6 +64,7 @@ _CONNECTIONS = {
     "audit.wheel_torque_nm": "gearbox.output_torque_nm",
     "audit.drive_speed_rad_s": "body.wheel_speed_rad_s", "audit.road_load_power_w": "body.road_load_power_w",
     "audit.brake_power_w": "body.brake_power_w", "audit.tyre_slip_power_w": "body.tyre_slip_power_w",
+    "audit.gearbox_input_kinetic_power_w": "gearbox.input_kinetic_power_w",
 }
 
 

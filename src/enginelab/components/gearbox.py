@@ -22,11 +22,14 @@ class Gearbox(Component):
     """The gear (an input, from the transmission's controller) sets the ratio i = i_g i_fd. The
     input turns at N_i = i N_o (eq. 6); the output carries i (T_i - J dN_i/dt) with the efficiency
     on the power's direction (eq. 5), the input inertia's share J i² being handed to the vehicle
-    as ``reflected_inertia_kg_m2`` at the wheels."""
+    as ``reflected_inertia_kg_m2`` at the wheels. ``input_kinetic_energy_j`` and
+    ``input_kinetic_power_w`` are the kinetic energy of an input shaft turning free of the output
+    and the power that speeds it up (none here: it never does)."""
 
     Params = GearboxParams
     inputs = ("gear_count", "output_speed_rad_s", "input_torque_nm")
-    outputs = ("input_speed_rad_s", "output_torque_nm", "overall_ratio", "reflected_inertia_kg_m2")
+    outputs = ("input_speed_rad_s", "output_torque_nm", "overall_ratio", "reflected_inertia_kg_m2",
+               "input_kinetic_energy_j", "input_kinetic_power_w")
     feedthrough = {"input_speed_rad_s": ("gear_count", "output_speed_rad_s"),
                    "output_torque_nm": ("gear_count", "input_torque_nm"),
                    "overall_ratio": ("gear_count",), "reflected_inertia_kg_m2": ("gear_count",)}
@@ -44,7 +47,8 @@ class Gearbox(Component):
         return {"input_speed_rad_s": driveline.gearbox_input_speed_rad_s(u["output_speed_rad_s"], ratio),
                 "output_torque_nm": driveline.gearbox_output_torque_nm(u["input_torque_nm"], 0.0, ratio,
                                                                        p.efficiency_frac, 0.0),
-                "overall_ratio": ratio, "reflected_inertia_kg_m2": p.input_inertia_kg_m2 * ratio ** 2}
+                "overall_ratio": ratio, "reflected_inertia_kg_m2": p.input_inertia_kg_m2 * ratio ** 2,
+                "input_kinetic_energy_j": 0.0 * ratio, "input_kinetic_power_w": 0.0 * ratio}
 
 
 #: the phases of an :class:`AutomaticGearbox`: in a gear, handing the torque over, changing the speed
@@ -73,7 +77,7 @@ class AutomaticGearbox(Gearbox):
     states = ("input_speed_rad_s",)
     discrete_states = ("from_gear_count", "to_gear_count", "shift_phase_count", "torque_first_frac", "phase_start_s",
                        "sync_rate_rad_s2")
-    outputs = (*Gearbox.outputs, "shift_phase_count", "input_kinetic_energy_j")
+    outputs = (*Gearbox.outputs, "shift_phase_count")
     events = {"synchronous": "falling"}
 
     def initial_state(self, p):
@@ -116,7 +120,9 @@ class AutomaticGearbox(Gearbox):
                 "reflected_inertia_kg_m2": jnp.where(free, 0.0, p.input_inertia_kg_m2 * locked ** 2),
                 "shift_phase_count": phase,
                 "input_kinetic_energy_j": jnp.where(free, 0.5 * p.input_inertia_kg_m2 * x["input_speed_rad_s"] ** 2,
-                                                    0.0)}
+                                                    0.0),
+                "input_kinetic_power_w": jnp.where(free, p.input_inertia_kg_m2 * x["input_speed_rad_s"]
+                                                   * x["sync_rate_rad_s2"], 0.0)}
 
     def rhs(self, time_s, x, u, p):
         return {"input_speed_rad_s": jnp.where(x["shift_phase_count"] == INERTIA_PHASE, x["sync_rate_rad_s2"], 0.0)}
