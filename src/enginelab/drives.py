@@ -19,6 +19,7 @@ from .drive_cycles import DriveCycle
 from .errors import ParameterError, Problem
 from .physics.fuels import fuel as fuel_properties
 from .presets import Preset
+from .units import rad_s_to_rpm
 
 #: the columns of every drive run: name -> the forward system's signal that gives it (``coupling``:
 #: the converter or the clutch, :func:`enginelab.assemblies.vehicle.vehicle_coupling`)
@@ -261,8 +262,11 @@ def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: flo
         warnings = [*warnings, *(f"{ACCELERATION_TIMES_KM_H[k][1]:g} km/h not reached in {cycle.duration_s:g} s"
                                  for k, v in kpis.items() if k in ACCELERATION_TIMES_KM_H and v is None)]
     elif mode == "forward" and (where := _missed_at(columns["time_s"], error)):
+        def point(i):  # where the trace was missed, and in which gear at what engine speed
+            return (f"{columns['time_s'][i]:.0f} s (gear {columns['gear_count'][i]:.0f}, "
+                    f"{rad_s_to_rpm(columns['engine_speed_rad_s'][i]):.0f} rpm)")
         warnings = [*warnings, f"trace missed (speed off by more than {MISSED_SPEED_M_S * 3.6:.1f} km/h for over "
-                    f"{MISSED_FOR_S:g} s) at " + ", ".join(f"{t:.0f} s" for t in where[:5])
+                    f"{MISSED_FOR_S:g} s) at " + ", ".join(point(i) for i in where[:5])
                     + (f" and {len(where) - 5} more" if len(where) > 5 else "")]
     return DriveRun(mode, vehicle.name, cycle, columns, kpis, warnings, audit)
 
@@ -273,9 +277,9 @@ def time_in_gear_s(run: DriveRun) -> dict[int, float]:
     return {int(g): float(durations[gears == g].sum()) for g in np.unique(gears)}
 
 
-def _missed_at(time_s: np.ndarray, error_m_s: np.ndarray) -> list[float]:
+def _missed_at(time_s: np.ndarray, error_m_s: np.ndarray) -> list[int]:
     """The start of each stretch longer than MISSED_FOR_S where the speed error exceeds MISSED_SPEED_M_S."""
     outside = np.abs(error_m_s) > MISSED_SPEED_M_S
     edges = np.flatnonzero(np.diff(np.concatenate([[0], outside.astype(int), [0]])))
     starts, ends = edges[::2], edges[1::2] - 1
-    return [float(time_s[s]) for s, e in zip(starts, ends) if time_s[e] - time_s[s] > MISSED_FOR_S]
+    return [int(s) for s, e in zip(starts, ends) if time_s[e] - time_s[s] > MISSED_FOR_S]

@@ -94,3 +94,15 @@ def test_a_climb_on_the_route_costs_the_potential_energy_of_its_height(car):
     potential_j = car.params["body"].mass_kg * 9.80665 * height_m
     assert climbing.audit["road_load_j"] - flat.audit["road_load_j"] == pytest.approx(potential_j, rel=5e-3)
     assert climbing.kpis["fuel_kg"] > flat.kpis["fuel_kg"] + potential_j / 43.44e6  # at least the height's fuel
+
+
+def test_a_car_too_heavy_for_its_engine_misses_the_trace_and_says_where(car, forward_runs):
+    """Five times the mass on HWFET: the engine at full load cannot give the accelerations, and the
+    warning names the times, the gears and the engine speeds where the speed fell behind."""
+    forward_runs("hwfet")  # compiled once for the cycle: this run changes parameters only
+    heavy = {**car.params, "body": car.params["body"].replace(mass_kg=7500.0)}
+    run = drives.run_forward(car, drive_cycles.bundled("hwfet"), heavy)
+    missed = [w for w in run.warnings if w.startswith("trace missed")]
+    assert len(missed) == 1 and "(gear " in missed[0] and " rpm)" in missed[0]
+    assert run.kpis["trace_max_error_m_s"] > drives.MISSED_SPEED_M_S
+    assert run.kpis["fuel_kg"] > forward_runs("hwfet").kpis["fuel_kg"]
