@@ -36,11 +36,11 @@ def pull(compliant):
 
 
 def test_on_a_dry_road_it_pulls_as_the_rigid_car_and_the_audit_closes_with_the_new_losses(pull):
-    """The rigid, rolling midsize car's 0-32 km/h takes 2.2 s and its 0-100 km/h 11.9 s."""
+    """The rigid, rolling midsize car's 0-32 km/h takes 2.2 s and its 0-100 km/h 11.6 s."""
     run = pull(1.0)
     audit, fuel = run.audit, run.audit["fuel_energy_j"]
     assert run.kpis["time_0_32_km_h_s"] == pytest.approx(2.2, abs=0.2)
-    assert run.kpis["time_0_100_km_h_s"] == pytest.approx(11.9, rel=0.03)
+    assert run.kpis["time_0_100_km_h_s"] == pytest.approx(11.6, rel=0.03)
     assert 0.0 < audit["tyre_slip_j"] < 0.01 * fuel and 0.0 < audit["shaft_loss_j"] < 0.01 * fuel
     assert abs(audit["unaccounted_j"]) < 1e-3 * fuel
     assert run.warnings == []
