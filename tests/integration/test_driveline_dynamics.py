@@ -1,7 +1,7 @@
 """A vehicle whose driven wheels slip and whose drive shaft twists (``options: tyre_slip: true,
 elastic_shaft: true``), at 1 ms steps: on a dry road it drives as the rigid car does, its audit
 closing with the tyres' and the shaft's losses; on ice the tyres' friction limits its traction
-and the wheels spin."""
+and the wheels spin. And a converter whose fluid takes time (``converter_fluid: true``)."""
 
 import numpy as np
 import pytest
@@ -67,3 +67,15 @@ def test_a_run_whose_audit_does_not_close_says_its_step_is_too_coarse():
     audit = {"fuel_energy_j": 1.0e6, "unaccounted_j": -0.92e6}
     assert "too coarse" in drives.audit_warnings(audit, 0.01)[0] and "-92.0 %" in drives.audit_warnings(audit, 0.01)[0]
     assert drives.audit_warnings({**audit, "unaccounted_j": 2e3}, 0.01) == []
+
+
+def test_a_converter_whose_fluid_lags_pulls_as_the_steady_one_and_its_audit_closes(tmp_path):
+    """``converter_fluid``: the circulation flow follows its steady value in τ_Q = 0.05 s, quick
+    against a pull, so the times are the steady converter's (2.2 s to 32 km/h, 11.6 s to 100)."""
+    path = tmp_path / "fluid.yaml"
+    path.write_text("name: midsize-fluid\nextends: midsize-6at\noptions:\n  converter_fluid: true\n")
+    run = drives.run_forward(presets.vehicle(str(path)), drives.wide_open_throttle(20.0))
+    assert run.kpis["time_0_32_km_h_s"] == pytest.approx(2.2, abs=0.1)
+    assert run.kpis["time_0_100_km_h_s"] == pytest.approx(11.6, rel=0.01)
+    assert abs(run.audit["unaccounted_j"]) < 1e-4 * run.audit["fuel_energy_j"]
+    assert run.warnings == []
