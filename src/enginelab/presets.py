@@ -9,6 +9,7 @@ Engines are in ``data/presets``; vehicles (``kind="vehicle"``) in ``data/vehicle
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from functools import cache
 from importlib import resources
 from typing import TYPE_CHECKING
@@ -130,8 +131,10 @@ def _built(name: str, data: dict, kind: str) -> Preset:
     from . import assemblies
 
     parameters = _parameters_in_file(data, kind)
+    assembly = getattr(assemblies, data["assembly"])
+    _check_options(assembly, data.get("options") or {})
     options = _vehicle_options(data, parameters) if kind == "vehicle" else data.get("options", {})
-    system = getattr(assemblies, data["assembly"])(**options)
+    system = assembly(**options)
     if kind == "vehicle":
         parameters = _for_its_engine(parameters, data, system)
     params = system.params_from_dict(_fuel_parameters(system, data["fuel"]))
@@ -156,6 +159,18 @@ ENGINE_REQUIRED = {"fuel-map": ("engine.map_speed_rad_s", "engine.map_torque_nm"
 #: the engines a vehicle run may choose: ``map``, the vehicle's mapped engine (its file's, or a fuel
 #: map where its file's engine is a mean-value one); ``mean-value``, the engine preset it carries
 ENGINE_CHOICES = ("map", "mean-value")
+
+
+def _check_options(assembly, options: dict) -> None:
+    """A file's ``options`` against its assembly's keywords: a name it has not, or a switch that is
+    not true or false, is refused by name."""
+    keywords = inspect.signature(assembly).parameters
+    problems = [unknown_choice("options", key, list(keywords)) if key not in keywords else
+                Problem(f"options.{key}", value, "must be true or false")
+                for key, value in options.items()
+                if key not in keywords or (isinstance(keywords[key].default, bool) and not isinstance(value, bool))]
+    if problems:
+        raise ParameterError(problems)
 
 
 def _missing(keys, parameters: dict) -> list[str]:

@@ -331,6 +331,17 @@ def test_drive_refuses_bad_input_naming_it(args, names, tmp_path):
     assert done.returncode == 2 and names in done.stderr, done.stderr
 
 
+@pytest.mark.parametrize("options, names", [
+    ("  converter_fluid: true\n", "options = 'converter_fluid'"),  # an automated manual has no converter
+    ("  tyre_slip: yes please\n", "options.tyre_slip = 'yes please'"),
+])
+def test_drive_refuses_a_vehicle_file_with_an_option_it_has_not(options, names, tmp_path):
+    path = tmp_path / "odd.yaml"
+    path.write_text(f"name: odd\nextends: fastsim-2012-ford-fusion\noptions:\n{options}")
+    done = run("drive", "--vehicle", str(path), "--mode", "quasi-static", "--out", str(tmp_path))
+    assert done.returncode == 2 and names in done.stderr, done.stderr
+
+
 def test_drive_refuses_a_cycle_file_with_a_nan(tmp_path):
     path = tmp_path / "route.csv"
     path.write_text("time [s],speed [km/h]\n0,0\n1,nan\n2,5\n")
