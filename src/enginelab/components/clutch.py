@@ -67,7 +67,8 @@ class FrictionClutch(Component):
 
     def on_event(self, name, time_s, x, d, u, p):
         if name == "lock":
-            return {"twist_rad": jnp.zeros_like(x["twist_rad"])}, {**d, "locked_frac": jnp.ones_like(d["locked_frac"])}
+            return ({**x, "twist_rad": jnp.zeros_like(x["twist_rad"])},
+                    {**d, "locked_frac": jnp.ones_like(d["locked_frac"])})
         direction = jnp.sign(self._clutch_torque_nm({**x, **d}, u, p))  # the slip starts the way the torque pushed
         return x, {"locked_frac": jnp.zeros_like(d["locked_frac"]), "slip_direction_ratio": direction}
 
