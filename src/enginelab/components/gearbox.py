@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import jax
 import jax.numpy as jnp
 
 from ..params import Params, param
@@ -127,34 +126,27 @@ class AutomaticGearbox(Gearbox):
     def rhs(self, time_s, x, u, p):
         return {"input_speed_rad_s": jnp.where(x["shift_phase_count"] == INERTIA_PHASE, x["sync_rate_rad_s2"], 0.0)}
 
-    def _inertia_phase(self, time_s, x, d, u, p):
-        """The input shaft let go at the old gear's speed, to reach the new gear's in ``inertia_phase_s``."""
-        old, new = self._ratios(d, u, p)
-        speed = old * u["output_speed_rad_s"]
-        return ({"input_speed_rad_s": speed},
-                {**d, "shift_phase_count": INERTIA_PHASE, "phase_start_s": time_s,
-                 "sync_rate_rad_s2": (new * u["output_speed_rad_s"] - speed) / p.inertia_phase_s})
-
-    def _after_inertia_phase(self, time_s, x, d, u, p):
-        """Synchronous with the new gear: in it, or handing the torque over to it."""
-        first = d["torque_first_frac"] > 0.5
-        return x, {**d, "shift_phase_count": jnp.where(first, ENGAGED, TORQUE_PHASE), "phase_start_s": time_s,
-                   "from_gear_count": jnp.where(first, d["to_gear_count"], d["from_gear_count"])}
-
-    def _started(self, time_s, x, d, u, p):
-        """A shift to the controller's gear begun: by the torque phase, or by the inertia phase
-        when the power flows the other way (a downshift under drive, an upshift on the overrun)."""
+    def _transition(self, time_s, x, d, u, p, start, handed_over, synchronous):
+        """The states after a shift begins (``start``), its torque phase ends or its input reaches
+        the new gear's speed. A shift begins with the torque phase, or with the inertia phase when
+        the power flows the other way (a downshift under drive, an upshift on the overrun); the
+        inertia phase lets the input go at the old gear's speed, to reach the new gear's in
+        ``inertia_phase_s``. (Written field by field: this runs after every step.)"""
         upshift = u["gear_count"] > d["to_gear_count"]
-        torque_first = upshift == (u["input_torque_nm"] >= 0.0)
-        d = {**d, "from_gear_count": d["to_gear_count"], "to_gear_count": u["gear_count"],
-             "shift_phase_count": TORQUE_PHASE, "phase_start_s": time_s,
-             "torque_first_frac": jnp.where(torque_first, 1.0, 0.0)}
-        return _where(torque_first, (x, d), self._inertia_phase(time_s, x, d, u, p))
-
-    def _handed_over(self, time_s, x, d, u, p):
-        """The torque phase over: the inertia phase next, or in the new gear."""
-        engaged = {**d, "shift_phase_count": ENGAGED, "from_gear_count": d["to_gear_count"]}
-        return _where(d["torque_first_frac"] > 0.5, self._inertia_phase(time_s, x, d, u, p), (x, engaged))
+        torque_first = jnp.where(start, upshift == (u["input_torque_nm"] >= 0.0), d["torque_first_frac"] > 0.5)
+        to_gear = jnp.where(start, u["gear_count"], d["to_gear_count"])
+        in_new_gear = (handed_over & ~torque_first) | (synchronous & torque_first)
+        from_gear = jnp.where(start | in_new_gear, d["to_gear_count"], d["from_gear_count"])
+        freed = (start & ~torque_first) | (handed_over & torque_first)
+        phase = jnp.where(freed, INERTIA_PHASE, jnp.where(start | synchronous, TORQUE_PHASE, d["shift_phase_count"]))
+        phase = jnp.where(in_new_gear, ENGAGED, phase)
+        old, new = self.overall_ratio(from_gear, p), self.overall_ratio(to_gear, p)
+        speed = u["output_speed_rad_s"]
+        return ({"input_speed_rad_s": jnp.where(freed, old * speed, x["input_speed_rad_s"])},
+                {"from_gear_count": from_gear, "to_gear_count": to_gear, "shift_phase_count": phase,
+                 "torque_first_frac": jnp.where(torque_first, 1.0, 0.0),
+                 "phase_start_s": jnp.where(start | handed_over | synchronous, time_s, d["phase_start_s"]),
+                 "sync_rate_rad_s2": jnp.where(freed, (new - old) * speed / p.inertia_phase_s, d["sync_rate_rad_s2"])})
 
     def update(self, time_s, x, d, u, p):
         """Each step: a shift begun, or its phase ended (the inertia phase also when its event was
@@ -164,20 +156,13 @@ class AutomaticGearbox(Gearbox):
              "to_gear_count": jnp.where(first, u["gear_count"], d["to_gear_count"])}
         phase, elapsed = d["shift_phase_count"], time_s - d["phase_start_s"]
         synchronous = (self._synchronism_rad_s({**x, **d}, u, p) <= 0.0) | (elapsed >= 2.0 * p.inertia_phase_s)
-        new = _where((phase == INERTIA_PHASE) & synchronous, self._after_inertia_phase(time_s, x, d, u, p), (x, d))
-        new = _where((phase == TORQUE_PHASE) & (elapsed >= p.torque_phase_s), self._handed_over(time_s, x, d, u, p),
-                     new)
-        return _where((phase == ENGAGED) & (u["gear_count"] != d["to_gear_count"]),
-                      self._started(time_s, x, d, u, p), new)
+        return self._transition(time_s, x, d, u, p, start=(phase == ENGAGED) & (u["gear_count"] != d["to_gear_count"]),
+                                handed_over=(phase == TORQUE_PHASE) & (elapsed >= p.torque_phase_s),
+                                synchronous=(phase == INERTIA_PHASE) & synchronous)
 
     def event_conditions(self, time_s, x, u, p):
         free = x["shift_phase_count"] == INERTIA_PHASE
         return {"synchronous": jnp.where(free, self._synchronism_rad_s(x, u, p), 1.0)}
 
     def on_event(self, name, time_s, x, d, u, p):
-        return self._after_inertia_phase(time_s, x, d, u, p)
-
-
-def _where(condition, if_true, if_false):
-    """The (states, discrete states) of one branch or the other."""
-    return jax.tree.map(lambda a, b: jnp.where(condition, a, b), if_true, if_false)
+        return self._transition(time_s, x, d, u, p, start=False, handed_over=False, synchronous=True)
