@@ -72,11 +72,12 @@ def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupli
     """The audit from the work crossing each part: the engine turns fuel into brake work (less its
     losses), which feeds the accessories, the crankshaft's kinetic energy and the coupling; what
     leaves the coupling (less its losses and what its damper holds) enters the gearbox, whose
-    output (less the work that sped up its input while it turned free in a shift, counted with the
-    vehicle's kinetic energy) drives the wheels (through an elastic drive shaft, less its losses and the change of
-    its energy, counted with the vehicle's kinetic energy) against the road load, the brakes and
-    the tyres' slip and speeds the vehicle up. ``unaccounted_j`` is the fuel's energy less all the
-    others: the model's (and the integration's) energy error."""
+    output (less its losses and the work that sped up its input while it turned free in a shift)
+    drives the wheels (through an elastic drive shaft, less its losses and the change of its
+    energy) against the road load, the brakes and the tyres' slip and speeds the vehicle up; the
+    free input's and the shaft's energies are counted with the vehicle's kinetic energy.
+    ``unaccounted_j`` is the fuel's energy less all the others: the model's (and the
+    integration's) energy error."""
     terms = {"fuel_energy_j": fuel_j, "engine_loss_j": fuel_j - brake_j, "accessory_j": accessory_j,
              "engine_kinetic_j": engine_kinetic_j,
              "coupling_loss_j": coupling_in_j - coupling_out_j - coupling_stored_j,
