@@ -1,5 +1,8 @@
 """``python -m enginelab`` runs the command line."""
 
-from .cli import run
+try:
+    from .cli import run
+except KeyboardInterrupt:  # Ctrl-C while the command line loads: interrupted, as during a run
+    raise SystemExit(130) from None
 
 run()

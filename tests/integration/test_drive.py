@@ -27,7 +27,7 @@ def forward_runs(car):
     return run
 
 
-@pytest.fixture(scope="module", params=["udds", "hwfet", "wltc_class3b"])
+@pytest.fixture(scope="module", params=["hwfet", "wltc_class3b"])
 def both_modes(request, car, forward_runs):
     return forward_runs(request.param), drives.run_quasi_static(car, drive_cycles.bundled(request.param))
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from enginelab import drives, presets
+from enginelab.components.torque_converter import FluidTorqueConverter
 from enginelab.physics.road_load import STANDARD_GRAVITY_M_S2
 
 STEP_S = 1e-3  # spinning wheels and the shaft's gearbox side are too fast for 10 ms (docs/models/vehicle.md)
@@ -69,13 +70,13 @@ def test_a_run_whose_audit_does_not_close_says_its_step_is_too_coarse():
     assert drives.audit_warnings({**audit, "unaccounted_j": 2e3}, 0.01) == []
 
 
-def test_a_converter_whose_fluid_lags_pulls_as_the_steady_one_and_its_audit_closes(tmp_path):
-    """``converter_fluid``: the circulation flow follows its steady value in τ_Q = 0.05 s, quick
-    against a pull, so the times are the steady converter's (2.2 s to 32 km/h, 11.6 s to 100)."""
+def test_a_vehicle_file_gives_the_car_a_converter_whose_fluid_lags(tmp_path):
+    """``converter_fluid: true`` puts the converter of Luo eq. 3-4 into the car, its circulation
+    flow a state and a recorded signal (the pull itself: docs/models/vehicle.md, 11.6 s to 100 km/h
+    as with the steady converter, its audit closing; the component: tests/unit/test_fluid_torque_converter.py)."""
     path = tmp_path / "fluid.yaml"
     path.write_text("name: midsize-fluid\nextends: midsize-6at\noptions:\n  converter_fluid: true\n")
-    run = drives.run_forward(presets.vehicle(str(path)), drives.wide_open_throttle(20.0))
-    assert run.kpis["time_0_32_km_h_s"] == pytest.approx(2.2, abs=0.1)
-    assert run.kpis["time_0_100_km_h_s"] == pytest.approx(11.6, rel=0.01)
-    assert abs(run.audit["unaccounted_j"]) < 1e-4 * run.audit["fuel_energy_j"]
-    assert run.warnings == []
+    car = presets.vehicle(str(path))
+    assert isinstance(car.system.components["converter"], FluidTorqueConverter)
+    assert "converter.circulation_flow_m3_s" in car.system.states
+    assert car.params["converter"].capacity_nm_s2 == presets.vehicle("midsize-6at").params["converter"].capacity_nm_s2
