@@ -191,8 +191,10 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
     # or an elastic shaft) and gives it back at synchronism: what it took and gave, less its own
     # change while free, is the shaft's, not a loss of it
     free_input_j, free_input_work_j = change("gearbox.input_kinetic_energy_j", same), work("gearbox_input_kinetic_j")
-    handed_j = free_input_j - free_input_work_j if "shaft.energy_j" in result.names else 0.0
-    shaft_j = change("shaft.energy_j", same) + handed_j if "shaft.energy_j" in result.names else 0.0
+    handed_j = shaft_j = 0.0
+    if "shaft.energy_j" in result.names:
+        handed_j = free_input_j - free_input_work_j
+        shaft_j = change("shaft.energy_j", same) + handed_j
     return _audit(work("fuel_energy_j"), work("brake_work_j"), work("accessory_work_j"),
                   change("crankshaft.speed_rad_s", lambda w: 0.5 * params["crankshaft"].inertia_kg_m2 * w ** 2),
                   work("coupling_input_work_j"), work("coupling_output_work_j"),

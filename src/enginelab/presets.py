@@ -165,10 +165,12 @@ def _check_options(assembly, options: dict) -> None:
     """A file's ``options`` against its assembly's keywords: a name it has not, or a switch that is
     not true or false, is refused by name."""
     keywords = inspect.signature(assembly).parameters
-    problems = [unknown_choice("options", key, list(keywords)) if key not in keywords else
-                Problem(f"options.{key}", value, "must be true or false")
-                for key, value in options.items()
-                if key not in keywords or (isinstance(keywords[key].default, bool) and not isinstance(value, bool))]
+    problems = []
+    for key, value in options.items():
+        if key not in keywords:
+            problems.append(unknown_choice("options", key, list(keywords)))
+        elif isinstance(keywords[key].default, bool) and not isinstance(value, bool):
+            problems.append(Problem(f"options.{key}", value, "must be true or false"))
     if problems:
         raise ParameterError(problems)
 

@@ -32,16 +32,20 @@ class DriveShaft(Component):
         return {"twist_rad": 0.0, "speed_rad_s": p.initial_speed_rad_s}
 
     @staticmethod
+    def _inertia_kg_m2(u, p):
+        """The final drive's inertia and the gearbox input's reflected to it."""
+        return p.inertia_kg_m2 + u["input_inertia_kg_m2"]
+
+    @staticmethod
     def _shaft_torque_nm(x, u, p):
         return p.stiffness_nm_rad * x["twist_rad"] + p.damping_nm_s * (x["speed_rad_s"] - u["wheel_speed_rad_s"])
 
     def rhs(self, time_s, x, u, p):
-        inertia = p.inertia_kg_m2 + u["input_inertia_kg_m2"]
         return {"twist_rad": x["speed_rad_s"] - u["wheel_speed_rad_s"],
-                "speed_rad_s": (u["input_torque_nm"] - self._shaft_torque_nm(x, u, p)) / inertia}
+                "speed_rad_s": (u["input_torque_nm"] - self._shaft_torque_nm(x, u, p)) / self._inertia_kg_m2(u, p)}
 
     def output(self, time_s, x, u, p):
-        inertia = p.inertia_kg_m2 + u["input_inertia_kg_m2"]
+        inertia = self._inertia_kg_m2(u, p)
         return {"speed_rad_s": x["speed_rad_s"], "torque_nm": self._shaft_torque_nm(x, u, p),
                 "reflected_inertia_kg_m2": 0.0 * x["speed_rad_s"],
                 "energy_j": 0.5 * inertia * x["speed_rad_s"] ** 2 + 0.5 * p.stiffness_nm_rad * x["twist_rad"] ** 2}
