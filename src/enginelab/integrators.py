@@ -96,23 +96,21 @@ def switched_by_update(conditions, effects, events: dict[str, str], time_s, befo
 def fixed_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,
                next_inputs, step_s, max_events: int):
     """A Runge-Kutta step that locates the events crossed in it, up to ``max_events`` (see the module
-    docstring)."""
+    docstring). It is a loop of sub-steps, each one Runge-Kutta step from its start to its target:
+    to the step's end, where a crossing makes the located event the next target, or to an event,
+    where its effect applies and the end is the next target. (One Runge-Kutta step in the loop
+    keeps the compiled program small: compiling a vehicle took 64 s with three of them.)"""
     import optimistix as optx
 
     end_s, inputs_at = time_s + step_s, _inputs_between(inputs, next_inputs, time_s, step_s)
+    to_end, to_event, done = 0, 1, 2
 
-    def step_from(start, y, d, until):  # a Runge-Kutta step from ``start`` to ``until``
-        return runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(until), until - start)
+    def crossings(before, after):
+        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}
 
-    end = runge_kutta_step(method, derivative, time_s, x, discrete, inputs, next_inputs, step_s)
-
-    def crossings(start, y, d, at_end):
-        before, after = conditions(start, y, inputs_at(start), d), conditions(end_s, at_end, next_inputs, d)
-        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}, after
-
-    def resolve(carry):  # locate the earliest crossing after ``start``, apply its effect, go on to the end
-        start, y, d, y_end, (crossed, after) = carry
-        span = end_s - start
+    def locate(start, y, d, y_end, before, after):
+        """The time of the earliest crossing between ``start`` and the end, and its event's index."""
+        crossed, span = crossings(before, after), end_s - start
         # the states between ``start`` and the end as a cubic Hermite interpolant of the states and
         # their rates at both ends (exact for motion of up to third order in time)
         rate, rate_end = derivative(start, y, inputs_at(start), d), derivative(end_s, y_end, next_inputs, d)
@@ -132,26 +130,42 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
         solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip=True)
         h = optx.root_find(residual, solver, 0.5 * span,  # from just after a reset at ``start``
                            options={"lower": EVENT_TIME_TOLERANCE_S, "upper": span}, throw=False).value
-        event_s = start + h
-        at = step_from(start, y, d, event_s)  # the state at the event by the method itself
         # the crossed event whose condition is furthest past zero (a condition that jumps, as at an
         # input's switch, may not have reached zero at the located time: it is still the one crossed)
         values = ahead(h)
         first = jnp.argmin(jnp.stack([jnp.where(crossed[name], values[name], jnp.inf) for name in events]))
-        effect = effects(event_s, at, inputs_at(event_s), d)
-        for index, name in enumerate(events):
-            new_x, new_d = effect[name]
-            at = jnp.where(first == index, new_x, at)
-            d = jax.tree.map(lambda a, b, index=index: jnp.where(first == index, a, b), new_d, d)
-        at_end = step_from(event_s, at, d, end_s)
-        return event_s, at, d, at_end, crossings(event_s, at, d, at_end)
+        return start + h, first.astype(int)
 
-    def next_event(_, carry):
-        return jax.lax.cond(jnp.any(jnp.stack(list(carry[4][0].values()))), resolve, lambda c: c, carry)
-    carry = (jnp.asarray(time_s, dtype=float), x, discrete, end, crossings(time_s, x, discrete, end))
-    # a loop, not ``max_events`` copies of ``resolve``: a vehicle's compilation took 3 times longer unrolled
-    carry = jax.lax.fori_loop(0, max_events, next_event, carry)
-    return carry[3], carry[2]
+    def sub_step(carry):
+        phase, start, y, d, target, before, first, count = carry
+        reached = runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(target), target - start)
+
+        def at_end():  # a crossing located, or the step done
+            after = conditions(end_s, reached, next_inputs, d)
+
+            def located():
+                event_s, index = locate(start, y, d, reached, before, after)
+                return to_event, start, y, d, event_s, before, index, count
+            return jax.lax.cond(jnp.any(jnp.stack(list(crossings(before, after).values()))) & (count < max_events),
+                                located, lambda: (done, end_s, reached, d, end_s, after, first, count))
+
+        def at_event():  # the event's effect, then on to the end
+            effect, y_new, d_new = effects(target, reached, inputs_at(target), d), reached, d
+            for index, name in enumerate(events):
+                new_x, new_d = effect[name]
+                y_new = jnp.where(first == index, new_x, y_new)
+                d_new = jax.tree.map(lambda a, b, index=index: jnp.where(first == index, a, b), new_d, d_new)
+            return (to_end, target, y_new, d_new, end_s, conditions(target, y_new, inputs_at(target), d_new), first,
+                    count + 1)
+        return jax.lax.cond(phase == to_event, at_event, at_end)
+
+    start = jnp.asarray(time_s, dtype=float)
+    carry = (jnp.asarray(to_end), start, x, discrete, end_s, conditions(time_s, x, inputs, discrete),
+             jnp.asarray(0), jnp.asarray(0))
+    # each event takes two sub-steps (to the end, where it is located, and to it), the last one to the end
+    carry = jax.lax.fori_loop(0, 2 * max_events + 1,
+                              lambda _, c: jax.lax.cond(c[0] == done, lambda: c, lambda: sub_step(c)), carry)
+    return carry[2], carry[3]
 
 
 def adaptive_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,

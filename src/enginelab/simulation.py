@@ -71,6 +71,9 @@ class _Layout:
 #: steps run in one block when a system has events: a block where an event was crossed is run again
 #: with steps that locate it
 CHUNK_STEPS = 256
+#: steps of one compiled call of ``run`` (whole blocks and recorded points): a longer run is made of
+#: such segments, each from where the last ended, so that runs of any length share one compilation
+SEGMENT_STEPS = 4096
 #: recorded points whose outputs are evaluated together (vectorised) after the run
 OUTPUT_BATCH = 4096
 
@@ -78,8 +81,6 @@ OUTPUT_BATCH = 4096
 #: the most steps one run may take, and the most memory its recorded signals may fill: a run
 #: beyond either is refused before it allocates anything
 MAX_STEPS = 100_000_000
-#: about how often a run reports its progress (see ``Simulation(progress=...)``)
-PROGRESS_CALLS = 100
 MAX_RECORDED_BYTES = 4 * 2**30
 
 
@@ -118,10 +119,10 @@ class Simulation:
     A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
     applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
 
-    ``progress``, a function of the share of the run done (0-1), is called about
-    :data:`PROGRESS_CALLS` times during each ``run`` (not ``solve``), from JAX's runtime. A run with
-    it is not kept in the persistent compilation cache (JAX does not store programs that call back
-    into Python), so it suits long runs, whose compilation is a small part of their time.
+    ``run`` goes in compiled segments of :data:`SEGMENT_STEPS` steps, each from where the last one
+    ended: every run longer than one segment (of a system, step and output step) has the same
+    compiled program, whatever its duration. ``progress``, a function of the share of the run done
+    (0-1), is called after each segment of ``run`` (not ``solve``).
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
@@ -198,7 +199,16 @@ class Simulation:
         self._metadata = {"integrator": self.method, "system": system.name,
                           **({"step_rad": self.step_s, "independent": "crank_angle_rad", "speed": _crank_speed}
                              if _crank_speed else {"step_s": self.step_s, "independent": "time_s"})}
-        self._compiled = {traced: self._compile(traced) for traced in (False, True)}
+        #: chunks (of recorded points) in a block; the steps of a segment of ``run``
+        self._block_chunks = max(1, CHUNK_STEPS // self._decimation) if system.events and method in METHODS else 1
+        unit = self._decimation * self._block_chunks
+        self._segment_steps = unit * -(-min(self.steps, SEGMENT_STEPS) // unit)
+        self._compiled = {traced: self._compile(functools.partial(self._integrate, traced=traced))
+                          for traced in (False, True)}
+        self._segment_run = self._compile(lambda p, vector, inputs, offset: self._integrate(p, vector, inputs, False,
+                                                                                            offset=offset))
+        self._start_vector = self._compile(lambda p, initial_state: self._carried.pack(self._start(p, initial_state),
+                                                                                        ()))
         self._mapped_runs: dict = {}
         self._sensitivity_runs: dict = {}
 
@@ -210,13 +220,20 @@ class Simulation:
             return functools.partial(self._integrate, traced=traced)
         return lambda _, *args: self._integrate(self.fixed_params, *args, traced=traced)
 
-    def _compile(self, traced: bool):
-        """The compiled run; with ``fixed_params`` the parameters are not even passed (nothing to
-        flatten per call)."""
+    def _compile(self, function):
+        """``function(params, *args)`` compiled; with ``fixed_params`` those are its constants and
+        its first argument is ignored (the parameters are not even passed: nothing to flatten per
+        call)."""
         if self.fixed_params is None:
-            return jax.jit(self._function(traced))
-        compiled = jax.jit(functools.partial(self._function(traced), None))
+            return jax.jit(function)
+        compiled = jax.jit(functools.partial(function, self.fixed_params))
         return lambda _, *args: compiled(*args)
+
+    def _start(self, params, initial_state) -> dict:
+        """The states at the start: from the parameters, except those given in ``initial_state``."""
+        system = self.system
+        return {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0,
+                **initial_state}
 
     @classmethod
     def in_crank_angle(cls, system: System, step_rad: float, duration_rad: float, speed: str, **options):
@@ -241,10 +258,13 @@ class Simulation:
                                                       in_axes=(params_axes, initial_axes, input_axes)))
         return self._mapped_runs[key]
 
-    def _integrate(self, params, initial_state, inputs, traced: bool, forward_mode: bool = False):
+    def _integrate(self, params, initial_state, inputs, traced: bool, forward_mode: bool = False, offset=None):
         """The compiled run. The initial states come from the parameters, except those given in
-        ``initial_state``. The scan carries one vector of all states and records only that; the
-        outputs at the recorded points are then evaluated in one vectorised pass over the history.
+        ``initial_state``; with ``offset`` (a step's index) the run is the segment of :meth:`run` from
+        that step, ``initial_state`` the carried vector there, the inputs the segment's (one value per
+        step and one more), and it gives the table with the vector at its end. The scan carries one
+        vector of all states and records only that; the outputs at the recorded points are then
+        evaluated in one vectorised pass over the history.
         (XLA fuses a step on one vector into a few kernels; a step that builds many separate signals
         costs one kernel each, and on a CPU that launch overhead is the run time.)
 
@@ -256,13 +276,18 @@ class Simulation:
         dearer, measured). ``forward_mode``: the adaptive solves are differentiated by ``jax.jvp``
         (see :meth:`sensitivities`)."""
         system, dt, count = self.system, self.step_s, self._states.size
-        last_step, chunks = self.steps - 1, self.steps // self._decimation
-        start = {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0,
-                 **initial_state}
-        batch = jnp.broadcast_shapes(self._carried.batch_shape(start), *(jnp.shape(v) for v in jax.tree.leaves(params)),
-                                     *(jnp.shape(v)[1 + len(system.shapes.get(k, ())):] for k, v in inputs.items()
-                                       if jnp.ndim(v) > len(system.shapes.get(k, ()))))  # (): one run, (B,): a batch
-        initial = self._carried.pack(start, batch)
+        segment = offset is not None
+        first = offset if segment else 0  # the index of the first step
+        chunks = (self._segment_steps if segment else self.steps) // self._decimation
+        if segment:
+            initial, batch = initial_state, ()
+        else:
+            start = self._start(params, initial_state)
+            batch = jnp.broadcast_shapes(self._carried.batch_shape(start),
+                                         *(jnp.shape(v) for v in jax.tree.leaves(params)),
+                                         *(jnp.shape(v)[1 + len(system.shapes.get(k, ())):] for k, v in inputs.items()
+                                           if jnp.ndim(v) > len(system.shapes.get(k, ()))))  # (B,) in a batch
+            initial = self._carried.pack(start, batch)
 
         angle = self._crank_speed is not None
 
@@ -276,7 +301,7 @@ class Simulation:
             values = {}  # step it is held
             for name, v in given.items():
                 shape = system.shapes.get(name, ())
-                v = v[jnp.minimum(index, last_step)] if jnp.ndim(v) > len(shape) else v
+                v = v[jnp.minimum(index, len(v) - 1)] if jnp.ndim(v) > len(shape) else v
                 values[name] = v.reshape(*shape, *(1,) * len(batch)) if shape else v  # batch axes after its own
             return values
 
@@ -312,11 +337,11 @@ class Simulation:
                 before, after = conditions(t, x, u, discrete), conditions(t + dt, end, u_next, discrete)
                 return (end, discrete), crossed_any(before, after, system.events)
 
-            t = index * dt
+            t = (first + index) * dt
             u, u_next = inputs_at(index, given), inputs_at(index + 1, given)
             discrete = self._discrete.unpack(vector[count:])
             (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
-            due = {name: (index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
+            due = {name: (first + index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
             before = (x, discrete)
             x, discrete = system.update(time_of(t + dt, self._states.unpack(x)), self._states.unpack(x), discrete,
                                         u_next, params, due)
@@ -351,13 +376,22 @@ class Simulation:
             return jax.lax.cond(jnp.any(flags), lambda: jax.lax.scan(step_locating, vector, xs)[0], lambda: end), vector
 
         def block(vector, xs):
-            """Chunks run fast, with plain steps; if an event was crossed in them they are run again,
-            each chunk where one is crossed with steps that locate it. (A step that could locate an
-            event costs 10-25 times a plain one on a CPU, so this is paid only where events happen.)"""
-            (end, crossed), history = jax.lax.scan(chunk, (vector, False), xs)
-            done = jax.lax.cond(crossed, lambda: jax.lax.scan(located_chunk, vector, xs), lambda: (end, history))
-            if self._progress is not None and not traced:
-                jax.debug.callback(self._progress, jnp.minimum((xs[-1, -1] + 1) / self.steps, 1.0))
+            """Chunks run fast, with plain steps; if an event was crossed in them they are run again
+            from the first chunk where one was, each chunk where one is crossed with steps that locate
+            it. (A step that could locate an event costs several plain ones, so this is paid only where
+            events happen.)"""
+            def plain(v, steps):
+                end, flags = jax.lax.scan(step, v, steps)
+                return end, (v, jnp.any(flags))
+            end, (history, crossed) = jax.lax.scan(plain, vector, xs)
+            first = jnp.argmax(crossed)
+
+            def again(v, numbered):  # the chunks before the first crossing as they were run
+                index, steps = numbered
+                return jax.lax.cond(index < first, lambda: (history[jnp.minimum(index + 1, len(xs) - 1)], v),
+                                    lambda: located_chunk(v, steps))
+            done = jax.lax.cond(jnp.any(crossed), lambda: jax.lax.scan(again, vector, (jnp.arange(len(xs)), xs)),
+                                lambda: (end, history))
             return done
 
         def outputs(point, vector, u):
@@ -366,7 +400,7 @@ class Simulation:
         # the step indices of each chunk, the chunks in whole blocks (the last one's steps beyond the
         # end run with the last inputs held and are not recorded); the history is the state at the
         # start, then at the end of each chunk
-        size = max(1, CHUNK_STEPS // self._decimation) if system.events and self.method in METHODS else 1
+        size = self._block_chunks
         total = -(-chunks // size) * size
         per_chunk = jnp.arange(total * self._decimation).reshape(total, self._decimation)
         if size > 1:
@@ -385,16 +419,10 @@ class Simulation:
             (final, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
             history = jnp.concatenate([history, final[None]])
         else:  # each chunk's end written into the history in place (a concatenation would copy it)
-            every = max(1, chunks // PROGRESS_CALLS)
-
             def record(carry, xs):
                 history, vector = carry
                 point, steps = xs
                 end = jax.lax.scan(step, vector, steps)[0]
-                if self._progress is not None:
-                    jax.lax.cond((point + 1) % every == 0, lambda: jax.debug.callback(self._progress,
-                                                                                      (point + 1) / chunks),
-                                 lambda: None)
                 return (jax.lax.dynamic_update_index_in_dim(history, end, point + 1, 0), end), None
             empty = jnp.zeros((chunks + 1, *initial.shape)).at[0].set(initial)
             history = jax.lax.scan(record, (empty, initial), (jnp.arange(chunks), per_chunk))[0][0]
@@ -402,7 +430,7 @@ class Simulation:
         def row(xs):  # every recorded signal at a recorded point
             point, vector = xs
             index = point * self._decimation
-            signals = outputs(index * dt, vector, inputs_at(index))
+            signals = outputs((first + index) * dt, vector, inputs_at(index))
             return self._recorded.pack(signals, batch)
         # [points, signals] in one buffer, evaluated vectorised over OUTPUT_BATCH points at a time (the
         # last batch overlaps the one before), so that the intermediate arrays stay small however long
@@ -427,7 +455,7 @@ class Simulation:
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
                                           [f"state {name} diverged (not finite)" for name in self._states.names
                                            for _ in range(self._states.sizes[name])])
-        return table
+        return (table, history[-1]) if segment else table
 
     def _result(self, points, signals: dict, **metadata) -> Result:
         """The Result over ``points``: the times, or in crank angle the time state (the angles become
@@ -557,9 +585,16 @@ class Simulation:
             initial_state: Mapping[str, float] | None = None) -> Result:
         """The run for concrete values: a Result of numpy arrays; a state that stops being finite
         raises :class:`~enginelab.errors.SimulationError` with its name and the time."""
-        params = self._params(params)
-        return self._checked(self._compiled[False](params, self._initial_state(initial_state),
-                                                   self._input_arrays(inputs or {})))
+        params, arrays = self._params(params), self._input_arrays(inputs or {})
+        vector, length, tables = self._start_vector(params, self._initial_state(initial_state)), self._segment_steps, []
+        for offset in range(0, self.steps, length):  # each input held after the run's last step
+            held = np.minimum(np.arange(offset, offset + length + 1), self.steps - 1)
+            table, vector = self._segment_run(params, vector, {name: value[held] if value.ndim > len(
+                self.system.shapes.get(name, ())) else value for name, value in arrays.items()}, offset)
+            tables.append(np.asarray(table)[1 if tables else 0:])  # a segment's first point ends the one before
+            if self._progress is not None:
+                self._progress(min((offset + length) / self.steps, 1.0))
+        return self._checked(np.concatenate(tables)[:self.output_time_s.size])
 
     def _checked(self, table) -> Result:
         """The Result of a concrete run's table, once its states are finite throughout and, in crank

@@ -398,13 +398,16 @@ def test_bad_run_arguments_are_named_with_what_is_allowed():
         sampler.run(inputs={"task.signal_pa": np.full(100, np.nan)})
 
 
-def test_a_run_reports_its_progress_and_gives_the_same_result():
+def test_a_long_run_goes_in_segments_that_report_progress_and_join_seamlessly():
+    # 10 000 steps: segments of 4100 (whole recorded points of 5 steps), the last one past the end;
+    # a 7-step sample period that straddles their joins, the input the time
     shares = []
-    system = System([_Decay("tank")])
-    reported = Simulation(system, 1e-3, 2.0, progress=shares.append).run()
-    assert len(shares) == simulation_module.PROGRESS_CALLS and shares[-1] == 1.0
-    assert np.all(np.diff(shares) > 0.0)
-    np.testing.assert_array_equal(reported["tank.pressure_pa"], Simulation(system, 1e-3, 2.0).run()["tank.pressure_pa"])
+    simulation = Simulation(_sampler(0.007), 1e-3, 10.0, output_step_s=5e-3, progress=shares.append)
+    result = simulation.run(inputs={"task.signal_pa": simulation.time_s})
+    assert shares == [0.41, 0.82, 1.0]
+    held, time_s = result["task.held_pa"], result.time_s
+    np.testing.assert_allclose(held[:-1], np.floor(time_s[:-1] / 0.007 + 1e-9) * 0.007, atol=1e-9)
+    assert held[-1] == pytest.approx(9.996)  # the last period end, t = 9.996 s (the input then held at 9.999)
 
 
 def test_a_run_whose_record_would_not_fit_is_refused_before_it_allocates(monkeypatch):
