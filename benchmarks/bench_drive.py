@@ -9,8 +9,9 @@ and FASTSim's contend, and the forward run's small kernels lose more to the thre
 - Batch: 1000 variants of the vehicle (mass, drag and rolling-resistance coefficients spread) through
   WLTC 3b in one ``vmap``-ed quasi-static run, against a loop of FASTSim runs of variants (50 timed,
   scaled to 1000).
-- Forward: WLTC 3b (1800 s) at 10 ms steps, compiled, against real time; its error is stated against
-  the same run at 1 ms steps.
+- Forward: WLTC 3b (1800 s) at 10 ms steps, compiled, against real time, with the parameters
+  compiled in (``enginelab drive``) and as arguments (a sweep); its error is stated against the same
+  run at 1 ms steps.
 """
 
 from __future__ import annotations
@@ -121,19 +122,29 @@ def _batch(fsim, car) -> Measurement:
                        f"a loop of FASTSim runs of the variants, {loop_s:.1f} s", loop_s / batch_s)
 
 
-def _forward() -> Measurement:
+def _forward() -> list[Measurement]:
+    """The forward run with its parameters compiled in (as ``enginelab drive`` runs it) and as
+    arguments (a sweep's form), timed in turn, the best of each."""
     car = presets.preset("midsize-6at", "vehicle")
     cycle = drive_cycles.bundled("wltc_class3b")
     reference = drives.run_forward(car, cycle, step_s=1e-3)
-    run = drives.run_forward(car, cycle)  # compiles; the runs timed reuse it
-    seconds = best_seconds(lambda: drives.run_forward(car, cycle), repeats=3)
-    fuel_error = run.kpis["fuel_kg"] / reference.kpis["fuel_kg"] - 1
-    speed = np.interp(reference.columns["time_s"], run.columns["time_s"], run.columns["speed_m_s"])
-    speed_error = np.sqrt(np.mean((speed - reference.columns["speed_m_s"]) ** 2))
-    return Measurement("wltc_class3b, forward, midsize-6at at 10 ms steps (180 000), compiled, one core",
-                       f"{seconds:.2f} s; against 1 ms steps: fuel {100 * fuel_error:+.3f} %, speed RMS "
-                       f"{speed_error * 3.6:.4f} km/h", f"real time, {cycle.duration_s:.0f} s",
-                       cycle.duration_s / seconds)
+    forms = {"parameters compiled in, as enginelab drive runs it": True, "parameters as arguments": False}
+    runs = {form: drives.run_forward(car, cycle, compile_params=compiled) for form, compiled in forms.items()}
+    seconds = dict.fromkeys(forms, np.inf)  # the runs above compiled; the runs timed reuse them
+    for _ in range(REPEATS):
+        for form, compiled in forms.items():
+            seconds[form] = min(seconds[form], best_seconds(
+                lambda compiled=compiled: drives.run_forward(car, cycle, compile_params=compiled), repeats=1))
+    rows = []
+    for form, run in runs.items():
+        fuel_error = run.kpis["fuel_kg"] / reference.kpis["fuel_kg"] - 1
+        speed = np.interp(reference.columns["time_s"], run.columns["time_s"], run.columns["speed_m_s"])
+        speed_error = np.sqrt(np.mean((speed - reference.columns["speed_m_s"]) ** 2))
+        rows.append(Measurement(f"wltc_class3b, forward, midsize-6at at 10 ms steps (180 000), {form}, one core",
+                                f"{seconds[form]:.2f} s; against 1 ms steps: fuel {100 * fuel_error:+.3f} %, speed "
+                                f"RMS {speed_error * 3.6:.4f} km/h", f"real time, {cycle.duration_s:.0f} s",
+                                cycle.duration_s / seconds[form]))
+    return rows
 
 
 def run() -> list[Measurement]:
@@ -141,4 +152,4 @@ def run() -> list[Measurement]:
     import fastsim as fsim
 
     car = presets.preset("fastsim-2012-ford-fusion", "vehicle")
-    return [*_per_cycle(fsim, car), _batch(fsim, car), _forward()]
+    return [*_per_cycle(fsim, car), _batch(fsim, car), *_forward()]

@@ -130,26 +130,28 @@ def cycle_inputs(cycle: DriveCycle, time_s: np.ndarray) -> dict[str, np.ndarray]
             "body.grade_frac": np.interp(time_s, cycle.time_s, cycle.grade_frac)}
 
 
-def _simulation(system, step_s: float, duration_s: float, output_step_s: float, progress=None):
-    """The forward run's simulation of a vehicle, step and duration."""
+@functools.lru_cache(maxsize=8)
+def _simulation(system, step_s: float, duration_s: float, output_step_s: float, fixed_params: tuple | None = None):
+    """The forward run's simulation of a vehicle, step and duration (and ``fixed_params``, as
+    (component, Params) pairs), kept for the next run: a second run compiles nothing."""
     from .simulation import Simulation
 
-    return Simulation(system, step_s, duration_s, output_step_s=output_step_s, progress=progress, max_events=3)
-
-
-#: the same, kept for the next run (without a progress report): a second run of a vehicle, with
-#: other parameters, runs without compiling again
-_compiled_simulation = functools.lru_cache(maxsize=8)(_simulation)
+    return Simulation(system, step_s, duration_s, output_step_s=output_step_s, max_events=3,
+                      fixed_params=None if fixed_params is None else dict(fixed_params))
 
 
 def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float = FORWARD_STEP_S,
-                output_step_s: float = 0.1, progress=None) -> DriveRun:
-    """The vehicle driven through the cycle by its driver, integrated with fixed steps of ``step_s``."""
+                output_step_s: float = 0.1, progress=None, compile_params: bool = False) -> DriveRun:
+    """The vehicle driven through the cycle by its driver, integrated with fixed steps of ``step_s``.
+    ``compile_params``: the parameters compiled in as constants, which XLA folds: the run about 1.5
+    times faster and compiled sooner, but compiled again for other parameters (the command line's
+    choice, one run a call); otherwise a run with other parameters reuses the compilation."""
     params = vehicle.params if params is None else params
     duration = round(cycle.duration_s / step_s) * step_s
-    simulation = (_compiled_simulation(vehicle.system, step_s, duration, output_step_s) if progress is None else
-                  _simulation(vehicle.system, step_s, duration, output_step_s, progress))
-    result = simulation.run(params, cycle_inputs(cycle, simulation.time_s))
+    simulation = _simulation(vehicle.system, step_s, duration, output_step_s,
+                             tuple(params.items()) if compile_params else None)
+    result = simulation.run(None if compile_params else params, cycle_inputs(cycle, simulation.time_s),
+                            progress=progress)  # compiled in, they are the simulation's own
     coupling = vehicle_coupling(vehicle.system)
     columns = {"time_s": result.time_s, "duration_s": np.diff(result.time_s, append=result.time_s[-1]),
                "target_speed_m_s": np.interp(result.time_s, cycle.time_s, cycle.speed_m_s),

@@ -71,19 +71,22 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
     length, each from where the last ended, until the drift is under :data:`SETTLED_DRIFT_PER_S`
     or :data:`LONGEST_SETTLING_S` have passed), and the plan starts from there: a steady run is
     then steady throughout, a tip-in starts from equilibrium. ``progress(plan, share)`` hears how
-    far each run has come (see ``Simulation(progress=...)``)."""
+    far each run has come (see ``Simulation.run``)."""
     simulations = {}
+    report = None if progress is None else functools.partial(progress, plan)
 
     def simulation(system) -> Simulation:  # one per system: a continued run reuses its compilation
         if system not in simulations:
-            simulations[system] = Simulation(system, plan.step_s, plan.duration_s, method=method,
-                                              progress=None if progress is None else functools.partial(progress, plan))
+            simulations[system] = Simulation(system, plan.step_s, plan.duration_s, method=method)
         return simulations[system]
-    start, settling = _settled_state(chosen, plan, params, window_s, simulation) if settle else (None, None)
-    return dataclasses.replace(_run_engine(chosen, plan, params, window_s, simulation, start), settling=settling)
+    start, settling = (_settled_state(chosen, plan, params, window_s, simulation, report) if settle else
+                       (None, None))
+    return dataclasses.replace(_run_engine(chosen, plan, params, window_s, simulation, start, report),
+                               settling=settling)
 
 
-def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation) -> tuple[dict | None, Settling]:
+def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation,
+                   progress=None) -> tuple[dict | None, Settling]:
     """The states (continuous and discrete) where the engine settles at the plan's first input
     values, or None if it stalls or diverges there, with how it settled."""
     system = chosen.system
@@ -95,7 +98,7 @@ def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation) 
     elapsed = 0.0
     while True:
         try:
-            result = run.run(params, inputs, initial_state=state)
+            result = run.run(params, inputs, initial_state=state, progress=progress)
         except SimulationError:
             return None, Settling(False, elapsed + plan.duration_s, {key: math.inf for key in DRIFTING})
         elapsed += plan.duration_s
@@ -128,12 +131,13 @@ def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dic
     return drift
 
 
-def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None) -> EngineRun:
+def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None,
+                progress=None) -> EngineRun:
     def run(system):
         known = system.states + system.discrete_states
         initial = None if start is None else {k: v for k, v in start.items() if k in known}
         return simulation(system).run(params, inputs=plan.input_arrays(simulation(system).time_s),
-                                      initial_state=initial)
+                                      initial_state=initial, progress=progress)
     shaft = chosen.system.components.get("crankshaft")
     can_stall = isinstance(shaft, Crankshaft) and not shaft.events
     try:

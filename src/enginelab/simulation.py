@@ -121,14 +121,12 @@ class Simulation:
 
     ``run`` goes in compiled segments of :data:`SEGMENT_STEPS` steps, each from where the last one
     ended: every run longer than one segment (of a system, step and output step) has the same
-    compiled program, whatever its duration. ``progress``, a function of the share of the run done
-    (0-1), is called after each segment of ``run`` (not ``solve``).
+    compiled program, whatever its duration.
     """
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2,
-                 progress: Callable[[float], object] | None = None, *, _crank_speed: str | None = None):
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
         if problems := _positive(step, step_s):
             raise ParameterError(problems)
@@ -152,7 +150,6 @@ class Simulation:
             raise ParameterError(problems)
         self.system, self.step_s, self.method = system, float(step_s), method
         self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
-        self._progress = progress
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
         self.fixed_params = fixed_params
@@ -582,19 +579,24 @@ class Simulation:
         return self._result(jnp.asarray(self.output_time_s), self._split(table))
 
     def run(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
-            initial_state: Mapping[str, float] | None = None) -> Result:
+            initial_state: Mapping[str, float] | None = None, progress: Callable[[float], object] | None = None
+            ) -> Result:
         """The run for concrete values: a Result of numpy arrays; a state that stops being finite
-        raises :class:`~enginelab.errors.SimulationError` with its name and the time."""
+        raises :class:`~enginelab.errors.SimulationError` with its name and the time. ``progress``,
+        a function of the share of the run done (0-1), hears of each segment as it ends."""
         params, arrays = self._params(params), self._input_arrays(inputs or {})
-        vector, length, tables = self._start_vector(params, self._initial_state(initial_state)), self._segment_steps, []
+        vector, length = self._start_vector(params, self._initial_state(initial_state)), self._segment_steps
+        table = np.empty((self.output_time_s.size, self._recorded.size))
         for offset in range(0, self.steps, length):  # each input held after the run's last step
             held = np.minimum(np.arange(offset, offset + length + 1), self.steps - 1)
-            table, vector = self._segment_run(params, vector, {name: value[held] if value.ndim > len(
+            rows, vector = self._segment_run(params, vector, {name: value[held] if value.ndim > len(
                 self.system.shapes.get(name, ())) else value for name, value in arrays.items()}, offset)
-            tables.append(np.asarray(table)[1 if tables else 0:])  # a segment's first point ends the one before
-            if self._progress is not None:
-                self._progress(min((offset + length) / self.steps, 1.0))
-        return self._checked(np.concatenate(tables)[:self.output_time_s.size])
+            first = offset // self._decimation  # its first point is the last one's end
+            rows = np.asarray(rows)[:table.shape[0] - first]
+            table[first:first + len(rows)] = rows
+            if progress is not None:
+                progress(min((offset + length) / self.steps, 1.0))
+        return self._checked(table)
 
     def _checked(self, table) -> Result:
         """The Result of a concrete run's table, once its states are finite throughout and, in crank

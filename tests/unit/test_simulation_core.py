@@ -402,8 +402,8 @@ def test_a_long_run_goes_in_segments_that_report_progress_and_join_seamlessly():
     # 10 000 steps: segments of 4100 (whole recorded points of 5 steps), the last one past the end;
     # a 7-step sample period that straddles their joins, the input the time
     shares = []
-    simulation = Simulation(_sampler(0.007), 1e-3, 10.0, output_step_s=5e-3, progress=shares.append)
-    result = simulation.run(inputs={"task.signal_pa": simulation.time_s})
+    simulation = Simulation(_sampler(0.007), 1e-3, 10.0, output_step_s=5e-3)
+    result = simulation.run(inputs={"task.signal_pa": simulation.time_s}, progress=shares.append)
     assert shares == [0.41, 0.82, 1.0]
     held, time_s = result["task.held_pa"], result.time_s
     np.testing.assert_allclose(held[:-1], np.floor(time_s[:-1] / 0.007 + 1e-9) * 0.007, atol=1e-9)

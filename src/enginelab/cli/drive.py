@@ -115,7 +115,7 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
         bar = progress_bar(f"{trace.name}, {mode.value}", mode is Mode.forward)
         with results_folder(out, stem, overwrite) as folder, bar as progress:
             if mode is Mode.forward:
-                run = drives.run_forward(chosen, trace, params, step_s=step_s, progress=progress)
+                run = drives.run_forward(chosen, trace, params, step_s=step_s, progress=progress, compile_params=True)
             else:
                 run = drives.run_quasi_static(chosen, trace, params)
             provenance = {"vehicle": chosen.name, "cycle": trace.name, "cycle_source": trace.source,
