@@ -69,8 +69,9 @@ class _Layout:
 
 
 #: steps run in one block when a system has events: a block where an event was crossed is run again
-#: with steps that locate it
-CHUNK_STEPS = 256
+#: from its first crossed chunk, with steps that locate it (midsize-6at through WLTC 3b: 32 steps
+#: about 1.15 times faster than 256)
+CHUNK_STEPS = 32
 #: steps of one compiled call of ``run`` (whole blocks and recorded points): a longer run is made of
 #: such segments, each from where the last ended, so that runs of any length share one compilation
 SEGMENT_STEPS = 4096
@@ -400,7 +401,7 @@ class Simulation:
         size = self._block_chunks
         total = -(-chunks // size) * size
         per_chunk = jnp.arange(total * self._decimation).reshape(total, self._decimation)
-        if size > 1:
+        if system.events and self.method in METHODS:
             final, history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))
             history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
         elif traced and self.method in METHODS and not batch:  # every step's start, differentiated by the

@@ -72,6 +72,13 @@ def test_a_bouncing_ball_hits_the_ground_at_the_analytic_times(method):
     assert np.all(result["ball.height_m"] > -1e-9)
 
 
+def test_events_are_located_however_seldom_the_run_records():
+    """Recording only the start and the end (250 steps between them) locates the same impacts."""
+    final = Simulation(System([BouncingBall("ball")]), 1e-2, 2.5, output_step_s=2.5).run().final()
+    assert final["ball.bounces_count"] == 4
+    assert final["ball.last_impact_s"] == pytest.approx(impact_times_s()[3], abs=1e-9)
+
+
 @pytest.mark.parametrize("method", ["rk4", "tsit5"])
 def test_event_times_are_differentiated_exactly(method):
     """The second impact t₂ = (1 + 2e) t₁ with t₁ = √(2h/g): dt₂/de = 2 t₁, dt₂/dh = (1 + 2e)/(g t₁),
