@@ -74,7 +74,9 @@ class _Layout:
 CHUNK_STEPS = 32
 #: steps of one compiled call of ``run`` (whole blocks and recorded points): a longer run is made of
 #: such segments, each from where the last ended, so that runs of any length share one compilation
-SEGMENT_STEPS = 4096
+#: (a call costs about 0.5 ms with the parameters as arguments: 10 000 steps of idle-4 in 3 segments
+#: took 6.1 ms against 4.5 in one)
+SEGMENT_STEPS = 16384
 #: recorded points whose outputs are evaluated together (vectorised) after the run
 OUTPUT_BATCH = 4096
 

@@ -398,9 +398,10 @@ def test_bad_run_arguments_are_named_with_what_is_allowed():
         sampler.run(inputs={"task.signal_pa": np.full(100, np.nan)})
 
 
-def test_a_long_run_goes_in_segments_that_report_progress_and_join_seamlessly():
+def test_a_long_run_goes_in_segments_that_report_progress_and_join_seamlessly(monkeypatch):
     # 10 000 steps: segments of 4100 (whole recorded points of 5 steps), the last one past the end;
     # a 7-step sample period that straddles their joins, the input the time
+    monkeypatch.setattr(simulation_module, "SEGMENT_STEPS", 4096)
     shares = []
     simulation = Simulation(_sampler(0.007), 1e-3, 10.0, output_step_s=5e-3)
     result = simulation.run(inputs={"task.signal_pa": simulation.time_s}, progress=shares.append)
