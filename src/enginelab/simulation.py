@@ -390,9 +390,8 @@ class Simulation:
                 index, steps = numbered
                 return jax.lax.cond(index < first, lambda: (history[jnp.minimum(index + 1, len(xs) - 1)], v),
                                     lambda: located_chunk(v, steps))
-            done = jax.lax.cond(jnp.any(crossed), lambda: jax.lax.scan(again, vector, (jnp.arange(len(xs)), xs)),
+            return jax.lax.cond(jnp.any(crossed), lambda: jax.lax.scan(again, vector, (jnp.arange(len(xs)), xs)),
                                 lambda: (end, history))
-            return done
 
         def outputs(point, vector, u):
             all_states = self._carried.unpack(vector)
