@@ -1,0 +1,68 @@
+"""Trim and exact linearisation: the trimmed point is an equilibrium of the nonlinear run, the linear
+model predicts small steps to first order, and impossible targets or bad names are refused."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from enginelab import presets
+from enginelab.errors import ParameterError, SimulationError
+from enginelab.operating_point import find_operating_point, linearize
+from enginelab.simulation import Simulation
+
+SPEED, LOAD, PEDAL = "crankshaft.speed_rad_s", "crankshaft.load_torque_nm", "idle.pedal_angle_rad"
+TARGET_RAD_S = 1500 * np.pi / 30
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return presets.preset("cng-4hf1")
+
+
+@pytest.fixture(scope="module")
+def trimmed(engine):
+    return find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], {PEDAL: 0.35})
+
+
+def _run(engine, op, pedal_rad, duration_s):
+    simulation = Simulation(engine.system, 1e-3, duration_s, output_step_s=duration_s)
+    return simulation.run(engine.params, {**op.inputs, PEDAL: pedal_rad}, initial_state=op.states).final()
+
+
+def test_the_trimmed_point_is_an_equilibrium_of_the_nonlinear_run(engine, trimmed):
+    final = _run(engine, trimmed, trimmed.inputs[PEDAL], 2.0)
+    assert final[SPEED] == pytest.approx(TARGET_RAD_S, rel=1e-7)
+    assert final["manifold.pressure_pa"] == pytest.approx(trimmed.states["manifold.pressure_pa"], rel=1e-7)
+    assert 0.0 < trimmed.inputs[LOAD] < 400.0  # a load a 4 L engine can carry at a part-open throttle
+
+
+def test_the_linear_model_predicts_a_small_pedal_step_to_first_order(engine, trimmed):
+    model = linearize(engine.system, engine.params, trimmed, [PEDAL, LOAD], [SPEED])
+    assert model.B[model.state_names.index(SPEED), 1] == pytest.approx(-1.0 / engine.params["crankshaft"].inertia_kg_m2,
+                                                                       rel=1e-12)  # dω/dt = (T - T_load)/J
+    errors = []
+    for step in (2e-3, 1e-3):
+        n = len(model.state_names)  # x(t) of ẋ = A x + B u for a step u: the exponential of [[A, Bu], [0, 0]]
+        augmented = np.zeros((n + 1, n + 1))
+        augmented[:n, :n], augmented[:n, n] = model.A, model.B[:, 0] * step
+        linear = (model.C @ scipy.linalg.expm(augmented * 0.3)[:n, n])[0]
+        nonlinear = _run(engine, trimmed, trimmed.inputs[PEDAL] + step, 0.3)[SPEED] - TARGET_RAD_S
+        errors.append(abs(nonlinear - linear) / abs(nonlinear))
+        assert linear > 0.0 and errors[-1] < 0.02
+    assert errors[1] == pytest.approx(errors[0] / 2, rel=0.2)  # the relative error halves with the step
+
+
+def test_a_speed_the_engine_cannot_hold_under_its_load_is_reported_with_the_residuals(engine):
+    with pytest.raises(SimulationError, match=r"no steady state meets them \(largest scaled residuals: "
+                                              r"d\(crankshaft.speed_rad_s\)/dt"):
+        find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [PEDAL], {LOAD: 2000.0})
+
+
+def test_bad_names_and_counts_are_refused_naming_the_field(engine):
+    system, params = engine.system, engine.params
+    with pytest.raises(ParameterError, match="targets = 'crankshaft.sped_rad_s': unknown targets; did you mean"):
+        find_operating_point(system, params, {"crankshaft.sped_rad_s": 100.0}, [LOAD], {PEDAL: 0.3})
+    with pytest.raises(ParameterError, match="fixed_inputs.idle.pedal_angle_rad = 'missing'"):
+        find_operating_point(system, params, {SPEED: 100.0}, [LOAD], {})
+    with pytest.raises(ParameterError, match=r"must be as many as the free inputs \(1"):
+        find_operating_point(system, params, {SPEED: 100.0, "manifold.pressure_pa": 5e4}, [LOAD], {PEDAL: 0.3})
