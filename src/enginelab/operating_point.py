@@ -8,24 +8,36 @@ input with bounds (``System.input_bounds``) is mapped smoothly into them, so a t
 outside them fails with its residuals instead of returning an impossible input.
 
 :func:`linearize` then gives A = ∂f/∂x, B = ∂f/∂u, C = ∂g/∂x, D = ∂g/∂u at that point by forward-mode
-differentiation (``jax.jacfwd``) of the system's rates f and outputs g, exact to round-off.
+differentiation (``jax.jacfwd``) of the system's rates f and outputs g, exact to round-off. Where
+f or g has a kink at the point (a ``min`` or ``max`` switching there), ``jacfwd`` gives one side's
+slope or a mean that matches neither: each column is therefore also differentiated just to either
+side (at the variable ± 1e-7 of its size), and the columns whose sides differ are reported, with
+both one-sided columns, in ``LinearModel.kinks`` and a warning.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import io
+import json
+import warnings
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
+from .io import atomic_write
 from .system import System, SystemParams
 
 #: the largest scaled residual a trim may leave: rates per second relative to each state's size,
 #: and target errors relative to the target
 TRIM_TOLERANCE = 1e-9
+#: how far to either side of the point (relative to each variable's size) a column is differentiated
+#: again, and how much its sides may differ (relative to their size) before it is a kink
+KINK_STEP, KINK_TOLERANCE = 1e-7, 1e-4
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,10 +61,66 @@ class LinearModel:
     input_names: tuple[str, ...]
     output_names: tuple[str, ...]
     operating_point: OperatingPoint
+    #: state or input -> (its column of [A; C] or [B; D] just below the point, just above it), for
+    #: those whose two sides differ (a kink); empty where the model is smooth
+    kinks: dict[str, tuple[np.ndarray, np.ndarray]] = dataclasses.field(default_factory=dict)
 
     def poles(self) -> np.ndarray:
         """The eigenvalues of A (1/s)."""
         return np.linalg.eigvals(self.A)
+
+    def modes(self) -> list[dict[str, float]]:
+        """Each eigenvalue λ of A with its damping ratio ζ = -Re λ / |λ|, natural frequency |λ| and
+        time constant τ = -1 / Re λ (infinite for a pole at Re λ = 0), slowest first."""
+        rows = [{"real_per_s": float(v.real), "imag_rad_s": float(v.imag), "natural_rad_s": float(abs(v)),
+                 "damping_ratio": float(-v.real / abs(v)) if abs(v) > 0 else 1.0,
+                 "time_constant_s": float(-1.0 / v.real) if v.real != 0 else float("inf")} for v in self.poles()]
+        return sorted(rows, key=lambda row: -abs(row["time_constant_s"]))
+
+    def structure(self) -> dict[str, float]:
+        """Ranks and condition numbers of the controllability matrix [B, AB, …] and observability
+        matrix [C; CA; …] (python-control), against the number of states; each state and input
+        scaled by its size at the operating point (1 where it is zero), since in SI units their
+        sizes span ten orders (a pressure in Pa, a film in kg)."""
+        import control
+
+        def size(values):
+            return np.array([abs(v) or 1.0 for v in values])
+        states = size(self.operating_point.states[n] for n in self.state_names)
+        inputs = size(self.operating_point.inputs[n] for n in self.input_names)
+        a = self.A * states[None, :] / states[:, None]
+        b, c = self.B * inputs[None, :] / states[:, None], self.C * states[None, :]
+        matrices = {"controllability": control.ctrb(a, b), "observability": control.obsv(a, c)}
+        result = {"states": len(self.state_names)}
+        for name, matrix in matrices.items():
+            singular = np.linalg.svd(matrix, compute_uv=False)
+            result[f"{name}_rank"] = int(np.linalg.matrix_rank(matrix))
+            result[f"{name}_condition"] = float(singular[0] / singular[-1]) if singular[-1] > 0 else float("inf")
+        return result
+
+    def save(self, path: str | Path) -> Path:
+        """The model written atomically as ``.npz``, ``.mat`` (MATLAB) or ``.json``: the matrices,
+        the names and the operating point."""
+        path = Path(path)
+        names = {"state_names": list(self.state_names), "input_names": list(self.input_names),
+                 "output_names": list(self.output_names)}
+        point = {"operating_states": self.operating_point.states, "operating_inputs": self.operating_point.inputs}
+        matrices = {name: getattr(self, name) for name in "ABCD"}
+        if path.suffix == ".json":
+            return atomic_write(path, json.dumps({**{k: v.tolist() for k, v in matrices.items()}, **names, **point},
+                                                 indent=1))
+        buffer = io.BytesIO()
+        if path.suffix == ".npz":
+            np.savez(buffer, **matrices, **{k: np.array(v) for k, v in names.items()},
+                     operating_point=np.array(json.dumps(point)))
+        elif path.suffix == ".mat":
+            import scipy.io
+
+            scipy.io.savemat(buffer, {**matrices, **{k: np.array(v, dtype=object) for k, v in names.items()},
+                                      "operating_point": json.dumps(point)})
+        else:
+            raise ParameterError(Problem("path", str(path), "must end in .npz, .mat or .json"))
+        return atomic_write(path, buffer.getvalue())
 
     def to_control(self):
         """The model as a python-control ``StateSpace`` with its signals named (``component/signal``:
@@ -103,7 +171,9 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
     """The steady state where each of ``targets`` (a state or output: its value) is met by as many
     ``free_inputs``, the other inputs at ``fixed_inputs`` (see the module docstring). ``guess``
     starts the free inputs (default 0, or the middle of their bounds); ``initial_state`` the states
-    (default the system's initial states). Raises :class:`~enginelab.errors.SimulationError` with
+    (default the system's initial states; a state that starts at zero is scaled as if of size 1, so
+    a small one, a wall film of 1e-4 kg, needs a start near the point: the end of a run there).
+    Raises :class:`~enginelab.errors.SimulationError` with
     the largest residuals when no such steady state exists."""
     targets, free, fixed, guess = dict(targets), list(free_inputs), dict(fixed_inputs), dict(guess or {})
     known = list(dict.fromkeys(system.states + system.outputs))
@@ -180,4 +250,25 @@ def linearize(system: System, params: SystemParams, op: OperatingPoint, inputs: 
         values = {**dict(zip(names, x)), **system.output(0.0, states, given, params)}
         return jnp.stack([rates[n] for n in names]), jnp.stack([values[n] for n in outputs])
     (a, b), (c, d) = jax.jit(jax.jacfwd(signals, argnums=(0, 1)))(x0, u0)
-    return LinearModel(*(np.asarray(m) for m in (a, b, c, d)), names, inputs, outputs, op)
+    kinks = _kinks(lambda z: jnp.concatenate(signals(z[:len(names)], z[len(names):])), jnp.concatenate([x0, u0]),
+                   names + inputs)
+    if kinks:
+        warnings.warn(f"the operating point is on a kink in {', '.join(kinks)}: the slopes to either side differ "
+                      "(LinearModel.kinks holds both)", stacklevel=2)
+    return LinearModel(*(np.asarray(m) for m in (a, b, c, d)), names, inputs, outputs, op, kinks)
+
+
+def _kinks(function, z0, names) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The columns of ∂function/∂z, differentiated just below and just above ``z0`` (see the module
+    docstring), whose two sides differ."""
+    size = jnp.where(jnp.abs(z0) > 0, jnp.abs(z0), 1.0)
+
+    def column(direction, side):
+        return jax.jvp(function, (z0 + side * KINK_STEP * size * direction,), (direction,))[1]
+    directions = jnp.eye(len(z0))
+    below, above = (np.asarray(jax.jit(jax.vmap(column, (0, None)))(directions, side)) for side in (-1.0, 1.0))
+    # an entry differs beyond the tolerance of its own size and of its row's largest (so that two
+    # round-off values about zero do not count)
+    size = np.maximum(np.abs(above), np.abs(below))
+    differ = np.abs(above - below) > KINK_TOLERANCE * np.maximum(size, size.max(axis=0, initial=0.0) + 1e-300)
+    return {names[j]: (below[j], above[j]) for j in range(len(z0)) if differ[j].any()}

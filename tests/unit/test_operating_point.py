@@ -1,8 +1,11 @@
 """Trim and exact linearisation: the trimmed point is an equilibrium of the nonlinear run, the linear
 model predicts small steps to first order, and impossible targets or bad names are refused."""
 
+import json
+
 import numpy as np
 import pytest
+import scipy.io
 import scipy.linalg
 
 from enginelab import presets
@@ -37,7 +40,8 @@ def test_the_trimmed_point_is_an_equilibrium_of_the_nonlinear_run(engine, trimme
 
 
 def test_the_linear_model_predicts_a_small_pedal_step_to_first_order(engine, trimmed):
-    model = linearize(engine.system, engine.params, trimmed, [PEDAL, LOAD], [SPEED])
+    with pytest.warns(UserWarning, match="kink"):  # at λ = 1 (the next test)
+        model = linearize(engine.system, engine.params, trimmed, [PEDAL, LOAD], [SPEED])
     assert model.B[model.state_names.index(SPEED), 1] == pytest.approx(-1.0 / engine.params["crankshaft"].inertia_kg_m2,
                                                                        rel=1e-12)  # dω/dt = (T - T_load)/J
     errors = []
@@ -66,3 +70,37 @@ def test_bad_names_and_counts_are_refused_naming_the_field(engine):
         find_operating_point(system, params, {SPEED: 100.0}, [LOAD], {})
     with pytest.raises(ParameterError, match=r"must be as many as the free inputs \(1"):
         find_operating_point(system, params, {SPEED: 100.0, "manifold.pressure_pa": 5e4}, [LOAD], {PEDAL: 0.3})
+
+
+def test_the_lambda_corner_is_reported_as_a_kink_with_both_slopes(engine, trimmed):
+    # the λ controller holds λ = 1 exactly, the corner of min(fuel, air / L_st): the torque follows
+    # the fuel on one side of it and the air on the other
+    with pytest.warns(UserWarning, match="on a kink in ecu.lambda_error_integral_s"):
+        model = linearize(engine.system, engine.params, trimmed, [PEDAL, LOAD], [SPEED])
+    below, above = model.kinks["ecu.lambda_error_integral_s"]
+    row = model.state_names.index(SPEED)
+    assert below[row] * above[row] < 0 and max(abs(below[row]), abs(above[row])) > 10 * min(abs(below[row]),
+                                                                                           abs(above[row]))
+    column = model.A[row, model.state_names.index("ecu.lambda_error_integral_s")]
+    assert min(below[row], above[row]) < column < max(below[row], above[row])  # jacfwd's slope is neither side's
+    assert SPEED not in model.kinks and "manifold.pressure_pa" not in model.kinks
+
+
+def test_structure_modes_and_files(engine, trimmed, tmp_path):
+    with pytest.warns(UserWarning):
+        model = linearize(engine.system, engine.params, trimmed, [PEDAL, LOAD], [SPEED, "manifold.pressure_pa"])
+    # the pedal and the load move the manifold pressure and the speed; the ECU meters the gas to
+    # the air it estimates, so neither excites the λ states, and the idle integral is idle above idle
+    structure = model.structure()
+    assert structure["states"] == 6 and structure["controllability_rank"] == 2
+    modes = model.modes()
+    assert modes[0]["time_constant_s"] == np.inf  # the idle integral, at rest
+    assert all(mode["real_per_s"] < 0 for mode in modes[1:])  # the rest is stable
+    for suffix in (".npz", ".mat", ".json"):
+        model.save(tmp_path / f"model{suffix}")
+    np.testing.assert_array_equal(np.load(tmp_path / "model.npz")["A"], model.A)
+    np.testing.assert_array_equal(scipy.io.loadmat(tmp_path / "model.mat")["B"], model.B)
+    data = json.loads((tmp_path / "model.json").read_text())
+    assert data["state_names"] == list(model.state_names) and np.allclose(data["C"], model.C, rtol=0, atol=0)
+    with pytest.raises(ParameterError, match="must end in .npz, .mat or .json"):
+        model.save(tmp_path / "model.txt")
