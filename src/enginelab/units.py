@@ -140,8 +140,9 @@ def _registry():
 
 
 def _pint_expression(unit: str) -> str:
-    """A unit as pint reads it: · for ×, ² and ³ and a trailing power digit (cm3) as powers."""
-    unit = unit.replace("·", "*").replace("²", "**2").replace("³", "**3")
+    """A unit as pint reads it: · for ×, ² and ³ and a trailing power digit (cm3) as powers, and
+    the engineers' Nm as the newton-metre (pint would read a nautical mile)."""
+    unit = re.sub(r"\bNm\b", "N*m", unit.replace("·", "*").replace("²", "**2").replace("³", "**3"))
     return _POWER_DIGIT.sub(r"**\1", unit)
 
 

@@ -370,3 +370,21 @@ def test_drive_refuses_a_vehicle_file_without_its_mass(tmp_path):
                     "    drag_coefficient_ratio: 0.3\n    frontal_area_m2: 2.2\n")
     done = run("drive", "--vehicle", str(path), "--mode", "quasi-static", "--out", str(tmp_path))
     assert done.returncode == 2 and "body.mass_kg" in done.stderr and "missing" in done.stderr, done.stderr
+
+
+def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
+    done = run("linearize", "--preset", "cng-4hf1", "--at", "speed=1500rpm,load=150Nm", "--format", "json",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert record["operating_point"]["states"]["crankshaft.speed_rad_s"] == pytest.approx(50 * np.pi, rel=1e-9)
+    speed = record["state_names"].index("crankshaft.speed_rad_s")
+    load = record["input_names"].index("crankshaft.load_torque_nm")
+    assert record["B"][speed][load] == pytest.approx(-1 / 0.6, rel=1e-12)  # -1/J, J = 0.6 kg·m²
+    assert "ecu.lambda_error_integral_s" in record["kinks"]  # λ = 1, the corner of min(fuel, air / L_st)
+    for suffix in (".npz", ".mat", ".json"):
+        assert (tmp_path / "cng-4hf1-linear" / f"cng-4hf1-linear{suffix}").stat().st_size > 0
+    bad = run("linearize", "--at", "speed=1500rpm,load=150 furlongs", "--out", str(tmp_path), "--overwrite")
+    assert bad.returncode == 2 and "--at load = '150 furlongs'" in bad.stderr
+    impossible = run("linearize", "--at", "speed=1500rpm,load=2000Nm", "--out", str(tmp_path), "--overwrite")
+    assert impossible.returncode == 1 and "no steady state meets them" in impossible.stderr

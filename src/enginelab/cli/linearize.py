@@ -1,0 +1,134 @@
+"""``enginelab linearize``: an engine preset trimmed to an operating point and linearised there."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .. import units
+from ..errors import ParameterError, Problem
+from ..params import load_mapping, parse_overrides
+from .common import (
+    ConfigOption,
+    FormatOption,
+    OutOption,
+    OutputFormat,
+    OverwriteOption,
+    SetOption,
+    app,
+    console,
+    fmt,
+    print_json,
+    results_folder,
+    rich_table,
+    run_guarded,
+)
+
+#: the short names ``--at`` takes: the preset's speed (a target) and the crankshaft's load (an input)
+LOAD_INPUT = "crankshaft.load_torque_nm"
+
+
+def _operating_conditions(text: str, chosen) -> tuple[dict[str, float], dict[str, float]]:
+    """``"speed=1500rpm,load=200Nm"`` as (targets, fixed inputs) in SI units: a state or output is
+    a target, an input is fixed; ``speed`` is the preset's speed signal and ``load`` its load."""
+    system = chosen.system
+    aliases = {"speed": chosen.signals["speed"], "load": LOAD_INPUT}
+    targets, fixed, problems = {}, {}, []
+    for item in filter(None, (part.strip() for part in text.split(","))):
+        key, _, value = item.partition("=")
+        name = aliases.get(key.strip(), key.strip())
+        known = name in system.inputs or name in system.states or name in system.outputs
+        if not value or not known:
+            problems.append(Problem("--at", item, "must be name=value with a unit (speed=1500rpm, load=200Nm, or a "
+                                    "state, output or input of the preset by its dotted name)"))
+            continue
+        try:
+            number = units.parse_quantity(value.strip(), units.unit_of(name))
+        except ValueError as error:
+            problems.append(Problem(f"--at {key.strip()}", value, str(error)))
+            continue
+        (fixed if name in system.inputs else targets)[name] = number
+    if problems:
+        raise ParameterError(problems)
+    return targets, fixed
+
+
+@app.command("linearize")
+def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engine; `enginelab presets` lists "
+                                                                        "them.")] = "cng-4hf1",
+              at: Annotated[str, typer.Option(help="The operating point: targets and fixed inputs, "
+                                                   "'speed=1500rpm,load=200Nm' (other inputs at the preset's "
+                                                   "operating point).")] = "speed=1500rpm,load=150Nm",
+              free: Annotated[Optional[list[str]], typer.Option(help="Inputs the trim moves, one per target "
+                                                                     "(default: the pedal).")] = None,
+              output: Annotated[Optional[list[str]], typer.Option(help="Outputs of the linear model (default: the "
+                                                                       "targets).")] = None,
+              config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+              overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table):
+    """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
+    from .. import presets
+    from ..operating_point import find_operating_point, linearize
+
+    def act():
+        chosen = presets.preset(preset_name)
+        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
+        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        targets, fixed = _operating_conditions(at, chosen)
+        moved = list(free or [name for name in chosen.system.inputs if "pedal" in name])
+        fixed = {**{k: v for k, v in chosen.operating_point.items() if k not in moved}, **fixed}
+        point = find_operating_point(chosen.system, params, targets, moved, fixed)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            model = linearize(chosen.system, params, point, [*moved, *(k for k in fixed if k not in moved)],
+                              output or list(targets))
+        notes = [str(w.message) for w in caught]
+        stem = f"{chosen.name}-linear"
+        with results_folder(out, stem, overwrite) as folder:
+            written = [] if folder is None else [model.save(folder / f"{stem}{suffix}")
+                                                 for suffix in (".npz", ".mat", ".json")]
+            _report(model, notes, format, [out / stem / path.name for path in written])
+    run_guarded(act)
+
+
+def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
+    structure, modes = model.structure(), model.modes()
+    if fmt_ is OutputFormat.json:
+        print_json({"operating_point": {"states": model.operating_point.states,
+                                        "inputs": model.operating_point.inputs},
+                    **{name: getattr(model, name).tolist() for name in "ABCD"},
+                    "state_names": model.state_names, "input_names": model.input_names,
+                    "output_names": model.output_names, "modes": [{k: (v if abs(v) != float("inf") else None)
+                                                                   for k, v in mode.items()} for mode in modes],
+                    "structure": {k: (v if v != float("inf") else None) for k, v in structure.items()},
+                    "kinks": list(model.kinks), "notes": notes, "files": [str(f) for f in files]})
+        return
+    point = model.operating_point
+    console.print(rich_table("operating point", ["signal", "value"],
+                             [[n, fmt(v)] for n, v in {**point.inputs, **point.states}.items()]))
+    # states and inputs by number (x1 …, u1 …, named below), so that the tables fit; round-off
+    # below 1e-10 of a row's largest entry prints as 0
+    states = [f"x{i + 1}" for i in range(len(model.state_names))]
+    inputs = [f"u{i + 1}" for i in range(len(model.input_names))]
+    for name, rows, columns in (("A", states, states), ("B", states, inputs), ("C", model.output_names, states),
+                                ("D", model.output_names, inputs)):
+        matrix = getattr(model, name)
+        console.print(rich_table(f"{name} (SI units)", ["", *columns],
+                                 [[row, *(fmt(v, abs(matrix[i]).max()) for v in matrix[i])]
+                                  for i, row in enumerate(rows)]))
+    console.print("states: " + ", ".join(f"x{i + 1} {n}" for i, n in enumerate(model.state_names)))
+    console.print("inputs: " + ", ".join(f"u{i + 1} {n}" for i, n in enumerate(model.input_names)))
+    console.print(rich_table("modes", ["Re λ [1/s]", "Im λ [rad/s]", "damping ratio", "time constant [s]"],
+                             [[fmt(m["real_per_s"]), fmt(m["imag_rad_s"]), fmt(m["damping_ratio"]),
+                               fmt(m["time_constant_s"]) if m["time_constant_s"] != float("inf") else "∞"]
+                              for m in modes]))
+    console.print(rich_table("structure (states and inputs scaled by their sizes)", ["", "rank", "condition"],
+                             [[kind, f"{structure[kind + '_rank']} of {structure['states']}",
+                               fmt(structure[kind + "_condition"]) if structure[kind + "_condition"] != float("inf")
+                               else "∞"] for kind in ("controllability", "observability")]))
+    for note in notes:
+        console.print(f"note: {note}")
+    if files:
+        console.print(f"wrote the model to {files[0].parent}/")
