@@ -164,6 +164,22 @@ def _inside(bounds: Mapping[str, float | None], value: float) -> float:
     return low + 1.0 if np.isfinite(low) else high - 1.0
 
 
+def _started(start: dict, system: System, params, discrete, inputs) -> dict:
+    """The start, each state that is zero there moved by one Newton step on its own rate,
+    x - ẋ / (∂ẋ/∂x) (a wall film from nothing to about its steady mass), so that it has a size to be
+    scaled by; a state whose rate does not depend on it stays at zero."""
+    names = system.states
+
+    def rates(x):
+        return jnp.stack([system.rhs(0.0, {**dict(zip(names, x)), **discrete}, inputs, params)[n] for n in names])
+    x = np.asarray([float(start[n]) for n in names])
+    diagonal = np.diagonal(np.asarray(jax.jacfwd(rates)(jnp.asarray(x))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.asarray(rates(jnp.asarray(x))) / diagonal
+    moved = np.where((x == 0) & np.isfinite(step), x - step, x)
+    return {n: float(v) for n, v in zip(names, moved)}
+
+
 def find_operating_point(system: System, params: SystemParams, targets: Mapping[str, float],
                          free_inputs: Iterable[str], fixed_inputs: Mapping[str, float],
                          guess: Mapping[str, float] | None = None,
@@ -171,9 +187,10 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
     """The steady state where each of ``targets`` (a state or output: its value) is met by as many
     ``free_inputs``, the other inputs at ``fixed_inputs`` (see the module docstring). ``guess``
     starts the free inputs (default 0, or the middle of their bounds); ``initial_state`` the states
-    (default the system's initial states; a state that starts at zero is scaled as if of size 1, so
-    a small one, a wall film of 1e-4 kg, needs a start near the point: the end of a run there).
-    Raises :class:`~enginelab.errors.SimulationError` with
+    (default the system's initial states; a state that is zero there starts from one Newton step on
+    its own rate, which gives a wall film about its steady mass). Least squares finds the nearest
+    minimum: a poor guess can end in one that is not a steady state (si-2l at 1500 rpm from a load
+    of 0 N·m; from 40 N·m it finds 90). Raises :class:`~enginelab.errors.SimulationError` with
     the largest residuals when no such steady state exists."""
     targets, free, fixed, guess = dict(targets), list(free_inputs), dict(fixed_inputs), dict(guess or {})
     known = list(dict.fromkeys(system.states + system.outputs))
@@ -191,11 +208,12 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
                                 f"{', '.join(free) or 'none'})"))
     if problems:
         raise ParameterError(problems)
-    start = {**system.initial_state(params), **(initial_state or {})}
     discrete = system.initial_discrete_state(params)
     names = system.states
-    scale = jnp.asarray([abs(float(start[n])) or 1.0 for n in names])
     first = [_inside(system.input_bounds.get(name, {}), float(guess.get(name, 0.0))) for name in free]
+    start = _started({**system.initial_state(params), **(initial_state or {})}, system, params, discrete,
+                     {**fixed, **dict(zip(free, first))})
+    scale = jnp.asarray([abs(float(start[n])) or 1.0 for n in names])
     # each free input from its unknown: into its bounds, or scaled by its guess's size
     maps = [_bounded(system.input_bounds[name]) if system.input_bounds.get(name) else _scaled(max(abs(value), 1.0))
             for name, value in zip(free, first)]

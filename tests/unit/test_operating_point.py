@@ -104,3 +104,16 @@ def test_structure_modes_and_files(engine, trimmed, tmp_path):
     assert data["state_names"] == list(model.state_names) and np.allclose(data["C"], model.C, rtol=0, atol=0)
     with pytest.raises(ParameterError, match="must end in .npz, .mat or .json"):
         model.save(tmp_path / "model.txt")
+
+
+def test_a_state_that_starts_at_zero_is_trimmed_from_the_presets_start():
+    # si-2l's wall film starts at 0 kg; one Newton step on its own rate starts it near its steady
+    # mass, and the trim then holds in the nonlinear run
+    engine = presets.preset("si-2l")
+    fixed = {k: v for k, v in engine.operating_point.items() if k != LOAD}
+    op = find_operating_point(engine.system, engine.params, {SPEED: 2500 * np.pi / 30}, [LOAD], fixed)
+    assert 1e-5 < op.states["film.film_mass_kg"] < 1e-3
+    simulation = Simulation(engine.system, 1e-3, 1.0, output_step_s=1.0)
+    final = simulation.run(engine.params, op.inputs, initial_state={**op.states, **op.discrete}).final()
+    assert final[SPEED] == pytest.approx(2500 * np.pi / 30, rel=1e-7)
+    assert final["film.film_mass_kg"] == pytest.approx(op.states["film.film_mass_kg"], rel=1e-6)

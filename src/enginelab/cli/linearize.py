@@ -79,7 +79,8 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
         targets, fixed = _operating_conditions(at, chosen)
         moved = list(free or [name for name in chosen.system.inputs if "pedal" in name])
         fixed = {**{k: v for k, v in chosen.operating_point.items() if k not in moved}, **fixed}
-        point = find_operating_point(chosen.system, params, targets, moved, fixed)
+        point = find_operating_point(chosen.system, params, targets, moved, fixed,
+                                     guess={k: v for k, v in chosen.operating_point.items() if k in moved})
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             model = linearize(chosen.system, params, point, [*moved, *(k for k in fixed if k not in moved)],
