@@ -1,4 +1,5 @@
-"""Operating points (trim) and exact linearisations of a System, for model-based control.
+"""Operating points (trim) and exact linearisations of a System, for model-based control (the
+linearised state-space model of Arifin et al. eq. 109–142, here for any System).
 
 An operating point is a steady state: every continuous state's rate zero, with the targets met
 (an output or state at a given value) by the free inputs, the other inputs fixed and the discrete
@@ -133,17 +134,31 @@ class LinearModel:
                           inputs=named(self.input_names), outputs=named(self.output_names))
 
 
+def _evaluated(system: System, params, states: Mapping, discrete: Mapping, inputs: Mapping):
+    """The rates of the system's states (a vector, in their order) and every signal (states and
+    outputs by name) at these states and inputs."""
+    given = {**states, **discrete}
+    rates = system.rhs(0.0, given, inputs, params)
+    return jnp.stack([rates[n] for n in system.states]), {**states, **system.output(0.0, given, inputs, params)}
+
+
+def _limits(bounds: Mapping[str, float | None]) -> tuple[float, float]:
+    """An input's lower and upper bound (-inf, inf where it has none)."""
+    low = next((bounds[k] for k in ("ge", "gt") if bounds.get(k) is not None), -np.inf)
+    high = next((bounds[k] for k in ("le", "lt") if bounds.get(k) is not None), np.inf)
+    return low, high
+
+
 def _bounded(bounds: Mapping[str, float | None]):
     """(value of w, w of value) mapping the real line into an input's bounds (both: a logistic
     curve; one: an exponential from it; none: the identity)."""
-    low = next((bounds[k] for k in ("ge", "gt") if bounds.get(k) is not None), None)
-    high = next((bounds[k] for k in ("le", "lt") if bounds.get(k) is not None), None)
-    if low is not None and high is not None:
+    low, high = _limits(bounds)
+    if np.isfinite(low) and np.isfinite(high):
         return (lambda w: low + (high - low) * jax.nn.sigmoid(w),
                 lambda v: np.log((v - low) / (high - v)))
-    if low is not None:
+    if np.isfinite(low):
         return lambda w: low + jnp.exp(w), lambda v: np.log(v - low)
-    if high is not None:
+    if np.isfinite(high):
         return lambda w: high - jnp.exp(w), lambda v: np.log(high - v)
     return lambda w: w, lambda v: v
 
@@ -155,8 +170,7 @@ def _scaled(size: float):
 
 def _inside(bounds: Mapping[str, float | None], value: float) -> float:
     """A guess strictly inside an input's bounds (the middle of them if it is not)."""
-    low = next((bounds[k] for k in ("ge", "gt") if bounds.get(k) is not None), -np.inf)
-    high = next((bounds[k] for k in ("le", "lt") if bounds.get(k) is not None), np.inf)
+    low, high = _limits(bounds)
     if low < value < high:
         return value
     if np.isfinite(low) and np.isfinite(high):
@@ -171,7 +185,7 @@ def _started(start: dict, system: System, params, discrete, inputs) -> dict:
     names = system.states
 
     def rates(x):
-        return jnp.stack([system.rhs(0.0, {**dict(zip(names, x)), **discrete}, inputs, params)[n] for n in names])
+        return _evaluated(system, params, dict(zip(names, x)), discrete, inputs)[0]
     x = np.asarray([float(start[n]) for n in names])
     diagonal = np.diagonal(np.asarray(jax.jacfwd(rates)(jnp.asarray(x))))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -225,10 +239,9 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
 
     def residual(z, _):
         states, inputs = point(z)
-        rates = system.rhs(0.0, {**states, **discrete}, inputs, params)
-        signals = {**states, **system.output(0.0, {**states, **discrete}, inputs, params)}
-        return jnp.stack([rates[n] / scale[i] for i, n in enumerate(names)] +
-                         [(signals[k] - v) / max(abs(v), 1.0) for k, v in targets.items()])
+        rates, signals = _evaluated(system, params, states, discrete, inputs)
+        return jnp.concatenate([rates / scale, jnp.stack([(signals[k] - v) / max(abs(v), 1.0)
+                                                          for k, v in targets.items()])])
     z0 = jnp.asarray([float(start[n]) / float(scale[i]) for i, n in enumerate(names)] +
                      [to_w(value) for (_, to_w), value in zip(maps, first)])
     import optimistix as optx
@@ -262,11 +275,9 @@ def linearize(system: System, params: SystemParams, op: OperatingPoint, inputs: 
     u0 = jnp.asarray([op.inputs[n] for n in inputs])
 
     def signals(x, u):
-        states = {**dict(zip(names, x)), **op.discrete}
-        given = {**op.inputs, **dict(zip(inputs, u))}
-        rates = system.rhs(0.0, states, given, params)
-        values = {**dict(zip(names, x)), **system.output(0.0, states, given, params)}
-        return jnp.stack([rates[n] for n in names]), jnp.stack([values[n] for n in outputs])
+        rates, values = _evaluated(system, params, dict(zip(names, x)), op.discrete,
+                                   {**op.inputs, **dict(zip(inputs, u))})
+        return rates, jnp.stack([values[n] for n in outputs])
     (a, b), (c, d) = jax.jit(jax.jacfwd(signals, argnums=(0, 1)))(x0, u0)
     kinks = _kinks(lambda z: jnp.concatenate(signals(z[:len(names)], z[len(names):])), jnp.concatenate([x0, u0]),
                    names + inputs)

@@ -6,6 +6,7 @@ import warnings
 from pathlib import Path
 from typing import Annotated, Optional
 
+import numpy as np
 import typer
 
 from .. import units
@@ -94,6 +95,15 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
     run_guarded(act)
 
 
+def _json_number(value: float):
+    """A figure for strict JSON: an infinite one (a pole at zero's time constant) as null."""
+    return None if np.isinf(value) else value
+
+
+def _shown(value: float) -> str:
+    return "∞" if np.isinf(value) else fmt(value)
+
+
 def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
     structure, modes = model.structure(), model.modes()
     if fmt_ is OutputFormat.json:
@@ -101,9 +111,9 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
                                         "inputs": model.operating_point.inputs},
                     **{name: getattr(model, name).tolist() for name in "ABCD"},
                     "state_names": model.state_names, "input_names": model.input_names,
-                    "output_names": model.output_names, "modes": [{k: (v if abs(v) != float("inf") else None)
-                                                                   for k, v in mode.items()} for mode in modes],
-                    "structure": {k: (v if v != float("inf") else None) for k, v in structure.items()},
+                    "output_names": model.output_names, "modes": [{k: _json_number(v) for k, v in mode.items()}
+                                                                   for mode in modes],
+                    "structure": {k: _json_number(v) for k, v in structure.items()},
                     "kinks": list(model.kinks), "notes": notes, "files": [str(f) for f in files]})
         return
     point = model.operating_point
@@ -123,12 +133,12 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
     console.print("inputs: " + ", ".join(f"u{i + 1} {n}" for i, n in enumerate(model.input_names)))
     console.print(rich_table("modes", ["Re λ [1/s]", "Im λ [rad/s]", "damping ratio", "time constant [s]"],
                              [[fmt(m["real_per_s"]), fmt(m["imag_rad_s"]), fmt(m["damping_ratio"]),
-                               fmt(m["time_constant_s"]) if m["time_constant_s"] != float("inf") else "∞"]
+                               _shown(m["time_constant_s"])]
                               for m in modes]))
     console.print(rich_table("structure (states and inputs scaled by their sizes)", ["", "rank", "condition"],
                              [[kind, f"{structure[kind + '_rank']} of {structure['states']}",
-                               fmt(structure[kind + "_condition"]) if structure[kind + "_condition"] != float("inf")
-                               else "∞"] for kind in ("controllability", "observability")]))
+                               _shown(structure[kind + "_condition"])]
+                              for kind in ("controllability", "observability")]))
     for note in notes:
         console.print(f"note: {note}")
     if files:
