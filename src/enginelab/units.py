@@ -47,6 +47,7 @@ SUFFIXES: dict[str, str] = {
     "nm_rad": "N·m/rad",
     "m2_rad": "m²/rad",
     "v": "V",
+    "per_s": "1/s",
 }
 
 #: Suffixes of dimensionless names.

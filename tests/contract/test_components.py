@@ -58,7 +58,8 @@ def test_declared_names_match_what_the_methods_return(cls):
                for k, v in outputs.items())
     derivatives = component.rhs(0.0, states, inputs, params)
     assert set(derivatives) == set(cls.states)
-    assert all(np.isfinite(float(v)) for v in derivatives.values())
+    assert all(np.all(np.isfinite(np.asarray(v))) and np.shape(v) == tuple(component.shapes.get(k, ()))
+               for k, v in derivatives.items())
     x, d = component.update(0.0, component.initial_state(params), component.initial_discrete_state(params),
                             inputs, params)
     assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states)
@@ -90,14 +91,19 @@ def test_autodiff_jacobian_of_rhs_matches_finite_differences(cls):
     inputs = _typical(cls.inputs)
     discrete = component.initial_discrete_state(params)
     names = list(cls.states)
-    start = np.array([float(component.initial_state(params)[n]) for n in names]) + 0.01  # off any kink at 0
+    shapes = [tuple(component.shapes.get(n, ())) for n in names]
+    sizes = [int(np.prod(shape)) for shape in shapes]
+    initial = component.initial_state(params)
+    start = np.concatenate([np.ravel(initial[n]) for n in names] or [np.zeros(0)]) + 0.01  # off any kink at 0
 
     def f(x):
-        d = component.rhs(0.0, {**dict(zip(names, x)), **discrete}, inputs, params)
-        return jnp.stack([jnp.asarray(d[n], dtype=float) for n in names])
+        parts = jnp.split(x, np.cumsum(sizes)[:-1])
+        d = component.rhs(0.0, {**{n: v.reshape(shape) for n, v, shape in zip(names, parts, shapes)}, **discrete},
+                          inputs, params)
+        return jnp.concatenate([jnp.ravel(jnp.asarray(d[n], dtype=float)) for n in names])
     jac = np.asarray(jax.jacfwd(f)(jnp.asarray(start)))
     assert np.all(np.isfinite(jac))
-    for j in range(len(names)):
+    for j in range(start.size):
         h = 1e-6 * max(abs(start[j]), 1.0)
         up, down = start.copy(), start.copy()
         up[j] += h

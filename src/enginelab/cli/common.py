@@ -3,6 +3,7 @@ options, tables, the mapping of errors to exit codes, and the run folder a verb 
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import csv
 import io
@@ -69,7 +70,8 @@ def exit_on_interrupt() -> None:
     socket removes the unfinished run folders and exits."""
     if _INTERRUPT_SOCKETS or threading.current_thread() is not threading.main_thread():
         return
-    reader, writer = _INTERRUPT_SOCKETS[:] = socket.socketpair()  # kept open as long as the process runs
+    reader, writer = _INTERRUPT_SOCKETS[:] = socket.socketpair()  # open as long as the process runs
+    atexit.register(lambda: (writer.close(), reader.close()))
     writer.setblocking(False)
     signal.set_wakeup_fd(writer.fileno(), warn_on_full_buffer=False)
     signal.signal(signal.SIGINT, lambda number, frame: None)  # the thread acts, nothing is raised

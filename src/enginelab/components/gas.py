@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import jax.numpy as jnp
+
 from ..params import Params, param
 from ..physics import gas_injection, injection
 from .base import Component
@@ -55,5 +57,8 @@ class Backflow(Component):
 
     def output(self, time_s, x, u, p):
         air, gas = u["air_flow_kg_s"], u["gas_flow_kg_s"]
-        returned = gas_injection.backflow_mass_kg(air, gas, p.backflow_frac) * air / (air + gas)
+        flowing = air + gas > 0.0  # no charge, no backflow (a stalled engine)
+        air_or_one = jnp.where(flowing, air, 1.0)
+        returned = jnp.where(flowing, gas_injection.backflow_mass_kg(air_or_one, gas, p.backflow_frac) * air_or_one /
+                             (air_or_one + gas), 0.0)
         return {"trapped_air_kg_s": air - returned, "returned_air_kg_s": returned}

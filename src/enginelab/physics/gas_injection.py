@@ -53,8 +53,11 @@ def open_injector_flow_kg_s(manifold_pressure_pa, regulator_offset_pa, gas_tempe
 
 
 def gas_per_injection_kg(air_flow_kg_s, speed_rad_s, cylinders, lambda_ratio, stoichiometric_afr_ratio):
-    """m_cng = ṁ_a/(L_SR λ N) · 2/CC (Arifin eq. 23, N in rev/s = ω/2π)."""
-    return air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * CYCLE_ANGLE_RAD / (speed_rad_s * cylinders)
+    """m_cng = ṁ_a/(L_SR λ N) · 2/CC (Arifin eq. 23, N in rev/s = ω/2π); none at a standstill (a
+    stalled engine draws no air)."""
+    turning = speed_rad_s > 0.0
+    return jnp.where(turning, air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * CYCLE_ANGLE_RAD /
+                     (jnp.where(turning, speed_rad_s, 1.0) * cylinders), 0.0)
 
 
 def stratification_ratio(air_mass_kg, gas_mass_kg):
