@@ -201,3 +201,55 @@ def drive_histograms(run, engine_params, path: Path) -> Path:
     ax_o.legend(fontsize=8, loc="upper left")
     fig.suptitle(f"{run.vehicle} on {run.cycle.name}, {run.mode}")
     return _save(fig, path)
+
+
+def speed_control_runs(runs: dict, speed: str, limits: tuple[float, float], path: Path) -> Path:
+    """Closed-loop speed tests of several controllers (name -> Result) overlaid: the speed and its
+    set point (rpm), the throttle's angle and command with its travel (degrees), the load (N·m)."""
+    plt = _pyplot()
+    fig, (ax_speed, ax_throttle, ax_load) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True,
+                                                         gridspec_kw={"height_ratios": [3, 2, 1]})
+    to_rpm, to_deg = 30.0 / np.pi, 180.0 / np.pi
+    for index, (name, result) in enumerate(runs.items()):
+        colour = f"C{index}"
+        if index == 0:
+            ax_speed.plot(result.time_s, result["speed_control.set_speed_rad_s"] * to_rpm, color="k",
+                          linestyle=":", label="set speed")
+            ax_load.plot(result.time_s, result["crankshaft.load_torque_nm"], color="k")
+        ax_speed.plot(result.time_s, result[speed] * to_rpm, color=colour, label=name)
+        ax_throttle.plot(result.time_s, result["throttle_actuator.angle_rad"] * to_deg, color=colour,
+                         label=f"{name}: angle")
+        ax_throttle.plot(result.time_s, result["speed_control.command_rad"] * to_deg, color=colour, linestyle="--",
+                         linewidth=0.8, label=f"{name}: command")
+    for limit in limits:
+        ax_throttle.axhline(limit * to_deg, color="C3", linewidth=0.8)
+    ax_throttle.set_ylim(0.0, 1.15 * limits[1] * to_deg)
+    for ax, label in ((ax_speed, "speed [rpm]"), (ax_throttle, "throttle [°]"), (ax_load, "load [N·m]")):
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+    ax_speed.legend(fontsize=7)
+    ax_throttle.legend(fontsize=7, ncol=2)
+    ax_load.set_xlabel("time [s]")
+    fig.suptitle("closed-loop speed control on the nonlinear engine (throttle travel in red)")
+    return _save(fig, Path(path))
+
+
+def loop_bode(loops: dict, path: Path) -> Path:
+    """Bode diagrams of open loops (name -> python-control system)."""
+    plt = _pyplot()
+    fig, (ax_gain, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    frequencies = np.logspace(-2, 3, 500)
+    for name, loop in loops.items():
+        response = np.array([complex(np.squeeze(loop(1j * w))) for w in frequencies])
+        ax_gain.loglog(frequencies, np.abs(response), label=name)
+        ax_phase.semilogx(frequencies, np.degrees(np.unwrap(np.angle(response))), label=name)
+    ax_gain.axhline(1.0, color="k", linewidth=0.8)
+    ax_phase.axhline(-180.0, color="k", linewidth=0.8)
+    ax_gain.set_ylabel("|L(jω)|")
+    ax_phase.set_ylabel("phase [°]")
+    ax_phase.set_xlabel("ω [rad/s]")
+    for ax in (ax_gain, ax_phase):
+        ax.grid(alpha=0.3, which="both")
+    ax_gain.legend(fontsize=8)
+    fig.suptitle("open loops: controller × throttle × engine")
+    return _save(fig, Path(path))

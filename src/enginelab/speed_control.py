@@ -248,7 +248,7 @@ class SpeedTest:
     step_time_s: float = 1.0
     step_rad_s: float = 100.0 * np.pi / 30.0  # +100 rpm
     load_time_s: float = 4.0
-    load_step_nm: float = 60.0
+    load_step_nm: float = 40.0
     large_step_time_s: float = 7.0
     large_step_rad_s: float = 1000.0 * np.pi / 30.0  # +1000 rpm more
     duration_s: float = 10.0
@@ -316,11 +316,13 @@ ROBUSTNESS_LEVELS = (0.8, 1.0, 1.2)
 def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesign, plant: SpeedPlant,
                test: SpeedTest | None = None, sample_period_s: float | None = None, variations=None):
     """The closed loop of :func:`closed_loop` run through ``test`` on the nonlinear engine, from the
-    plant's operating point: (Result, metrics of :func:`speed_test_metrics`). With ``variations``
+    plant's operating point: (Result, with the set speed and the load recorded too; metrics of
+    :func:`speed_test_metrics`). With ``variations``
     (dotted parameter -> factors, one per member) the engines of a batch, each of its parameters
     scaled so, run in one compiled call (:meth:`~enginelab.simulation.Simulation.run_batch`); the
     metrics then hold one value per member. ``stall_time_s`` is when the engine stalled (NaN: it
     did not; the metrics of a run that stalled describe a stall, not a control)."""
+    from .results import Result
     from .simulation import Simulation
 
     test = test or SpeedTest()
@@ -335,8 +337,9 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
         result = simulation.run_batch(loop_params, inputs, initial_state=start)
     else:
         result = simulation.run(loop_params, inputs, initial_state=start)
-    set_speed = np.interp(result.time_s, simulation.time_s, inputs["speed_control.set_speed_rad_s"])
-    metrics = speed_test_metrics(result.time_s, result[plant.speed], set_speed,
+    recorded = {name: np.interp(result.time_s, simulation.time_s, value) for name, value in inputs.items()}
+    result = Result(result.time_s, {**result.signals, **recorded}, result.metadata)  # the inputs, recorded too
+    metrics = speed_test_metrics(result.time_s, result[plant.speed], recorded["speed_control.set_speed_rad_s"],
                                  result["throttle_actuator.limitation_rad"], test)
     stalls = _stalls(result)
     return result, {**metrics, "stall_time_s": stalls if variations else float(stalls[0])}

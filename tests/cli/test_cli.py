@@ -388,3 +388,21 @@ def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
     assert bad.returncode == 2 and "--at load = '150 furlongs'" in bad.stderr
     impossible = run("linearize", "--at", "speed=1500rpm,load=2000Nm", "--out", str(tmp_path), "--overwrite")
     assert impossible.returncode == 1 and "no steady state meets them" in impossible.stderr
+
+
+def test_control_speed_designs_runs_the_closed_loop_and_plots_it(tmp_path):
+    done = run("control", "speed", "--controller", "hinf", "--no-robustness", "--format", "json",
+               "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    design = record["designs"]["H-infinity"]
+    assert design["designed_fastest_pole_per_s"] < -1e7 < -1000 < design["fastest_pole_per_s"]
+    assert design["phase_margin_deg"] > 60
+    test = record["speed_test"]["H-infinity"]
+    assert 0 < test["load_drop_rad_s"] < 20 and test["stall_time_s"] is None  # JSON null: it did not stall
+    for name in ("closed_loop.png", "loops.png"):
+        assert (tmp_path / "cng-4hf1-speed-control" / name).stat().st_size > 10_000
+    bad = run("control", "speed", "--at", "speed=1500rpm", "--out", str(tmp_path), "--overwrite")
+    assert bad.returncode == 2 and "must give the speed and the load" in bad.stderr
+    bad = run("control", "speed", "--gamma-factor", "0.5", "--out", str(tmp_path), "--overwrite")
+    assert bad.returncode == 2 and "gamma_factor" in bad.stderr

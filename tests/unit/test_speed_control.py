@@ -141,7 +141,7 @@ def test_antiwindup_keeps_the_command_at_the_throttles_limit_and_shortens_the_re
 
 def test_the_sampled_controller_behaves_as_the_continuous_one(engine, plant, hinf):
     """Sampled every 2 ms, the H-infinity controller (poles to -290 rad/s) holds the load step's
-    drop within 10 % of the continuous one's (10.6 and 11.3 rad/s)."""
+    drop within 10 % of the continuous one's."""
     test = speed_control.SpeedTest(duration_s=7.0, large_step_time_s=7.0)
     _, continuous = speed_control.speed_test(engine, engine.params, hinf, plant, test)
     _, sampled = speed_control.speed_test(engine, engine.params, hinf, plant, test, sample_period_s=0.002)
@@ -151,7 +151,7 @@ def test_the_sampled_controller_behaves_as_the_continuous_one(engine, plant, hin
 
 def test_the_robustness_batch_finds_the_engine_that_stalls(engine, plant, hinf):
     variations = {"air.peak_volumetric_eff": np.array([0.8, 1.0]), "crankshaft.inertia_kg_m2": np.array([0.8, 1.2])}
-    test = speed_control.SpeedTest(duration_s=7.0, large_step_time_s=7.0)
+    test = speed_control.SpeedTest(load_step_nm=60.0, duration_s=7.0, large_step_time_s=7.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         _, metrics = speed_control.speed_test(engine, engine.params, hinf, plant, test, variations=variations)

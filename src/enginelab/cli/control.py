@@ -1,0 +1,186 @@
+"""``enginelab control speed``: speed controllers designed on an engine preset's exact
+linearisation and run in closed loop on the nonlinear engine."""
+
+from __future__ import annotations
+
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import numpy as np
+import typer
+
+from .. import units
+from ..errors import ParameterError, Problem
+from ..params import load_mapping, parse_overrides
+from .common import (
+    ConfigOption,
+    FormatOption,
+    OutOption,
+    OutputFormat,
+    OverwriteOption,
+    PlotOption,
+    SetOption,
+    app,
+    console,
+    fmt,
+    print_json,
+    progress_bar,
+    results_folder,
+    rich_table,
+    run_guarded,
+)
+from .linearize import LOAD_INPUT, _operating_conditions
+
+control_app = typer.Typer(help="Controller design on the exact linearisation, run on the nonlinear model.",
+                          no_args_is_help=True)
+app.add_typer(control_app, name="control")
+
+
+class ControllerChoice(str, Enum):
+    pi = "pi"
+    hinf = "hinf"
+    both = "both"
+
+
+#: the speed test's figures as the tables show them: key -> (label, factor from SI)
+SHOWN = {"step_overshoot_frac": ("step: overshoot [%]", 100.0), "step_settling_s": ("step: settling [s]", 1.0),
+         "load_drop_rad_s": ("load step: speed drop [rpm]", 30.0 / np.pi),
+         "load_settling_s": ("load step: recovery [s]", 1.0),
+         "large_step_overshoot_frac": ("large step: overshoot [%]", 100.0),
+         "large_step_settling_s": ("large step: settling [s]", 1.0),
+         "large_step_limited_frac": ("large step: throttle at a limit [%]", 100.0)}
+
+
+def _shown(value: float, factor: float, missing: str) -> str:
+    return missing if not np.isfinite(value) else fmt(float(value) * factor)
+
+
+@control_app.command("speed")
+def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine with a pedal and a load; "
+                                                                    "`enginelab presets` lists them.")] = "cng-4hf1",
+          at: Annotated[str, typer.Option(help="The operating point the design is for: 'speed=1500rpm,"
+                                               "load=150Nm'.")] = "speed=1500rpm,load=150Nm",
+          controller: Annotated[ControllerChoice, typer.Option(help="Which controllers to design.")] =
+          ControllerChoice.both,
+          bandwidth: Annotated[float, typer.Option(help="Crossover (PI) and sensitivity bandwidth (H-infinity), "
+                                                        "rad/s.")] = 4.0,
+          gamma_factor: Annotated[Optional[float], typer.Option(help="Design the H-infinity controller for this "
+                                                                     "factor above the optimal γ (default: the "
+                                                                     "optimal one, its fast pole residualised).")]
+          = None,
+          sample_period: Annotated[Optional[str], typer.Option(help="Run the controllers sampled, e.g. '2 ms' "
+                                                                    "(default: continuous).")] = None,
+          robustness: Annotated[bool, typer.Option(help="Also run 27 engines with volumetric efficiency, inertia "
+                                                        "and manifold volume at ±20 % (one batch).")] = True,
+          config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+          overwrite: OverwriteOption = False, plot: PlotOption = True, format: FormatOption = OutputFormat.table):
+    """Design speed controllers for an engine preset and run them in closed loop on the nonlinear engine."""
+    from .. import plotting, presets, speed_control
+
+    def act():
+        chosen = presets.preset(preset_name)
+        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
+        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        targets, fixed = _operating_conditions(at, chosen)
+        if set(targets) != {chosen.signals["speed"]} or set(fixed) != {LOAD_INPUT}:
+            raise ParameterError(Problem("--at", at, "must give the speed and the load, e.g. "
+                                         "'speed=1500rpm,load=150Nm'"))
+        period = None if sample_period is None else units.parse_quantity(sample_period, "s")
+        with progress_bar("trimming and linearising", format is not OutputFormat.json) as report:
+            plant = speed_control.speed_plant(chosen, params, *targets.values(), *fixed.values())
+            designs = [design(plant) for name, design in (
+                ("pi", lambda p: speed_control.pi_design(p, bandwidth)),
+                ("hinf", lambda p: speed_control.hinf_design(p, bandwidth, gamma_factor)))
+                if controller.value in (name, "both")]
+            runs, metrics, worst = {}, {}, {}
+            for index, design in enumerate(designs):
+                if report:
+                    report(index / len(designs), f"closed loop: {design.name}")
+                runs[design.name], metrics[design.name] = speed_control.speed_test(
+                    chosen, params, design, plant, sample_period_s=period)
+                if robustness:
+                    _, batch = speed_control.speed_test(chosen, params, design, plant, sample_period_s=period,
+                                                        variations=speed_control.robustness_variations())
+                    worst[design.name] = batch
+        stem = f"{chosen.name}-speed-control"
+        with results_folder(out, stem, overwrite) as folder:
+            files = []
+            if folder is not None and plot:
+                actuator = plant.actuator
+                files = [plotting.speed_control_runs(runs, plant.speed, (float(actuator.min_angle_rad),
+                                                                         float(actuator.max_angle_rad)),
+                                                     folder / "closed_loop.png"),
+                         plotting.loop_bode({d.name: d.loop(plant) for d in designs}, folder / "loops.png")]
+            _report(plant, designs, metrics, worst, format, [out / stem / path.name for path in files])
+    run_guarded(act)
+
+
+def _worst(batch: dict) -> dict[str, tuple[float, int]]:
+    """Each figure's worst value over the engines of a batch that did not stall (not settled, NaN,
+    counts as worst) and its member; NaN and -1 where every engine stalled."""
+    running = np.isnan(np.asarray(batch["stall_time_s"], float))
+    worst = {}
+    for key in SHOWN:
+        values = np.asarray(batch[key], float)
+        if not running.any():
+            worst[key] = (float("nan"), -1)
+            continue
+        member = int(np.argmax(np.where(running, np.where(np.isnan(values), np.inf, values), -np.inf)))
+        worst[key] = (float(values[member]), member)
+    return worst
+
+
+def _json(value: float):
+    return float(value) if np.isfinite(value) else None
+
+
+def _report(plant, designs, metrics, batches, fmt_: OutputFormat, files: list[Path]):
+    from ..speed_control import ROBUSTNESS_PARAMETERS, robustness_variations
+
+    variations = robustness_variations()
+    worst = {name: _worst(batch) for name, batch in batches.items()}
+    stalls = {name: int(np.sum(np.isfinite(batch["stall_time_s"]))) for name, batch in batches.items()}
+    if fmt_ is OutputFormat.json:
+        print_json({"operating_point": {"states": plant.operating_point.states,
+                                        "inputs": plant.operating_point.inputs},
+                    "designs": {d.name: {k: _json(v) for k, v in d.notes.items()} for d in designs},
+                    "speed_test": {name: {k: _json(v) for k, v in m.items()} for name, m in metrics.items()},
+                    "robustness": {name: {"stalled_engines": stalls[name],
+                                          "worst": {k: {"value": _json(v), "factors": {
+                                              p: float(variations[p][i]) for p in ROBUSTNESS_PARAMETERS}}
+                                                    for k, (v, i) in worst[name].items()}}
+                                   for name in worst},
+                    "files": [str(f) for f in files]})
+        return
+    point = plant.operating_point
+    console.print(f"operating point: {point.states[plant.speed] * 30 / np.pi:.0f} rpm at "
+                  f"{point.inputs[plant.load_input]:g} N·m, pedal {np.degrees(point.inputs[plant.pedal]):.2f}°")
+    rows = [["order", *(d.notes["order"] for d in designs)],
+            ["gain margin", *(fmt(d.notes["gain_margin_ratio"]) for d in designs)],
+            ["phase margin [°]", *(fmt(d.notes["phase_margin_deg"]) for d in designs)],
+            ["crossover [rad/s]", *(fmt(d.notes["crossover_rad_s"]) for d in designs)],
+            ["fastest pole [1/s]", *(fmt(float(min(d.controller.poles().real))) for d in designs)]]
+    hinf = [d for d in designs if "gamma_ratio" in d.notes]
+    for design in hinf:
+        notes = design.notes
+        console.print(f"H-infinity: optimal γ {notes['optimal_gamma_ratio']:.4g}, used γ {notes['gamma_ratio']:.4g}; "
+                      f"designed order {notes['designed_order']} with its fastest pole at "
+                      f"{notes['designed_fastest_pole_per_s']:.3g} 1/s, used order {notes['order']} (modes above "
+                      f"1000 rad/s residualised; closed loops differ by {notes['reduction_error_ratio']:.2g})")
+    console.print(rich_table("designs", ["", *(d.name for d in designs)], [[str(v) for v in row] for row in rows]))
+    console.print(rich_table("speed test on the nonlinear engine", ["", *metrics],
+                             [[label, *(_shown(m[key], factor, "not settled") for m in metrics.values())]
+                              for key, (label, factor) in SHOWN.items()]
+                             + [["stalled at [s]", *(_shown(m["stall_time_s"], 1.0, "no") for m in metrics.values())]]))
+    if worst:
+        def member(index):  # the factors of a batch member
+            return "/".join(f"{variations[p][index]:g}" for p in ROBUSTNESS_PARAMETERS) if index >= 0 else "-"
+        console.print(rich_table("robustness: the worst of the 27 engines (factors on η_v/inertia/manifold volume) "
+                                 "that did not stall",
+                                 ["", *worst],
+                                 [[label, *(f"{_shown(w[key][0], factor, 'not settled')} ({member(w[key][1])})"
+                                            for w in worst.values())] for key, (label, factor) in SHOWN.items()]
+                                 + [["engines that stalled", *(str(stalls[name]) for name in worst)]]))
+    if files:
+        console.print(f"wrote the plots to {files[0].parent}/")
