@@ -30,7 +30,7 @@ import numpy as np
 
 from .components.controllers import SpeedController, SpeedControllerParams, ThrottleActuator, ThrottleActuatorParams
 from .components.crankshaft import Crankshaft
-from .errors import ParameterError, Problem
+from .errors import ParameterError, Problem, unknown_choice
 from .operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
 from .presets import Preset
 from .system import System, SystemParams
@@ -347,8 +347,6 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
 
 def _scaled(params: SystemParams, dotted: str, factors: np.ndarray) -> SystemParams:
     """The parameters with the one at ``dotted`` (component.field) multiplied by ``factors``."""
-    from .errors import unknown_choice
-
     component, _, field = dotted.partition(".")
     values = params.get(component)
     if values is None or field not in values.field_names():
