@@ -265,11 +265,10 @@ class SpeedTest:
         return {"speed_control.set_speed_rad_s": set_speed,
                 plant.load_input: load + self.load_step_nm * (time_s >= self.load_time_s)}
 
-    def windows(self) -> dict[str, tuple[float, float, str]]:
-        """Each part of the test that the run reaches: (its start, its end, what changes)."""
-        parts = {"step": (self.step_time_s, self.load_time_s, "set speed"),
-                 "load": (self.load_time_s, self.large_step_time_s, "load"),
-                 "large_step": (self.large_step_time_s, self.duration_s, "set speed")}
+    def windows(self) -> dict[str, tuple[float, float]]:
+        """Each part of the test that the run reaches: (its start, its end)."""
+        parts = {"step": (self.step_time_s, self.load_time_s), "load": (self.load_time_s, self.large_step_time_s),
+                 "large_step": (self.large_step_time_s, self.duration_s)}
         return {name: part for name, part in parts.items() if part[0] < min(part[1], self.duration_s)}
 
 
@@ -282,7 +281,7 @@ def speed_test_metrics(time_s: np.ndarray, speed_rad_s: np.ndarray, set_speed_ra
     speed, target = np.atleast_2d(speed_rad_s), np.atleast_2d(set_speed_rad_s)
     limited = np.atleast_2d(np.abs(limitation_rad) > 1e-6)
     metrics = {}
-    for part, (start, end, _) in test.windows().items():
+    for part, (start, end) in test.windows().items():
         inside = (time_s >= start) & (time_s < end)
         before = np.searchsorted(time_s, start) - 1
         error = speed[:, inside] - target[:, inside]
