@@ -26,7 +26,9 @@ from __future__ import annotations
 import dataclasses
 import warnings
 
+import control
 import numpy as np
+from slycot import sb10ad
 
 from .components.controllers import SpeedController, SpeedControllerParams, ThrottleActuator, ThrottleActuatorParams
 from .components.crankshaft import Crankshaft
@@ -79,8 +81,6 @@ class SpeedControllerDesign:
 
     def loop(self, plant: SpeedPlant):
         """The open loop K G (python-control), broken at the plant's input."""
-        import control
-
         return control.series(self.controller, plant.throttle)
 
 
@@ -93,8 +93,6 @@ def speed_plant(chosen: Preset, params: SystemParams, speed_rad_s: float, load_n
     """The speed loop of ``chosen`` trimmed at ``speed_rad_s`` and ``load_nm`` by its pedal (see
     the module docstring). Raises :class:`~enginelab.errors.SimulationError` where the engine
     cannot hold that speed at that load."""
-    import control
-
     actuator = actuator or ThrottleActuatorParams()
     pedal, load, speed = chosen.inputs["pedal_angle_rad"], chosen.inputs["load_torque_nm"], chosen.signals["speed"]
     fixed = {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, load: float(load_nm)}
@@ -114,8 +112,6 @@ def _antiwindup(controller, tracking_time_s: float) -> np.ndarray:
     """L placing the poles of A - L C (the controller's while the throttle is held by a limit) at
     the controller's own, each slower than 1/T_t moved to -1/T_t (Åström & Murray section 11.3:
     for a PI controller, back-calculation with tracking time T_t)."""
-    import control
-
     poles = np.array([p if p.real < -1.0 / tracking_time_s else -1.0 / tracking_time_s + 0j
                       for p in controller.poles()])
     return np.asarray(control.acker(controller.A.T, controller.C.T, np.real_if_close(poles))).ravel()
@@ -125,8 +121,6 @@ def pi_design(plant: SpeedPlant, crossover_rad_s: float = 4.0, integral_time_s: 
               ) -> SpeedControllerDesign:
     """A PI controller K_p (1 + 1/(T_i s)) whose loop crosses 0 dB at ``crossover_rad_s``, its
     integral zero half of that below (T_i = 2/ω_c unless given)."""
-    import control
-
     problems = [Problem(name, value, "must be a positive number") for name, value in
                 (("crossover_rad_s", crossover_rad_s), ("integral_time_s", integral_time_s or 1.0))
                 if not (np.isfinite(value) and value > 0)]
@@ -148,9 +142,6 @@ def hinf_design(plant: SpeedPlant, bandwidth_rad_s: float = 4.0, gamma_factor: f
     that factor above the optimal γ; either with its modes faster than ``max_pole_rad_s``
     residualised. Its notes give the optimal γ and the γ used, the orders and fastest poles before
     and after the residualisation, and how far apart their closed loops are (max |ΔT(jω)|)."""
-    import control
-    from slycot import sb10ad
-
     problems = [Problem(name, value, "must be a positive number") for name, value in
                 (("bandwidth_rad_s", bandwidth_rad_s), ("max_pole_rad_s", max_pole_rad_s))
                 if not (np.isfinite(value) and value > 0)]
@@ -185,8 +176,6 @@ def _residualised(controller, max_pole_rad_s: float):
     """The controller with its modes faster than ``max_pole_rad_s`` residualised (their states
     held at the values their inputs set, which keeps the steady-state gain: python-control's
     ``modred`` on the modal form)."""
-    import control
-
     modal, _ = control.canonical_form(controller, "modal")
     a, fast, i = modal.A, [], 0
     while i < modal.nstates:  # the modal form's blocks: 1 × 1 for a real pole, 2 × 2 for a complex pair
@@ -209,8 +198,6 @@ def _loop_difference(reduced, full) -> float:
 
 def _with_margins(design: SpeedControllerDesign, plant: SpeedPlant) -> SpeedControllerDesign:
     """The design with its loop's gain margin, phase margin and crossover in its notes."""
-    import control
-
     gain, phase, _, crossover = control.margin(design.loop(plant))
     return dataclasses.replace(design, notes={**design.notes, "gain_margin_ratio": float(gain),
                                               "phase_margin_deg": float(phase), "crossover_rad_s": float(crossover)})

@@ -8,7 +8,7 @@ import numpy as np
 from ..errors import Problem
 from ..params import Params, param, problems_where
 from ..physics import cylinder_charge, torque
-from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..physics.four_stroke import per_cycle
 from ..physics.fuels import fuel
 from .base import Component
 
@@ -133,9 +133,7 @@ class Combustion(Component):
 
     def output(self, time_s, x, u, p):
         air, fuel, speed = u["air_flow_kg_s"], u["fuel_flow_kg_s"], u["speed_rad_s"]
-        turning = speed > 0.0  # a stalled engine burns nothing
-        burnt_per_cycle = jnp.where(turning, jnp.minimum(fuel, air / p.stoichiometric_afr_ratio) * CYCLE_ANGLE_RAD /
-                                    jnp.where(turning, speed, 1.0), 0.0)
+        burnt_per_cycle = per_cycle(jnp.minimum(fuel, air / p.stoichiometric_afr_ratio), speed)
         stoichiometric_air_kg_s = p.stoichiometric_afr_ratio * jnp.maximum(fuel, 1e-12)  # finite at fuel cut-off
         # λ is computed twice in two forms on purpose: a division with several users splits the
         # compiled step into separate XLA:CPU kernels, which made whole runs 2.4x slower

@@ -14,7 +14,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from . import flow
-from .four_stroke import CYCLE_ANGLE_RAD
+from .four_stroke import per_cycle
 
 #: Methane as an ideal gas: R = R_u / 16.043 g/mol, κ at 300 K (NASA TM-4513 cp).
 METHANE_GAS_CONSTANT_J_KGK = 518.28
@@ -55,9 +55,7 @@ def open_injector_flow_kg_s(manifold_pressure_pa, regulator_offset_pa, gas_tempe
 def gas_per_injection_kg(air_flow_kg_s, speed_rad_s, cylinders, lambda_ratio, stoichiometric_afr_ratio):
     """m_cng = ṁ_a/(L_SR λ N) · 2/CC (Arifin eq. 23, N in rev/s = ω/2π); none at a standstill (a
     stalled engine draws no air)."""
-    turning = speed_rad_s > 0.0
-    return jnp.where(turning, air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio) * CYCLE_ANGLE_RAD /
-                     (jnp.where(turning, speed_rad_s, 1.0) * cylinders), 0.0)
+    return per_cycle(air_flow_kg_s / (stoichiometric_afr_ratio * lambda_ratio), speed_rad_s) / cylinders
 
 
 def stratification_ratio(air_mass_kg, gas_mass_kg):
