@@ -49,6 +49,16 @@ class Result:
         return {k: _number(np.compress(window, np.asarray(v), axis=axis).mean(axis=axis))
                 for k, v in self.signals.items()}
 
+    def member(self, index: int) -> Result:
+        """One member of a batch as a single run's Result."""
+        members = self._members()
+        if members is None or not -members <= index < members:
+            raise IndexError(f"member {index} of a Result with {members or 'no'} batch members")
+        time_s = np.asarray(self.time_s)
+        return Result(time_s[index] if time_s.ndim == 2 else time_s,
+                      {k: np.asarray(v)[index] for k, v in self.signals.items()},
+                      {k: v for k, v in self.metadata.items() if k != "batch_size"})
+
     def _members(self) -> int | None:
         """The number of batch members, None for a single run. A Result of ``run_batch`` says it in
         its metadata; one of ``jax.vmap`` over ``solve`` has a time axis per member."""

@@ -239,7 +239,7 @@ class SpeedTest:
     large_step_time_s: float = 7.0
     large_step_rad_s: float = 1000.0 * np.pi / 30.0  # +1000 rpm more
     duration_s: float = 10.0
-    step_s: float = 1e-3
+    step_s: float = 2e-3
     output_step_s: float = 0.01
     #: a trace is settled once it stays within this share of its step's size
     settled_frac: float = 0.02
@@ -323,8 +323,10 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
         result = simulation.run_batch(loop_params, inputs, initial_state=start)
     else:
         result = simulation.run(loop_params, inputs, initial_state=start)
-    recorded = {name: np.interp(result.time_s, simulation.time_s, value) for name, value in inputs.items()}
-    result = Result(result.time_s, {**result.signals, **recorded}, result.metadata)  # the inputs, recorded too
+    shape = np.shape(result[plant.speed])  # the inputs recorded too, for each member of a batch
+    recorded = {name: np.broadcast_to(np.interp(result.time_s, simulation.time_s, value), shape)
+                for name, value in inputs.items()}
+    result = Result(result.time_s, {**result.signals, **recorded}, result.metadata)
     metrics = speed_test_metrics(result.time_s, result[plant.speed], recorded["speed_control.set_speed_rad_s"],
                                  result["throttle_actuator.limitation_rad"], test)
     stalls = _stalls(result)

@@ -111,7 +111,8 @@ def test_a_small_set_speed_step_follows_the_linear_closed_loop(engine, plant, hi
     errors = []
     for rpm in (2.0, 1.0):
         test = speed_control.SpeedTest(step_rad_s=rpm * np.pi / 30, load_step_nm=0.0, large_step_rad_s=0.0,
-                                       duration_s=3.0, load_time_s=3.0, large_step_time_s=3.0)
+                                       duration_s=3.0, load_time_s=3.0, large_step_time_s=3.0,
+                                       step_s=1e-3)  # the default 2 ms adds 0.4 % of a 1 rpm step
         result, _ = speed_control.speed_test(engine, engine.params, hinf, plant, test)
         time_s = result.time_s[result.time_s >= 1.0]
         linear = control.forced_response(control.feedback(hinf.loop(plant), 1), time_s - 1.0,

@@ -97,12 +97,17 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
             for index, design in enumerate(designs):
                 if report:
                     report(index / len(designs), f"closed loop: {design.name}")
-                runs[design.name], metrics[design.name] = speed_control.speed_test(
-                    chosen, params, design, plant, sample_period_s=period)
-                if robustness:
-                    _, batch = speed_control.speed_test(chosen, params, design, plant, sample_period_s=period,
-                                                        variations=speed_control.robustness_variations())
+                if robustness:  # the nominal engine is one of the batch's members
+                    variations = speed_control.robustness_variations()
+                    batch_runs, batch = speed_control.speed_test(chosen, params, design, plant,
+                                                                 sample_period_s=period, variations=variations)
+                    nominal = int(np.flatnonzero(np.all([f == 1.0 for f in variations.values()], axis=0))[0])
+                    runs[design.name] = batch_runs.member(nominal)
+                    metrics[design.name] = {k: float(v[nominal]) for k, v in batch.items()}
                     worst[design.name] = batch
+                else:
+                    runs[design.name], metrics[design.name] = speed_control.speed_test(
+                        chosen, params, design, plant, sample_period_s=period)
         stem = f"{chosen.name}-speed-control"
         with results_folder(out, stem, overwrite) as folder:
             files = []
