@@ -142,6 +142,12 @@ def _evaluated(system: System, params, states: Mapping, discrete: Mapping, input
     return jnp.stack([rates[n] for n in system.states]), {**states, **system.output(0.0, given, inputs, params)}
 
 
+def signals_at(system: System, params, op: OperatingPoint) -> dict:
+    """Every state and output of the system at an operating point (numbers, by name)."""
+    return {name: float(value) for name, value in _evaluated(system, params, op.states, op.discrete,
+                                                             op.inputs)[1].items()}
+
+
 def _limits(bounds: Mapping[str, float | None]) -> tuple[float, float]:
     """An input's lower and upper bound (-inf, inf where it has none)."""
     low = next((bounds[k] for k in ("ge", "gt") if bounds.get(k) is not None), -np.inf)

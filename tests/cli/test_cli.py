@@ -373,8 +373,8 @@ def test_drive_refuses_a_vehicle_file_without_its_mass(tmp_path):
 
 
 def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
-    done = run("linearize", "--preset", "cng-4hf1", "--at", "speed=1500rpm,load=150Nm", "--format", "json",
-               "--out", str(tmp_path))
+    done = run("linearize", "--preset", "cng-4hf1", "--at", "speed=1500rpm,load=150Nm", "--arifin", "--format",
+               "json", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["operating_point"]["states"]["crankshaft.speed_rad_s"] == pytest.approx(50 * np.pi, rel=1e-9)
@@ -382,6 +382,8 @@ def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
     load = record["input_names"].index("crankshaft.load_torque_nm")
     assert record["B"][speed][load] == pytest.approx(-1 / 0.6, rel=1e-12)  # -1/J, J = 0.6 kg·m²
     assert "ecu.lambda_error_integral_s" in record["kinks"]  # λ = 1, the corner of min(fuel, air / L_st)
+    paper = {row["entry"]: row for row in record["arifin"]}
+    assert paper["B[N, Γ_load]"]["ratio"] == pytest.approx(-1.0) and paper["C[Γ_eng, m_c]"]["exact"] is None
     for suffix in (".npz", ".mat", ".json"):
         assert (tmp_path / "cng-4hf1-linear" / f"cng-4hf1-linear{suffix}").stat().st_size > 0
     bad = run("linearize", "--at", "speed=1500rpm,load=150 furlongs", "--out", str(tmp_path), "--overwrite")

@@ -8,6 +8,7 @@ from typing import Annotated, Optional
 
 import numpy as np
 import typer
+from rich.markup import escape
 
 from .. import units
 from ..errors import ParameterError, Problem
@@ -67,10 +68,13 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
                                                                      "(default: the pedal).")] = None,
               output: Annotated[Optional[list[str]], typer.Option(help="Outputs of the linear model (default: the "
                                                                        "targets).")] = None,
+              arifin: Annotated[bool, typer.Option(help="Also evaluate Arifin et al.'s reduced model (eq. "
+                                                        "139-142) at the point and print it beside the exact "
+                                                        "linearisation (a CNG preset).")] = False,
               config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
               overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table):
     """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
-    from .. import presets
+    from .. import arifin_model, presets
     from ..operating_point import find_operating_point, linearize
 
     def act():
@@ -86,25 +90,30 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
             warnings.simplefilter("always")
             model = linearize(chosen.system, params, point, [*moved, *(k for k in fixed if k not in moved)],
                               output or list(targets))
+            paper = []
+            if arifin:
+                warnings.simplefilter("ignore")  # the kinks were reported above
+                paper = arifin_model.comparison(arifin_model.arifin_model(chosen.system, params, point),
+                                                arifin_model.exact_counterpart(chosen.system, params, point))
         notes = [str(w.message) for w in caught]
         stem = f"{chosen.name}-linear"
         with results_folder(out, stem, overwrite) as folder:
             written = [] if folder is None else [model.save(folder / f"{stem}{suffix}")
                                                  for suffix in (".npz", ".mat", ".json")]
-            _report(model, notes, format, [out / stem / path.name for path in written])
+            _report(model, notes, format, [out / stem / path.name for path in written], paper)
     run_guarded(act)
 
 
 def _json_number(value: float):
-    """A figure for strict JSON: an infinite one (a pole at zero's time constant) as null."""
-    return None if np.isinf(value) else value
+    """A figure for strict JSON: an infinite one (a pole at zero's time constant) or none (NaN) as null."""
+    return None if not np.isfinite(value) else value
 
 
 def _shown(value: float) -> str:
-    return "∞" if np.isinf(value) else fmt(value)
+    return "∞" if np.isinf(value) else "-" if np.isnan(value) else fmt(value)
 
 
-def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
+def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path], paper: list[dict]):
     structure, modes = model.structure(), model.modes()
     if fmt_ is OutputFormat.json:
         print_json({"operating_point": {"states": model.operating_point.states,
@@ -114,7 +123,9 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
                     "output_names": model.output_names, "modes": [{k: _json_number(v) for k, v in mode.items()}
                                                                    for mode in modes],
                     "structure": {k: _json_number(v) for k, v in structure.items()},
-                    "kinks": list(model.kinks), "notes": notes, "files": [str(f) for f in files]})
+                    "kinks": list(model.kinks), "notes": notes, "files": [str(f) for f in files],
+                    **({"arifin": [{k: _json_number(v) if isinstance(v, float) else v for k, v in row.items()}
+                                   for row in paper]} if paper else {})})
         return
     point = model.operating_point
     console.print(rich_table("operating point", ["signal", "value"],
@@ -139,6 +150,13 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path]):
                              [[kind, f"{structure[kind + '_rank']} of {structure['states']}",
                                _shown(structure[kind + "_condition"])]
                               for kind in ("controllability", "observability")]))
+    if paper:
+        console.print(rich_table("Arifin et al. eq. 139-142 as printed, beside the exact linearisation (SI units)",
+                                 ["entry", "eq.", "paper", "exact", "ratio", "unit"],
+                                 [[row["entry"], row["equation"], fmt(row["paper"]), _shown(row["exact"]),
+                                   _shown(row["ratio"]), row["unit"]] for row in paper]))
+        for row in paper:
+            console.print(escape(f"{row['entry']}: {row['why']}"))
     for note in notes:
         console.print(f"note: {note}")
     if files:
