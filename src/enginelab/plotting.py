@@ -253,3 +253,29 @@ def loop_bode(loops: dict, path: Path) -> Path:
     ax_gain.legend(fontsize=8)
     fig.suptitle("open loops: controller × throttle × engine")
     return _save(fig, Path(path))
+
+
+def lambda_margins(delays_s: np.ndarray, margins: dict, sensor_delay_s: float, delay_margin_s: float,
+                   path: Path) -> Path:
+    """The λ loop's gain and phase margins against the transport delay, exact and as Padé
+    approximants (name -> figure -> one value per delay), the sensor's own delay and the delay
+    margin marked."""
+    plt = _pyplot()
+    fig, (ax_gain, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    to_ms = 1e3
+    for name, figures in margins.items():
+        style = {"color": "k", "linewidth": 2.0} if name == "exact" else {"linestyle": "--"}
+        ax_gain.semilogy(delays_s * to_ms, figures["gain_margin_ratio"], label=name, **style)
+        ax_phase.plot(delays_s * to_ms, figures["phase_margin_deg"], label=name, **style)
+    for ax in (ax_gain, ax_phase):
+        ax.axvline(sensor_delay_s * to_ms, color="tab:gray", linewidth=0.8)
+        ax.grid(alpha=0.3, which="both")
+    ax_gain.axhline(1.0, color="tab:red", linewidth=0.8)
+    ax_phase.axhline(0.0, color="tab:red", linewidth=0.8)
+    ax_gain.set_ylabel("gain margin")
+    ax_phase.set_ylabel("phase margin [°]")
+    ax_phase.set_xlabel("transport delay [ms]")
+    ax_gain.legend(fontsize=8)
+    fig.suptitle(f"λ loop: margins against the delay (grey: the sensor's; unstable from {delay_margin_s * to_ms:.0f} "
+                 "ms)")
+    return _save(fig, Path(path))

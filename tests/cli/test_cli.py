@@ -392,6 +392,17 @@ def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
     assert impossible.returncode == 1 and "no steady state meets them" in impossible.stderr
 
 
+def test_control_lambda_prints_the_margins_against_the_delay_and_plots_them(tmp_path):
+    done = run("control", "lambda", "--max-delay", "2s", "--format", "json", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert 1.0 < record["delay_margin_s"] < 2.0  # the longest delay studied is past it: a gain margin below 1
+    assert record["margins"]["exact"]["gain_margin_ratio"][-1] < 1 < record["margins"]["pade 1"]["gain_margin_ratio"][0]
+    assert (tmp_path / "cng-4hf1-lambda-loop" / "lambda_margins.png").stat().st_size > 10_000
+    bad = run("control", "lambda", "--max-delay", "-1s", "--out", str(tmp_path), "--overwrite")
+    assert bad.returncode == 2 and "--max-delay" in bad.stderr
+
+
 def test_control_speed_designs_runs_the_closed_loop_and_plots_it(tmp_path):
     done = run("control", "speed", "--controller", "hinf", "--no-robustness", "--format", "json",
                "--out", str(tmp_path))

@@ -1,5 +1,6 @@
 """``enginelab control speed``: speed controllers designed on an engine preset's exact
-linearisation and run in closed loop on the nonlinear engine."""
+linearisation and run in closed loop on the nonlinear engine; ``enginelab control lambda``: the λ
+loop's margins against its transport delay."""
 
 from __future__ import annotations
 
@@ -189,3 +190,73 @@ def _report(plant, designs, metrics, batches, fmt_: OutputFormat, files: list[Pa
                                  + [["engines that stalled", *(str(stalls[name]) for name in worst)]]))
     if files:
         console.print(f"wrote the plots to {files[0].parent}/")
+
+
+@control_app.command("lambda")
+def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An engine with a closed λ loop; "
+                                                                         "`enginelab presets` lists them.")]
+                = "cng-4hf1",
+                at: Annotated[str, typer.Option(help="The operating point: 'speed=1500rpm,load=150Nm'.")]
+                = "speed=1500rpm,load=150Nm",
+                max_delay: Annotated[str, typer.Option(help="The longest transport delay studied, e.g. '1 s'.")]
+                = "2 s",
+                pade_order: Annotated[Optional[list[int]], typer.Option(help="Padé orders set beside the exact "
+                                                                             "delay (default 1, 2, 3, 5).")] = None,
+                config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+                overwrite: OverwriteOption = False, plot: PlotOption = True,
+                format: FormatOption = OutputFormat.table):
+    """The λ loop of an engine preset: its gain and phase margins against the transport delay."""
+    from .. import plotting, presets
+    from ..lambda_control import LambdaLoop, margins_against_delay
+    from ..operating_point import find_operating_point
+
+    def act():
+        chosen = presets.preset(preset_name)
+        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
+        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        targets, fixed = _operating_conditions(at, chosen)
+        longest = units.parse_quantity(max_delay, "s")
+        if not longest > 0:
+            raise ParameterError(Problem("--max-delay", max_delay, "must be a positive time"))
+        pedal = chosen.inputs["pedal_angle_rad"]
+        point = find_operating_point(chosen.system, params, targets, [pedal],
+                                     {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, **fixed},
+                                     guess={pedal: chosen.operating_point[pedal]})
+        loop = LambdaLoop.of_engine(chosen, params, point)
+        table_delays = np.unique(np.append(np.linspace(longest / 10, longest, 10), loop.sensor.transport_delay_s))
+        orders = tuple(pade_order or (1, 2, 3, 5))
+        margins = margins_against_delay(loop, table_delays, orders)
+        stem = f"{chosen.name}-lambda-loop"
+        with results_folder(out, stem, overwrite) as folder:
+            files = []
+            if folder is not None and plot:
+                delays = np.linspace(longest / 100, longest, 100)
+                files = [plotting.lambda_margins(delays, margins_against_delay(loop, delays, orders),
+                                                 loop.sensor.transport_delay_s, loop.delay_margin_s(),
+                                                 folder / "lambda_margins.png")]
+            _lambda_report(loop, table_delays, margins, format, [out / stem / path.name for path in files])
+    run_guarded(act)
+
+
+def _lambda_report(loop, delays, margins, fmt_: OutputFormat, files: list[Path]):
+    summary = {"plant_gain_ratio": loop.plant_gain_ratio, "crossover_rad_s": loop.crossover_rad_s(),
+               "delay_margin_s": loop.delay_margin_s(), "sensor_delay_s": loop.sensor.transport_delay_s,
+               "sensor_time_s": loop.sensor.sensor_time_s}
+    if fmt_ is OutputFormat.json:
+        print_json({**summary, "delays_s": delays.tolist(),
+                    "margins": {name: {k: [_json(v) for v in values] for k, values in figures.items()}
+                                for name, figures in margins.items()},
+                    "files": [str(f) for f in files]})
+        return
+    console.print(f"λ loop: PI K_p {loop.controller.proportional_gain_ratio:g}, T_i "
+                  f"{loop.controller.integral_time_s:g} s; plant gain -dλ/dc {loop.plant_gain_ratio:.4g}; sensor "
+                  f"lag {loop.sensor.sensor_time_s:g} s; crossover {summary['crossover_rad_s']:.4g} rad/s; unstable "
+                  f"from a delay of {summary['delay_margin_s'] * 1e3:.0f} ms")
+    for key, label in (("gain_margin_ratio", "gain margin"), ("phase_margin_deg", "phase margin [°]")):
+        console.print(rich_table(f"{label} against the transport delay (the sensor's: "
+                                 f"{loop.sensor.transport_delay_s * 1e3:g} ms)", ["delay [ms]", *margins],
+                                 [[f"{delay * 1e3:g}", *(_shown(figures[key][i], 1.0, "∞")
+                                                         for figures in margins.values())]
+                                  for i, delay in enumerate(delays)]))
+    if files:
+        console.print(f"wrote the plot to {files[0].parent}/")
