@@ -78,25 +78,42 @@ class LinearModel:
                  "time_constant_s": float(-1.0 / v.real) if v.real != 0 else float("inf")} for v in self.poles()]
         return sorted(rows, key=lambda row: -abs(row["time_constant_s"]))
 
-    def structure(self) -> dict[str, float]:
-        """Ranks and condition numbers of the controllability matrix [B, AB, …] and observability
-        matrix [C; CA; …] (python-control), against the number of states; each state and input
-        scaled by its size at the operating point (1 where it is zero), since in SI units their
-        sizes span ten orders (a pressure in Pa, a film in kg)."""
-        import control
-
+    def scaled(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A, B and C with each state and input divided by its size at the operating point (1 where
+        it is zero): in SI units the sizes span ten orders (a pressure in Pa, a film in kg)."""
         def size(values):
             return np.array([abs(v) or 1.0 for v in values])
         states = size(self.operating_point.states[n] for n in self.state_names)
         inputs = size(self.operating_point.inputs[n] for n in self.input_names)
-        a = self.A * states[None, :] / states[:, None]
-        b, c = self.B * inputs[None, :] / states[:, None], self.C * states[None, :]
+        return (self.A * states[None, :] / states[:, None], self.B * inputs[None, :] / states[:, None],
+                self.C * states[None, :])
+
+    def gramians(self, horizon_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The controllability and observability Gramians over ``horizon_s`` of the scaled model
+        (:meth:`scaled`), W_c(T) = ∫_0^T e^{At} B Bᵀ e^{Aᵀt} dt and W_o(T) = ∫_0^T e^{Aᵀt} Cᵀ C e^{At} dt,
+        each from one matrix exponential (Van Loan 1978, Computing integrals involving the matrix
+        exponential, IEEE TAC 23(3), eq. 1.4). Over a finite horizon they exist for any A, also with
+        a pole at zero (an integrator), where python-control's infinite-horizon ``gram`` does not."""
+        if not (np.isfinite(horizon_s) and horizon_s > 0):
+            raise ParameterError(Problem("horizon_s", horizon_s, "must be a positive time"))
+        a, b, c = self.scaled()
+        return _finite_gramian(a, b @ b.T, horizon_s), _finite_gramian(a.T, c.T @ c, horizon_s)
+
+    def structure(self, horizon_s: float = 10.0) -> dict[str, float]:
+        """Ranks and condition numbers of the controllability matrix [B, AB, …] and observability
+        matrix [C; CA; …] (python-control), against the number of states, and the condition
+        numbers of the Gramians over ``horizon_s`` (:meth:`gramians`); all of the scaled model."""
+        import control
+
+        a, b, c = self.scaled()
+        controllability, observability = self.gramians(horizon_s)
         matrices = {"controllability": control.ctrb(a, b), "observability": control.obsv(a, c)}
-        result = {"states": len(self.state_names)}
+        result = {"states": len(self.state_names), "horizon_s": float(horizon_s)}
         for name, matrix in matrices.items():
-            singular = np.linalg.svd(matrix, compute_uv=False)
             result[f"{name}_rank"] = int(np.linalg.matrix_rank(matrix))
-            result[f"{name}_condition"] = float(singular[0] / singular[-1]) if singular[-1] > 0 else float("inf")
+            result[f"{name}_condition"] = _condition(np.linalg.svd(matrix, compute_uv=False))
+        for name, gramian in (("controllability", controllability), ("observability", observability)):
+            result[f"{name}_gramian_condition"] = _condition(np.linalg.eigvalsh(gramian)[::-1])
         return result
 
     def save(self, path: str | Path) -> Path:
@@ -132,6 +149,30 @@ class LinearModel:
             return [name.replace(".", "/") for name in names]
         return control.ss(self.A, self.B, self.C, self.D, states=named(self.state_names),
                           inputs=named(self.input_names), outputs=named(self.output_names))
+
+
+def _finite_gramian(a: np.ndarray, q: np.ndarray, horizon_s: float) -> np.ndarray:
+    """∫_0^T e^{at} q e^{aᵀt} dt. Over a step t short enough that ‖a‖ t ≤ 1, expm([[-a, q],
+    [0, aᵀ]] t) = [[·, F12], [0, F22]] gives it as F22ᵀ F12 (Van Loan); the horizon is then
+    reached by doubling, W(2t) = W(t) + e^{at} W(t) e^{aᵀt}, which does not lose the fast modes'
+    e^{-at} to round-off as one exponential over T would."""
+    import scipy.linalg
+
+    n = a.shape[0]
+    doublings = max(0, int(np.ceil(np.log2(max(np.linalg.norm(a, 1) * horizon_s, 1.0)))))
+    step = horizon_s / 2.0 ** doublings
+    exponential = scipy.linalg.expm(np.block([[-a, q], [np.zeros((n, n)), a.T]]) * step)
+    gramian, transition = exponential[n:, n:].T @ exponential[:n, n:], exponential[n:, n:].T  # e^{a t}
+    for _ in range(doublings):
+        gramian = gramian + transition @ gramian @ transition.T
+        transition = transition @ transition
+    return 0.5 * (gramian + gramian.T)
+
+
+def _condition(values: np.ndarray) -> float:
+    """The largest of (singular or eigen-) ``values`` over the smallest, sorted largest first;
+    infinite where the smallest is zero or below round-off of the largest."""
+    return float(values[0] / values[-1]) if values[-1] > 1e-15 * values[0] else float("inf")
 
 
 def _evaluated(system: System, params, states: Mapping, discrete: Mapping, inputs: Mapping):

@@ -279,3 +279,50 @@ def lambda_margins(delays_s: np.ndarray, margins: dict, sensor_delay_s: float, d
     fig.suptitle(f"λ loop: margins against the delay (grey: the sensor's; unstable from {delay_margin_s * to_ms:.0f} "
                  "ms)")
     return _save(fig, Path(path))
+
+
+def linear_responses(model, folder: Path) -> list[Path]:
+    """Step responses (``step.png``) and Bode diagrams (``bode.png``) of a
+    :class:`~enginelab.operating_point.LinearModel`, from each input to each output: the steps are
+    1 % of each input's value at the operating point (1 of its unit where that is zero), the Bode
+    gains per unit of input, over the model's own time scales (its modes, those that the inputs
+    reach)."""
+    import control
+
+    plt = _pyplot()
+    system = control.minreal(model.to_control(), tol=1e-9, verbose=False)
+    poles = np.abs(system.poles()) if system.nstates else np.array([1.0])
+    slow, fast = max(poles[poles > 0].min(initial=1.0), 1e-3), max(poles.max(initial=1.0), 1e-2)
+    duration_s = min(5.0 / slow, 100.0)
+    time_s = np.linspace(0.0, duration_s, 1000)
+    frequencies = np.geomspace(slow / 100.0, fast * 10.0, 600)
+    steps = [0.01 * abs(model.operating_point.inputs[name]) or 1.0 for name in model.input_names]
+    files = []
+    fig_step, axes_step = plt.subplots(len(model.output_names), 1, figsize=(7, 2.6 * len(model.output_names) + 1),
+                                       squeeze=False, sharex=True)
+    fig_bode, (ax_gain, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for j, (name, size) in enumerate(zip(model.input_names, steps)):
+        response = control.forced_response(system[:, j], time_s, np.full(time_s.size, size))
+        outputs = np.atleast_2d(response.outputs)
+        for i, output in enumerate(model.output_names):
+            axes_step[i, 0].plot(time_s, outputs[i], label=f"+{size:.3g} {name}")
+            gain = np.array([complex(np.squeeze(system[i, j](1j * w))) for w in frequencies])
+            label = f"{name} → {output}"
+            ax_gain.loglog(frequencies, np.abs(gain), label=label)
+            ax_phase.semilogx(frequencies, np.degrees(np.unwrap(np.angle(gain))), label=label)
+    for i, output in enumerate(model.output_names):
+        axes_step[i, 0].set_ylabel(f"Δ{output}")
+        axes_step[i, 0].grid(alpha=0.3)
+        axes_step[i, 0].legend(fontsize=7)
+    axes_step[-1, 0].set_xlabel("time [s]")
+    fig_step.suptitle("linear model: steps of 1 % of each input")
+    ax_gain.set_ylabel("gain [output per unit of input]")
+    ax_phase.set_ylabel("phase [°]")
+    ax_phase.set_xlabel("ω [rad/s]")
+    for ax in (ax_gain, ax_phase):
+        ax.grid(alpha=0.3, which="both")
+    ax_gain.legend(fontsize=7)
+    fig_bode.suptitle("linear model: frequency responses")
+    files.append(_save(fig_step, Path(folder) / "step.png"))
+    files.append(_save(fig_bode, Path(folder) / "bode.png"))
+    return files

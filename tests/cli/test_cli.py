@@ -384,8 +384,9 @@ def test_linearize_trims_prints_the_model_and_writes_its_files(tmp_path):
     assert "ecu.lambda_error_integral_s" in record["kinks"]  # λ = 1, the corner of min(fuel, air / L_st)
     paper = {row["entry"]: row for row in record["arifin"]}
     assert paper["B[N, Γ_load]"]["ratio"] == pytest.approx(-1.0) and paper["C[Γ_eng, m_c]"]["exact"] is None
-    for suffix in (".npz", ".mat", ".json"):
-        assert (tmp_path / "cng-4hf1-linear" / f"cng-4hf1-linear{suffix}").stat().st_size > 0
+    for name in ("cng-4hf1-linear.npz", "cng-4hf1-linear.mat", "cng-4hf1-linear.json", "step.png", "bode.png"):
+        assert (tmp_path / "cng-4hf1-linear" / name).stat().st_size > 0
+    assert record["structure"]["controllability_gramian_condition"] is None  # rank 2 of 6: infinite
     bad = run("linearize", "--at", "speed=1500rpm,load=150 furlongs", "--out", str(tmp_path), "--overwrite")
     assert bad.returncode == 2 and "--at load = '150 furlongs'" in bad.stderr
     impossible = run("linearize", "--at", "speed=1500rpm,load=2000Nm", "--out", str(tmp_path), "--overwrite")

@@ -10,7 +10,7 @@ import scipy.linalg
 
 from enginelab import presets
 from enginelab.errors import ParameterError, SimulationError
-from enginelab.operating_point import find_operating_point, linearize
+from enginelab.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
 from enginelab.simulation import Simulation
 
 SPEED, LOAD, PEDAL = "crankshaft.speed_rad_s", "crankshaft.load_torque_nm", "idle.pedal_angle_rad"
@@ -117,3 +117,29 @@ def test_a_state_that_starts_at_zero_is_trimmed_from_the_presets_start():
     final = simulation.run(engine.params, op.inputs, initial_state={**op.states, **op.discrete}).final()
     assert final[SPEED] == pytest.approx(2500 * np.pi / 30, rel=1e-7)
     assert final["film.film_mass_kg"] == pytest.approx(op.states["film.film_mass_kg"], rel=1e-6)
+
+
+def _model(a, b, c):
+    names = [f"x{i}" for i in range(len(a))]
+    point = OperatingPoint(dict.fromkeys(names, 0.0), {}, {"u": 0.0})  # zero sizes: unscaled
+    return LinearModel(np.asarray(a, float), np.asarray(b, float), np.asarray(c, float), np.zeros((len(c), 1)),
+                       tuple(names), ("u",), tuple(f"y{i}" for i in range(len(c))), point)
+
+
+def test_finite_horizon_gramians_hold_an_integrator_and_converge_to_lyapunovs():
+    """ẋ = u beside a mode at -2: W_c(T) = [[T, (1 - e^{-2T})/2], [·, (1 - e^{-4T})/4]]. A stable
+    model's Gramians over a long horizon are the Lyapunov solutions (python-control's gram),
+    also with a fast mode (doubling keeps e^{-At} from swamping them)."""
+    import control
+
+    horizon = 3.0
+    controllability, _ = _model([[0.0, 0.0], [0.0, -2.0]], [[1.0], [1.0]], [[1.0, 0.0]]).gramians(horizon)
+    np.testing.assert_allclose(controllability, [[horizon, (1 - np.exp(-2 * horizon)) / 2],
+                                                 [(1 - np.exp(-2 * horizon)) / 2, (1 - np.exp(-4 * horizon)) / 4]],
+                               rtol=1e-12)
+    a, b, c = [[-1.0, 2.0], [0.0, -300.0]], [[0.5], [1.0]], [[1.0, 1.0]]
+    stable = control.ss(a, b, c, 0)
+    for ours, lyapunov in zip(_model(a, b, c).gramians(60.0), (control.gram(stable, "c"), control.gram(stable, "o"))):
+        np.testing.assert_allclose(ours, lyapunov, rtol=1e-10, atol=1e-14)
+    with pytest.raises(ParameterError, match="horizon_s"):
+        _model(a, b, c).gramians(-1.0)

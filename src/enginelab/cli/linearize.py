@@ -19,6 +19,7 @@ from .common import (
     OutOption,
     OutputFormat,
     OverwriteOption,
+    PlotOption,
     SetOption,
     app,
     console,
@@ -71,10 +72,13 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
               arifin: Annotated[bool, typer.Option(help="Also evaluate Arifin et al.'s reduced model (eq. "
                                                         "139-142) at the point and print it beside the exact "
                                                         "linearisation (a CNG preset).")] = False,
+              horizon: Annotated[str, typer.Option(help="Horizon of the controllability and observability "
+                                                       "Gramians, e.g. '10 s'.")] = "10 s",
               config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
-              overwrite: OverwriteOption = False, format: FormatOption = OutputFormat.table):
+              overwrite: OverwriteOption = False, plot: PlotOption = True,
+              format: FormatOption = OutputFormat.table):
     """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
-    from .. import arifin_model, presets
+    from .. import arifin_model, plotting, presets
     from ..operating_point import find_operating_point, linearize
 
     def act():
@@ -82,6 +86,9 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
         overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
         params = chosen.system.params_from_dict(overrides, base=chosen.params)
         targets, fixed = _operating_conditions(at, chosen)
+        horizon_s = units.parse_quantity(horizon, "s")
+        if not horizon_s > 0:
+            raise ParameterError(Problem("--horizon", horizon, "must be a positive time"))
         moved = list(free or [name for name in chosen.system.inputs if "pedal" in name])
         fixed = {**{k: v for k, v in chosen.operating_point.items() if k not in moved}, **fixed}
         point = find_operating_point(chosen.system, params, targets, moved, fixed,
@@ -100,7 +107,9 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
         with results_folder(out, stem, overwrite) as folder:
             written = [] if folder is None else [model.save(folder / f"{stem}{suffix}")
                                                  for suffix in (".npz", ".mat", ".json")]
-            _report(model, notes, format, [out / stem / path.name for path in written], paper)
+            if folder is not None and plot:
+                written += plotting.linear_responses(model, folder)
+            _report(model, notes, format, [out / stem / path.name for path in written], paper, horizon_s)
     run_guarded(act)
 
 
@@ -113,8 +122,8 @@ def _shown(value: float) -> str:
     return "∞" if np.isinf(value) else "-" if np.isnan(value) else fmt(value)
 
 
-def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path], paper: list[dict]):
-    structure, modes = model.structure(), model.modes()
+def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path], paper: list[dict], horizon_s: float):
+    structure, modes = model.structure(horizon_s), model.modes()
     if fmt_ is OutputFormat.json:
         print_json({"operating_point": {"states": model.operating_point.states,
                                         "inputs": model.operating_point.inputs},
@@ -146,9 +155,10 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path], pape
                              [[fmt(m["real_per_s"]), fmt(m["imag_rad_s"]), fmt(m["damping_ratio"]),
                                _shown(m["time_constant_s"])]
                               for m in modes]))
-    console.print(rich_table("structure (states and inputs scaled by their sizes)", ["", "rank", "condition"],
+    console.print(rich_table("structure (states and inputs scaled by their sizes)",
+                             ["", "rank", "condition", f"Gramian condition ({fmt(horizon_s)} s)"],
                              [[kind, f"{structure[kind + '_rank']} of {structure['states']}",
-                               _shown(structure[kind + "_condition"])]
+                               _shown(structure[kind + "_condition"]), _shown(structure[kind + "_gramian_condition"])]
                               for kind in ("controllability", "observability")]))
     if paper:
         console.print(rich_table("Arifin et al. eq. 139-142 as printed, beside the exact linearisation (SI units)",
