@@ -28,6 +28,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 import numpy as np
+import scipy.stats
 
 from .errors import ParameterError, Problem, SimulationError, unknown_choice
 from .io import atomic_write
@@ -197,22 +198,29 @@ def _limits(bounds: Mapping[str, float | None]) -> tuple[float, float]:
 
 
 def _bounded(bounds: Mapping[str, float | None]):
-    """(value of w, w of value) mapping the real line into an input's bounds (both: a logistic
-    curve; one: an exponential from it; none: the identity)."""
+    """(value of w, w of value, the span of w that restarts cover about the guess's) mapping the
+    real line into an input's bounds (both: a logistic curve, restarts over 5 % to 95 % of the
+    range; one: an exponential from it, restarts up to 20 times nearer or farther; none: the
+    identity)."""
     low, high = _limits(bounds)
     if np.isfinite(low) and np.isfinite(high):
         return (lambda w: low + (high - low) * jax.nn.sigmoid(w),
-                lambda v: np.log((v - low) / (high - v)))
+                lambda v: np.log((v - low) / (high - v)), lambda w, r: 3.0 * r)
     if np.isfinite(low):
-        return lambda w: low + jnp.exp(w), lambda v: np.log(v - low)
+        return lambda w: low + jnp.exp(w), lambda v: np.log(v - low), lambda w, r: w + 3.0 * r
     if np.isfinite(high):
-        return lambda w: high - jnp.exp(w), lambda v: np.log(high - v)
-    return lambda w: w, lambda v: v
+        return lambda w: high - jnp.exp(w), lambda v: np.log(high - v), lambda w, r: w + 3.0 * r
+    return _scaled(1.0)
 
 
 def _scaled(size: float):
-    """(value of w, w of value) for an unbounded input of about this size."""
-    return lambda w: w * size, lambda v: v / size
+    """(value of w, w of value, restarts' span) for an unbounded input of about this size, the
+    restarts within 10 sizes of the guess."""
+    return lambda w: w * size, lambda v: v / size, lambda w, r: w + 10.0 * r
+
+
+#: how many other starts the trim tries when the first ends off a steady state
+RESTARTS = 16
 
 
 def _inside(bounds: Mapping[str, float | None], value: float) -> float:
@@ -250,8 +258,10 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
     starts the free inputs (default 0, or the middle of their bounds); ``initial_state`` the states
     (default the system's initial states; a state that is zero there starts from one Newton step on
     its own rate, which gives a wall film about its steady mass). Least squares finds the nearest
-    minimum: a poor guess can end in one that is not a steady state (si-2l at 1500 rpm from a load
-    of 0 N·m; from 40 N·m it finds 90). Raises :class:`~enginelab.errors.SimulationError` with
+    minimum, and a poor guess can end in one that is not a steady state (si-2l at 1500 rpm from a
+    load of 0 N·m). The free inputs then start again from :data:`RESTARTS` points spread over
+    their spans, and of the steady states found the one nearest the start is returned (there,
+    90 N·m). Raises :class:`~enginelab.errors.SimulationError` with
     the largest residuals when no such steady state exists."""
     targets, free, fixed, guess = dict(targets), list(free_inputs), dict(fixed_inputs), dict(guess or {})
     known = list(dict.fromkeys(system.states + system.outputs))
@@ -281,22 +291,45 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
 
     def point(z):
         states = {n: z[i] * scale[i] for i, n in enumerate(names)}
-        return states, {**fixed, **{n: to_value(z[len(names) + j]) for j, (n, (to_value, _)) in enumerate(zip(free,
-                                                                                                           maps))}}
+        return states, {**fixed, **{n: mapping[0](z[len(names) + j]) for j, (n, mapping) in enumerate(zip(free,
+                                                                                                         maps))}}
 
     def residual(z, _):
         states, inputs = point(z)
         rates, signals = _evaluated(system, params, states, discrete, inputs)
         return jnp.concatenate([rates / scale, jnp.stack([(signals[k] - v) / max(abs(v), 1.0)
                                                           for k, v in targets.items()])])
-    z0 = jnp.asarray([float(start[n]) / float(scale[i]) for i, n in enumerate(names)] +
-                     [to_w(value) for (_, to_w), value in zip(maps, first)])
+    z0 = np.asarray([float(start[n]) / float(scale[i]) for i, n in enumerate(names)] +
+                    [to_w(value) for (_, to_w, _), value in zip(maps, first)])
     import optimistix as optx
 
     solver = optx.LevenbergMarquardt(rtol=1e-12, atol=1e-14)
-    z = jax.jit(lambda z0: optx.least_squares(residual, solver, z0, max_steps=500, throw=False).value)(z0)
+
+    def solve(z0):
+        return optx.least_squares(residual, solver, z0, max_steps=500, throw=False).value
+
+    def worst(left):
+        return np.where(np.isfinite(left).all(axis=-1), np.max(np.abs(left), axis=-1), np.inf)
+    z = jax.jit(solve)(jnp.asarray(z0))
     left = np.asarray(residual(z, None))
-    if not np.all(np.isfinite(left)) or np.max(np.abs(left)) > TRIM_TOLERANCE:
+    if worst(left) > TRIM_TOLERANCE and free:
+        # least squares can end in a minimum that is no steady state: then the free inputs start
+        # again from points spread over their spans and the states from within half their sizes
+        # (a Sobol sequence), all at once. Of the
+        # steady states reached, the one whose states are nearest the start is taken (si-2l at
+        # 1500 rpm also holds a lean one, its λ loop latched open outside its window)
+        spread = 2.0 * scipy.stats.qmc.Sobol(len(names) + len(free), scramble=False).random(RESTARTS) - 1.0
+        starts = np.array([np.concatenate([z0[:len(names)] * (1.0 + 0.5 * row[:len(names)]),
+                                           [m[2](w, r) for m, w, r in zip(maps, z0[len(names):], row[len(names):])]])
+                           for row in spread])
+        ends = jax.jit(jax.vmap(solve))(jnp.asarray(starts))
+        lefts = np.asarray(jax.vmap(lambda z: residual(z, None))(ends))
+        distance = np.linalg.norm(np.asarray(ends)[:, :len(names)] - z0[:len(names)], axis=1)
+        best = int(np.argmin(np.where(worst(lefts) <= TRIM_TOLERANCE, distance, np.inf))) \
+            if np.any(worst(lefts) <= TRIM_TOLERANCE) else int(np.argmin(worst(lefts)))
+        if worst(lefts[best]) < worst(left):
+            z, left = ends[best], lefts[best]
+    if worst(left) > TRIM_TOLERANCE:
         labels = [f"d({n})/dt" for n in names] + [f"{k} - {v:g}" for k, v in targets.items()]
         worst = np.argsort(-np.nan_to_num(np.abs(left), nan=np.inf))[:3]
         raise SimulationError("the operating point", f"the targets {targets}", "was not found: no steady state "

@@ -143,3 +143,15 @@ def test_finite_horizon_gramians_hold_an_integrator_and_converge_to_lyapunovs():
         np.testing.assert_allclose(ours, lyapunov, rtol=1e-10, atol=1e-14)
     with pytest.raises(ParameterError, match="horizon_s"):
         _model(a, b, c).gramians(-1.0)
+
+
+def test_a_guess_that_ends_off_a_steady_state_is_restarted():
+    """si-2l at 1500 rpm with its pedal at 15°: from a load of 0 N·m least squares stalls where the
+    λ correction is at its limit (no steady state); the restarts find the steady state that a good
+    guess (the preset's 40 N·m) finds at once, λ = 1, and not the lean one the λ loop latches open."""
+    engine = presets.preset("si-2l")
+    fixed = {k: v for k, v in engine.operating_point.items() if k != LOAD}
+    found = [find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], fixed,
+                                  guess={LOAD: guess}) for guess in (40.0, 0.0)]
+    assert found[1].inputs[LOAD] == pytest.approx(found[0].inputs[LOAD], rel=1e-9)
+    assert found[1].states["lambda_sensor.measured_lambda_ratio"] == pytest.approx(1.0, abs=1e-9)
