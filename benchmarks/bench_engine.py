@@ -52,16 +52,23 @@ def _alternate(candidate, baseline, repeats: int = REPEATS) -> tuple[float, floa
 
 
 class _Problem:
-    """One engine run as an ODE for scipy: a numba right-hand side ``rhs(t, x, u)`` with the one
-    varying input ``u`` piecewise linear in time, the recorded times and the tight reference."""
+    """One engine run as an ODE for scipy: a numba right-hand side ``rhs(t, x, u)`` with the
+    varying input ``u`` (a number, or a vector where ``input_values`` has a column per input)
+    piecewise linear in time, the recorded times and the tight reference."""
 
-    def __init__(self, rhs, x0, time_s, input_values, speed: int, pressure: int, scale):
+    def __init__(self, rhs, x0, time_s, input_values, speed: int, pressure: int, scale, step_s: float = STEP_S):
         self.rhs, self.x0, self.speed, self.pressure, self.scale = rhs, x0, speed, pressure, scale
-        self.output_time_s = np.append(time_s, time_s[-1] + STEP_S)
+        self.output_time_s = np.append(time_s, time_s[-1] + step_s)
         self.time_s, self.input_values = time_s, input_values
-        knots = np.flatnonzero(np.diff(input_values, 2) != 0.0) + 1  # where the input's slope changes
+        columns = np.reshape(input_values, (len(time_s), -1))
+        knots = np.flatnonzero((np.diff(columns, 2, axis=0) != 0.0).any(axis=1)) + 1  # where a slope changes
         self.knots = np.unique(np.concatenate(([0.0], time_s[knots], [self.output_time_s[-1]])))
         self.reference = self.solve("DOP853", REFERENCE_RTOL)
+
+    def _inputs_at(self, time_s: float):
+        columns = np.reshape(self.input_values, (len(self.time_s), -1))
+        values = np.array([np.interp(time_s, self.time_s, column) for column in columns.T])
+        return values if np.ndim(self.input_values) == 2 else values[0]
 
     def solve(self, method: str, rtol: float) -> np.ndarray:
         """The states at the recorded times, segment by segment between the input's knots (absolute
@@ -69,7 +76,7 @@ class _Problem:
         atol = rtol * self.scale
         states, x = [self.x0[None, :]], self.x0
         for start, end in zip(self.knots[:-1], self.knots[1:]):
-            u0, u1 = np.interp([start, end], self.time_s, self.input_values)
+            u0, u1 = self._inputs_at(start), self._inputs_at(end)
             slope = (u1 - u0) / (end - start)
             t_eval = self.output_time_s[(self.output_time_s > start) & (self.output_time_s <= end)]
             solution = solve_ivp(lambda t, y, start=start, u0=u0, slope=slope: self.rhs(t, y, u0 + slope * (t - start)),

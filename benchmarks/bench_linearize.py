@@ -19,13 +19,13 @@ one-sided columns, and they are left out here.
 
 from __future__ import annotations
 
-import time
 import warnings
 
 import control
 import jax
 import jax.numpy as jnp
 import numpy as np
+from bench_engine import _alternate
 
 from enginelab import presets
 from enginelab.operating_point import _evaluated, find_operating_point, linearize
@@ -53,7 +53,7 @@ def _reference(rates, z0: np.ndarray) -> np.ndarray:
     size = np.where(np.abs(z0) > 0, np.abs(z0), 1.0)
     columns = []
     for j in range(z0.size):
-        def central(h):
+        def central(h, j=j):
             step = np.zeros_like(z0)
             step[j] = h
             return (rates(z0 + step) - rates(z0 - step)) / (2 * h)
@@ -70,16 +70,6 @@ def _error(jacobian: np.ndarray, reference: np.ndarray, smooth: np.ndarray) -> f
     scale = np.max(np.abs(reference[:, smooth]), axis=1, keepdims=True)
     scale = np.where(scale > 0, scale, 1.0)
     return float(np.max(np.abs(jacobian[:, smooth] - reference[:, smooth]) / scale))
-
-
-def _alternate(candidate, baseline, repeats: int = REPEATS) -> tuple[float, float]:
-    best = [np.inf, np.inf]
-    for _ in range(repeats):
-        for i, action in enumerate((candidate, baseline)):
-            start = time.perf_counter()
-            action()
-            best[i] = min(best[i], time.perf_counter() - start)
-    return best[0], best[1]
 
 
 def _rates(engine, params, point):
@@ -112,7 +102,7 @@ def _case(engine, params, point, baseline_rates, label: str, baseline_label: str
     linearized = control.linearize(io, x0, u0)
     theirs = np.hstack([linearized.A, linearized.B])
     reference = _reference(lambda z: np.asarray(baseline_rates(z[:len(names)], z[len(names):])), z0)
-    ours_s, theirs_s = _alternate(lambda: np.asarray(jacobian(z0)), lambda: control.linearize(io, x0, u0))
+    ours_s, theirs_s = _alternate(lambda: np.asarray(jacobian(z0)), lambda: control.linearize(io, x0, u0), REPEATS)
     kinked = f" (columns on a kink left out: {', '.join(model.kinks)})" if model.kinks else ""
     rows = [] if not matrix else [Measurement(
         f"{label}: A and B ({len(names)}×{len(names) + len(inputs)}), one Jacobian",
@@ -164,7 +154,7 @@ def run() -> list[Measurement]:
         cut = float(point.discrete["ecu.fuel_cut_frac"])
         order = [list(si.operating_point).index(n) for n in handwritten_si2l.INPUT_NAMES]
 
-        def numba_rates(x, u):
+        def numba_rates(x, u, order=order, cut=cut, p=p):
             return handwritten_si2l.rhs(0.0, np.asarray(x, float), *(float(u[i]) for i in order), cut, p)
         # on the corner, smooth columns near it are not (a central difference straddles it): the
         # whole Jacobian is scored off it only

@@ -111,10 +111,14 @@ def speed_plant(chosen: Preset, params: SystemParams, speed_rad_s: float, load_n
 def _antiwindup(controller, tracking_time_s: float) -> np.ndarray:
     """L placing the poles of A - L C (the controller's while the throttle is held by a limit) at
     the controller's own, each slower than 1/T_t moved to -1/T_t (Åström & Murray section 11.3:
-    for a PI controller, back-calculation with tracking time T_t)."""
+    for a PI controller, back-calculation with tracking time T_t). Ackermann's formula is applied in
+    time scaled by the fastest pole: unscaled, the observability matrix of a ninth-order controller
+    with poles at -350 1/s (si-2l's) spans 25 orders and looks rank-deficient."""
     poles = np.array([p if p.real < -1.0 / tracking_time_s else -1.0 / tracking_time_s + 0j
                       for p in controller.poles()])
-    return np.asarray(control.acker(controller.A.T, controller.C.T, np.real_if_close(poles))).ravel()
+    scale = float(np.max(np.abs(controller.poles()), initial=0.0)) or 1.0
+    return scale * np.asarray(control.acker(controller.A.T / scale, controller.C.T,
+                                            np.real_if_close(poles / scale))).ravel()
 
 
 def pi_design(plant: SpeedPlant, crossover_rad_s: float = 4.0, integral_time_s: float | None = None
@@ -315,8 +319,9 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
     system, loop_params = closed_loop(chosen, params, design, plant, sample_period_s)
     simulation = Simulation(system, test.step_s, test.duration_s, output_step_s=test.output_step_s,
                             record=["speed_control.command_rad", "throttle_actuator.limitation_rad"])
-    inputs = test.inputs(simulation.time_s, plant.operating_point, plant)
-    start = plant.operating_point.states
+    varied = test.inputs(simulation.time_s, plant.operating_point, plant)
+    held = {k: v for k, v in plant.operating_point.inputs.items() if k in system.inputs and k not in varied}
+    inputs, start = {**held, **varied}, plant.operating_point.states
     if variations:
         for name, factors in variations.items():
             loop_params = _scaled(loop_params, name, np.asarray(factors, float))
@@ -325,7 +330,7 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
         result = simulation.run(loop_params, inputs, initial_state=start)
     shape = np.shape(result[plant.speed])  # the inputs recorded too, for each member of a batch
     recorded = {name: np.broadcast_to(np.interp(result.time_s, simulation.time_s, value), shape)
-                for name, value in inputs.items()}
+                for name, value in varied.items()}
     result = Result(result.time_s, {**result.signals, **recorded}, result.metadata)
     metrics = speed_test_metrics(result.time_s, result[plant.speed], recorded["speed_control.set_speed_rad_s"],
                                  result["throttle_actuator.limitation_rad"], test)

@@ -160,3 +160,22 @@ def test_the_robustness_batch_finds_the_engine_that_stalls(engine, plant, hinf):
     assert metrics["stall_time_s"][0] > test.load_time_s and np.isnan(metrics["stall_time_s"][1])
     with pytest.raises(ParameterError, match="air.peak_volumetric"):
         speed_control.speed_test(engine, engine.params, hinf, plant, test, variations={"air.peak_volumetric": [1.0]})
+
+
+def test_a_high_order_controller_gets_its_antiwindup_and_an_engine_with_more_inputs_runs():
+    """si-2l's H-infinity controller has order 9 and poles to -350 1/s: its anti-windup poles are
+    placed all the same (in scaled time), and its speed test holds the engine's other inputs
+    (battery voltage, coolant temperature) at the operating point's values."""
+    engine = preset("si-2l")
+    plant = speed_control.speed_plant(engine, engine.params, SPEED_RAD_S, 40.0)
+    design = speed_control.hinf_design(plant)
+    k = design.controller
+    held = np.linalg.eigvals(k.A - np.outer(design.antiwindup_gain_per_s, k.C[0]))
+    expected = [p if p.real < -4.0 else -4.0 for p in k.poles()]
+    assert k.nstates > 6
+    # two poles go to -4 1/s: a double root, whose computed pair splits by the square root of the
+    # round-off, so the characteristic polynomials are compared
+    np.testing.assert_allclose(np.real(np.poly(held)), np.real(np.poly(expected)), rtol=1e-5)
+    test = speed_control.SpeedTest(step_time_s=0.2, duration_s=0.6, load_time_s=0.6, large_step_time_s=0.6)
+    _, metrics = speed_control.speed_test(engine, engine.params, design, plant, test)
+    assert np.isnan(metrics["stall_time_s"]) and metrics["step_overshoot_frac"] < 0.1
