@@ -235,12 +235,16 @@ def speed_control_runs(runs: dict, speed: str, limits: tuple[float, float], path
 
 
 def loop_bode(loops: dict, path: Path) -> Path:
-    """Bode diagrams of open loops (name -> python-control system)."""
+    """Bode diagrams of open loops (name -> python-control system, continuous or sampled; a sampled
+    one up to its Nyquist frequency)."""
+    import control
+
     plt = _pyplot()
     fig, (ax_gain, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    frequencies = np.logspace(-2, 3, 500)
     for name, loop in loops.items():
-        response = np.array([complex(np.squeeze(loop(1j * w))) for w in frequencies])
+        top = 3.0 if not loop.dt else np.log10(0.999 * np.pi / loop.dt)
+        frequencies = np.logspace(-2, top, 500)
+        response = np.squeeze(control.frequency_response(loop, frequencies).complex)
         ax_gain.loglog(frequencies, np.abs(response), label=name)
         ax_phase.semilogx(frequencies, np.degrees(np.unwrap(np.angle(response))), label=name)
     ax_gain.axhline(1.0, color="k", linewidth=0.8)

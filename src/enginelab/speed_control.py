@@ -79,9 +79,14 @@ class SpeedControllerDesign:
             feedthrough_s=float(k.D[0, 0]), antiwindup_gain_per_s=_table(self.antiwindup_gain_per_s),
             operating_command_rad=float(operating_command_rad), initial_state_rad=(0.0,) * k.nstates)
 
-    def loop(self, plant: SpeedPlant):
-        """The open loop K G (python-control), broken at the plant's input."""
-        return control.series(self.controller, plant.throttle)
+    def loop(self, plant: SpeedPlant, sample_period_s: float | None = None):
+        """The open loop K G (python-control), broken at the plant's input; with a sample period the
+        sampled loop the ECU runs, K and G each by their zero-order-hold equivalents (the speed
+        error sampled and held, the command held: what the sampled SpeedController does)."""
+        if sample_period_s is None:
+            return control.series(self.controller, plant.throttle)
+        return control.series(control.c2d(self.controller, sample_period_s, "zoh"),
+                              control.c2d(plant.throttle, sample_period_s, "zoh"))
 
 
 def _table(values) -> tuple:
@@ -121,31 +126,42 @@ def _antiwindup(controller, tracking_time_s: float) -> np.ndarray:
                                             np.real_if_close(poles / scale))).ravel()
 
 
-def pi_design(plant: SpeedPlant, crossover_rad_s: float = 4.0, integral_time_s: float | None = None
-              ) -> SpeedControllerDesign:
+def pi_design(plant: SpeedPlant, crossover_rad_s: float = 4.0, integral_time_s: float | None = None,
+              sample_period_s: float | None = None) -> SpeedControllerDesign:
     """A PI controller K_p (1 + 1/(T_i s)) whose loop crosses 0 dB at ``crossover_rad_s``, its
-    integral zero half of that below (T_i = 2/ω_c unless given)."""
+    integral zero half of that below (T_i = 2/ω_c unless given). With ``sample_period_s`` it is
+    designed in discrete time: K_p sets the crossover of the sampled loop, K_p (1 + T/(T_i (z - 1)))
+    times the plant's zero-order-hold equivalent, which carries the hold's lag of half a period."""
     problems = [Problem(name, value, "must be a positive number") for name, value in
-                (("crossover_rad_s", crossover_rad_s), ("integral_time_s", integral_time_s or 1.0))
-                if not (np.isfinite(value) and value > 0)]
+                (("crossover_rad_s", crossover_rad_s), ("integral_time_s", integral_time_s or 1.0),
+                 ("sample_period_s", sample_period_s or 1.0)) if not (np.isfinite(value) and value > 0)]
+    if sample_period_s is not None and crossover_rad_s * sample_period_s >= 1.0:
+        problems.append(Problem("crossover_rad_s", crossover_rad_s, f"must be below 1/T = {1 / sample_period_s:g} "
+                                "rad/s at a sample period T (a loop that fast is not sampled, it is broken)"))
     if problems:
         raise ParameterError(problems)
     ti = integral_time_s or 2.0 / crossover_rad_s
-    w = 1j * crossover_rad_s
-    kp = 1.0 / abs(plant.throttle(w) * (1.0 + 1.0 / (ti * w)))
+    if sample_period_s is None:
+        w = 1j * crossover_rad_s
+        kp = 1.0 / abs(plant.throttle(w) * (1.0 + 1.0 / (ti * w)))
+    else:
+        z = np.exp(1j * crossover_rad_s * sample_period_s)
+        held = control.c2d(plant.throttle, sample_period_s, "zoh")
+        kp = 1.0 / abs(held(z) * (1.0 + sample_period_s / (ti * (z - 1.0))))
     controller = control.ss([[0.0]], [[1.0]], [[kp / ti]], [[kp]])
     design = SpeedControllerDesign("PI", controller, _antiwindup(controller, ti), {
         "proportional_gain_s": kp, "integral_time_s": ti, "order": 1})
-    return _with_margins(design, plant)
+    return _with_margins(design, plant, sample_period_s)
 
 
 def hinf_design(plant: SpeedPlant, bandwidth_rad_s: float = 4.0, gamma_factor: float | None = None,
-                max_pole_rad_s: float = 1000.0) -> SpeedControllerDesign:
+                max_pole_rad_s: float = 1000.0, sample_period_s: float | None = None) -> SpeedControllerDesign:
     """The H-infinity mixed-sensitivity controller (see the module docstring) for a sensitivity
     bandwidth ``bandwidth_rad_s``: the optimal one, or with ``gamma_factor`` the suboptimal one at
     that factor above the optimal γ; either with its modes faster than ``max_pole_rad_s``
     residualised. Its notes give the optimal γ and the γ used, the orders and fastest poles before
-    and after the residualisation, and how far apart their closed loops are (max |ΔT(jω)|)."""
+    and after the residualisation, and how far apart their closed loops are (max |ΔT(jω)|). The
+    design is continuous; with ``sample_period_s`` its margins are those of the sampled loop."""
     problems = [Problem(name, value, "must be a positive number") for name, value in
                 (("bandwidth_rad_s", bandwidth_rad_s), ("max_pole_rad_s", max_pole_rad_s))
                 if not (np.isfinite(value) and value > 0)]
@@ -173,7 +189,8 @@ def hinf_design(plant: SpeedPlant, bandwidth_rad_s: float = 4.0, gamma_factor: f
                   "reduction_error_ratio": _loop_difference(control.series(controller, plant.throttle),
                                                             control.series(designed, plant.throttle))})
     return _with_margins(SpeedControllerDesign("H-infinity", controller,
-                                               _antiwindup(controller, 1.0 / bandwidth_rad_s), notes), plant)
+                                               _antiwindup(controller, 1.0 / bandwidth_rad_s), notes), plant,
+                         sample_period_s)
 
 
 def _residualised(controller, max_pole_rad_s: float):
@@ -200,11 +217,17 @@ def _loop_difference(reduced, full) -> float:
     return float(np.max(np.abs(t_reduced - t_full)))
 
 
-def _with_margins(design: SpeedControllerDesign, plant: SpeedPlant) -> SpeedControllerDesign:
-    """The design with its loop's gain margin, phase margin and crossover in its notes."""
-    gain, phase, _, crossover = control.margin(design.loop(plant))
+def _with_margins(design: SpeedControllerDesign, plant: SpeedPlant,
+                  sample_period_s: float | None = None) -> SpeedControllerDesign:
+    """The design with its loop's (or its sampled loop's) gain margin, phase margin and crossover
+    in its notes. (For a sampled loop of higher order python-control reads them off a frequency
+    grid rather than its polynomial roots, and says so; that is expected here.)"""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "stability_margins: Falling back", UserWarning)
+        gain, phase, _, crossover = control.margin(design.loop(plant, sample_period_s))
     return dataclasses.replace(design, notes={**design.notes, "gain_margin_ratio": float(gain),
-                                              "phase_margin_deg": float(phase), "crossover_rad_s": float(crossover)})
+                                              "phase_margin_deg": float(phase), "crossover_rad_s": float(crossover),
+                                              "sample_period_s": sample_period_s})
 
 
 def closed_loop(chosen: Preset, params: SystemParams, design: SpeedControllerDesign, plant: SpeedPlant,

@@ -179,3 +179,21 @@ def test_a_high_order_controller_gets_its_antiwindup_and_an_engine_with_more_inp
     test = speed_control.SpeedTest(step_time_s=0.2, duration_s=0.6, load_time_s=0.6, large_step_time_s=0.6)
     _, metrics = speed_control.speed_test(engine, engine.params, design, plant, test)
     assert np.isnan(metrics["stall_time_s"]) and metrics["step_overshoot_frac"] < 0.1
+
+
+@pytest.mark.filterwarnings("ignore:stability_margins:UserWarning")  # python-control reads them off a grid
+def test_a_pi_designed_for_a_10_ms_ecu_crosses_where_asked_and_the_hinf_loses_its_margins(plant, hinf):
+    """The sampled loop (zero-order holds of controller and plant) of a PI designed at 10 ms crosses
+    at the asked 4 rad/s; the continuous design sampled so crosses lower. The H-infinity design,
+    sampled at 10 ms, keeps a gain margin of about 3 where it had 38: its feed-through reaches past
+    the hold's Nyquist frequency."""
+    period = 0.01
+    discrete = speed_control.pi_design(plant, 4.0, sample_period_s=period)
+    _, _, _, crossover = control.margin(discrete.loop(plant, period))
+    assert crossover == pytest.approx(4.0, rel=1e-6) and discrete.notes["sample_period_s"] == period
+    _, _, _, continuous_crossover = control.margin(speed_control.pi_design(plant, 4.0).loop(plant, period))
+    assert continuous_crossover < 3.99
+    sampled = speed_control.hinf_design(plant, sample_period_s=period).notes
+    assert sampled["gain_margin_ratio"] < 5 < 30 < hinf.notes["gain_margin_ratio"]
+    with pytest.raises(ParameterError, match="crossover_rad_s"):
+        speed_control.pi_design(plant, 200.0, sample_period_s=period)

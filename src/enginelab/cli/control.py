@@ -70,8 +70,9 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
                                                                      "factor above the optimal γ (default: the "
                                                                      "optimal one, its fast pole residualised).")]
           = None,
-          sample_period: Annotated[Optional[str], typer.Option(help="Run the controllers sampled, e.g. '2 ms' "
-                                                                    "(default: continuous).")] = None,
+          sample_period: Annotated[Optional[str], typer.Option(help="Design and run the controllers sampled "
+                                                                    "(an ECU's period, e.g. '10 ms'; default: "
+                                                                    "continuous).")] = None,
           robustness: Annotated[bool, typer.Option(help="Also run 27 engines with volumetric efficiency, inertia "
                                                         "and manifold volume at ±20 % (one batch).")] = True,
           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
@@ -91,8 +92,8 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
         with progress_bar("trimming and linearising", format is not OutputFormat.json) as report:
             plant = speed_control.speed_plant(chosen, params, *targets.values(), *fixed.values())
             designs = [design(plant) for name, design in (
-                ("pi", lambda p: speed_control.pi_design(p, bandwidth)),
-                ("hinf", lambda p: speed_control.hinf_design(p, bandwidth, gamma_factor)))
+                ("pi", lambda p: speed_control.pi_design(p, bandwidth, sample_period_s=period)),
+                ("hinf", lambda p: speed_control.hinf_design(p, bandwidth, gamma_factor, sample_period_s=period)))
                 if controller.value in (name, "both")]
             runs, metrics, worst = {}, {}, {}
             for index, design in enumerate(designs):
@@ -117,7 +118,7 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
                 files = [plotting.speed_control_runs(runs, plant.speed, (float(actuator.min_angle_rad),
                                                                          float(actuator.max_angle_rad)),
                                                      folder / "closed_loop.png"),
-                         plotting.loop_bode({d.name: d.loop(plant) for d in designs}, folder / "loops.png")]
+                         plotting.loop_bode({d.name: d.loop(plant, period) for d in designs}, folder / "loops.png")]
             _report(plant, designs, metrics, worst, format, [out / stem / path.name for path in files])
     run_guarded(act)
 
@@ -162,6 +163,10 @@ def _report(plant, designs, metrics, batches, fmt_: OutputFormat, files: list[Pa
     point = plant.operating_point
     console.print(f"operating point: {point.states[plant.speed] * 30 / np.pi:.0f} rpm at "
                   f"{point.inputs[plant.load_input]:g} N·m, pedal {np.degrees(point.inputs[plant.pedal]):.2f}°")
+    period = designs[0].notes["sample_period_s"]
+    if period is not None:
+        console.print(f"sampled every {period * 1e3:g} ms: the PI designed for its sampled loop, the margins those "
+                      "of the sampled loops")
     rows = [["order", *(d.notes["order"] for d in designs)],
             ["gain margin", *(fmt(d.notes["gain_margin_ratio"]) for d in designs)],
             ["phase margin [°]", *(fmt(d.notes["phase_margin_deg"]) for d in designs)],
