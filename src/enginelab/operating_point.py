@@ -186,8 +186,8 @@ def _evaluated(system: System, params, states: Mapping, discrete: Mapping, input
 
 def signals_at(system: System, params, op: OperatingPoint) -> dict:
     """Every state and output of the system at an operating point (numbers, by name)."""
-    return {name: float(value) for name, value in _evaluated(system, params, op.states, op.discrete,
-                                                             op.inputs)[1].items()}
+    signals = jax.jit(lambda states, inputs: _evaluated(system, params, states, op.discrete, inputs)[1])
+    return {name: float(value) for name, value in signals(op.states, op.inputs).items()}
 
 
 def _limits(bounds: Mapping[str, float | None]) -> tuple[float, float]:
@@ -242,9 +242,9 @@ def _started(start: dict, system: System, params, discrete, inputs) -> dict:
     def rates(x):
         return _evaluated(system, params, dict(zip(names, x)), discrete, inputs)[0]
     x = np.asarray([float(start[n]) for n in names])
-    diagonal = np.diagonal(np.asarray(jax.jacfwd(rates)(jnp.asarray(x))))
+    rate, jacobian = jax.jit(lambda x: (rates(x), jax.jacfwd(rates)(x)))(jnp.asarray(x))
     with np.errstate(divide="ignore", invalid="ignore"):
-        step = np.asarray(rates(jnp.asarray(x))) / diagonal
+        step = np.asarray(rate) / np.diagonal(np.asarray(jacobian))
     moved = np.where((x == 0) & np.isfinite(step), x - step, x)
     return {n: float(v) for n, v in zip(names, moved)}
 
@@ -310,8 +310,8 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
 
     def worst(left):
         return np.where(np.isfinite(left).all(axis=-1), np.max(np.abs(left), axis=-1), np.inf)
-    z = jax.jit(solve)(jnp.asarray(z0))
-    left = np.asarray(residual(z, None))
+    z, left = jax.jit(lambda z0: (lambda z: (z, residual(z, None)))(solve(z0)))(jnp.asarray(z0))
+    left = np.asarray(left)
     if worst(left) > TRIM_TOLERANCE and free:
         # least squares can end in a minimum that is no steady state: then the free inputs start
         # again from points spread over their spans and the states from within half their sizes
@@ -322,8 +322,8 @@ def find_operating_point(system: System, params: SystemParams, targets: Mapping[
         starts = np.array([np.concatenate([z0[:len(names)] * (1.0 + 0.5 * row[:len(names)]),
                                            [m[2](w, r) for m, w, r in zip(maps, z0[len(names):], row[len(names):])]])
                            for row in spread])
-        ends = jax.jit(jax.vmap(solve))(jnp.asarray(starts))
-        lefts = np.asarray(jax.vmap(lambda z: residual(z, None))(ends))
+        ends, lefts = jax.jit(jax.vmap(lambda z0: (lambda z: (z, residual(z, None)))(solve(z0))))(jnp.asarray(starts))
+        lefts = np.asarray(lefts)
         distance = np.linalg.norm(np.asarray(ends)[:, :len(names)] - z0[:len(names)], axis=1)
         best = int(np.argmin(np.where(worst(lefts) <= TRIM_TOLERANCE, distance, np.inf))) \
             if np.any(worst(lefts) <= TRIM_TOLERANCE) else int(np.argmin(worst(lefts)))

@@ -89,6 +89,9 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
             raise ParameterError(Problem("--at", at, "must give the speed and the load, e.g. "
                                          "'speed=1500rpm,load=150Nm'"))
         period = None if sample_period is None else units.parse_quantity(sample_period, "s")
+        problems = speed_control.hinf_problems(bandwidth, gamma_factor) if controller.value != "pi" else []
+        if problems:
+            raise ParameterError(problems)
         with progress_bar("trimming and linearising", format is not OutputFormat.json) as report:
             plant = speed_control.speed_plant(chosen, params, *targets.values(), *fixed.values())
             designs = [design(plant) for name, design in (
@@ -139,7 +142,7 @@ def _worst(batch: dict) -> dict[str, tuple[float, int]]:
 
 
 def _json(value: float):
-    return float(value) if np.isfinite(value) else None
+    return float(value) if value is not None and np.isfinite(value) else None
 
 
 def _report(plant, designs, metrics, batches, fmt_: OutputFormat, files: list[Path]):
