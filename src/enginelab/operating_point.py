@@ -92,8 +92,9 @@ class LinearModel:
     def gramians(self, horizon_s: float) -> tuple[np.ndarray, np.ndarray]:
         """The controllability and observability Gramians over ``horizon_s`` of the scaled model
         (:meth:`scaled`), W_c(T) = ∫_0^T e^{At} B Bᵀ e^{Aᵀt} dt and W_o(T) = ∫_0^T e^{Aᵀt} Cᵀ C e^{At} dt,
-        each from one matrix exponential (Van Loan 1978, Computing integrals involving the matrix
-        exponential, IEEE TAC 23(3), eq. 1.4). Over a finite horizon they exist for any A, also with
+        each from a block matrix exponential over a short step (Van Loan 1978, Computing integrals
+        involving the matrix exponential, IEEE TAC 23(3), eq. 1.4) doubled up to the horizon. Over a
+        finite horizon they exist for any A, also with
         a pole at zero (an integrator), where python-control's infinite-horizon ``gram`` does not."""
         if not (np.isfinite(horizon_s) and horizon_s > 0):
             raise ParameterError(Problem("horizon_s", horizon_s, "must be a positive time"))

@@ -162,7 +162,7 @@ def hinf_design(plant: SpeedPlant, bandwidth_rad_s: float = 4.0, gamma_factor: f
     residualised. Its notes give the optimal γ and the γ used, the orders and fastest poles before
     and after the residualisation, and how far apart their closed loops are (max |ΔT(jω)|). The
     design is continuous; with ``sample_period_s`` its margins are those of the sampled loop."""
-    problems = hinf_problems(bandwidth_rad_s, gamma_factor, max_pole_rad_s)
+    problems = hinf_problems(bandwidth_rad_s, gamma_factor, max_pole_rad_s, sample_period_s)
     if problems:
         raise ParameterError(problems)
     s = control.tf("s")
@@ -190,12 +190,12 @@ def hinf_design(plant: SpeedPlant, bandwidth_rad_s: float = 4.0, gamma_factor: f
 
 
 def hinf_problems(bandwidth_rad_s: float = 4.0, gamma_factor: float | None = None,
-                  max_pole_rad_s: float = 1000.0) -> list[Problem]:
+                  max_pole_rad_s: float = 1000.0, sample_period_s: float | None = None) -> list[Problem]:
     """What is wrong with :func:`hinf_design`'s options (nothing: an empty list), to check them
     before the trim that comes first."""
     problems = [Problem(name, value, "must be a positive number") for name, value in
-                (("bandwidth_rad_s", bandwidth_rad_s), ("max_pole_rad_s", max_pole_rad_s))
-                if not (np.isfinite(value) and value > 0)]
+                (("bandwidth_rad_s", bandwidth_rad_s), ("max_pole_rad_s", max_pole_rad_s),
+                 ("sample_period_s", sample_period_s or 1.0)) if not (np.isfinite(value) and value > 0)]
     if gamma_factor is not None and not (np.isfinite(gamma_factor) and gamma_factor > 1.0):
         problems.append(Problem("gamma_factor", gamma_factor, "must be above 1 (or none: the optimal γ)"))
     return problems

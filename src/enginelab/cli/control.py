@@ -89,7 +89,8 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
             raise ParameterError(Problem("--at", at, "must give the speed and the load, e.g. "
                                          "'speed=1500rpm,load=150Nm'"))
         period = None if sample_period is None else units.parse_quantity(sample_period, "s")
-        problems = speed_control.hinf_problems(bandwidth, gamma_factor) if controller.value != "pi" else []
+        problems = speed_control.hinf_problems(bandwidth, gamma_factor, sample_period_s=period) \
+            if controller.value != "pi" else []
         if problems:
             raise ParameterError(problems)
         with progress_bar("trimming and linearising", format is not OutputFormat.json) as report:
