@@ -137,7 +137,7 @@ def comparison(paper: ArifinModel, exact: LinearModel) -> list[dict]:
          "friction only; in the exact slope the charge per cycle, rising with η_v toward its peak, outweighs it"),
         ("B[p_m, θ]", "139", paper.B[0, 0], exact.B[p, 0] / throttle_per_pedal, "Pa/(rad·s)",
          "(R T_0)² where the orifice has √(R T_0), and R T_m / V_m missing"),
-        ("B[N, Γ_load]", "140", paper.B[1, 1], exact.B[n, 1], "1/(kg·m²·s)",
+        ("B[N, Γ_load]", "140", paper.B[1, 1], exact.B[n, 1], "1/(kg·m²)",
          "printed + K_l Γ_load: the load accelerates the engine unless K_l = -1"),
         ("∂ṁ_c/∂p_m", "141", paper.A[2, 0], charge[p], "kg/(Pa·s)",
          "the air's part lacks its factor N (rpm) that the gas's part cancels"),
@@ -154,9 +154,16 @@ def comparison(paper: ArifinModel, exact: LinearModel) -> list[dict]:
             for entry, equation, ours, theirs, unit, why in rows]
 
 
-def _check_cng(system: System) -> None:
+def cng_problems(system: System, field: str = "system", value: str | None = None) -> list[Problem]:
+    """Why ``system`` cannot carry the paper's model (nothing: an empty list): the signals of the
+    cng_engine assembly it lacks."""
     missing = [name for name in (PEDAL, THROTTLE_ANGLE, TORQUE, *CHARGE_FLOWS)
                if name not in system.outputs and name not in system.inputs]
-    if missing:
-        raise ParameterError(Problem("system", system.name, "must be a CNG engine (the cng_engine assembly, as "
-                                     f"cng-4hf1): it has no {', '.join(missing)}"))
+    return [Problem(field, value or system.name, "must be a CNG engine (the cng_engine assembly, as cng-4hf1): it "
+                    f"has no {', '.join(missing)}")] if missing else []
+
+
+def _check_cng(system: System) -> None:
+    problems = cng_problems(system)
+    if problems:
+        raise ParameterError(problems)

@@ -48,17 +48,26 @@ class LambdaLoop:
     def of_engine(cls, chosen: Preset, params: SystemParams, point: OperatingPoint) -> LambdaLoop:
         """The loop of an engine preset with a closed λ loop (its ``ecu`` and ``lambda_sensor``) at
         an operating point, its plant gain k = -(∂λ/∂I)/(∂c/∂I) from the exact linearisation (I the
-        loop's integral): the engine's own, backflow and all."""
-        names = ("ecu", "lambda_sensor")
-        if any(name not in params for name in names) or not isinstance(params["ecu"], LambdaLoopParams):
-            raise ParameterError(Problem("preset", chosen.name, "must have a closed λ loop (an ecu with a λ "
-                                         "correction and a lambda_sensor)"))
+        loop's integral): the engine's own, backflow and all. It is the λ change at once, with the
+        states held: where the fuel also passes a wall film (si-2l), the film's delayed share is not
+        in the loop, so the loop is exact for a gas engine (cng-4hf1) and approximate for those."""
+        problems = cls.engine_problems(chosen, params)
+        if problems:
+            raise ParameterError(problems)
         with warnings.catch_warnings():  # a kink (the λ corner) is in the torque, not in these entries
             warnings.simplefilter("ignore")
             model = linearize(chosen.system, params, point, [], ["combustion.lambda_ratio", "ecu.correction_ratio"])
         integral = model.state_names.index("ecu.lambda_error_integral_s")
         controller = LambdaLoopParams(**{f: getattr(params["ecu"], f) for f in LambdaLoopParams.field_names()})
         return cls(controller, params["lambda_sensor"], float(-model.C[0, integral] / model.C[1, integral]))
+
+    @staticmethod
+    def engine_problems(chosen: Preset, params: SystemParams) -> list[Problem]:
+        """Why ``chosen`` has no λ loop to study (nothing: an empty list), to check before a trim."""
+        if "lambda_sensor" in params and isinstance(params.get("ecu"), LambdaLoopParams):
+            return []
+        return [Problem("preset", chosen.name, "must have a closed λ loop (an ecu with a λ correction and a "
+                        "lambda_sensor), as cng-4hf1 and si-2l")]
 
     def open_loop(self, delay_s: float | None = None, pade_order: int = 1):
         """L(s) with the delay (default the sensor's) as a Padé approximant of ``pade_order``

@@ -72,10 +72,11 @@ class LinearModel:
         return np.linalg.eigvals(self.A)
 
     def modes(self) -> list[dict[str, float]]:
-        """Each eigenvalue λ of A with its damping ratio ζ = -Re λ / |λ|, natural frequency |λ| and
-        time constant τ = -1 / Re λ (infinite for a pole at Re λ = 0), slowest first."""
+        """Each eigenvalue λ of A with its damping ratio ζ = -Re λ / |λ| (none, NaN, for a pole at
+        zero), natural frequency |λ| and time constant τ = -1 / Re λ (infinite for a pole at
+        Re λ = 0), slowest first."""
         rows = [{"real_per_s": float(v.real), "imag_rad_s": float(v.imag), "natural_rad_s": float(abs(v)),
-                 "damping_ratio": float(-v.real / abs(v)) if abs(v) > 0 else 1.0,
+                 "damping_ratio": float(-v.real / abs(v)) if abs(v) > 0 else float("nan"),
                  "time_constant_s": float(-1.0 / v.real) if v.real != 0 else float("inf")} for v in self.poles()]
         return sorted(rows, key=lambda row: -abs(row["time_constant_s"]))
 

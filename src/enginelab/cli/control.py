@@ -89,8 +89,9 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
             raise ParameterError(Problem("--at", at, "must give the speed and the load, e.g. "
                                          "'speed=1500rpm,load=150Nm'"))
         period = None if sample_period is None else units.parse_quantity(sample_period, "s")
-        problems = speed_control.hinf_problems(bandwidth, gamma_factor, sample_period_s=period) \
-            if controller.value != "pi" else []
+        if period is not None and not period > 0:
+            raise ParameterError(Problem("--sample-period", sample_period, "must be a positive time"))
+        problems = speed_control.hinf_problems(bandwidth, gamma_factor) if controller.value != "pi" else []
         if problems:
             raise ParameterError(problems)
         with progress_bar("trimming and linearising", format is not OutputFormat.json) as report:
@@ -209,8 +210,9 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
                 = "speed=1500rpm,load=150Nm",
                 max_delay: Annotated[str, typer.Option(help="The longest transport delay studied, e.g. '1 s'.")]
                 = "2 s",
-                pade_order: Annotated[Optional[list[int]], typer.Option(help="Padé orders set beside the exact "
-                                                                             "delay (default 1, 2, 3, 5).")] = None,
+                pade_order: Annotated[Optional[list[int]], typer.Option(min=1, max=10, help="Padé orders set "
+                                                                             "beside the exact delay, 1 to 10 "
+                                                                             "(default 1, 2, 3, 5).")] = None,
                 config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
                 overwrite: OverwriteOption = False, plot: PlotOption = True,
                 format: FormatOption = OutputFormat.table):
@@ -225,8 +227,11 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
         params = chosen.system.params_from_dict(overrides, base=chosen.params)
         targets, fixed = _operating_conditions(at, chosen)
         longest = units.parse_quantity(max_delay, "s")
+        problems = LambdaLoop.engine_problems(chosen, params)
         if not longest > 0:
-            raise ParameterError(Problem("--max-delay", max_delay, "must be a positive time"))
+            problems.append(Problem("--max-delay", max_delay, "must be a positive time"))
+        if problems:
+            raise ParameterError(problems)
         pedal = chosen.inputs["pedal_angle_rad"]
         point = find_operating_point(chosen.system, params, targets, [pedal],
                                      {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, **fixed},

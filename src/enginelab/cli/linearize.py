@@ -86,6 +86,8 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
         overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
         params = chosen.system.params_from_dict(overrides, base=chosen.params)
         targets, fixed = _operating_conditions(at, chosen)
+        if arifin and (problems := arifin_model.cng_problems(chosen.system, "--preset", preset_name)):
+            raise ParameterError(problems)
         horizon_s = units.parse_quantity(horizon, "s")
         if not horizon_s > 0:
             raise ParameterError(Problem("--horizon", horizon, "must be a positive time"))
@@ -152,7 +154,7 @@ def _report(model, notes: list[str], fmt_: OutputFormat, files: list[Path], pape
     console.print("states: " + ", ".join(f"x{i + 1} {n}" for i, n in enumerate(model.state_names)))
     console.print("inputs: " + ", ".join(f"u{i + 1} {n}" for i, n in enumerate(model.input_names)))
     console.print(rich_table("modes", ["Re λ [1/s]", "Im λ [rad/s]", "damping ratio", "time constant [s]"],
-                             [[fmt(m["real_per_s"]), fmt(m["imag_rad_s"]), fmt(m["damping_ratio"]),
+                             [[fmt(m["real_per_s"]), fmt(m["imag_rad_s"]), _shown(m["damping_ratio"]),
                                _shown(m["time_constant_s"])]
                               for m in modes]))
     console.print(rich_table("structure (states and inputs scaled by their sizes)",
