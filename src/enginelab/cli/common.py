@@ -173,3 +173,14 @@ def versions() -> dict[str, str]:
     import jax
 
     return {"enginelab": __version__, "jax": jax.__version__}
+
+
+def engine_preset(name: str, config: Path | None, sets: list[str] | None):
+    """(the engine preset ``name``, its parameters with the config file's and the ``--set``
+    overrides on top)."""
+    from .. import presets
+    from ..params import load_mapping, parse_overrides
+
+    chosen = presets.preset(name)
+    overrides = {**(load_mapping(config) if config else {}), **parse_overrides(sets or [])}
+    return chosen, chosen.system.params_from_dict(overrides, base=chosen.params)

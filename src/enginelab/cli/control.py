@@ -13,7 +13,6 @@ import typer
 
 from .. import units
 from ..errors import ParameterError, Problem
-from ..params import load_mapping, parse_overrides
 from .common import (
     ConfigOption,
     FormatOption,
@@ -24,6 +23,7 @@ from .common import (
     SetOption,
     app,
     console,
+    engine_preset,
     fmt,
     print_json,
     progress_bar,
@@ -78,12 +78,10 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
           overwrite: OverwriteOption = False, plot: PlotOption = True, format: FormatOption = OutputFormat.table):
     """Design speed controllers for an engine preset and run them in closed loop on the nonlinear engine."""
-    from .. import plotting, presets, speed_control
+    from .. import plotting, speed_control
 
     def act():
-        chosen = presets.preset(preset_name)
-        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
-        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        chosen, params = engine_preset(preset_name, config, set_)
         targets, fixed = _operating_conditions(at, chosen)
         if set(targets) != {chosen.signals["speed"]} or set(fixed) != {LOAD_INPUT}:
             raise ParameterError(Problem("--at", at, "must give the speed and the load, e.g. "
@@ -217,14 +215,12 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
                 overwrite: OverwriteOption = False, plot: PlotOption = True,
                 format: FormatOption = OutputFormat.table):
     """The λ loop of an engine preset: its gain and phase margins against the transport delay."""
-    from .. import plotting, presets
+    from .. import plotting
     from ..lambda_control import LambdaLoop, margins_against_delay
     from ..operating_point import find_operating_point
 
     def act():
-        chosen = presets.preset(preset_name)
-        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
-        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        chosen, params = engine_preset(preset_name, config, set_)
         targets, fixed = _operating_conditions(at, chosen)
         longest = units.parse_quantity(max_delay, "s")
         problems = LambdaLoop.engine_problems(chosen, params)

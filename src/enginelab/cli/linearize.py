@@ -12,7 +12,6 @@ from rich.markup import escape
 
 from .. import units
 from ..errors import ParameterError, Problem
-from ..params import load_mapping, parse_overrides
 from .common import (
     ConfigOption,
     FormatOption,
@@ -23,6 +22,7 @@ from .common import (
     SetOption,
     app,
     console,
+    engine_preset,
     fmt,
     print_json,
     results_folder,
@@ -78,13 +78,11 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
               overwrite: OverwriteOption = False, plot: PlotOption = True,
               format: FormatOption = OutputFormat.table):
     """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
-    from .. import arifin_model, plotting, presets
+    from .. import arifin_model, plotting
     from ..operating_point import find_operating_point, linearize
 
     def act():
-        chosen = presets.preset(preset_name)
-        overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
-        params = chosen.system.params_from_dict(overrides, base=chosen.params)
+        chosen, params = engine_preset(preset_name, config, set_)
         targets, fixed = _operating_conditions(at, chosen)
         if arifin and (problems := arifin_model.cng_problems(chosen.system, "--preset", preset_name)):
             raise ParameterError(problems)
