@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli.enginelab_cli import README_COMMANDS_CHECKED_HERE
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 PYTHON_BLOCKS = re.findall(r"```python\n(.*?)```", README, re.S)
@@ -14,6 +15,9 @@ PYTHON_BLOCKS = re.findall(r"```python\n(.*?)```", README, re.S)
 # them (a later one may read what an earlier one wrote)
 COMMANDS = [(index, line) for index, block in enumerate(re.findall(r"```console\n(.*?)```", README, re.S))
             for line in block.splitlines() if line.startswith("enginelab ")]
+# those a CLI test runs as printed and checks further are left to it (none of them writes what a
+# later command reads)
+RUN_HERE = [(block, command) for block, command in COMMANDS if command not in README_COMMANDS_CHECKED_HERE]
 
 
 @pytest.mark.parametrize("code", PYTHON_BLOCKS)
@@ -32,7 +36,7 @@ def block_folders(tmp_path_factory):
     return {index: tmp_path_factory.mktemp(f"block{index}") for index, _ in COMMANDS}
 
 
-@pytest.mark.parametrize("block,command", COMMANDS, ids=[command for _, command in COMMANDS])
+@pytest.mark.parametrize("block,command", RUN_HERE, ids=[command for _, command in RUN_HERE])
 def test_cli_examples_run(block, command, block_folders):
     args = shlex.split(command)[1:]
     done = subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True,

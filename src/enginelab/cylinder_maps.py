@@ -1,13 +1,16 @@
-"""Engine maps from the crank-angle cylinder: speed × load swept as batches, at the preset's ignition
-or with the ignition set for a CA50 target at every point, to tables of torque, BMEP, BSFC, air
-flow, volumetric efficiency and exhaust temperature; and from them the curves and fuel map of a
-map-based engine (Luo et al. section 2: steady maps feeding a dynamic model).
+"""Engine maps from the crank-angle cylinder: speed × load swept as batches, at the preset's ignition,
+with the ignition set for a CA50 target, or at MBT (the ignition of maximum brake torque) at every
+point, to tables of torque, BMEP, BSFC, air flow, volumetric efficiency and exhaust temperature;
+and from them the curves and fuel map of a map-based engine (Luo et al. section 2: steady maps
+feeding a dynamic model).
 
 The load is the intake pressure of a premixed (SI) cylinder and the fuel per cycle of a CI one.
 Every speed's loads run as one ``vmap`` batch of one compiled function; with a CA50 target each
 point's ignition is corrected ``iterations`` times: its start of combustion is moved by its CA50
 error (the burn's own CA50, which moves with it) by solving for the ignition angle that gives it
-(:func:`_ignition_for`), each iteration going on from the cycles before.
+(:func:`_ignition_for`), each iteration going on from the cycles before. MBT starts there, at
+CA50 = 8°, and finds where the brake torque's slope over the ignition angle (forward-mode AD
+through a cycle) is zero (:func:`_mbt_ignition`).
 """
 
 from __future__ import annotations
@@ -27,6 +30,12 @@ from .physics.four_stroke import CYCLE_ANGLE_RAD
 
 #: ignition angles sampled between IVC and TDC to find the earliest start of combustion
 IGNITION_SAMPLES = 128
+#: the CA50 an MBT search starts from: 8° after TDC, about where MBT puts it (Heywood 1988 section 9.2.2)
+MBT_START_CA50_RAD = 0.13962634015954636
+#: an MBT search looks this far either side of the ignition of :data:`MBT_START_CA50_RAD`
+MBT_BRACKET_RAD = 0.2617993877991494  # 15°
+#: and finds MBT's ignition this closely (0.05°; the torque is flat there: 0.1° costs about 1e-5)
+MBT_TOLERANCE_RAD = 8.726646259971648e-4
 #: the figures of a map, per point
 FIGURES = ("brake_torque_nm", "bmep_pa", "net_imep_pa", "fmep_pa", "bsfc_kg_j", "brake_eff", "fuel_flow_kg_s",
            "air_flow_kg_s", "volumetric_eff", "exhaust_temperature_k", "peak_pressure_pa", "ignition_rad",
@@ -38,10 +47,11 @@ def load_field(chosen: CylinderPreset) -> str:
     return "intake_pressure_pa" if chosen.model.premixed else "fuel_per_cycle_kg"
 
 
-@functools.partial(jax.jit, static_argnames=("model", "cycles", "iterations", "steps_per_cycle", "targeted"))
-def _points(model, p, conditions, target, cycles, iterations, steps_per_cycle, targeted):
+@functools.partial(jax.jit, static_argnames=("model", "cycles", "iterations", "steps_per_cycle", "targeted", "mbt"))
+def _points(model, p, conditions, target, cycles, iterations, steps_per_cycle, targeted, mbt=False):
     """The figures of a batch of points (``conditions`` with one value per point in each leaf)."""
-    return jax.vmap(lambda c: _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted))(conditions)
+    return jax.vmap(lambda c: _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, mbt))(
+        conditions)
 
 
 def _ignition_for(p, c, latched, ignition, ca50_error, ivc, evo):
@@ -66,29 +76,57 @@ def _ignition_for(p, c, latched, ignition, ca50_error, ivc, evo):
     return jnp.clip(found.value, earliest, high)
 
 
-def _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted):
+def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
+    """The ignition angle of maximum brake torque within :data:`MBT_BRACKET_RAD` of ``ignition``: the
+    root of dBMEP/dα_ign (forward-mode AD through one cycle from ``start``), found by optimistix's
+    bisection. The slope falls through zero as the spark retards; where it does not within the
+    bracket, the bracket's end of the larger torque is MBT."""
+    import optimistix as optx
+
+    def bmep_pa(angle):
+        conditions = dataclasses.replace(c, ignition_rad=angle)
+        run = cc.run_cycles(model, p, conditions, 1, steps_per_cycle, start=start)
+        return cc.cycle_kpis(model, p, conditions, *run)["bmep_pa"]
+
+    def falling_slope(angle, _):  # -dBMEP/dα_ign rises through zero at MBT
+        return -jax.jvp(bmep_pa, (angle,), (jnp.ones_like(angle),))[1]
+    lower = jnp.maximum(ignition - MBT_BRACKET_RAD, ivc + IGNITION_MARGIN_RAD)
+    upper = jnp.minimum(ignition + MBT_BRACKET_RAD, jnp.minimum(evo - IGNITION_MARGIN_RAD, 0.0))
+    found = optx.root_find(falling_slope, optx.Bisection(rtol=0.0, atol=MBT_TOLERANCE_RAD, flip=False), ignition,
+                           options={"lower": lower, "upper": upper}, throw=False)
+    return jnp.clip(found.value, lower, upper)
+
+
+def _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, mbt):
     """One point: the figures after ``iterations`` runs of ``cycles`` cycles, the ignition moved by
-    the CA50 error after each when ``targeted``."""
+    the CA50 error after each when ``targeted``; with ``mbt``, then moved to MBT and run again."""
     ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)
 
-    def iteration(carry, _):
-        start, ignition = carry
+    def run(start, ignition):
         conditions = dataclasses.replace(c, ignition_rad=ignition)
         angles, history, latches, starts = cc.run_cycles(model, p, conditions, cycles, steps_per_cycle, start=start)
         kpis = cc.cycle_kpis(model, p, conditions, angles, history, latches, starts)
-        ca50 = kpis["ca50_rad"]
-        following = _ignition_for(p, c, latches[-1], ignition, ca50 - target, ivc, evo) if targeted else ignition
-        return ((history[-1], latches[-1]), following), {**kpis, "ignition_rad": ignition}
-    _, figures = jax.lax.scan(iteration, (cc.initial_state(model, p, c), c.ignition_rad), None, length=iterations)
-    return jax.tree.map(lambda v: v[-1], figures)
+        return (history[-1], latches[-1]), {**kpis, "ignition_rad": ignition}
+
+    def iteration(carry, _):
+        start, ignition = carry
+        end, kpis = run(start, ignition)
+        following = _ignition_for(p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo) if targeted \
+            else ignition
+        return (end, following), kpis
+    (end, ignition), figures = jax.lax.scan(iteration, (cc.initial_state(model, p, c), c.ignition_rad), None,
+                                            length=iterations)
+    if not mbt:
+        return jax.tree.map(lambda v: v[-1], figures)
+    return run(end, _mbt_ignition(model, p, c, end, ignition, steps_per_cycle, ivc, evo))[1]
 
 
 def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: float | None = None,
-                 cycles: int = 4, iterations: int = 3, steps_per_cycle: int = 720, report=None):
+                 cycles: int = 4, iterations: int = 3, steps_per_cycle: int = 720, report=None, mbt: bool = False):
     """The map of ``chosen`` over ``speeds_rad_s`` (rows) × ``loads`` (columns, see :func:`load_field`)
     as an ``xarray.Dataset`` of :data:`FIGURES` (engine figures for all its cylinders), at the
-    preset's ignition or, with ``ca50_target_rad``, at the ignition that puts each point's CA50
-    there. ``report(share done)`` is called after each speed."""
+    preset's ignition, with ``ca50_target_rad`` at the ignition that puts each point's CA50 there,
+    or with ``mbt`` at each point's MBT. ``report(share done)`` is called after each speed."""
     import xarray as xr
 
     speeds, loads = np.asarray(speeds_rad_s, float), np.asarray(loads, float)
@@ -96,8 +134,12 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
     for name, values in (("speeds", speeds), ("loads", loads)):
         if values.ndim != 1 or values.size < 2 or np.any(np.diff(values) <= 0) or not np.all(np.isfinite(values)):
             problems.append(Problem(name, values.tolist(), "must be 2 or more finite values, strictly increasing"))
+    if mbt and ca50_target_rad is not None:
+        problems.append(Problem("ca50_target_rad", ca50_target_rad, "must be None at MBT (it sets its own CA50)"))
     if problems:
         raise ParameterError(problems)
+    if mbt:
+        ca50_target_rad = MBT_START_CA50_RAD
     field = load_field(chosen)
     base = chosen.conditions
     if problems := cc.condition_problems(chosen.params, base):
@@ -111,7 +153,7 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
         conditions = dataclasses.replace(conditions, **{field: jnp.asarray(loads)})
         figures = _points(chosen.model, chosen.params, conditions, target, cycles,
                           iterations if ca50_target_rad is not None else 1, steps_per_cycle,
-                          ca50_target_rad is not None)
+                          ca50_target_rad is not None, mbt)
         figures = {k: np.asarray(v) for k, v in figures.items()}
         per_second = count * speed / CYCLE_ANGLE_RAD  # cylinder cycles per second
         rows.append({**figures, "brake_torque_nm": figures["bmep_pa"] * displaced / CYCLE_ANGLE_RAD,
@@ -122,7 +164,9 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
     data = {name: (("speed_rad_s", field), np.stack([row[name] for row in rows])) for name in FIGURES}
     return xr.Dataset(data, coords={"speed_rad_s": speeds, field: loads},
                       attrs={"preset": chosen.name, "cylinders": count, "displacement_m3": displaced,
-                             "load": field, "ca50_target_rad": "none" if ca50_target_rad is None else ca50_target_rad,
+                             "load": field, "ignition": "MBT" if mbt else "preset" if ca50_target_rad is None
+                             else "CA50 target",
+                             "ca50_target_rad": "none" if ca50_target_rad is None or mbt else ca50_target_rad,
                              "cycles": cycles, "steps_per_cycle": steps_per_cycle,
                              "source": f"computed by enginelab from the crank-angle cylinder preset {chosen.name}"
                                        + (" (illustrative)" if chosen.metadata.get("illustrative") else "")})

@@ -4,7 +4,8 @@ From the pressure p(α) of one cycle and the cylinder's volume V(α):
 
 - the apparent (net) heat-release rate of a single zone, dQ/dα = κ/(κ-1) p dV/dα + 1/(κ-1) V dp/dα
   (Heywood 1988 section 9.2.2; the first law with the wall heat and crevices left in), with κ a
-  constant or κ(T) of the gas at its mean temperature T = pV/(mR);
+  constant, κ(T) of air at the gas's mean temperature T = pV/(mR), or κ(T, x) of the burning
+  charge, its burned share x following the heat released;
 - the mass fraction burned of Rassweiler & Withers (SAE 380139): the pressure rise of each step
   beyond the polytropic one, Δp_c = p_{i+1} - p_i (V_i/V_{i+1})^n, referred to one volume and
   summed;
@@ -46,6 +47,20 @@ def temperature_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, charge: gas
     charge = charge or gas.air()
     temperature = mean_temperature_k(pressure_pa, volume_m3, mass_kg, charge.gas_constant_j_kgk)
     return gas.heat_capacity_ratio(charge, jnp.clip(temperature, charge.t_min_k, charge.t_max_k))
+
+
+def burning_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, burned_gas_frac, fresh: gas.IdealGas,
+                                burned: gas.IdealGas):
+    """κ(T, x) of a charge whose mass share x is burned gas (eq. 2.28's mass-weighted c_p and c_v), at
+    its mean temperature T = pV/(m R(x)): the κ model of Gatowski et al. (SAE 841359), whose κ falls
+    as the charge burns and heats."""
+    from .physics import single_zone
+
+    share = jnp.clip(burned_gas_frac, 0.0, 1.0)
+    temperature = mean_temperature_k(pressure_pa, volume_m3, mass_kg,
+                                     single_zone.mixture_gas_constant_j_kgk(fresh, burned, share))
+    low, high = max(fresh.t_min_k, burned.t_min_k), min(fresh.t_max_k, burned.t_max_k)
+    return single_zone.mixture_heat_capacity_ratio(fresh, burned, share, jnp.clip(temperature, low, high))
 
 
 def cumulative_j(angles_rad, rate_per_rad):
@@ -123,16 +138,37 @@ ANALYSED_WINDOW_RAD = (-1.0471975511965976, 2.0943951023931953)
 COMPRESSION_WINDOW_RAD = (-1.7453292519943295, -0.6981317007977318)  # -100° to -40° before firing TDC
 
 
+#: passes of the burning charge's κ model: κ from the heat released so far, the heat from κ
+BURNING_KAPPA_PASSES = 3
+
+
+def _burning_kappa(angles_rad, pressure_pa, volume_m3, mass_kg, fuel_name: str):
+    """κ of :func:`burning_heat_capacity_ratio` with the burned gas the fuel burnt so far makes,
+    (1 + L_st) Q(α)/H_u (its air with it), Q(α) the apparent heat from the κ of the pass before
+    (air's κ(T) first)."""
+    from .physics import fuels
+
+    burning = fuels.fuel(fuel_name)
+    fresh, burned = gas.air(), fuels.burned_gas(fuel_name)
+    kappa = temperature_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, fresh)
+    for _ in range(BURNING_KAPPA_PASSES):
+        heat = cumulative_j(angles_rad, apparent_heat_release_rate_j_rad(angles_rad, pressure_pa, volume_m3, kappa))
+        share = (1.0 + burning.stoichiometric_afr_ratio) * (heat - heat[0]) / burning.lower_heating_value_j_kg / mass_kg
+        kappa = burning_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, share, fresh, burned)
+    return kappa
+
+
 def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, trapped_mass_kg=None,
             window_rad=ANALYSED_WINDOW_RAD, compression_rad=COMPRESSION_WINDOW_RAD,
-            peg: bool = False) -> dict:
+            peg: bool = False, fuel: str | None = None) -> dict:
     """The analysis of one cycle's trace (increasing crank angles from firing TDC, pressures) of a
     cylinder whose volume is ``volume_of_angle(α)``, over ``window_rad`` (default -60° to 120°):
 
     - ``compression_exponent``, ``pegging_offset_pa`` and ``tdc_offset_rad`` from the compression in
       ``compression_rad``; with ``peg`` the offset is added to the trace before the rest;
     - the apparent heat-release rate and its integral with κ given, or, with ``trapped_mass_kg``,
-      κ(T) of air at the mean temperature (default: κ = the compression's exponent);
+      κ(T) of air at the mean temperature, or with ``fuel`` too, κ(T, x) of the burning charge
+      (:func:`burning_heat_capacity_ratio`; default: κ = the compression's exponent);
     - the Rassweiler-Withers mass fraction burned with the compression's exponent;
     - the burn points of both (:data:`~enginelab.physics.combustion.BURN_POINT_FRACS`), the peak
       pressure and its angle.
@@ -157,7 +193,9 @@ def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, 
         raise ParameterError(Problem(f"pressure at {np.degrees(angles[first]):g}°", float(pressure[first]),
                                      "must be above 0 (absolute; a relative trace needs its pegging offset: --peg)"))
     a, p, v = angles[inside], pressure[inside], volume[inside]
-    if trapped_mass_kg is not None:
+    if trapped_mass_kg is not None and fuel is not None:
+        kappa = _burning_kappa(a, p, v, trapped_mass_kg, fuel)
+    elif trapped_mass_kg is not None:
         kappa = temperature_heat_capacity_ratio(p, v, trapped_mass_kg)
     else:
         kappa = exponent if heat_capacity_ratio is None else heat_capacity_ratio

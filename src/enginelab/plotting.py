@@ -342,8 +342,10 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
     """The plots of a crank-angle cylinder cycle (:class:`~enginelab.cylinder_cycle.CycleResult`):
     pressure over crank angle and log p over log V (``pressure.png``), the heat-release rate and the
     mass fraction burned (``burn.png``), and the gas torque of each cylinder and of the engine with
-    its oscillating masses' inertia torque over crank angle (``torque.png``; ``gas_nm`` and
-    ``inertia_nm`` [cylinders, points])."""
+    its oscillating masses' inertia torque over crank angle, with the engine torque's orders
+    (``torque.png``; ``gas_nm`` and ``inertia_nm`` [cylinders, points])."""
+    from .cylinder_cycle import torque_orders
+
     plt = _pyplot()
     angle_deg = np.degrees(result.angles_rad)
     s = result.signals
@@ -370,7 +372,7 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
     for ax in (ax_rate, ax_frac):
         ax.grid(True, alpha=0.3)
     files.append(_save(fig, folder / "burn.png"))
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    fig, (ax, ax_orders) = plt.subplots(2, 1, figsize=(9, 8), gridspec_kw={"height_ratios": (3, 2)})
     for index, torque in enumerate(gas_nm):
         ax.plot(angle_deg, torque, lw=0.8, alpha=0.6, label=f"cylinder {index + 1}, gas")
     total = gas_nm.sum(axis=0)
@@ -380,7 +382,16 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
                lw=1.0, label="engine, mean")
     ax.set(xlabel="crank angle of cylinder 1 from its firing TDC [°]", ylabel="torque [N·m]", xlim=(-360, 360))
     ax.grid(True, alpha=0.3)
-    ax.legend(ncol=4, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15))
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    orders, gas_orders = torque_orders(result.angles_rad, total, 16)
+    _, all_orders = torque_orders(result.angles_rad, total + inertia_nm.sum(axis=0), 16)
+    ax_orders.bar(orders - 0.1, gas_orders, width=0.2, label="gas")
+    ax_orders.bar(orders + 0.1, all_orders, width=0.2, color="C3", label="gas and inertia")
+    ax_orders.set(xlabel="order of engine speed", ylabel="amplitude [N·m]", title="the engine's torque orders",
+                  xticks=orders[1::2])
+    ax_orders.grid(True, axis="y", alpha=0.3)
+    ax_orders.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
     files.append(_save(fig, folder / "torque.png"))
     return files
 

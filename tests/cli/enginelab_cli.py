@@ -1,6 +1,7 @@
 """Running the ``enginelab`` command as a user does, in a subprocess."""
 
 import os
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -12,3 +13,18 @@ ENV = {**os.environ, "ENGINELAB_CACHE_DIR": str(Path(__file__).resolve().parents
 def run(*args, cwd=None, env=None):
     return subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True, cwd=cwd,
                           env={**ENV, **(env or {})})
+
+
+#: README commands that a test here runs as printed (adding only where its output goes) and checks
+#: further; the README's own test leaves them to it, so that each runs once
+README_COMMANDS_CHECKED_HERE = (
+    'enginelab control speed --preset cng-4hf1 --at "speed=1500rpm,load=150Nm" --controller hinf',
+    "enginelab map --speeds 1500rpm:4500rpm:3 --loads 0.4bar,0.7bar,1bar --ca50 8deg --cycles 3 --vehicle midsize-6at",
+)
+
+
+def readme_args(command: str) -> list[str]:
+    """The arguments of one of :data:`README_COMMANDS_CHECKED_HERE`, checked to be in the README as printed."""
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    assert command in README_COMMANDS_CHECKED_HERE and command in readme.splitlines(), command
+    return shlex.split(command)[1:]

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from enginelab_cli import ENV, run
+from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
@@ -394,9 +394,7 @@ def test_control_lambda_prints_the_margins_against_the_delay_and_plots_them(tmp_
 
 
 def test_control_speed_designs_runs_the_closed_loop_and_plots_it(tmp_path):
-    # the README's command (its compiled runs shared through the cache), as JSON
-    done = run("control", "speed", "--preset", "cng-4hf1", "--at", "speed=1500rpm,load=150Nm", "--controller", "hinf",
-               "--format", "json", "--out", str(tmp_path))
+    done = run(*readme_args(README_COMMANDS_CHECKED_HERE[0]), "--format", "json", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     design = record["designs"]["H-infinity"]

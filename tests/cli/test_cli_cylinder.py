@@ -5,7 +5,7 @@ import math
 
 import pandas as pd
 import pytest
-from enginelab_cli import run
+from enginelab_cli import README_COMMANDS_CHECKED_HERE, readme_args, run
 
 
 def test_cylinder_prints_its_figures_and_writes_plots_and_the_trace(tmp_path):
@@ -100,8 +100,7 @@ def test_heat_release_analyses_the_cylinders_own_trace_and_refuses_bad_traces(tm
 
 def test_map_writes_tables_a_bsfc_plot_and_a_vehicle_that_drives_on_it(tmp_path):
     # the README's map (and tests/integration/test_cylinder_maps.py's: their compiled runs shared)
-    done = run("map", "--speeds", "1500rpm:4500rpm:3", "--loads", "0.4bar,0.7bar,1bar", "--ca50", "8deg", "--cycles",
-               "3", "--vehicle", "midsize-6at", "--format", "json", "--out", str(tmp_path))
+    done = run(*readme_args(README_COMMANDS_CHECKED_HERE[1]), "--format", "json", "--out", str(tmp_path))
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["unsettled"] == [] and record["intake_pressure_pa"] == [0.4e5, 0.7e5, 1e5]
@@ -122,3 +121,17 @@ def test_map_writes_tables_a_bsfc_plot_and_a_vehicle_that_drives_on_it(tmp_path)
     assert bad.returncode == 2 and "speeds" in bad.stderr
     bad = run("map", "--loads", "0.5bar", "--out", str(tmp_path), "--overwrite")
     assert bad.returncode == 2 and "loads" in bad.stderr
+    bad = run("map", "--mbt", "--ca50", "8deg", "--out", str(tmp_path), "--overwrite")
+    assert bad.returncode == 2 and "--ca50" in bad.stderr and "--mbt" in bad.stderr
+
+
+def test_the_cylinder_presets_are_listed_with_their_geometry_and_source():
+    done = run("presets", "--cylinders", "--format", "json")
+    assert done.returncode == 0, done.stderr
+    listed = {row["preset"]: row for row in json.loads(done.stdout)}
+    diesel = listed["turbo-diesel-bf6m1015"]  # Luo et al. Table 1: six cylinders, 132 × 145 mm, ε 17.5
+    assert (diesel["cylinders"], diesel["bore [mm]"], diesel["stroke [mm]"], diesel["ε"]) == (6, 132, 145, 17.5)
+    assert diesel["charge"] == "CI diesel" and "Luo" in diesel["source"] and diesel["illustrative"] is True
+    assert listed["si-2l"]["displacement [L]"] == pytest.approx(1.998, abs=1e-3)
+    table = run("presets", "--cylinders")
+    assert table.returncode == 0 and "Licence" in table.stdout and "cng-4hf1" in table.stdout

@@ -1,5 +1,5 @@
 """Engine maps from the crank-angle cylinder: a batch of points at a CA50 target, each what a single
-run gives, and the map turned into the fuel map of a map-based engine."""
+run gives, points at MBT, and the map turned into the fuel map of a map-based engine."""
 
 import io
 import math
@@ -82,6 +82,22 @@ def test_the_map_becomes_the_fuel_map_of_a_mapped_engine_and_survives_netcdf(pre
     xr.testing.assert_allclose(again, table)
 
 
+def test_mbt_is_the_ignition_of_the_largest_brake_torque(preset):
+    """Against single runs a degree either side; MBT's CA50 where Heywood puts it (about 8°, later
+    with a slow burn)."""
+    table = cylinder_maps.cylinder_map(preset, SPEEDS[:2], LOADS[1:], cycles=3, mbt=True)
+    assert table.attrs["ignition"] == "MBT"
+    assert np.all((np.degrees(table["ca50_rad"]) > 4.0) & (np.degrees(table["ca50_rad"]) < 16.0))
+    for (speed, load), mbt in np.ndenumerate(np.asarray(table["ignition_rad"])):
+        c = preset.conditions.replace(speed_rad_s=float(SPEEDS[speed]), intake_pressure_pa=float(LOADS[1 + load]))
+        bmep = [cc.simulate(preset.model, preset.params, c.replace(ignition_rad=mbt + math.radians(step))).kpis[
+            "bmep_pa"] for step in (-1.0, 0.0, 1.0)]
+        assert bmep[1] == pytest.approx(float(table["bmep_pa"][speed, load]), rel=2e-4)
+        assert bmep[1] > max(bmep[0], bmep[2])
+
+
 def test_a_map_needs_increasing_axes(preset):
     with pytest.raises(ParameterError, match="speeds.*strictly increasing"):
         cylinder_maps.cylinder_map(preset, SPEEDS[::-1], LOADS)
+    with pytest.raises(ParameterError, match="ca50_target_rad.*MBT"):
+        cylinder_maps.cylinder_map(preset, SPEEDS, LOADS, TARGET, mbt=True)

@@ -5,6 +5,7 @@ import math
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 import pytest
 
 from enginelab import cylinder_cycle as cc
@@ -94,3 +95,21 @@ def test_a_fired_cycles_trace_gives_its_burn_within_a_degree():
     gross = heat + hr.cumulative_j(angles, jnp.asarray(s["wall_heat_rate_j_rad"][closed]))
     gross = math.degrees(float(combustion.burn_angle_rad(angles, gross - gross[0], 0.5)))
     assert ca50 - 1.5 < net < ca50 < gross < ca50 + 1.5
+
+
+def test_the_burning_charges_kappa_finds_the_late_burn_that_airs_kappa_misses():
+    """An adiabatic fired cycle (temperature-dependent gases): κ(T) of air puts CA90 6° late, the burned
+    gas's lower κ making the expansion look like more burning; κ(T, x) of the burning charge finds
+    CA10, CA50 and CA90 within 0.7°."""
+    params = cc.CylinderParams().replace(heat_transfer_ratio=0.0)
+    result = cc.simulate(cc.CylinderModel(), params, cc.CycleConditions())
+    angles, s = jnp.asarray(result.angles_rad), result.signals
+    burned = jnp.cumsum(jnp.asarray(s["burn_rate_per_rad"]))
+    true = np.degrees([float(combustion.burn_angle_rad(angles, burned, level)) for level in (0.1, 0.5, 0.9)])
+
+    def found(fuel):
+        figures = hr.analyse(result.angles_rad, s["pressure_pa"], lambda a: cc.volume_m3(a, params), None,
+                             result.kpis["trapped_mass_kg"], fuel=fuel)["figures"]
+        return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]) - true
+    assert found(None)[2] > 4.0
+    np.testing.assert_allclose(found("gasoline"), 0.0, atol=0.7)

@@ -47,8 +47,9 @@ def heat_release(trace: Annotated[Path, typer.Argument(help="CSV with a crank-an
                                                                           "lists them.")] = "si-2l",
                  kappa: Annotated[Optional[float], typer.Option(help="Constant κ of the first law (default: the "
                                                                      "compression's polytropic exponent).")] = None,
-                 trapped_mass: Annotated[Optional[str], typer.Option(help="The trapped mass, e.g. '330mg': κ(T) of "
-                                                                          "air at the mean temperature instead.")]
+                 trapped_mass: Annotated[Optional[str], typer.Option(help="The trapped mass, e.g. '330mg': κ(T, x) "
+                                                                          "of the charge at its mean temperature, "
+                                                                          "as the preset's fuel burns, instead.")]
                  = None,
                  window: Annotated[str, typer.Option(help="The crank angles analysed, from firing TDC.")]
                  = "-60deg,120deg",
@@ -87,7 +88,8 @@ def heat_release(trace: Annotated[Path, typer.Argument(help="CSV with a crank-an
                                          f"must cover {math.degrees(first):g}° to {math.degrees(last):g}° from firing "
                                          "TDC (the compression and the window analysed; its angles in degrees, 0 at "
                                          "firing TDC)"))
-        analysis = hr.analyse(angles, pressure, lambda a: cc.volume_m3(a, params), kappa, mass, *windows, peg=peg)
+        analysis = hr.analyse(angles, pressure, lambda a: cc.volume_m3(a, params), kappa, mass, *windows, peg=peg,
+                              fuel=chosen.model.fuel)
         stem = f"{trace.stem}-heat-release"
         with results_folder(out, stem, overwrite) as folder:
             files = plotting.heat_release_analysis(analysis, folder) if folder is not None and plot else []

@@ -58,6 +58,8 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
                ca50: Annotated[Optional[str], typer.Option(help="Set each point's ignition for this CA50 (e.g. "
                                                                 "'8deg', near MBT); default: the preset's "
                                                                 "ignition.")] = None,
+               mbt: Annotated[bool, typer.Option("--mbt", help="Set each point's ignition for maximum brake "
+                                                               "torque (MBT).")] = False,
                cycles: Annotated[int, typer.Option(help="Cycles per run (per CA50 iteration).")] = 4,
                vehicle: Annotated[Optional[str], typer.Option(help="Also write a vehicle file: this vehicle preset "
                                                                    "with the map as its engine (`enginelab drive "
@@ -77,12 +79,15 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
         example = "0.3bar:1bar:6" if chosen.model.premixed else "20mg:180mg:6"
         load_values = values(loads or example, units.unit_of(field), "--loads", example)
         target = None if ca50 is None else quantity_option(ca50, "rad", "--ca50", "8deg")
+        if mbt and target is not None:
+            raise ParameterError(Problem("--ca50", ca50, "must be left out with --mbt (MBT sets its own CA50)"))
         if cycles < 2:
             raise ParameterError(Problem("--cycles", cycles, "must be at least 2"))
         if vehicle is not None:
             describe(vehicle, "vehicle")  # an unknown vehicle is refused before the map is made
         with progress_bar(f"mapping {chosen.name}", format is not OutputFormat.json) as report:
-            table = cylinder_maps.cylinder_map(chosen, speed_values, load_values, target, cycles, report=report)
+            table = cylinder_maps.cylinder_map(chosen, speed_values, load_values, target, cycles, report=report,
+                                               mbt=mbt)
             motoring = cylinder_maps.motoring_torque_nm(chosen, speed_values) if vehicle else None
         unsettled, missed = cylinder_maps.unsettled_points(table), cylinder_maps.missed_points(table)
         stem = f"{chosen.name}-map"
@@ -128,9 +133,11 @@ def _report(table, unsettled: list[str], missed: list[str], fmt_: OutputFormat, 
         return
     load_scale, load_unit = (1e-5, "bar") if field == "intake_pressure_pa" else (1e6, "mg")
     header = ["speed [rpm]", *(f"{v * load_scale:.3g} {load_unit}" for v in table[field].values)]
-    for name, title, scale, unit in (("brake_torque_nm", "brake torque", 1.0, "N·m"),
-                                     ("bsfc_kg_j", "BSFC", 3.6e9, "g/kWh"),
-                                     ("volumetric_eff", "volumetric efficiency", 100.0, "%")):
+    tables = [("brake_torque_nm", "brake torque", 1.0, "N·m"), ("bsfc_kg_j", "BSFC", 3.6e9, "g/kWh"),
+              ("volumetric_eff", "volumetric efficiency", 100.0, "%")]
+    if table.attrs["ignition"] != "preset":
+        tables.append(("ignition_rad", f"ignition at {table.attrs['ignition']}", 180.0 / math.pi, "° from TDC"))
+    for name, title, scale, unit in tables:
         rows = [[float(speed) * 30 / math.pi, *("—" if not math.isfinite(v) else v * scale for v in row)]
                 for speed, row in zip(table.speed_rad_s.values, np.asarray(table[name], float))]
         if fmt_ is OutputFormat.csv:

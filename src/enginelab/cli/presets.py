@@ -37,22 +37,44 @@ def list_presets(preset_name: Annotated[Optional[str], typer.Option(
         kind = "vehicle" if vehicles else "cylinder" if cylinders else "engine"
         for name in presets.names(kind):
             metadata = presets.describe(name, kind)
-            rows.append([name, "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
+            rows.append([name, *(_cylinder_cells(name) if cylinders else ()),
+                         "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
                          metadata.get("licence", "")])
-        header = ["preset", "illustrative", "source", "licence"]
+        header = ["preset", *(CYLINDER_COLUMNS if cylinders else ()), "illustrative", "source", "licence"]
         if format is OutputFormat.json:  # whether illustrative as a JSON boolean
-            print_json([{**dict(zip(header, row)), "illustrative": row[1] == "yes"} for row in rows])
+            print_json([{**dict(zip(header, row)), "illustrative": row[header.index("illustrative")] == "yes"}
+                        for row in rows])
         elif format is OutputFormat.csv:
             sys.stdout.write(csv_text(header, rows))
         else:
+            shown = len(header) - 2 if cylinders else len(header)  # a cylinder's source and licence below it
             table = Table(title=f"{kind} presets", title_justify="left")
             table.add_column("preset", no_wrap=True)  # the name to type is never cut
-            for column in header[1:]:
+            for column in (("preset", *_CYLINDER_HEADINGS, "illustrative") if cylinders else header)[1:shown]:
                 table.add_column(column)
             for row in rows:
-                table.add_row(*(escape(str(cell)) for cell in row))
+                table.add_row(*(escape(f"{cell:g}" if isinstance(cell, float) else str(cell)) for cell in row[:shown]))
             console.print(table)
+            for row in rows if cylinders else ():
+                console.print(f"[bold]{row[0]}[/]: {escape(row[-2])} Licence: {escape(row[-1])}\n")
     run_guarded(act)
+
+
+#: what the cylinder presets' listing shows of each
+CYLINDER_COLUMNS = ("cylinders", "bore [mm]", "stroke [mm]", "displacement [L]", "ε", "charge")
+#: their short headings in a table
+_CYLINDER_HEADINGS = ("Z", "bore mm", "stroke mm", "V_d L", "ε", "charge")
+
+
+def _cylinder_cells(name: str) -> list:
+    from ..cylinder_cycle import displaced_volume_m3
+    from ..cylinder_presets import cylinder_preset
+
+    chosen = cylinder_preset(name)
+    p, count = chosen.params, chosen.cylinder_count
+    charge = f"{'SI' if chosen.model.premixed else 'CI'} {chosen.model.fuel.replace('_', ' ')}"
+    return [count, round(p.bore_m * 1e3, 3), round(p.stroke_m * 1e3, 3),
+            round(float(displaced_volume_m3(p)) * count * 1e3, 3), p.compression_ratio, charge]
 
 
 def _shown(value) -> str:
