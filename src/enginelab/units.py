@@ -54,6 +54,7 @@ SUFFIXES: dict[str, str] = {
     "kg_k": "kg·K",
     "v": "V",
     "per_s": "1/s",
+    "n_s_m": "N·s/m",
 }
 
 #: Suffixes of dimensionless names.
@@ -64,6 +65,16 @@ MOLAR_GAS_CONSTANT_J_MOLK = 8.314462618
 
 #: Standard reference pressure of thermochemical tables, Pa (NASA TM-4513: 1 bar).
 STANDARD_PRESSURE_PA = 1.0e5
+
+#: US customary units (exact by definition: the international yard and pound of 1959, standard
+#: gravity for the pound-force, 550 ft·lbf/s for the mechanical horsepower), for reports such as
+#: NRC ME-240 that give their data in them.
+INCH_M = 0.0254
+FOOT_M = 12 * INCH_M
+POUND_MASS_KG = 0.45359237
+POUND_FORCE_N = POUND_MASS_KG * 9.80665
+PSI_PA = POUND_FORCE_N / INCH_M**2
+HORSEPOWER_W = 550 * FOOT_M * POUND_FORCE_N
 
 _BAR_PA = 1.0e5
 _RPM_RAD_S = 2.0 * math.pi / 60.0
