@@ -1,0 +1,90 @@
+"""The NRC ME-240 free-piston gasifier: every cycle closes its energy audits, running settles to a
+periodic motion, model II without advance is model I, the receiver's size changes the settling
+but not the equilibrium (ME-240 §3.4), failures and bad parameters are reported."""
+
+import numpy as np
+import pytest
+
+from enginelab import free_piston as fp
+from enginelab.errors import ParameterError
+from enginelab.units import HORSEPOWER_W, INCH_M, POUND_MASS_KG, PSI_PA
+
+CYCLES = 200  # one compilation per combustion model serves every test
+
+
+@pytest.fixture(scope="module", params=[1, 2], ids=["model I", "model II"])
+def standard(request):
+    return fp.simulate(fp.FreePistonParams(), fp.FreePistonModel(request.param), cycles=CYCLES)
+
+
+def test_every_cycle_closes_the_charges_first_law_and_the_pistons_energy(standard):
+    """Heat = the charge's work + what it hands the receiver + its change, the heat from the
+    report's closed forms (eq. 2-7), the work integrated along the motion; the chambers' work on
+    the pistons is friction's (their kinetic energy is zero at both inner dead points)."""
+    assert standard.failure is None
+    np.testing.assert_allclose(standard.figures["diesel_energy_residual_frac"], 0.0, atol=1e-6)
+    np.testing.assert_allclose(standard.figures["mechanical_energy_residual_frac"], 0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("peak_psi", [1000.0, 1e5], ids=["all at constant pressure", "all at constant volume"])
+def test_model_one_closes_the_first_law_in_each_of_its_cases(peak_psi):
+    run = fp.simulate(fp.FreePistonParams(peak_pressure_pa=peak_psi * PSI_PA), fp.FreePistonModel(1), cycles=CYCLES)
+    assert run.failure is None
+    np.testing.assert_allclose(run.figures["diesel_energy_residual_frac"], 0.0, atol=1e-6)
+    if peak_psi == 1000.0:  # eq. 4: it burns at its compression pressure, above the preset peak
+        assert run.last["peak_pressure_pa"] > 1500 * PSI_PA
+
+
+def test_running_settles_to_a_periodic_motion_inside_the_limits_in_the_report_s_range(standard):
+    """Steady within 200 cycles of the air start; the dead points repeat, the pistons stay clear of
+    both limits; frequency and SFC in the range of gasifiers of this size (1700-2400 /min, 0.3-0.5
+    lbm/ghph: the free-piston brief's published figures)."""
+    assert standard.settled_from is not None and standard.settled_from < CYCLES - 20
+    last = {name: values[-10:] for name, values in standard.figures.items()}
+    for name in ("idp_m", "odp_m", "receiver_pressure_pa", "frequency_per_s"):
+        np.testing.assert_allclose(last[name], last[name][-1], rtol=1e-3)
+    assert 0.0 < standard.last["idp_m"] < standard.last["odp_m"] < standard.params.stroke_limit_m
+    assert 1700.0 < 60.0 * standard.last["frequency_per_s"] < 2400.0
+    sfc_lbm_ghph = standard.last["specific_fuel_consumption_kg_j"] * HORSEPOWER_W * 3600.0 / POUND_MASS_KG
+    assert 0.3 < sfc_lbm_ghph < 0.5
+
+
+def test_model_two_without_advance_is_model_one():
+    """ME-240 §3.1.2: model I is model II's Δx₅ = 0 end (Figure 5)."""
+    params = fp.FreePistonParams(heat_release_advance_m=0.0, timing_dead_band_m=0.0)
+    one = fp.simulate(params, fp.FreePistonModel(1), cycles=CYCLES).last
+    two = fp.simulate(params, fp.FreePistonModel(2), cycles=CYCLES).last
+    for name in fp.TABLE_FIGURES:
+        assert two[name] == pytest.approx(one[name], rel=1e-5), name
+
+
+def test_a_larger_receiver_settles_later_towards_the_same_equilibrium():
+    """ME-240 §3.4 (Figure 21): 4.70 ft³ (the engine's) against 2.0 ft³ (the simulation's)."""
+    small = fp.simulate(fp.FreePistonParams(), fp.FreePistonModel(2), cycles=CYCLES)
+    large = fp.simulate(fp.FreePistonParams(receiver_volume_m3=4.70 * fp.CUBIC_FOOT_M3), fp.FreePistonModel(2),
+                        cycles=CYCLES)
+    assert small.settled_from is not None and large.settled_from is None
+    equilibrium = small.last
+    for name in ("receiver_pressure_pa", "delivery_temperature_k", "idp_m"):
+        gap = np.abs(large.figures[name] / equilibrium[name] - 1.0)
+        assert gap[-1] < 0.03 and gap[-1] < gap[150] < gap[100] < gap[50], name
+
+
+def test_a_run_that_hits_a_limit_says_so_and_gives_no_figures_after():
+    run = fp.simulate(fp.FreePistonParams(fuel_per_cycle_kg=0.1e-3), fp.FreePistonModel(2), cycles=CYCLES)
+    assert run.failure == "the pistons hit the outer mechanical limit"
+    assert run.end_position_m == pytest.approx(5.2 * INCH_M) and 0.0 < run.end_time_s < 1.0
+    assert run.settled_from is None and np.isnan(run.figures["idp_m"][-1])
+
+
+def test_bad_parameters_are_named_with_what_is_allowed():
+    with pytest.raises(ParameterError, match="piston_mass_kg.*> 0"):
+        fp.FreePistonParams(piston_mass_kg=0.0)
+    with pytest.raises(ParameterError, match="exhaust_port_position_m.*inside the stroke"):
+        fp.FreePistonParams(exhaust_port_position_m=6.0 * INCH_M)
+    with pytest.raises(ParameterError, match="stroke_limit_m.*bounce cylinders a volume"):
+        fp.FreePistonParams(stroke_limit_m=6.5 * INCH_M)
+    with pytest.raises(ParameterError, match="combustion_exponent_ratio.*exceed"):
+        fp.FreePistonParams(combustion_exponent_ratio=1.2)
+    with pytest.raises(ParameterError, match="did you mean 'piston_mass_kg'"):
+        fp.FreePistonParams.from_dict({"piston_mas_kg": 20.0})
