@@ -302,17 +302,18 @@ def _conditions(p: FreePistonParams):
     return dead_point, diesel, valve, inner_limit, outer_limit
 
 
-def _segment(model: FreePistonModel, p: FreePistonParams, t0, y0, mode):
-    """Integrate from t0 to the next event; returns its time, the state there and which event."""
+def _segment(model: FreePistonModel, p: FreePistonParams, t0, y0, mode, dense: bool = False):
+    """Integrate from t0 to the next event; returns its time, the state there and which event (with
+    ``dense``, (which, the solution) to sample the segment from)."""
     tolerance = dict(rtol=model.relative_tolerance, atol=model.absolute_tolerance)
     solution = diffrax.diffeqsolve(
         diffrax.ODETerm(lambda t, y, mode: _rates(p, y, mode)), diffrax.Tsit5(), t0, t0 + SEGMENT_LIMIT_S, None, y0,
         args=mode, stepsize_controller=diffrax.PIDController(**tolerance, dtmin=1e-9),
         event=diffrax.Event(_conditions(p), root_finder=optx.Newton(rtol=1e-12, atol=1e-12), direction=False),
-        saveat=diffrax.SaveAt(t1=True), adjoint=diffrax.ForwardMode(), max_steps=4096, throw=False)
-    which = jnp.argmax(jnp.stack([jnp.asarray(m) for m in solution.event_mask]))
-    happened = jnp.any(jnp.stack([jnp.asarray(m) for m in solution.event_mask]))
-    return solution.ts[-1], solution.ys[-1], jnp.where(happened, which, -1)
+        saveat=diffrax.SaveAt(t1=True, dense=dense), adjoint=diffrax.ForwardMode(), max_steps=4096, throw=False)
+    mask = jnp.stack([jnp.asarray(m) for m in solution.event_mask])
+    which = jnp.where(jnp.any(mask), jnp.argmax(mask), -1)
+    return solution.ts[-1], solution.ys[-1], (which, solution) if dense else which
 
 
 #: the record of one cycle (inner dead point to inner dead point), as :func:`run_cycles` returns it
@@ -638,3 +639,52 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
     code = int(mode["failure"])
     return FreePistonRun(p, model, figures, None if code else settled_cycle(p, figures),
                          FAILURES.get(code), float(t), float(y[_Y["position_m"]]), (t, y, mode))
+
+
+def chamber_signals(p: FreePistonParams, y, mode) -> dict:
+    """The pistons' motion and each chamber's pressure and volume at state (y, mode)."""
+    x = y[_Y["position_m"]]
+    return {"position_m": x, "speed_m_s": y[_Y["speed_m_s"]],
+            "diesel_pressure_pa": diesel_pressure_pa(p, y, mode), "diesel_volume_m3": p.diesel_area_m2 * x,
+            "compressor_pressure_pa": compressor_pressure_pa(p, y, mode),
+            "compressor_volume_m3": compressor_volume_m3(p, x),
+            "bounce_pressure_pa": bounce_pressure_pa(p, x),
+            "bounce_volume_m3": p.bounce_volume_m3 - p.bounce_area_m2 * x,
+            "negative_bounce_pressure_pa": negative_bounce_pressure_pa(p, x),
+            "negative_bounce_volume_m3": p.negative_bounce_volume_m3 + p.negative_bounce_area_m2 * x,
+            "receiver_pressure_pa": receiver_pressure_pa(p, y, mode)}
+
+
+#: points a traced segment is sampled at
+TRACE_POINTS = 64
+
+
+@functools.cache
+def _tracer(model: FreePistonModel):
+    """Compiled pieces of :func:`trace_cycle`: one segment sampled densely, and an event's effect."""
+    def segment(p, t0, y0, mode):
+        t1, y1, (which, solution) = _segment(model, p, t0, y0, mode, dense=True)
+        times = jnp.linspace(t0, t1, TRACE_POINTS)
+        states = jax.vmap(solution.evaluate)(times)
+        return t1, y1, which, times, jax.vmap(lambda y: chamber_signals(p, y, mode))(states)
+
+    def after(p, which, y, mode):
+        return _after_event(model, p, which, y, mode)
+    return jax.jit(segment), jax.jit(after)
+
+
+def trace_cycle(run: FreePistonRun) -> dict:
+    """The cycle after a run's last, sampled along each segment between its events: the time from
+    its inner dead point and :func:`chamber_signals`, as numpy arrays."""
+    if run.failure is not None:
+        raise ValueError(f"a run that failed ({run.failure}) has no cycle to trace")
+    segment, after = _tracer(run.model)
+    t, y, mode = run.end
+    start_s, pieces = float(t), []
+    for _ in range(SEGMENTS_PER_CYCLE):
+        t, y, which, times, signals = segment(run.params, t, y, mode)
+        pieces.append({"time_s": np.asarray(times) - start_s, **{k: np.asarray(v) for k, v in signals.items()}})
+        y, mode = after(run.params, which, y, mode)
+        if float(mode["at_idp"]) > 0.5 or float(mode["failure"]) != RUNNING:
+            break
+    return {name: np.concatenate([piece[name] for piece in pieces]) for name in pieces[0]}

@@ -477,3 +477,54 @@ def bsfc_map(table, path: Path) -> Path:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8)
     return _save(fig, path)
+
+
+def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
+    """The plots of a free-piston run (:class:`~enginelab.free_piston.FreePistonRun`) in the units of
+    its report (NRC ME-240: inches, psi): the pistons' position and speed over one settled cycle
+    (``motion.png``), the p–V loop of each chamber (``pv.png``) and the dead points, receiver
+    pressure and frequency cycle by cycle from the start (``settling.png``)."""
+    from .units import INCH_M, PSI_PA
+
+    plt = _pyplot()
+    time_ms = trace["time_s"] * 1e3
+    fig, (ax_x, ax_v) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    ax_x.plot(time_ms, trace["position_m"] / INCH_M)
+    ax_x.axhline(run.params.stroke_limit_m / INCH_M, color="grey", linestyle="--", label="outer mechanical limit")
+    ax_x.axhline(run.params.exhaust_port_position_m / INCH_M, color="tab:red", linestyle=":",
+                 label="exhaust ports (x_d4)")
+    ax_x.set(ylabel="piston travel from IML [in]")
+    ax_x.legend(loc="lower center", fontsize="small")
+    ax_v.plot(time_ms, trace["speed_m_s"] / INCH_M)
+    ax_v.set(xlabel="time from inner dead point [ms]", ylabel="piston speed [in/s]")
+    for ax in (ax_x, ax_v):
+        ax.grid(True, alpha=0.3)
+    files = [_save(fig, folder / "motion.png")]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), layout="constrained")
+    for ax, (chamber, title) in zip(axes.flat, (("diesel", "diesel cylinder"), ("compressor", "compressor cylinders"),
+                                                ("bounce", "bounce cylinders"),
+                                                ("negative_bounce", "negative bounce cylinders"))):
+        ax.plot(trace[f"{chamber}_volume_m3"] / INCH_M**3, trace[f"{chamber}_pressure_pa"] / PSI_PA)
+        ax.set(xlabel="volume [in³]", ylabel="pressure [psia]", title=title)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_yscale("log")
+    axes[0, 0].set_xscale("log")
+    axes[0, 0].xaxis.set_minor_formatter(_plain_ticks())
+    files.append(_save(fig, folder / "pv.png"))
+    figures = run.figures
+    cycle = np.arange(1, len(figures["idp_m"]) + 1)
+    fig, (ax_dead, ax_idp, ax_p) = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    ax_dead.plot(cycle, figures["odp_m"] / INCH_M)
+    ax_dead.set(ylabel="outer dead point [in]")
+    ax_idp.plot(cycle, figures["idp_m"] / INCH_M, color="tab:orange")
+    ax_idp.set(ylabel="inner dead point [in]")
+    ax_p.plot(cycle, figures["receiver_pressure_pa"] / PSI_PA, color="tab:green")
+    ax_p.set(xlabel="cycle", ylabel="receiver pressure [psia]")
+    for ax in (ax_dead, ax_idp, ax_p):
+        ax.grid(True, alpha=0.3)
+        if run.settled_from is not None:
+            ax.axvline(run.settled_from + 1, color="grey", linestyle="--")
+    ax_dead.set_title("from the air start" + ("" if run.settled_from is None
+                                               else f": steady from cycle {run.settled_from + 1} (dashed)"))
+    files.append(_save(fig, folder / "settling.png"))
+    return files

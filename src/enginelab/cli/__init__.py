@@ -1,6 +1,6 @@
 """The ``enginelab`` command line: one module per verb (``control``, ``cycle``, ``cylinder``, ``drive``,
-``engine``, ``heat-release``, ``ignition-control``, ``linearize``, ``map``, ``presets``) on the shared pieces of
-:mod:`enginelab.cli.common`.
+``engine``, ``free-piston``, ``heat-release``, ``ignition-control``, ``linearize``, ``map``, ``presets``) on the
+shared pieces of :mod:`enginelab.cli.common`.
 
 Exit codes: 0 success, 2 bad input (the message names the field, value and allowed range),
 1 a computation that failed, 130 interrupted (Ctrl-C). The help, the version and the preset list
@@ -13,7 +13,19 @@ from __future__ import annotations
 import typer
 
 from .. import __version__
-from . import control, cycle, cylinder, drive, engine, heat_release, ignition, linearize, map, presets  # noqa: F401  (each registers its commands on the app)
+from . import (  # noqa: F401  (each registers its commands on the app)
+    control,
+    cycle,
+    cylinder,
+    drive,
+    engine,
+    free_piston,
+    heat_release,
+    ignition,
+    linearize,
+    map,
+    presets,
+)
 from .common import app, console, exit_on_interrupt
 
 
