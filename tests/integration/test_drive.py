@@ -27,9 +27,11 @@ def forward_runs(car):
     return run
 
 
-@pytest.fixture(scope="module", params=["hwfet", "wltc_class3b"])
-def both_modes(request, car, forward_runs):
-    return forward_runs(request.param), drives.run_quasi_static(car, drive_cycles.bundled(request.param))
+@pytest.fixture(scope="module")
+def both_modes(car, forward_runs):
+    """WLTC class 3b, the longest and most transient bundled cycle (one forward compilation; the
+    quasi-static mode's agreement with FASTSim on the others is in test_fastsim_fusion.py)."""
+    return forward_runs("wltc_class3b"), drives.run_quasi_static(car, drive_cycles.bundled("wltc_class3b"))
 
 
 def test_forward_and_quasi_static_agree_on_fuel_within_two_percent(both_modes):
@@ -97,12 +99,12 @@ def test_a_climb_on_the_route_costs_the_potential_energy_of_its_height(car):
 
 
 def test_a_car_too_heavy_for_its_engine_misses_the_trace_and_says_where(car, forward_runs):
-    """Five times the mass on HWFET: the engine at full load cannot give the accelerations, and the
-    warning names the times, the gears and the engine speeds where the speed fell behind."""
-    forward_runs("hwfet")  # compiled once for the cycle: this run changes parameters only
+    """Five times the mass on WLTC class 3b: the engine at full load cannot give the accelerations,
+    and the warning names the times, the gears and the engine speeds where the speed fell behind."""
+    forward_runs("wltc_class3b")  # compiled once for the cycle: this run changes parameters only
     heavy = {**car.params, "body": car.params["body"].replace(mass_kg=7500.0)}
-    run = drives.run_forward(car, drive_cycles.bundled("hwfet"), heavy)
+    run = drives.run_forward(car, drive_cycles.bundled("wltc_class3b"), heavy)
     missed = [w for w in run.warnings if w.startswith("trace missed")]
     assert len(missed) == 1 and "(gear " in missed[0] and " rpm)" in missed[0]
     assert run.kpis["trace_max_error_m_s"] > drives.MISSED_SPEED_M_S
-    assert run.kpis["fuel_kg"] > forward_runs("hwfet").kpis["fuel_kg"]
+    assert run.kpis["fuel_kg"] > forward_runs("wltc_class3b").kpis["fuel_kg"]
