@@ -146,7 +146,7 @@ INTEGRALS = ("diesel_work_j", "open_port_work_j", "compressor_work_j", "bounce_w
 _Y = {name: i for i, name in enumerate(STATES + INTEGRALS)}
 
 # the diesel cylinder's next located event
-NONE, TRAP, HEAT_START, FUEL_OUT, BURN_END, PORTS_OPEN = range(6)
+NONE, TRAP, HEAT_START, FUEL_OUT, PORTS_OPEN = range(5)
 # the compressor's valves
 CLOSED, DELIVERING, INDUCTING = range(3)
 # why a run stopped before its cycles were done
@@ -223,8 +223,12 @@ def delivery_temperature_k(p: FreePistonParams, pressure_pa):
 
 
 def diesel_pressure_pa(p: FreePistonParams, y, mode):
-    x = y[_Y["position_m"]]
-    closed = fp.polytropic_pressure_pa(mode["diesel_pressure_pa"], mode["diesel_volume_m3"], p.diesel_area_m2 * x,
+    """The charge's pressure on its anchor's polytropic; after IDP (``burning``) held at the burn's
+    pressure until the end of combustion at the anchor's volume V₇, then expanding (ME-240 Figures
+    3-4): one closed form, so that a burn however short needs no event of its own."""
+    volume_m3 = p.diesel_area_m2 * y[_Y["position_m"]]
+    volume_m3 = jnp.where(mode["burning"] > 0.5, jnp.maximum(volume_m3, mode["diesel_volume_m3"]), volume_m3)
+    closed = fp.polytropic_pressure_pa(mode["diesel_pressure_pa"], mode["diesel_volume_m3"], volume_m3,
                                        mode["diesel_exponent_ratio"])
     return jnp.where(mode["ports_open"] > 0.5, receiver_pressure_pa(p, y, mode), closed)
 
@@ -378,17 +382,15 @@ def _diesel_events(model: FreePistonModel, p: FreePistonParams):
     def fuel_out(y, mode):
         return y, _anchor(mode, diesel_pressure_pa(p, y, mode), _diesel_volume_m3(p, y), gamma, NONE, 0.0)
 
-    def burn_end(y, mode):
-        return y, _anchor(mode, mode["diesel_pressure_pa"], _diesel_volume_m3(p, y), gamma, PORTS_OPEN, ports_m3)
-
     def ports_open(y, mode):
         # blow-down: the charge joins the receiver's gas, the cylinder its volume
         out_j = _cylinder_energy_j(p, y, mode)
         y = y.at[_Y["receiver_mass_kg"]].add(mode["trapped_kg"]).at[_Y["receiver_energy_j"]].add(out_j)
         return y, _anchor(mode, mode["diesel_pressure_pa"], mode["diesel_volume_m3"], mode["diesel_exponent_ratio"],
-                          NONE, 0.0, ports_open=1.0, ports_opened=1.0, port_out_j=mode["port_out_j"] + out_j)
+                          NONE, 0.0, ports_open=1.0, ports_opened=1.0, burning=0.0,
+                          port_out_j=mode["port_out_j"] + out_j)
 
-    return none, trap, heat_start, fuel_out, burn_end, ports_open
+    return none, trap, heat_start, fuel_out, ports_open
 
 
 def _outer_dead_point(p: FreePistonParams, y, mode):
@@ -400,7 +402,7 @@ def _outer_dead_point(p: FreePistonParams, y, mode):
     opened = mode["ports_open"] > 0.5
     # ports that never opened leave the burnt charge to be compressed again: a failed cycle, recorded
     diesel = _anchor(mode, diesel_pressure_pa(p, y, mode), _diesel_volume_m3(p, y), p.heat_capacity_ratio,
-                     NONE, 0.0)
+                     NONE, 0.0, burning=0.0)
     diesel = jax.tree.map(lambda kept, anew: jnp.where(opened, kept, anew), mode, diesel)
     event = jnp.where(opened, TRAP, diesel["event"])
     return y, {**diesel, **compressor, "event": event, "event_volume_m3": _ports_volume_m3(p),
@@ -472,11 +474,9 @@ def _inner_dead_point(model: FreePistonModel, p: FreePistonParams, t, y, mode):
               "failure": mode["failure"], "end_s": t}
     burn_pa, end_m3 = fp.constant_volume_then_pressure_burn(diesel_pressure_pa(p, y, mode), v6, heat_j - before_j,
                                                             p.peak_pressure_pa, gamma)
-    burning = end_m3 > v6 * (1.0 + 1e-12)
     moved = jnp.abs(x - mode["idp_reference_m"]) > p.timing_dead_band_m
     reference_m = jnp.where(moved, x, mode["idp_reference_m"])
-    mode = _anchor(mode, burn_pa, v6, jnp.where(burning, 0.0, gamma), jnp.where(burning, BURN_END, PORTS_OPEN),
-                   jnp.where(burning, end_m3, _ports_volume_m3(p)),
+    mode = _anchor(mode, burn_pa, end_m3, gamma, PORTS_OPEN, _ports_volume_m3(p), burning=jnp.asarray(1.0),
                    compressor=jnp.asarray(CLOSED, float), compressor_pressure_pa=compressor_pressure_pa(p, y, mode),
                    compressor_volume_m3=compressor_volume_m3(p, x), direction=jnp.asarray(1.0),
                    at_idp=jnp.asarray(0.0), cycle_start_s=t, heat_j=heat_j - before_j, port_out_j=0.0, port_in_j=0.0,
@@ -508,7 +508,7 @@ def start(p: FreePistonParams, position_m, receiver_pressure_pa, receiver_temper
             "next_heat_volume_m3": p.diesel_area_m2 * (FIRST_IDP_GUESS_M + p.heat_release_advance_m),
             "heat_j": zero, "port_out_j": zero, "port_in_j": zero, "cylinder_energy_j": zero,
             "odp_m": jnp.asarray(position_m, float), "peak_pressure_pa": zero, "ports_opened": jnp.asarray(1.0),
-            "failure": jnp.asarray(float(RUNNING)), "at_idp": zero, "cycle_start_s": zero}
+            "failure": jnp.asarray(float(RUNNING)), "at_idp": zero, "cycle_start_s": zero, "burning": zero}
     return y, jax.tree.map(lambda v: jnp.asarray(v, float), mode)
 
 
