@@ -528,3 +528,20 @@ def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
                                                else f": steady from cycle {run.settled_from + 1} (dashed)"))
     files.append(_save(fig, folder / "settling.png"))
     return files
+
+
+def small_changes(labels: list[str], outputs: list[str], elasticities: np.ndarray, title: str, path: Path) -> Path:
+    """The effects of small changes (NRC ME-240 Table 2, Figures 9-20) as a heat map: % change of each
+    output (columns) per 1 % change of each parameter (rows), each cell labelled."""
+    plt = _pyplot()
+    limit = max(float(np.max(np.abs(elasticities))), 1e-12)
+    fig, ax = plt.subplots(figsize=(11, 0.45 * len(labels) + 2.5), layout="constrained")
+    image = ax.imshow(elasticities, cmap="RdBu_r", vmin=-limit, vmax=limit, aspect="auto")
+    for (row, column), value in np.ndenumerate(elasticities):
+        ax.text(column, row, f"{value:.2f}", ha="center", va="center", fontsize=8,
+                color="white" if abs(value) > 0.6 * limit else "black")
+    ax.set_xticks(range(len(outputs)), outputs, rotation=30, ha="right")
+    ax.set_yticks(range(len(labels)), labels)
+    ax.set_title(title, loc="left")
+    fig.colorbar(image, ax=ax, label="% change of the output per 1 % change of the parameter")
+    return _save(fig, path)

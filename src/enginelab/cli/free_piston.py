@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Optional
 
+import numpy as np
 import typer
 
 from ..errors import ParameterError, Problem, SimulationError
@@ -24,6 +25,7 @@ from .common import (
     csv_text,
     print_csv,
     print_json,
+    progress_bar,
     results_folder,
     rich_table,
     run_guarded,
@@ -74,6 +76,17 @@ def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Op
     return fp.FreePistonModel(combustion_model), params
 
 
+def _settled(combustion_model, cycles, config, sets):
+    """The inputs checked, and a run from the air start that did not fail."""
+    from .. import free_piston as fp
+
+    model, params = _inputs(combustion_model, cycles, config, sets)
+    run = fp.simulate(params, model, cycles)
+    if run.failure is not None:
+        _raise_failure(run)
+    return run
+
+
 def _raise_failure(run):
     cycle = int((run.figures["idp_m"] == run.figures["idp_m"]).sum()) + 1
     raise SimulationError("position_m", f"t = {run.end_time_s:.4g} s (cycle {cycle} from the start)",
@@ -101,10 +114,7 @@ def run_command(combustion_model: Annotated[int, typer.Option(help="1: constant 
         from .. import free_piston as fp
         from .. import plotting
 
-        model, params = _inputs(combustion_model, cycles, config, set_)
-        run = fp.simulate(params, model, cycles)
-        if run.failure is not None:
-            _raise_failure(run)
+        run = _settled(combustion_model, cycles, config, set_)
         stem = f"free-piston-model-{combustion_model}"
         with results_folder(out, stem, overwrite) as folder:
             files = []
@@ -138,5 +148,80 @@ def _report(run, fmt_: OutputFormat, files: list[Path]):
                       "frequency still change (run more --cycles)")
     else:
         console.print(f"steady from cycle {run.settled_from + 1}")
+    if files:
+        console.print(f"wrote {', '.join(str(f) for f in files)}")
+
+
+#: the table's columns as ME-240 Table 2 heads them
+OUTPUT_LABELS = ("IDP", "ODP", "gas horsepower", "frequency", "SFC", "gas delivery temperature", "mass flow",
+                 "fuel flow")
+
+
+@free_piston_app.command("sensitivity")
+def sensitivity_command(combustion_model: Annotated[int, typer.Option(help="1 or 2 (ME-240 §3.1).")] = 2,
+                        cycles: Annotated[int, typer.Option(help="Cycles from the air start before the periodic "
+                                                                 "running is found by shooting.")] = 100,
+                        config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+                        overwrite: OverwriteOption = False, plot: PlotOption = True,
+                        format: FormatOption = OutputFormat.table):
+    """ME-240 Table 2, the effects of small changes: % change of each output per 1 % change of each
+    parameter under the table's running conditions, by forward-mode AD through the periodic running
+    and by ±1 % perturbations of it, side by side."""
+    def act():
+        from .. import free_piston_sensitivity as sens
+        from .. import plotting
+
+        run = _settled(combustion_model, cycles, config, set_)
+        standard = sens.standard_running(run)
+        by_ad = sens.by_automatic_differentiation(run, standard)
+        with progress_bar("±1 % perturbations", format is not OutputFormat.json) as report:
+            by_steps = sens.by_perturbation(run, standard, report)
+        difference = float(np.max(np.abs(by_ad.elasticities - by_steps.elasticities)))
+        stem = f"free-piston-sensitivity-model-{combustion_model}"
+        with results_folder(out, stem, overwrite) as folder:
+            files = []
+            if folder is not None:
+                if plot:
+                    files.append(plotting.small_changes(
+                        [row[1] for row in sens.ROWS], list(OUTPUT_LABELS), by_ad.elasticities,
+                        f"effects of small changes, combustion model {combustion_model} (NRC ME-240 Table 2)",
+                        folder / "sensitivity.png"))
+                atomic_write(folder / "sensitivity.csv", _sensitivity_csv(sens, run.params, by_ad, by_steps).encode())
+                files.append(folder / "sensitivity.csv")
+        _report_sensitivity(sens, run, standard, by_ad, difference, format, [out / stem / f.name for f in files])
+    run_guarded(act)
+
+
+def _sensitivity_rows(sens, params, table):
+    return [[label, getattr(params, name) * factor, unit, *table.elasticities[i], figure, condition]
+            for i, (name, label, factor, unit, condition, figure) in enumerate(sens.ROWS)]
+
+
+def _sensitivity_csv(sens, params, by_ad, by_steps) -> str:
+    header = ["parameter", "standard value", "unit", *OUTPUT_LABELS, "figure", "condition"]
+    rows = [["AD: " + row[0], *row[1:]] for row in _sensitivity_rows(sens, params, by_ad)]
+    rows += [["±1 %: " + row[0], *row[1:]] for row in _sensitivity_rows(sens, params, by_steps)]
+    return csv_text(header, rows)
+
+
+def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: OutputFormat, files: list[Path]):
+    header = ["parameter", "standard", "unit", *OUTPUT_LABELS, "Fig.", "held"]
+    rows = _sensitivity_rows(sens, run.params, by_ad)
+    if fmt_ is OutputFormat.json:
+        print_json({"combustion_model": run.model.combustion_model, "method": by_ad.method,
+                    "outputs": list(OUTPUT_LABELS), "standard": standard.figures,
+                    "rows": [dict(zip(header, row)) for row in rows],
+                    "largest_difference_to_perturbations": difference,
+                    "floquet_multipliers_abs": sorted(np.abs(standard.multipliers).tolist(), reverse=True)[:4],
+                    "files": [str(f) for f in files]})
+        return
+    if fmt_ is OutputFormat.csv:
+        print_csv(header, rows)
+        return
+    console.print(rich_table(f"effects of small changes (% per 1 %), combustion model {run.model.combustion_model}:"
+                             f" {by_ad.method}", header, rows))
+    console.print(f"±1 % perturbations of the periodic running give the same table to within {difference:.2g}; "
+                  f"the periodic running settles in about {standard.settling_cycles:.0f} cycles (largest Floquet "
+                  f"multiplier {np.max(np.abs(standard.multipliers)):.3f})")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")
