@@ -146,10 +146,10 @@ class PeriodicRunning:
 
 
 def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None,
-                     names: tuple[str, ...] = (), changes=None) -> PeriodicRunning:
-    """The periodic running near the end of ``run`` (its guess), by Newton shooting; with ``target``,
-    at the fuel per cycle that meets it; with ``changes``, of the parameters ``names`` times (1 +
-    changes) (the run's parameters compiled, not the changes)."""
+                     names: tuple[str, ...] = (), changes=None, near: PeriodicRunning | None = None) -> PeriodicRunning:
+    """The periodic running near the end of ``run`` (its guess, or ``near``'s solution, found from
+    the same run), by Newton shooting; with ``target``, at the fuel per cycle that meets it; with
+    ``changes``, of the parameters ``names`` times (1 + changes)."""
     section = section_of(run)
     scale = _scale(section, run.params)
     changes = jnp.zeros(len(names)) if changes is None else jnp.asarray(changes, float)
@@ -161,7 +161,8 @@ def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None
         value, jacobian, _ = with_jacobian(jnp.asarray(z), *rest)
         return np.asarray(value), np.asarray(jacobian)
 
-    found = optimize.root(equations, np.ones(len(scale) + 1), jac=True, method="hybr",
+    guess = np.ones(len(scale) + 1) if near is None else near.solution
+    found = optimize.root(equations, guess, jac=True, method="hybr",
                           options={"xtol": SHOOTING_TOLERANCE})
     value, jacobian, figures = with_jacobian(jnp.asarray(found.x), *rest)
     converged = bool(found.success and np.max(np.abs(np.asarray(value))) < 1e-8)

@@ -101,7 +101,7 @@ def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, r
     """Table 2 by central ±1 % perturbations of the periodic running, each found by Newton shooting
     from the standard one; ``report(share done)`` after each parameter."""
     def figures(changes):
-        found = periodic.periodic_running(run, names=WITH_RESPECT_TO, changes=changes)
+        found = periodic.periodic_running(run, names=WITH_RESPECT_TO, changes=changes, near=standard)
         if not found.converged:
             raise ArithmeticError(f"the shooting did not converge with the changes {changes}")
         return _table_order(found.figures)
