@@ -97,9 +97,11 @@ def by_automatic_differentiation(run: fp.FreePistonRun, standard: periodic.Perio
                         "forward-mode AD through the periodic running (implicit-function theorem)")
 
 
-def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, report=None) -> SmallChanges:
+def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, report=None,
+                    rows: tuple[str, ...] | None = None) -> SmallChanges:
     """Table 2 by central ±1 % perturbations of the periodic running, each found by Newton shooting
-    from the standard one; ``report(share done)`` after each parameter."""
+    from the standard one; ``report(share done)`` after each parameter. With ``rows``, only those
+    of Table 2's parameters are perturbed (the others' rows are NaN)."""
     def figures(changes):
         found = periodic.periodic_running(run, names=WITH_RESPECT_TO, changes=changes, near=standard)
         if not found.converged:
@@ -108,10 +110,13 @@ def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, r
 
     values = _table_order(standard.figures)
     columns = []
-    for j in range(len(WITH_RESPECT_TO)):
+    for j, name in enumerate(WITH_RESPECT_TO):
         step = np.zeros(len(WITH_RESPECT_TO))
         step[j] = STEP_FRAC
-        columns.append((figures(step) - figures(-step)) / (2 * STEP_FRAC) / values)
+        if rows is None or name in rows or name == "fuel_per_cycle_kg":
+            columns.append((figures(step) - figures(-step)) / (2 * STEP_FRAC) / values)
+        else:
+            columns.append(np.full(len(values), np.nan))
         if report is not None:
             report((j + 1) / len(WITH_RESPECT_TO))
     return SmallChanges(_conditioned(np.array(columns).T), dict(zip((*OUTPUTS, _HELD), values.tolist())),

@@ -545,3 +545,22 @@ def small_changes(labels: list[str], outputs: list[str], elasticities: np.ndarra
     ax.set_title(title, loc="left")
     fig.colorbar(image, ax=ax, label="% change of the output per 1 % change of the parameter")
     return _save(fig, path)
+
+
+def free_piston_stability(runs: dict, path: Path) -> Path:
+    """Settling from the air start for several receiver volumes (NRC ME-240 Figure 21): the inner dead
+    point and the receiver pressure cycle by cycle, one line per volume (``runs``: label -> run)."""
+    from .units import INCH_M, PSI_PA
+
+    plt = _pyplot()
+    fig, (ax_idp, ax_p) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, layout="constrained")
+    for label, run in runs.items():
+        cycle = np.arange(1, len(run.figures["idp_m"]) + 1)
+        ax_idp.plot(cycle, run.figures["idp_m"] / INCH_M, label=label)
+        ax_p.plot(cycle, run.figures["receiver_pressure_pa"] / PSI_PA, label=label)
+    ax_idp.set(ylabel="inner dead point [in]", title="settling from the air start, by receiver volume")
+    ax_p.set(xlabel="cycle", ylabel="receiver pressure [psia]")
+    for ax in (ax_idp, ax_p):
+        ax.grid(True, alpha=0.3)
+    ax_idp.legend(title="receiver")
+    return _save(fig, path)

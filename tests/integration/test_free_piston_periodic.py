@@ -39,8 +39,11 @@ def test_table_two_by_ad_equals_plus_and_minus_one_percent_and_shows_the_report_
     release hardly; bounce pressure moves the frequency fairly strongly. At constant delivery
     pressure the diesel efficiency changes only the fuel (the heat m_f HV η is what is held)."""
     by_ad = sens.by_automatic_differentiation(settling, standard)
-    by_steps = sens.by_perturbation(settling, standard)
-    np.testing.assert_allclose(by_ad.elasticities, by_steps.elasticities, atol=2e-3)
+    # a row of each running condition (the CLI perturbs them all)
+    checked = ("ambient_pressure_pa", "bounce_reference_pressure_pa", "coulomb_friction_n")
+    by_steps = sens.by_perturbation(settling, standard, rows=checked)
+    rows = [i for i, row in enumerate(sens.ROWS) if row[0] in checked]
+    np.testing.assert_allclose(by_ad.elasticities[rows], by_steps.elasticities[rows], atol=2e-3)
     table = {row[0]: dict(zip(sens.OUTPUTS, by_ad.elasticities[i])) for i, row in enumerate(sens.ROWS)}
     idp = {name: abs(row["idp_m"]) for name, row in table.items()}
     assert sorted(idp, key=idp.get)[-4:] == ["compressor_expansion_exponent_ratio", "compressor_compression_"

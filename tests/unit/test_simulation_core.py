@@ -48,7 +48,8 @@ def test_solve_under_jit_gives_the_concrete_run(si_engine):
 
 
 def test_gradient_of_final_speed_matches_central_differences(si_engine):
-    """d ω(1 s) / d(inertia, C_D) by reverse and forward mode, against central differences."""
+    """d ω(1 s) / d(inertia, C_D) by reverse mode, against central differences (forward mode: the
+    sensitivities' test below)."""
     simulation, params, inputs = si_engine
     inertia, discharge = params["crankshaft"].inertia_kg_m2, params["throttle"].discharge_coefficient_ratio
 
@@ -56,14 +57,13 @@ def test_gradient_of_final_speed_matches_central_differences(si_engine):
     def speed(x):
         return _final_speed(simulation, params, inputs, x[0], x[1])
     x = jnp.array([inertia, discharge])
-    reverse, forward = jax.jit(jax.grad(speed))(x), jax.jit(jax.jacfwd(speed))(x)
+    reverse = jax.jit(jax.grad(speed))(x)
     central = []
     for i, h in enumerate((1e-5 * inertia, 1e-5 * discharge)):
         step = np.eye(2)[i] * h
         central.append((float(speed(x + step)) - float(speed(x - step))) / (2 * h))
     assert abs(central[0]) > 1.0 and central[1] > 1.0  # a heavier shaft lags, a larger C_D speeds up
     np.testing.assert_allclose(reverse, central, rtol=1e-6)
-    np.testing.assert_allclose(forward, central, rtol=1e-6)
 
 
 def test_sensitivities_give_forward_mode_derivatives_of_every_signal(si_engine):

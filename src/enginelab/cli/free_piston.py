@@ -26,6 +26,7 @@ from .common import (
     print_csv,
     print_json,
     progress_bar,
+    quantity_option,
     results_folder,
     rich_table,
     run_guarded,
@@ -225,3 +226,62 @@ def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: Out
                   f"multiplier {np.max(np.abs(standard.multipliers)):.3f})")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")
+
+
+@free_piston_app.command("stability")
+def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volumes, comma-separated, each with "
+                                                                "its unit.")] = "1ft3,2ft3,4.7ft3",
+                      combustion_model: Annotated[int, typer.Option(help="1 or 2 (ME-240 §3.1).")] = 2,
+                      cycles: Annotated[int, typer.Option(help="Cycles run from the air start.")] = 300,
+                      config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+                      overwrite: OverwriteOption = False, plot: PlotOption = True,
+                      format: FormatOption = OutputFormat.table):
+    """ME-240 §3.4 (Figure 21): settling from the air start for several receiver volumes, the cycle
+    each becomes steady at, the settling its largest Floquet multiplier predicts, and the same
+    equilibrium for all."""
+    def act():
+        from .. import free_piston as fp
+        from .. import free_piston_periodic as periodic
+        from .. import plotting
+        from ..free_piston import CUBIC_FOOT_M3
+
+        chosen = [quantity_option(text.strip(), "m³", "--volumes", "2ft3") for text in volumes.split(",")]
+        model, params = _inputs(combustion_model, cycles, config, set_)
+        if any(v <= 0.0 for v in chosen):
+            raise ParameterError(Problem("--volumes", volumes, "must all be positive"))
+        rows, runs = [], {}
+        with progress_bar("receiver volumes", format is not OutputFormat.json) as report:
+            for i, volume in enumerate(chosen):
+                run = fp.simulate(params.replace(receiver_volume_m3=volume), model, cycles)
+                if run.failure is not None:
+                    _raise_failure(run)
+                running = periodic.periodic_running(run)
+                label = f"{volume / CUBIC_FOOT_M3:.3g} ft³"
+                runs[label] = run
+                rows.append([label, "not steady" if run.settled_from is None else run.settled_from + 1,
+                             running.settling_cycles, float(np.max(np.abs(running.multipliers))),
+                             running.figures["idp_m"] / INCH_M, running.figures["gas_power_w"] / HORSEPOWER_W,
+                             running.figures["receiver_pressure_pa"] / PSI_PA])
+                if report is not None:
+                    report((i + 1) / len(chosen))
+        stem = f"free-piston-stability-model-{combustion_model}"
+        header = ["receiver", "steady from cycle", "cycles to 10⁻³ (multiplier)", "largest multiplier",
+                  "IDP [in]", "gas horsepower [hp]", "receiver pressure [psia]"]
+        with results_folder(out, stem, overwrite) as folder:
+            files = []
+            if folder is not None:
+                if plot:
+                    files.append(plotting.free_piston_stability(runs, folder / "stability.png"))
+                atomic_write(folder / "stability.csv", csv_text(header, rows).encode())
+                files.append(folder / "stability.csv")
+        files = [out / stem / f.name for f in files]
+        if format is OutputFormat.json:
+            print_json({"rows": [dict(zip(header, row)) for row in rows], "files": [str(f) for f in files]})
+        elif format is OutputFormat.csv:
+            print_csv(header, rows)
+        else:
+            console.print(rich_table(f"settling against receiver volume, combustion model {combustion_model} "
+                                     "(the periodic running by shooting)", header, rows))
+            if files:
+                console.print(f"wrote {', '.join(str(f) for f in files)}")
+    run_guarded(act)
