@@ -19,8 +19,9 @@ forces (ME-240 Table 1's areas, both pistons together) and friction (eq. 9) move
   fixed effective area into ambient.
 
 Every switch is a located event of an adaptive diffrax solve: the dead points (ẋ = 0), the ports
-and the start and end of combustion (positions), the compressor's valves (pressures) and the
-mechanical limits. A cycle runs from one inner dead point to the next. Everything the report
+and model II's start of heat release and end of fuel (positions), the compressor's valves
+(pressures) and the mechanical limits. Derivatives are forward-mode (jvp, jacfwd): the run is a
+loop of event-located segments, which reverse mode cannot differentiate. A cycle runs from one inner dead point to the next. Everything the report
 leaves to its predecessor ME-230 (which we do not have) is an assumption, marked as such in
 :class:`FreePistonParams` and ``docs/models/free-piston.md``.
 """
@@ -157,7 +158,7 @@ FAILURES = {INNER_LIMIT: "the pistons hit the inner mechanical limit",
 
 #: a segment (between two events) longer than this has stalled
 SEGMENT_LIMIT_S = 0.2
-#: events a cycle may have at most (it has 8 to 10)
+#: events a cycle may have at most (it has 7 or 8)
 SEGMENTS_PER_CYCLE = 24
 
 
