@@ -21,9 +21,10 @@ forces (ME-240 Table 1's areas, both pistons together) and friction (eq. 9) move
 Every switch is a located event of an adaptive diffrax solve: the dead points (ẋ = 0), the ports
 and model II's start of heat release and end of fuel (positions), the compressor's valves
 (pressures) and the mechanical limits. Derivatives are forward-mode (jvp, jacfwd): the run is a
-loop of event-located segments, which reverse mode cannot differentiate. A cycle runs from one inner dead point to the next. Everything the report
-leaves to its predecessor ME-230 (which we do not have) is an assumption, marked as such in
-:class:`FreePistonParams` and ``docs/models/free-piston.md``.
+loop of event-located segments, which reverse mode cannot differentiate. A cycle runs from one
+inner dead point to the next. Everything the report leaves to its predecessor ME-230 (which we do
+not have) is an assumption, marked as such in :class:`FreePistonParams` and
+``docs/models/free-piston.md``.
 """
 
 from __future__ import annotations
@@ -155,6 +156,7 @@ RUNNING, INNER_LIMIT, OUTER_LIMIT, STALLED = range(4)
 FAILURES = {INNER_LIMIT: "the pistons hit the inner mechanical limit",
             OUTER_LIMIT: "the pistons hit the outer mechanical limit",
             STALLED: "the pistons stopped (no dead point within a segment's time limit)"}
+NO_GAS_EXCHANGE = "the pistons turned before the exhaust ports (ODP short of x_d4): no gas exchange"
 
 #: a segment (between two events) longer than this has stalled
 SEGMENT_LIMIT_S = 0.2
@@ -638,8 +640,11 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
     t, y, mode, records = _compiled(model, cycles + 1)(p, y, mode)
     figures = {name: np.asarray(values)[1:] for name, values in cycle_figures(p, records).items()}
     code = int(mode["failure"])
-    return FreePistonRun(p, model, figures, None if code else settled_cycle(p, figures),
-                         FAILURES.get(code), float(t), float(y[_Y["position_m"]]), (t, y, mode))
+    failure = FAILURES.get(code)
+    if failure is None and np.asarray(records["ports_opened"])[-1] < 0.5:
+        failure = NO_GAS_EXCHANGE
+    return FreePistonRun(p, model, figures, None if failure else settled_cycle(p, figures), failure, float(t),
+                         float(y[_Y["position_m"]]), (t, y, mode))
 
 
 def chamber_signals(p: FreePistonParams, y, mode) -> dict:

@@ -84,6 +84,13 @@ def test_a_run_that_hits_a_limit_says_so_and_gives_no_figures_after():
     assert run.settled_from is None and np.isnan(run.figures["idp_m"][-1])
 
 
+def test_a_stroke_that_turns_before_the_ports_is_no_running():
+    """Without gas exchange the burnt charge is burnt again until the pistons hit the inner limit
+    (or, if they do not, the run says there was no gas exchange)."""
+    run = fp.simulate(fp.FreePistonParams(exhaust_port_position_m=5.0 * INCH_M), fp.FreePistonModel(2), cycles=CYCLES)
+    assert run.failure in (fp.NO_GAS_EXCHANGE, fp.FAILURES[fp.INNER_LIMIT]) and run.settled_from is None
+
+
 def test_bad_parameters_are_named_with_what_is_allowed():
     with pytest.raises(ParameterError, match="piston_mass_kg.*> 0"):
         fp.FreePistonParams(piston_mass_kg=0.0)
