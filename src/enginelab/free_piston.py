@@ -205,7 +205,8 @@ def receiver_pressure_pa(p: FreePistonParams, y, mode):
     return (p.heat_capacity_ratio - 1.0) * y[_Y["receiver_energy_j"]] / receiver_volume_m3(p, y, mode)
 
 
-def receiver_temperature_k(p: FreePistonParams, y, mode):
+def receiver_temperature_k(p: FreePistonParams, y):
+    """T = U/(m c_v): the receiver's gas (with the cylinder's while the ports are open)."""
     return (p.heat_capacity_ratio - 1.0) * y[_Y["receiver_energy_j"]] / (y[_Y["receiver_mass_kg"]]
                                                                          * p.gas_constant_j_kgk)
 
@@ -256,7 +257,7 @@ def _rates(p: FreePistonParams, y, mode):
     delivery_k = delivery_temperature_k(p, p_c)
     delivered = jnp.where(mode["compressor"] == DELIVERING,
                           p_c * p.compressor_area_m2 * jnp.maximum(v, 0.0) / (p.gas_constant_j_kgk * delivery_k), 0.0)
-    p_r, t_r = receiver_pressure_pa(p, y, mode), receiver_temperature_k(p, y, mode)
+    p_r, t_r = receiver_pressure_pa(p, y, mode), receiver_temperature_k(p, y)
     open_work_w = mode["ports_open"] * p_d * p.diesel_area_m2 * v  # the receiver's gas on the diesel pistons
     turbine = flow.orifice_mass_flow_kg_s(p.nozzle_area_m2, 1.0, p_r, t_r, p.ambient_pressure_pa,
                                           p.ambient_temperature_k, p.gas_constant_j_kgk, gamma)

@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from enginelab import free_piston as fp
+from enginelab import free_piston_periodic as periodic
 from enginelab import free_piston_sensitivity as sens
+from enginelab.units import PSI_PA
 
 
 @pytest.fixture(scope="module")
@@ -56,3 +58,15 @@ def test_table_two_by_ad_equals_plus_and_minus_one_percent_and_shows_the_report_
     assert efficiency["fuel_flow_kg_s"] == pytest.approx(-1.0, abs=1e-6)
     assert max(abs(v) for k, v in efficiency.items() if k not in ("fuel_flow_kg_s", "specific_fuel_consumption_kg_j")) \
         < 1e-6
+
+
+def test_constant_delivery_pressure_trims_the_fuel_until_the_receiver_is_at_46_psia(settling, standard):
+    """ME-240 Table 2's "constant delivery pressure": the fuel per cycle is the unknown that puts
+    the periodic running's receiver at 46 psia; a higher pressure needs more fuel."""
+    target = periodic.DeliveryTarget("pressure", 46.0 * PSI_PA)
+    trimmed = periodic.periodic_running(settling, target, names=sens.WITH_RESPECT_TO, near=standard)
+    assert trimmed.converged
+    assert trimmed.figures["receiver_pressure_pa"] == pytest.approx(46.0 * PSI_PA, rel=1e-9)
+    above = periodic.periodic_running(settling, periodic.DeliveryTarget("pressure", 48.0 * PSI_PA),
+                                      names=sens.WITH_RESPECT_TO, near=standard)
+    assert above.fuel_per_cycle_kg > trimmed.fuel_per_cycle_kg
