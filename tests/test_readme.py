@@ -2,12 +2,10 @@
 
 import re
 import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from cli.enginelab_cli import README_COMMANDS_CHECKED_HERE
+from cli.enginelab_cli import README_COMMANDS_CHECKED_HERE, run
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 PYTHON_BLOCKS = re.findall(r"```python\n(.*?)```", README, re.S)
@@ -38,9 +36,7 @@ def block_folders(tmp_path_factory):
 
 @pytest.mark.parametrize("block,command", RUN_HERE, ids=[command for _, command in RUN_HERE])
 def test_cli_examples_run(block, command, block_folders):
-    args = shlex.split(command)[1:]
-    done = subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True,
-                          cwd=block_folders[block])
+    done = run(*shlex.split(command)[1:], cwd=block_folders[block])
     assert done.returncode == 0, done.stderr
 
 

@@ -588,6 +588,12 @@ START_POSITION_FRAC = 0.88
 START_PRESSURE_RATIO = 46.0 / 14.70
 
 
+def as_arrays(p: FreePistonParams) -> FreePistonParams:
+    """``p`` with every value a float64 array: Python floats and NumPy scalars then share one
+    compiled program (JAX traces a Python float as weakly typed)."""
+    return jax.tree.map(lambda v: np.asarray(v, float), p)
+
+
 @functools.cache
 def _compiled(model: FreePistonModel, cycles: int):
     return jax.jit(lambda p, y, mode: run_cycles(model, p, y, mode, cycles))
@@ -638,7 +644,7 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
     if start_receiver_pressure_pa is None:
         start_receiver_pressure_pa = START_PRESSURE_RATIO * p.ambient_pressure_pa
     y, mode = start(p, START_POSITION_FRAC * p.stroke_limit_m, start_receiver_pressure_pa, p.ambient_temperature_k)
-    t, y, mode, records = _compiled(model, cycles + 1)(p, y, mode)
+    t, y, mode, records = _compiled(model, cycles + 1)(as_arrays(p), y, mode)
     figures = {name: np.asarray(values)[1:] for name, values in cycle_figures(p, records).items()}
     code = int(mode["failure"])
     failure = FAILURES.get(code)

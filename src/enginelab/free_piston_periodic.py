@@ -50,7 +50,8 @@ class Section(NamedTuple):
         for i, name in enumerate(PERIODIC_STATES):
             y = y.at[fp._Y[name]].set(vector[i])
         mode = {**self.mode, **{name: vector[len(PERIODIC_STATES) + i] for i, name in enumerate(PERIODIC_MODE)}}
-        return Section(y, {**mode, "cycle_start_s": jnp.asarray(0.0)})
+        # just after IDP the burn's anchor is the cycle's peak pressure
+        return Section(y, {**mode, "cycle_start_s": jnp.asarray(0.0), "peak_pressure_pa": mode["diesel_pressure_pa"]})
 
 
 def section_of(run: fp.FreePistonRun) -> Section:
@@ -85,12 +86,11 @@ def with_changes(p: fp.FreePistonParams, names: tuple[str, ...], changes):
     return p.replace(**{name: getattr(p, name) * (1.0 + changes[i]) for i, name in enumerate(names)})
 
 
-def _residual(model, names, z, changes, p, section, scale, target_pa):
+def _residual(model, z, p, section, scale, target_pa):
     """The shooting's residual: the scaled change of the state over a cycle and, last, the fuel's
     equation (its factor z[-1] = 1, or with ``target_pa`` > 0 the receiver's pressure on it); with
     the cycle's figures as the auxiliary output."""
-    p = with_changes(p.replace(timing_dead_band_m=0.0), names, changes)
-    p = p.replace(fuel_per_cycle_kg=z[-1] * p.fuel_per_cycle_kg)
+    p = p.replace(timing_dead_band_m=0.0, fuel_per_cycle_kg=z[-1] * p.fuel_per_cycle_kg)
     vector = z[:-1] * scale
     following, record = cycle_map(model, p, section, vector)
     figures = fp.cycle_figures(p, record)
@@ -99,22 +99,28 @@ def _residual(model, names, z, changes, p, section, scale, target_pa):
 
 
 @functools.cache
-def _newton_pieces(model: fp.FreePistonModel, names: tuple[str, ...]):
-    """The residual with its Jacobian in the unknowns (for Newton), and with its Jacobians in the
-    unknowns and the parameters' changes (for the implicit-function theorem), compiled."""
-    def residual(z, changes, *rest):
-        value, figures = _residual(model, names, z, changes, *rest)
+def _newton_step(model: fp.FreePistonModel):
+    """The residual, its Jacobian in the unknowns and the figures, compiled once for any parameters."""
+    def residual(z, *rest):
+        value, figures = _residual(model, z, *rest)
         return value, (value, figures)
 
-    def with_jacobian(z, changes, *rest):
-        jacobian, (value, figures) = jax.jacfwd(residual, has_aux=True)(z, changes, *rest)
+    def with_jacobian(z, *rest):
+        jacobian, (value, figures) = jax.jacfwd(residual, has_aux=True)(z, *rest)
         return value, jacobian, figures
+    return jax.jit(with_jacobian)
 
-    def figure_derivatives(z, changes, *rest):
-        residual, figures = jax.jacfwd(lambda z, c: _residual(model, names, z, c, *rest), argnums=(0, 1))(z, changes)
+
+@functools.cache
+def _implicit_pieces(model: fp.FreePistonModel, names: tuple[str, ...]):
+    """The residual's and the figures' Jacobians in the unknowns and in the relative changes of the
+    parameters ``names`` (for the implicit-function theorem), compiled."""
+    def derivatives(z, changes, p, *rest):
+        residual, figures = jax.jacfwd(lambda z, c: _residual(model, z, with_changes(p, names, c), *rest),
+                                       argnums=(0, 1))(z, changes)
         return (*residual, {name: pair[0] for name, pair in figures.items()},
                 {name: pair[1] for name, pair in figures.items()})
-    return jax.jit(with_jacobian), jax.jit(figure_derivatives)
+    return jax.jit(derivatives)
 
 
 def _scale(section: Section, p: fp.FreePistonParams):
@@ -146,16 +152,16 @@ class PeriodicRunning:
 
 
 def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None,
-                     names: tuple[str, ...] = (), changes=None, near: PeriodicRunning | None = None) -> PeriodicRunning:
+                     params: fp.FreePistonParams | None = None, near: PeriodicRunning | None = None) -> PeriodicRunning:
     """The periodic running near the end of ``run`` (its guess, or ``near``'s solution, found from
     the same run), by Newton shooting; with ``target``, at the fuel per cycle that meets it; with
-    ``changes``, of the parameters ``names`` times (1 + changes)."""
+    ``params``, of those parameters instead of the run's."""
+    params = run.params if params is None else params
     section = section_of(run)
     scale = _scale(section, run.params)
-    changes = jnp.zeros(len(names)) if changes is None else jnp.asarray(changes, float)
-    target_pa = 0.0 if target is None else target.pressure_pa(with_changes(run.params, names, changes))
-    with_jacobian, _ = _newton_pieces(run.model, names)
-    rest = (changes, run.params, section, scale, target_pa)
+    target_pa = 0.0 if target is None else target.pressure_pa(params)
+    with_jacobian = _newton_step(run.model)
+    rest = (fp.as_arrays(params), section, scale, target_pa)
 
     def equations(z):
         value, jacobian, _ = with_jacobian(jnp.asarray(z), *rest)
@@ -167,7 +173,7 @@ def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None
     value, jacobian, figures = with_jacobian(jnp.asarray(found.x), *rest)
     converged = bool(found.success and np.max(np.abs(np.asarray(value))) < 1e-8)
     states = np.asarray(jacobian)[:-1, :-1] + np.eye(len(scale))  # d(next)/d(this), scaled alike
-    fuel_kg = float(found.x[-1] * with_changes(run.params, names, changes).fuel_per_cycle_kg)
+    fuel_kg = float(found.x[-1] * params.fuel_per_cycle_kg)
     return PeriodicRunning({name: float(v) for name, v in figures.items()}, fuel_kg, np.linalg.eigvals(states),
                            converged, found.x, np.asarray(scale), section)
 
@@ -176,9 +182,8 @@ def figure_derivatives(run: fp.FreePistonRun, running: PeriodicRunning, names: t
     """d figure / d change of each of ``names`` (relative changes) along the periodic running at
     constant fuel per cycle (found without a target), by the implicit-function theorem:
     dz/dc = -(∂r/∂z)⁻¹ ∂r/∂c, dF/dc = ∂F/∂c + ∂F/∂z dz/dc."""
-    _, derivatives = _newton_pieces(run.model, names)
-    residual_z, residual_c, figures_z, figures_c = derivatives(
-        jnp.asarray(running.solution), jnp.zeros(len(names)), run.params, running.section,
+    residual_z, residual_c, figures_z, figures_c = _implicit_pieces(run.model, names)(
+        jnp.asarray(running.solution), jnp.zeros(len(names)), fp.as_arrays(run.params), running.section,
         jnp.asarray(running.scale), 0.0)
     dz = -np.linalg.solve(np.asarray(residual_z), np.asarray(residual_c))
     return {name: np.asarray(figures_c[name]) + np.asarray(figures_z[name]) @ dz for name in figures_c}

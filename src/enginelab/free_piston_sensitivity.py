@@ -82,7 +82,7 @@ def _table_order(figures: dict) -> np.ndarray:
 
 def standard_running(run: fp.FreePistonRun) -> periodic.PeriodicRunning:
     """The periodic running near the end of a settled ``run``, compiled for the table's derivatives."""
-    found = periodic.periodic_running(run, names=WITH_RESPECT_TO)
+    found = periodic.periodic_running(run)
     if not found.converged:
         raise ArithmeticError("the shooting for the periodic running did not converge")
     return found
@@ -103,7 +103,8 @@ def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, r
     from the standard one; ``report(share done)`` after each parameter. With ``rows``, only those
     of Table 2's parameters are perturbed (the others' rows are NaN)."""
     def figures(changes):
-        found = periodic.periodic_running(run, names=WITH_RESPECT_TO, changes=changes, near=standard)
+        found = periodic.periodic_running(run, params=periodic.with_changes(run.params, WITH_RESPECT_TO, changes),
+                                          near=standard)
         if not found.converged:
             raise ArithmeticError(f"the shooting did not converge with the changes {changes}")
         return _table_order(found.figures)

@@ -564,3 +564,32 @@ def free_piston_stability(runs: dict, path: Path) -> Path:
         ax.grid(True, alpha=0.3)
     ax_idp.legend(title="receiver")
     return _save(fig, path)
+
+
+def free_piston_sweep(curves: dict, axis: tuple[str, float, float], shown, path: Path) -> Path:
+    """The gasifier's performance against a parameter (NRC ME-240 Figures 5-20): each of ``shown``'s
+    figures ((key, label, factor from SI, unit)) in a panel, one line per curve (``curves``: label
+    -> sweep points), the parameter's standard value a vertical line (``axis``: its label, its factor
+    from SI, that value in SI). Unstable runnings are hollow; points without one are left out."""
+    label, factor, standard = axis
+    plt = _pyplot()
+    columns = (len(shown) + 1) // 2
+    fig, axes = plt.subplots(2, columns, figsize=(3.4 * columns, 6.5), sharex=True, layout="constrained")
+    for (key, name, to_unit, unit), ax in zip(shown, axes.flat):
+        for curve, points in curves.items():
+            found = sorted((p for p in points if p.figures is not None), key=lambda p: p.value)
+            x = np.array([p.value * factor for p in found])
+            y = np.array([p.figures[key] * to_unit for p in found])
+            line, = ax.plot(x, y, "-", label=curve)
+            stable = np.array([p.stable for p in found], bool)
+            ax.plot(x[stable], y[stable], "o", color=line.get_color(), ms=4)
+            ax.plot(x[~stable], y[~stable], "o", mfc="none", color=line.get_color(), ms=6)
+        ax.axvline(standard * factor, color="0.5", lw=0.8, ls="--")
+        ax.set_title(f"{name} [{unit}]", fontsize=9)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel(label)
+    if len(curves) > 1:
+        axes.flat[0].legend(fontsize=8)
+    fig.suptitle("free-piston gasifier: periodic running against " + label.split(" [")[0])
+    return _save(fig, path)

@@ -1,16 +1,38 @@
-"""Running the ``enginelab`` command as a user does, in a subprocess."""
+"""Running the ``enginelab`` command as a user does: in this process (its imports and compiled
+programs then serve a test file's every command), or in a fresh one for what a process sets when it
+starts (the compilation cache, what it imports)."""
 
+import contextlib
 import os
 import shlex
 import subprocess
 import sys
 from pathlib import Path
+from typing import NamedTuple
+
+from typer.testing import CliRunner
+
+from enginelab.cli import app
 
 # the subprocesses share the suite's persistent compilation cache
 ENV = {**os.environ, "ENGINELAB_CACHE_DIR": str(Path(__file__).resolve().parents[2] / ".jax_cache")}
 
 
-def run(*args, cwd=None, env=None):
+class Done(NamedTuple):
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def run(*args, cwd=None):
+    """``enginelab args`` in this process, in folder ``cwd``: its exit code and what it printed."""
+    with contextlib.chdir(cwd or os.getcwd()):
+        result = CliRunner().invoke(app, list(args), catch_exceptions=False, prog_name="enginelab")
+    return Done(result.exit_code, result.stdout, result.stderr)
+
+
+def run_fresh(*args, cwd=None, env=None):
+    """``enginelab args`` in a new process, with ``env`` added to its environment."""
     return subprocess.run([sys.executable, "-m", "enginelab", *args], capture_output=True, text=True, cwd=cwd,
                           env={**ENV, **(env or {})})
 

@@ -1,4 +1,4 @@
-"""The enginelab command run for real, in a subprocess."""
+"""The enginelab command run for real, as a user types it."""
 
 import json
 import subprocess
@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run
+from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run, run_fresh
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
@@ -226,16 +226,16 @@ def test_the_compilation_cache_survives_corruption_and_can_be_turned_off(tmp_pat
     cache = tmp_path / "cache"
     args = ("engine", "--preset", "idle-4", "--duration-s", "2", "--format", "json", "--out", str(tmp_path),
             "--overwrite")
-    first = run(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
+    first = run_fresh(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
     assert first.returncode == 0, first.stderr
     entries = [p for p in cache.rglob("*") if p.is_file()]
     assert entries, "the run's compilation was not cached"
     for entry in entries:
         entry.write_bytes(b"not a compiled program")
-    again = run(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
+    again = run_fresh(*args, env={"ENGINELAB_CACHE_DIR": str(cache)})
     assert again.returncode == 0, again.stderr
     assert json.loads(again.stdout)["kpis"] == json.loads(first.stdout)["kpis"]
-    off = run(*args, env={"ENGINELAB_CACHE_DIR": "off"}, cwd=tmp_path)
+    off = run_fresh(*args, env={"ENGINELAB_CACHE_DIR": "off"}, cwd=tmp_path)
     assert off.returncode == 0, off.stderr
 
 

@@ -2,6 +2,7 @@
 
 import json
 
+import pytest
 from enginelab_cli import README_COMMANDS_CHECKED_HERE, readme_args, run
 
 from enginelab.units import INCH_M, PSI_PA
@@ -33,3 +34,36 @@ def test_free_piston_run_refuses_bad_input_at_once_and_reports_a_limit_hit(tmp_p
     assert failed.returncode == 1
     assert "position_m = 0.1321 m (5.200 in): the pistons hit the outer mechanical limit at t = " in failed.stderr
     assert not (tmp_path / "free-piston-model-2").exists()
+
+
+def test_free_piston_sweep_tabulates_and_plots_the_running_along_a_parameter(tmp_path):
+    """ME-240 Figure 8: the running against the viscous friction coefficient; more friction, less
+    gas horsepower. A load the pistons cannot carry is a row with no figures and the reason."""
+    done = run("free-piston", "sweep", "--parameter", "viscous_friction_n_s_m", "--values",
+               "0lbf*s/in,0.1lbf*s/in,0.2lbf*s/in", "--cycles", "150", "--format", "json", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert report["unit"] == "lbf·s/in"
+    rows = report["rows"]
+    assert [row["viscous_friction_n_s_m [lbf·s/in]"] for row in rows] == pytest.approx([0.0, 0.1, 0.2])
+    power = [row["gas horsepower [hp]"] for row in rows]
+    assert power[0] > power[1] > power[2] and all(row["note"] == "" for row in rows)
+    assert all(row["largest multiplier"] < 1.0 for row in rows)
+    folder = tmp_path / "free-piston-sweep-viscous_friction_n_s_m"
+    assert {p.name for p in folder.iterdir()} == {"sweep.png", "sweep.csv"}
+    table = run("free-piston", "sweep", "--parameter", "fuel_per_cycle_kg", "--values", "0.05g,0.1g", "--cycles",
+                "150", "--no-plot", "--out", str(tmp_path))
+    assert table.returncode == 0, table.stderr
+    assert "at 0.1 g: the pistons hit the outer mechanical limit" in table.stdout
+
+
+def test_free_piston_sweep_refuses_bad_options_at_once(tmp_path):
+    refused = run("free-piston", "sweep", "--parameter", "fuel_per_cyle_kg", "--values", "1g", "--curve",
+                  "coulomb_friction_n=100lbf,-5lbf", "--delivery-pressure", "46", "--out", str(tmp_path))
+    assert refused.returncode == 2
+    for part in ("--parameter = 'fuel_per_cyle_kg'", "did you mean 'fuel_per_cycle_kg'",
+                 "--curve (coulomb_friction_n) = -", "--delivery-pressure = '46': needs its unit"):
+        assert part in refused.stderr, part
+    held = run("free-piston", "sweep", "--parameter", "fuel_per_cycle_kg", "--values", "0.04g",
+               "--delivery-pressure", "46psi", "--out", str(tmp_path))
+    assert held.returncode == 2 and "the fuel is what it trims" in held.stderr

@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
-from ..errors import ParameterError, Problem, SimulationError
+from ..errors import ParameterError, Problem, SimulationError, unknown_choice
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
 from ..units import HORSEPOWER_W, INCH_M, POUND_MASS_KG, PSI_PA
@@ -285,3 +285,165 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
             if files:
                 console.print(f"wrote {', '.join(str(f) for f in files)}")
     run_guarded(act)
+
+
+def _parameter_unit(name: str) -> tuple[float, str]:
+    """(factor from SI, unit) in which a swept parameter is shown: Table 2's unit where it has one."""
+    from .. import free_piston_sensitivity as sens
+    from ..units import unit_of
+
+    units = {row[0]: (row[2], row[3]) for row in sens.ROWS} | {"fuel_per_cycle_kg": (1e3, "g")}
+    return units.get(name, (1.0, unit_of(name)))
+
+
+def _swept_values(params, name: str, texts: str, option: str) -> tuple[list[float], list[Problem]]:
+    """The SI values of a comma-separated list for the parameter ``name``, each checked as a field
+    of the parameter set (its unit as ``--set`` reads it), and the problems with them."""
+    values, problems = [], []
+    for text in texts.split(","):
+        try:
+            values.append(getattr(type(params).from_dict({**params.to_dict(), name: text.strip()}), name))
+        except ParameterError as error:
+            problems += [Problem(f"{option} ({problem.path})", problem.value, problem.allowed)
+                         for problem in error.problems]
+    return values, problems
+
+
+def _sweep_inputs(parameter, values, curve, models, delivery_pressure, cycles, config, sets):
+    """(the parameters, the swept values, the curves' parameter and values, the delivery target),
+    every problem with the options reported at once."""
+    from .. import free_piston as fp
+    from ..free_piston_periodic import DeliveryTarget
+
+    problems, params = [], fp.FreePistonParams()
+    for model in models:
+        try:
+            _, params = _inputs(model, cycles, config, sets)
+        except ParameterError as error:
+            problems += [problem for problem in error.problems if problem not in problems]
+    names = params.field_names()
+    asked = [("--parameter", "--values", parameter, values)]
+    if curve is not None:
+        name, _, texts = curve.partition("=")
+        asked.append(("--curve", "--curve", name.strip(), texts))
+    found, target = {}, None
+    for option, values_option, name, texts in asked:
+        if name not in names:
+            problems.append(unknown_choice(option, name, names))
+            continue
+        found[option], more = _swept_values(params, name, texts, values_option)
+        problems += more
+    if delivery_pressure is not None:
+        if parameter == "fuel_per_cycle_kg":
+            problems.append(Problem("--delivery-pressure", delivery_pressure, "cannot be held while the fuel per "
+                                    "cycle is swept: the fuel is what it trims"))
+        else:
+            try:
+                target = DeliveryTarget("pressure", quantity_option(delivery_pressure, "Pa", "--delivery-pressure",
+                                                                    "46psi"))
+            except ParameterError as error:
+                problems += error.problems
+    if problems:
+        raise ParameterError(problems)
+    return (params, found["--parameter"], asked[-1][2] if curve is not None else None, found.get("--curve", [None]),
+            target)
+
+
+@free_piston_app.command("sweep")
+def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swept (a field of the parameter "
+                                                               "set, e.g. fuel_per_cycle_kg).")],
+                  values: Annotated[str, typer.Option(help="Its values, comma-separated, each with its unit "
+                                                           "(e.g. 0.03g,0.04g,0.05g).")],
+                  curve: Annotated[Optional[str], typer.Option(help="A second parameter, one curve for each of "
+                                                                     "its values: NAME=V1,V2,…")] = None,
+                  combustion_model: Annotated[Optional[list[int]], typer.Option(
+                      help="1 or 2 (ME-240 §3.1); repeat for a curve of each.")] = None,
+                  delivery_pressure: Annotated[Optional[str], typer.Option(
+                      help="Trim the fuel per cycle at each point until the receiver is at this pressure "
+                           "(Table 2's 'constant delivery pressure', e.g. 46psi); default: constant fuel per "
+                           "cycle.")] = None,
+                  cycles: Annotated[int, typer.Option(help="Cycles from the air start before the first "
+                                                           "shooting.")] = 100,
+                  config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
+                  overwrite: OverwriteOption = False, plot: PlotOption = True,
+                  format: FormatOption = OutputFormat.table):
+    """ME-240's performance studies (Figures 5-8, and 9-20 over a range): the periodic running at each
+    value of a parameter, for each combustion model and each value of a second parameter, found
+    by Newton shooting continued from value to value."""
+    def act():
+        from .. import free_piston as fp
+        from .. import free_piston_sweep as sweeps
+        from .. import plotting
+
+        models = combustion_model or [2]
+        params, swept, curve_name, curve_values, target = _sweep_inputs(
+            parameter, values, curve, models, delivery_pressure, cycles, config, set_)
+        factor, unit = _parameter_unit(parameter)
+        curves = {}
+        with progress_bar("sweep", format is not OutputFormat.json) as report:
+            cases = [(model, value) for model in models for value in curve_values]
+            for i, (model, value) in enumerate(cases):
+                if value is curve_values[0]:  # each model's run from the air start, the sweeps' first guess
+                    run = fp.simulate(params, fp.FreePistonModel(model), cycles)
+                    if run.failure is not None:
+                        _raise_failure(run)
+                case = params if curve_name is None else params.replace(**{curve_name: value})
+                progress = None if report is None else (lambda share, i=i: report((i + share) / len(cases)))
+                curves[_curve_label(model, len(models), curve_name, value)] = sweeps.sweep(
+                    run, parameter, swept, target, params=case, cycles=cycles, report=progress)
+        header = ["curve", f"{parameter} [{unit}]", *(f"{label} [{to}]" for _, label, _, to, _ in SHOWN[:9]),
+                  "fuel per cycle [g]", "largest multiplier", "note"]
+        rows = [[label, point.value * factor,
+                 *((None,) * 11 if point.figures is None else
+                   (*(point.figures[key] * to_unit for key, _, to_unit, _, _ in SHOWN[:9]),
+                    point.fuel_per_cycle_kg * 1e3, point.largest_multiplier)), point.note or ""]
+                for label, points in curves.items() for point in points]
+        shown_rows = [["—" if v is None else v for v in row] for row in rows]
+        stem = f"free-piston-sweep-{parameter}"
+        with results_folder(out, stem, overwrite) as folder:
+            files = []
+            if folder is not None:
+                if plot:
+                    shown = [(key, label, to_unit, to) for key, label, to_unit, to, _ in SHOWN[:8]]
+                    files.append(plotting.free_piston_sweep(curves, (f"{parameter} [{unit}]", factor,
+                                                                     getattr(params, parameter)), shown,
+                                                            folder / "sweep.png"))
+                atomic_write(folder / "sweep.csv", csv_text(header, shown_rows).encode())
+                files.append(folder / "sweep.csv")
+        files = [out / stem / f.name for f in files]
+        if format is OutputFormat.json:
+            print_json({"parameter": parameter, "unit": unit, "rows": [dict(zip(header, row)) for row in rows],
+                        "files": [str(f) for f in files]})
+        elif format is OutputFormat.csv:
+            print_csv(header, shown_rows)
+        else:
+            held = "constant fuel per cycle" if target is None else f"the receiver held at {delivery_pressure}"
+            for label, points in curves.items():
+                _print_sweep(label, points, parameter, factor, unit, held, target is not None)
+            if files:
+                console.print(f"wrote {', '.join(str(f) for f in files)}")
+    run_guarded(act)
+
+
+def _print_sweep(label, points, parameter, factor, unit, held, trimmed):
+    """One curve's sweep as a table, a column for each value (four digits), its notes below it."""
+    lines = [(f"{name} [{to}]", lambda point, key=key, to_unit=to_unit: point.figures[key] * to_unit)
+             for key, name, to_unit, to, _ in SHOWN[:9]]
+    if trimmed:
+        lines.append(("fuel per cycle [g]", lambda point: point.fuel_per_cycle_kg * 1e3))
+    lines.append(("largest Floquet multiplier", lambda point: point.largest_multiplier))
+    rows = [[name, *("—" if point.figures is None else float(f"{get(point):.4g}") for point in points)]
+            for name, get in lines]
+    header = [f"{parameter} [{unit}]", *(f"{point.value * factor:.4g}" for point in points)]
+    console.print(rich_table(f"{label + ': ' if label else ''}periodic running, {held}", header, rows))
+    for point in points:
+        if point.note:
+            console.print(f"  at {point.value * factor:.4g} {unit}: {point.note}")
+
+
+def _curve_label(model: int, models: int, name: str | None, value: float | None) -> str:
+    parts = [f"model {'I' * model}"] if models > 1 or name is None else []
+    if name is not None:
+        factor, unit = _parameter_unit(name)
+        parts.append(f"{name} = {value * factor:.4g}" + ("" if unit in ("-", "1") else f" {unit}"))
+    return ", ".join(parts)
