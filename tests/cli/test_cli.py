@@ -1,13 +1,37 @@
-"""The enginelab command run for real, as a user types it."""
+"""The enginelab command run for real, as a user types it; the README's commands as printed (here,
+so that they share this process's compiled programs with the tests of the same commands)."""
 
 import json
+import re
+import shlex
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run, run_fresh
+
+README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+# (block, command): the commands of one console block run in turn in one folder, as a user types
+# them (a later one may read what an earlier one wrote)
+README_COMMANDS = [(index, line) for index, block in enumerate(re.findall(r"```console\n(.*?)```", README, re.S))
+                   for line in block.splitlines() if line.startswith("enginelab ")]
+# those a CLI test runs as printed and checks further are left to it (none of them writes what a
+# later command reads)
+RUN_AS_PRINTED = [(block, command) for block, command in README_COMMANDS if command not in README_COMMANDS_CHECKED_HERE]
+
+
+@pytest.fixture(scope="module")
+def block_folders(tmp_path_factory):
+    return {index: tmp_path_factory.mktemp(f"block{index}") for index, _ in README_COMMANDS}
+
+
+@pytest.mark.parametrize("block,command", RUN_AS_PRINTED, ids=[command for _, command in RUN_AS_PRINTED])
+def test_readme_commands_run_as_printed(block, command, block_folders):
+    done = run(*shlex.split(command)[1:], cwd=block_folders[block])
+    assert done.returncode == 0, done.stderr
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
