@@ -81,7 +81,7 @@ def _table_order(figures: dict) -> np.ndarray:
 
 
 def standard_running(run: fp.FreePistonRun) -> periodic.PeriodicRunning:
-    """The periodic running near the end of a settled ``run``, compiled for the table's derivatives."""
+    """The periodic running near the end of a settled ``run``, which the table's derivatives are taken at."""
     found = periodic.periodic_running(run)
     if not found.converged:
         raise ArithmeticError("the shooting for the periodic running did not converge")
