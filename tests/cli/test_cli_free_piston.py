@@ -65,5 +65,6 @@ def test_free_piston_sweep_refuses_bad_options_at_once(tmp_path):
                  "--curve (coulomb_friction_n) = -", "--delivery-pressure = '46': needs its unit"):
         assert part in refused.stderr, part
     held = run("free-piston", "sweep", "--parameter", "fuel_per_cycle_kg", "--values", "0.04g",
-               "--delivery-pressure", "46psi", "--out", str(tmp_path))
-    assert held.returncode == 2 and "the fuel is what it trims" in held.stderr
+               "--delivery-pressure", "46psi", "--curve", "timing_dead_band_m=0in", "--out", str(tmp_path))
+    assert held.returncode == 2
+    assert "the fuel is what it trims" in held.stderr and "without the settling runs' dead band" in held.stderr

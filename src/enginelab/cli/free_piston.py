@@ -331,6 +331,10 @@ def _sweep_inputs(parameter, values, curve, models, delivery_pressure, cycles, c
         if name not in names:
             problems.append(unknown_choice(option, name, names))
             continue
+        if name == "timing_dead_band_m":
+            problems.append(Problem(option, name, "cannot be swept: the periodic running follows IDP exactly, "
+                                    "without the settling runs' dead band"))
+            continue
         found[option], more = _swept_values(params, name, texts, values_option)
         problems += more
     if delivery_pressure is not None:
