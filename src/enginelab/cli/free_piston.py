@@ -287,13 +287,15 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
     run_guarded(act)
 
 
-def _parameter_unit(name: str) -> tuple[float, str]:
-    """(factor from SI, unit) in which a swept parameter is shown: Table 2's unit where it has one."""
+def _parameter_unit(name: str) -> tuple[str, float, str]:
+    """(label, factor from SI, unit) with which a swept parameter is shown: Table 2's where it is
+    one of the table's."""
     from .. import free_piston_sensitivity as sens
     from ..units import unit_of
 
-    units = {row[0]: (row[2], row[3]) for row in sens.ROWS} | {"fuel_per_cycle_kg": (1e3, "g")}
-    return units.get(name, (1.0, unit_of(name)))
+    shown = {row[0]: (row[1], row[2], row[3]) for row in sens.ROWS} | {"fuel_per_cycle_kg": ("fuel per cycle", 1e3,
+                                                                                            "g")}
+    return shown.get(name, (name, 1.0, unit_of(name)))
 
 
 def _swept_values(params, name: str, texts: str, option: str) -> tuple[list[float], list[Problem]]:
@@ -382,7 +384,7 @@ def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swe
         models = combustion_model or [2]
         params, swept, curve_name, curve_values, target = _sweep_inputs(
             parameter, values, curve, models, delivery_pressure, cycles, config, set_)
-        factor, unit = _parameter_unit(parameter)
+        axis_label, factor, unit = _parameter_unit(parameter)
         curves = {}
         with progress_bar("sweep", format is not OutputFormat.json) as report:
             cases = [(model, value) for model in models for value in curve_values]
@@ -409,7 +411,7 @@ def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swe
             if folder is not None:
                 if plot:
                     shown = [(key, label, to_unit, to) for key, label, to_unit, to, _ in SHOWN[:8]]
-                    files.append(plotting.free_piston_sweep(curves, (f"{parameter} [{unit}]", factor,
+                    files.append(plotting.free_piston_sweep(curves, (f"{axis_label} [{unit}]", factor,
                                                                      getattr(params, parameter)), shown,
                                                             folder / "sweep.png"))
                 atomic_write(folder / "sweep.csv", csv_text(header, shown_rows).encode())
@@ -448,6 +450,6 @@ def _print_sweep(label, points, parameter, factor, unit, held, trimmed):
 def _curve_label(model: int, models: int, name: str | None, value: float | None) -> str:
     parts = [f"model {'I' * model}"] if models > 1 or name is None else []
     if name is not None:
-        factor, unit = _parameter_unit(name)
+        _, factor, unit = _parameter_unit(name)
         parts.append(f"{name} = {value * factor:.4g}" + ("" if unit in ("-", "1") else f" {unit}"))
     return ", ".join(parts)
