@@ -287,7 +287,7 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
     run_guarded(act)
 
 
-def _parameter_unit(name: str) -> tuple[str, float, str]:
+def _parameter_display(name: str) -> tuple[str, float, str]:
     """(label, factor from SI, unit) with which a swept parameter is shown: Table 2's where it is
     one of the table's."""
     from .. import free_piston_sensitivity as sens
@@ -384,7 +384,7 @@ def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swe
         models = combustion_model or [2]
         params, swept, curve_name, curve_values, target = _sweep_inputs(
             parameter, values, curve, models, delivery_pressure, cycles, config, set_)
-        axis_label, factor, unit = _parameter_unit(parameter)
+        axis_label, factor, unit = _parameter_display(parameter)
         curves = {}
         with progress_bar("sweep", format is not OutputFormat.json) as report:
             cases = [(model, value) for model in models for value in curve_values]
@@ -450,6 +450,6 @@ def _print_sweep(label, points, parameter, factor, unit, held, trimmed):
 def _curve_label(model: int, models: int, name: str | None, value: float | None) -> str:
     parts = [f"model {'I' * model}"] if models > 1 or name is None else []
     if name is not None:
-        _, factor, unit = _parameter_unit(name)
+        _, factor, unit = _parameter_display(name)
         parts.append(f"{name} = {value * factor:.4g}" + ("" if unit in ("-", "1") else f" {unit}"))
     return ", ".join(parts)
