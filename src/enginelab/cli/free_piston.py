@@ -351,8 +351,8 @@ def _sweep_inputs(parameter, values, curve, models, delivery_pressure, cycles, c
                 problems += error.problems
     if problems:
         raise ParameterError(problems)
-    return (params, found["--parameter"], asked[-1][2] if curve is not None else None, found.get("--curve", [None]),
-            target)
+    curve_name = asked[1][2] if len(asked) > 1 else None
+    return params, found["--parameter"], curve_name, found.get("--curve", [None]), target
 
 
 @free_piston_app.command("sweep")
@@ -387,16 +387,17 @@ def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swe
         axis_label, factor, unit = _parameter_display(parameter)
         curves = {}
         with progress_bar("sweep", format is not OutputFormat.json) as report:
-            cases = [(model, value) for model in models for value in curve_values]
-            for i, (model, value) in enumerate(cases):
-                if value is curve_values[0]:  # each model's run from the air start, the sweeps' first guess
-                    run = fp.simulate(params, fp.FreePistonModel(model), cycles)
-                    if run.failure is not None:
-                        _raise_failure(run)
-                case = params if curve_name is None else params.replace(**{curve_name: value})
-                progress = None if report is None else (lambda share, i=i: report((i + share) / len(cases)))
-                curves[_curve_label(model, len(models), curve_name, value)] = sweeps.sweep(
-                    run, parameter, swept, target, params=case, cycles=cycles, report=progress)
+            count = len(models) * len(curve_values)
+            for m, model in enumerate(models):
+                run = fp.simulate(params, fp.FreePistonModel(model), cycles)  # the sweeps' first guess
+                if run.failure is not None:
+                    _raise_failure(run)
+                for c, value in enumerate(curve_values):
+                    case = params if curve_name is None else params.replace(**{curve_name: value})
+                    done = m * len(curve_values) + c
+                    progress = None if report is None else (lambda share, done=done: report((done + share) / count))
+                    curves[_curve_label(model, len(models), curve_name, value)] = sweeps.sweep(
+                        run, parameter, swept, target, params=case, cycles=cycles, report=progress)
         header = ["curve", f"{parameter} [{unit}]", *(f"{label} [{to}]" for _, label, _, to, _ in SHOWN[:9]),
                   "fuel per cycle [g]", "largest multiplier", "note"]
         rows = [[label, point.value * factor,
