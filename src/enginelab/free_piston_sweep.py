@@ -5,7 +5,8 @@ Table 2's parameters over a range about its standard value).
 
 Each point is the periodic running found by Newton shooting (:mod:`.free_piston_periodic`),
 continued from its neighbour outward from the settled run's own value; where the continuation
-does not converge, the point is settled afresh from the air start and shot from there. A point
+does not converge, it is shot again from the run's end, and failing that settled afresh from the
+air start and shot from there. A point
 with no running (a limit hit, no gas exchange, no convergence) says why, and one whose largest
 Floquet multiplier is 1 or more is marked unstable: settling would never reach it.
 """
@@ -79,10 +80,12 @@ def sweep(run: fp.FreePistonRun, name: str, values, target: periodic.DeliveryTar
         for index in chain:
             point = params.replace(**{name: values[index]})
             found = None if near is None else _shot(base, point, target, near)
+            if found is None:  # Newton from the base run's own end, where the neighbour's led it astray
+                found = _shot(base, point, target, None)
             if found is None:
                 settling = fp.simulate(point, run.model, cycles)
                 if settling.failure is not None:
-                    points[index] = _missing(values[index], settling.failure)
+                    points[index] = _missing(values[index], f"settling from the air start: {settling.failure}")
                 else:
                     base, found = settling, _shot(settling, point, target, None)
             if found is not None:

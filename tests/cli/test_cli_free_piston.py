@@ -54,7 +54,8 @@ def test_free_piston_sweep_tabulates_and_plots_the_running_along_a_parameter(tmp
     table = run("free-piston", "sweep", "--parameter", "fuel_per_cycle_kg", "--values", "0.05g,0.1g", "--cycles",
                 "150", "--no-plot", "--out", str(tmp_path))
     assert table.returncode == 0, table.stderr
-    assert "at 0.1 g: the pistons hit the outer mechanical limit" in table.stdout
+    assert ("at 0.1 g: settling from the air start: the pistons hit the outer mechanical limit"
+            in " ".join(table.stdout.split()))  # as the terminal wraps it
 
 
 def test_free_piston_sweep_refuses_bad_options_at_once(tmp_path):
