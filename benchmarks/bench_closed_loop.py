@@ -2,7 +2,7 @@
 ``input_output_response`` on the same loop, at equal accuracy.
 
 The loop: si-2l (eight states) trimmed at 1500 rpm and 40 N·m, the H-infinity mixed-sensitivity
-controller designed on its exact linearisation (:func:`enginelab.speed_control.hinf_design`,
+controller designed on its exact linearisation (:func:`enginelab.control.speed_control.hinf_design`,
 residualised to order 4) and the electronic throttle with its travel and rate limits
 (:class:`enginelab.components.controllers.ThrottleActuator`); 14 states. The test: +100 rpm at
 1 s, +40 N·m at 4 s, +200 rpm at 7 s (the larger step of ``enginelab control speed`` would close
@@ -25,8 +25,9 @@ import numba
 import numpy as np
 from bench_engine import TOLERANCES, _alternate, _Problem, _row
 
-from enginelab import presets, speed_control
-from enginelab.simulation import Simulation
+from enginelab import presets
+from enginelab.control import speed_control
+from enginelab.core.simulation import Simulation
 
 import handwritten_si2l
 from harness import Measurement

@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 from harness import Measurement, best_seconds
 
@@ -139,7 +139,7 @@ _MEMORY_SCRIPT = """
 import gc
 from pathlib import Path
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 def status(field):
     line = next(l for l in Path("/proc/self/status").read_text().splitlines() if l.startswith(field))

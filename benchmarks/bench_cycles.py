@@ -8,7 +8,7 @@ import math
 import jax
 import numpy as np
 
-from enginelab import cycles as C
+from enginelab.analysis import cycles as C
 
 from harness import Measurement, best_seconds
 

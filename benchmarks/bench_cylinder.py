@@ -21,9 +21,9 @@ import numpy as np
 from bench_engine import TOLERANCES, _alternate
 from scipy.integrate import solve_ivp
 
-from enginelab import cylinder_cycle as cc
-from enginelab import cylinder_maps
-from enginelab.cylinder_presets import cylinder_preset
+from enginelab.analysis import cylinder_maps
+from enginelab.components import cylinder_cycle as cc
+from enginelab.presets.cylinders import cylinder_preset
 
 import handwritten_cylinder as hc
 from harness import Measurement

@@ -23,7 +23,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from enginelab import drive_cycles, drives, presets, quasi_static
+from enginelab import presets
+from enginelab.analysis import drives
+from enginelab.assemblies import quasi_static
+from enginelab.scenarios import drive_cycles
 
 from harness import Measurement, best_seconds
 

@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
-from enginelab import free_piston as fp
-from enginelab import free_piston_periodic as periodic
-from enginelab import free_piston_sensitivity as sens
+from enginelab.analysis import free_piston_periodic as periodic
+from enginelab.analysis import free_piston_sensitivity as sens
+from enginelab.components import free_piston as fp
 
 from harness import Measurement, best_seconds
 

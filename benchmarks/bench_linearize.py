@@ -13,7 +13,7 @@ the largest entry of its row here). A complex step would be tighter, but the mod
 minima are not defined for complex numbers. Errors are per entry, relative to the largest
 entry of its row (so that a round-off value beside a large one does not count as a 100 % error).
 Columns on a kink (si-2l and cng-4hf1 sit at λ = 1, the corner of min(fuel, air / L_st)) have
-no derivative to score; :func:`enginelab.operating_point.linearize` reports them with both
+no derivative to score; :func:`enginelab.analysis.operating_point.linearize` reports them with both
 one-sided columns, and they are left out here.
 """
 
@@ -28,7 +28,7 @@ import numpy as np
 from bench_engine import _alternate
 
 from enginelab import presets
-from enginelab.operating_point import _evaluated, find_operating_point, linearize
+from enginelab.analysis.operating_point import _evaluated, find_operating_point, linearize
 
 import handwritten_si2l
 from harness import Measurement

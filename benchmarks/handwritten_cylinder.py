@@ -1,4 +1,4 @@
-"""The crank-angle single-zone cylinder of :mod:`enginelab.cylinder_cycle`, transcribed to numba: the
+"""The crank-angle single-zone cylinder of :mod:`enginelab.components.cylinder_cycle`, transcribed to numba: the
 baselines' best form of its right-hand side (per radian of crank angle), and a hand-written fixed
 RK4 loop, the limit row. Only a premixed (SI) cylinder with a single Wiebe function and no pin
 offset. The limit row's error against the reference equals enginelab's at the same steps (5.2e-5 at
@@ -11,7 +11,7 @@ import math
 import numba
 import numpy as np
 
-from enginelab import cylinder_cycle as cc
+from enginelab.components import cylinder_cycle as cc
 from enginelab.physics import fuels, gas
 
 T_REF = gas.REFERENCE_TEMPERATURE_K
@@ -135,7 +135,7 @@ def _stream(area, v, p_port, t_port, b_port, p, t, b, fresh, burned):
 
 @numba.njit(cache=True)
 def rhs(angle, x, latched, v, fresh, burned):
-    """The 13 rates of :data:`enginelab.cylinder_cycle.STATES` per radian."""
+    """The 13 rates of :data:`enginelab.components.cylinder_cycle.STATES` per radian."""
     m_a, m_b, t = x[0], x[1], x[2]
     mass = m_a + m_b
     b = m_b / mass

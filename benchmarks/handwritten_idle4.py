@@ -19,7 +19,7 @@ enginelab's own Euler and RK4 runs (a difference beyond rounding means the two h
 and times both.
 
 Arithmetic follows enginelab's operation order, including its preparation stage
-(:mod:`enginelab.preparation`), which evaluates what depends on the parameters alone once and turns
+(:mod:`enginelab.core.preparation`), which evaluates what depends on the parameters alone once and turns
 a division by such a value into a multiplication by its reciprocal; :func:`parameters` holds those
 prepared values. Beyond that, the only liberty taken is to skip a branch whose value is discarded
 (enginelab evaluates both sides of a ``where``): the choked flow function is its value at the
@@ -50,7 +50,7 @@ _INV_4PI = 1.0 / (4.0 * math.pi)  # a division by 4π becomes this multiplicatio
 _INV_2PI = 1.0 / (2.0 * math.pi)
 _INV_1000 = 1.0 / 1000.0
 _FOUR_PI = 4.0 * math.pi
-_SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.integrators.METHODS
+_SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.core.integrators.METHODS
 
 # ---- the parameter vector: index of each entry (see parameters() for what each one is) -----------
 _NAMES = (
@@ -474,7 +474,7 @@ def check(step_s: float = 1e-3, duration_s: float = 10.0, tolerance: float = 1e-
     {"rates": {state: difference}, method: {"max_rel_diff": {state: difference},
     "enginelab_ns_per_step": …, "numba_ns_per_step": …}}."""
     from enginelab import presets
-    from enginelab.simulation import Simulation
+    from enginelab.core.simulation import Simulation
 
     engine = presets.preset("idle-4")
     assert engine.system.states == STATES, f"the states of idle-4 are now {engine.system.states}"

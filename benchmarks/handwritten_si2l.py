@@ -27,7 +27,7 @@ import numpy as np
 
 from handwritten_idle4 import laminar_coefficients
 
-_SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.integrators.METHODS
+_SIXTH, _THIRD = 1.0 / 6.0, 1.0 / 3.0  # RK4 weights, as in enginelab.core.integrators.METHODS
 
 # ---- parameter vector layout (index constants) --------------------------------------------------
 # idle (IdleSpeedControl)
@@ -425,7 +425,7 @@ def check(rhs_tolerance: float = 1e-12, final_tolerance: float = 1e-9) -> bool:
     from scipy.integrate import solve_ivp
 
     from enginelab import presets
-    from enginelab.simulation import Simulation
+    from enginelab.core.simulation import Simulation
 
     engine = presets.preset("si-2l")
     system, point = engine.system, engine.operating_point

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from enginelab import presets
+from enginelab.core.simulation import Simulation
 from enginelab.plotting import time_series
-from enginelab.simulation import Simulation
 
 out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
 engine = presets.preset("idle-4")

@@ -10,7 +10,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from enginelab import cycles
+from enginelab.analysis import cycles
 
 out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
 eps = np.linspace(4.0, 16.0, 13)

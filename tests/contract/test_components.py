@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 import enginelab.components
-from enginelab.components.base import Component
+from enginelab.core.component import Component
+from enginelab.core.system import System
 from enginelab.params import Params
-from enginelab.system import System
 from enginelab.units import unit_of
 
 

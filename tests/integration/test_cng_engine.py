@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 SPEED = 2000 * np.pi / 30
 

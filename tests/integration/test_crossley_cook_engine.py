@@ -6,8 +6,8 @@ import pytest
 from scipy.optimize import fsolve
 
 from enginelab.assemblies import crossley_cook_engine
+from enginelab.core.simulation import Simulation
 from enginelab.physics import crossley_cook as cc
-from enginelab.simulation import Simulation
 
 LOAD_NM = 25.0  # the torque the published initial state delivers (24.95 N·m)
 

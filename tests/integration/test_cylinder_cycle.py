@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from enginelab import cylinder_cycle as cc
+from enginelab.components import cylinder_cycle as cc
+from enginelab.core.integrators import runge_kutta_step
 from enginelab.errors import ParameterError
-from enginelab.integrators import runge_kutta_step
 from enginelab.physics import gas, ideal_cycles, kinematics, single_zone
 
 KAPPA = 1.4

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from enginelab import cylinder_cycle as cc
-from enginelab import cylinder_maps
-from enginelab.cylinder_presets import cylinder_preset
+from enginelab.analysis import cylinder_maps
+from enginelab.components import cylinder_cycle as cc
 from enginelab.errors import ParameterError
 from enginelab.physics import engine_map
+from enginelab.presets.cylinders import cylinder_preset
 
 SPEEDS = np.array([1500.0, 3000.0, 4500.0]) * math.pi / 30
 LOADS = np.array([0.4e5, 0.7e5, 1.0e5])

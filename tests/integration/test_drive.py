@@ -7,7 +7,10 @@ import jax
 import numpy as np
 import pytest
 
-from enginelab import drive_cycles, drives, presets, quasi_static
+from enginelab import presets
+from enginelab.analysis import drives
+from enginelab.assemblies import quasi_static
+from enginelab.scenarios import drive_cycles
 
 
 @pytest.fixture(scope="module")

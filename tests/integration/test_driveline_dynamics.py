@@ -6,7 +6,8 @@ and the wheels spin. And a converter whose fluid takes time (``converter_fluid: 
 import numpy as np
 import pytest
 
-from enginelab import drives, presets
+from enginelab import presets
+from enginelab.analysis import drives
 from enginelab.components.torque_converter import FluidTorqueConverter
 from enginelab.physics.road_load import STANDARD_GRAVITY_M_S2
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 CLOSED = np.radians(7.0)
 

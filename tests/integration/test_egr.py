@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import trapezoid
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 SPEED = 2000 * np.pi / 30
 

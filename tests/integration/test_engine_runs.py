@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from enginelab import presets, scenarios
+from enginelab.analysis.engine_runs import SETTLED_DRIFT_PER_S, drift_per_s, engine_kpis, run_engine
 from enginelab.components.crankshaft import Crankshaft
-from enginelab.engine_runs import SETTLED_DRIFT_PER_S, drift_per_s, engine_kpis, run_engine
+from enginelab.core.results import Result
+from enginelab.core.simulation import Simulation
 from enginelab.errors import WiringError
-from enginelab.results import Result
-from enginelab.simulation import Simulation
 
 SIGNALS = {"speed": "speed", "torque": "torque", "air_flow": "air", "fuel_flow": "fuel", "manifold_pressure": "p"}
 

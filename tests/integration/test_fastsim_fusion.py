@@ -5,7 +5,9 @@ what its accessories need, at the efficiency its curve gives."""
 import numpy as np
 import pytest
 
-from enginelab import drive_cycles, drives, presets
+from enginelab import presets
+from enginelab.analysis import drives
+from enginelab.scenarios import drive_cycles
 
 #: fuel energy, MJ, of FASTSim 3.1.0's SimDrive with its bundled 2012_Ford_Fusion.yaml on its
 #: bundled udds.csv and hwfet.csv (energy_fuel_joules of the engine's state; fastsim from PyPI)

@@ -5,7 +5,7 @@ but not the equilibrium (ME-240 §3.4), failures and bad parameters are reported
 import numpy as np
 import pytest
 
-from enginelab import free_piston as fp
+from enginelab.components import free_piston as fp
 from enginelab.errors import ParameterError
 from enginelab.units import HORSEPOWER_W, INCH_M, POUND_MASS_KG, PSI_PA
 

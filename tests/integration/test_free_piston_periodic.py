@@ -6,10 +6,10 @@ continuation along a parameter reproduces the report's studies of load, timing a
 import numpy as np
 import pytest
 
-from enginelab import free_piston as fp
-from enginelab import free_piston_periodic as periodic
-from enginelab import free_piston_sensitivity as sens
-from enginelab import free_piston_sweep as sweeps
+from enginelab.analysis import free_piston_periodic as periodic
+from enginelab.analysis import free_piston_sensitivity as sens
+from enginelab.analysis import free_piston_sweep as sweeps
+from enginelab.components import free_piston as fp
 from enginelab.units import HORSEPOWER_W, INCH_M, PSI_PA
 
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from enginelab import assemblies, presets
+from enginelab.core.simulation import Simulation
 from enginelab.physics import cylinder_charge
-from enginelab.simulation import Simulation
 
 SPEED = 2000 * np.pi / 30
 

@@ -8,8 +8,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from enginelab import cylinder_cycle as cc
-from enginelab import heat_release as hr
+from enginelab.analysis import heat_release as hr
+from enginelab.components import cylinder_cycle as cc
 from enginelab.physics import combustion
 
 KAPPA = 1.4

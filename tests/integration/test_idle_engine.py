@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 
 @pytest.fixture(scope="module")

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from enginelab import cylinder_cycle as cc
-from enginelab import ignition_control as ic
+from enginelab.components import cylinder_cycle as cc
+from enginelab.control import ignition_control as ic
 from enginelab.errors import ParameterError
 
 TARGET = math.radians(8.0)

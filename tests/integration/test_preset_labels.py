@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from enginelab import presets
+from enginelab.core.simulation import Simulation
 from enginelab.physics.four_stroke import CYCLE_ANGLE_RAD
-from enginelab.simulation import Simulation
 
 
 def _full_load(name, rpm, pedal_input, pedal, duration_s):

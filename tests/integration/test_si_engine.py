@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from enginelab import assemblies, presets
+from enginelab.core.simulation import Simulation
 from enginelab.errors import ParameterError, WiringError
 from enginelab.physics import manifold
-from enginelab.simulation import Simulation
 
 SPEED = 2000 * np.pi / 30
 

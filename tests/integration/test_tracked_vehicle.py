@@ -5,9 +5,10 @@ rotor's inertia and of the intake air's temperature (section 4.1, Figures 7-12).
 import numpy as np
 import pytest
 
-from enginelab import drives, engine_maps, presets
-from enginelab.drive_cycles import DriveCycle
+from enginelab import presets
+from enginelab.analysis import drives, engine_maps
 from enginelab.errors import ParameterError
+from enginelab.scenarios.drive_cycles import DriveCycle
 
 
 @pytest.fixture(scope="module")

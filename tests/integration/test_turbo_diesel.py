@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.simulation import Simulation
+from enginelab.core.simulation import Simulation
 
 RATED = 2100 * np.pi / 30
 PART = 1500 * np.pi / 30

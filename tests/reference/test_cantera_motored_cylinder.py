@@ -8,7 +8,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from enginelab import cylinder_cycle as cc
+from enginelab.components import cylinder_cycle as cc
 from enginelab.physics import kinematics
 
 ct = pytest.importorskip("cantera")

@@ -6,7 +6,7 @@ Where the printed example is wrong, the test says why and asserts the correct va
 import numpy as np
 import pytest
 
-from enginelab import cycles as C
+from enginelab.analysis import cycles as C
 from enginelab.physics import ideal_cycles as ic
 from enginelab.physics import performance as perf
 from enginelab.physics.processes import GasState

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.arifin_model import arifin_model, comparison, exact_counterpart
+from enginelab.analysis.arifin_model import arifin_model, comparison, exact_counterpart
+from enginelab.analysis.operating_point import find_operating_point
 from enginelab.errors import ParameterError
-from enginelab.operating_point import find_operating_point
 
 PEDAL, LOAD, SPEED = "idle.pedal_angle_rad", "crankshaft.load_torque_nm", "crankshaft.speed_rad_s"
 

@@ -8,8 +8,8 @@ import pytest
 
 from enginelab.components.gearbox import ENGAGED, INERTIA_PHASE, TORQUE_PHASE, AutomaticGearbox, AutomaticGearboxParams
 from enginelab.components.vehicle_body import VehicleBody, VehicleBodyParams
-from enginelab.simulation import Simulation
-from enginelab.system import System
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 
 STEP_S, SHIFT_AT_S, TORQUE_NM, SPEED_M_S = 1e-4, 0.1, 150.0, 15.0
 GEARBOX = AutomaticGearboxParams(efficiency_frac=1.0, input_inertia_kg_m2=0.06)

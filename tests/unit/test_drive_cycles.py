@@ -4,8 +4,8 @@ files read with their units and refused row by row when a vehicle could not foll
 import numpy as np
 import pytest
 
-from enginelab import drive_cycles as dc
 from enginelab.errors import DataError, ParameterError
+from enginelab.scenarios import drive_cycles as dc
 
 MILE_M = 1609.344
 
@@ -101,7 +101,7 @@ def test_the_nedc_is_four_urban_cycles_of_1013_m_and_the_extra_urban_cycle():
 def test_acceleration_times_of_a_constant_acceleration_are_the_speeds_over_it():
     """v = a (t - 2 s) after 2 s at rest, a = 2.5 m/s²: 0-32 km/h in 32/3.6/a s, 0-100 in 100/3.6/a,
     80-120 in 40/3.6/a; a speed never reached gives None."""
-    from enginelab.drives import acceleration_times_s
+    from enginelab.analysis.drives import acceleration_times_s
 
     time_s = np.arange(0.0, 40.0, 0.1)
     speed = np.maximum(2.5 * (time_s - 2.0), 0.0)

@@ -6,8 +6,8 @@ import pytest
 
 from enginelab.components.drive_shaft import DriveShaft, DriveShaftParams
 from enginelab.components.vehicle_body import VehicleBody, VehicleBodyParams
-from enginelab.simulation import Simulation
-from enginelab.system import System
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 
 SPEED_M_S, RADIUS_M, INPUT_INERTIA_KG_M2 = 10.0, 0.31, 0.3
 

@@ -99,8 +99,8 @@ def test_a_friction_clutch_locks_when_the_slip_is_gone_and_keeps_the_angular_mom
     shafts end at the common speed (J_a ω_a + J_b ω_b) / (J_a + J_b) = 87.5 rad/s."""
     from enginelab.components.clutch import FrictionClutch
     from enginelab.components.crankshaft import Crankshaft
-    from enginelab.simulation import Simulation
-    from enginelab.system import System
+    from enginelab.core.simulation import Simulation
+    from enginelab.core.system import System
 
     system = System([Crankshaft("a"), Crankshaft("b"), FrictionClutch("clutch")],
                     connections={"a.load_torque_nm": "clutch.torque_nm", "b.engine_torque_nm": "clutch.torque_nm",

@@ -6,11 +6,11 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from enginelab.components.base import Component
+from enginelab.core.component import Component
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 from enginelab.errors import ParameterError, WiringError
 from enginelab.params import Params, param
-from enginelab.simulation import Simulation
-from enginelab.system import System
 
 GRAVITY = 9.81
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from enginelab.components.torque_converter import FluidTorqueConverter, FluidTorqueConverterParams
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 from enginelab.physics import driveline
-from enginelab.simulation import Simulation
-from enginelab.system import System
 
 PARAMS = FluidTorqueConverterParams()
 

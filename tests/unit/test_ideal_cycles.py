@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad, simpson
 
-from enginelab import cycles as C
+from enginelab.analysis import cycles as C
 from enginelab.errors import ParameterError
 from enginelab.physics import gas as g
 from enginelab.physics import ideal_cycles as ic

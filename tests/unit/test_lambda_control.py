@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from enginelab import presets
+from enginelab.analysis.operating_point import find_operating_point, linearize
 from enginelab.components.fuel import LambdaSensorParams
+from enginelab.control.lambda_control import LambdaLoop, margins_against_delay
 from enginelab.errors import ParameterError
-from enginelab.lambda_control import LambdaLoop, margins_against_delay
-from enginelab.operating_point import find_operating_point, linearize
 
 LAMBDA_STATES = ("ecu.lambda_error_integral_s", "lambda_sensor.transport_lambda_ratio",
                  "lambda_sensor.measured_lambda_ratio")

@@ -5,9 +5,10 @@ import dataclasses
 
 import pytest
 
-from enginelab import cycles, presets
-from enginelab.components.base import Component
+from enginelab import presets
+from enginelab.analysis import cycles
 from enginelab.components.crankshaft import Crankshaft
+from enginelab.core.component import Component
 from enginelab.errors import WiringError
 from enginelab.params import Params, param
 from enginelab.units import unit_of

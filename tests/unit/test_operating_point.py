@@ -9,9 +9,9 @@ import scipy.io
 import scipy.linalg
 
 from enginelab import presets
+from enginelab.analysis.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
+from enginelab.core.simulation import Simulation
 from enginelab.errors import ParameterError, SimulationError
-from enginelab.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
-from enginelab.simulation import Simulation
 
 SPEED, LOAD, PEDAL = "crankshaft.speed_rad_s", "crankshaft.load_torque_nm", "idle.pedal_angle_rad"
 TARGET_RAD_S = 1500 * np.pi / 30

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.preparation import prepared
-from enginelab.simulation import Simulation
+from enginelab.core.preparation import prepared
+from enginelab.core.simulation import Simulation
 
 PARAMS = {"time_constant_s": 0.25, "limit": 1.5, "table": (0.5, 2.0)}
 

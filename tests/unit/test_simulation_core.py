@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from enginelab import assemblies, presets
-from enginelab import simulation as simulation_module
-from enginelab.components.base import Component
+from enginelab.core import simulation as simulation_module
+from enginelab.core.component import Component
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 from enginelab.errors import ParameterError, SimulationError, WiringError
 from enginelab.params import Params, param
-from enginelab.simulation import Simulation
-from enginelab.system import System
 
 DURATION_S = 1.0
 

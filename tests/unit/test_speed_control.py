@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from enginelab import speed_control
 from enginelab.components.controllers import ThrottleActuator, ThrottleActuatorParams
+from enginelab.control import speed_control
+from enginelab.core.simulation import Simulation
 from enginelab.errors import ParameterError
 from enginelab.physics import control_loops
 from enginelab.presets import preset
-from enginelab.simulation import Simulation
 
 SPEED_RAD_S, LOAD_NM = 1500 * np.pi / 30, 150.0
 
@@ -58,7 +58,7 @@ def test_the_throttle_keeps_its_travel_and_rate_and_reports_its_limitation():
 
 
 def actuator_system(actuator):
-    from enginelab.system import System
+    from enginelab.core.system import System
 
     return System([actuator], inputs=["throttle.command_rad"])
 

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from enginelab.components.base import Component
 from enginelab.components.crankshaft import Crankshaft
+from enginelab.core.component import Component
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
 from enginelab.errors import ParameterError, SimulationError, WiringError
 from enginelab.params import Params, param
-from enginelab.simulation import Simulation
-from enginelab.system import System
 
 
 class DecayParams(Params):

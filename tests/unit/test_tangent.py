@@ -5,8 +5,9 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from enginelab import presets, tangent
-from enginelab.simulation import Simulation
+from enginelab import presets
+from enginelab.core import tangent
+from enginelab.core.simulation import Simulation
 
 STEP_S = 0.01
 

@@ -1,6 +1,6 @@
 """Engines assembled from components: the Systems behind the presets, one module per family.
 
-Each function returns a :class:`~enginelab.system.System` with its components wired by name; the
+Each function returns a :class:`~enginelab.core.system.System` with its components wired by name; the
 shipped parameter sets that go with them are in ``data/presets`` (:mod:`enginelab.presets`).
 :func:`on_dynamometer` puts any of them on a test bench.
 """

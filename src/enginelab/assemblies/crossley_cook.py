@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..components import crossley_cook as cc
 from ..components.crankshaft import Crankshaft
-from ..system import System
+from ..core.system import System
 
 
 def crossley_cook_engine() -> System:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..components.cylinders import CoupledCombustion, CylinderAir
 from ..components.manifold import ChargeAirManifold
 from ..components.turbocharger import Compressor, DieselFueling, ExhaustManifold, Intercooler, Turbine, TurboShaft
-from ..system import System
+from ..core.system import System
 from .shaft import SPEED, on_shaft
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from ..components.crankshaft import Crankshaft
 from ..components.dynamometer import Dynamometer
+from ..core.system import System
 from ..errors import WiringError
-from ..system import System
 
 SPEED = "crankshaft.speed_rad_s"  # the engine speed, which every engine's parts read
 

@@ -10,7 +10,7 @@ from ..components.fuel import FuelFilm, Injectors, LambdaSensor
 from ..components.gas import Backflow, GasInjectors
 from ..components.manifold import EgrManifold, IsothermalManifold
 from ..components.throttle import LinearThrottle, Throttle
-from ..system import System
+from ..core.system import System
 from .shaft import SPEED, on_shaft
 
 

@@ -20,8 +20,8 @@ from ..components.mapped_engine import EfficiencyCurveEngine, FuelMapEngine
 from ..components.powertrain_control import AutomatedManualControl, PowertrainControl
 from ..components.torque_converter import FluidTorqueConverter, TorqueConverter
 from ..components.vehicle_body import SlippingVehicleBody, VehicleBody
+from ..core.system import System
 from ..errors import ParameterError, unknown_choice
-from ..system import System
 from .diesel import turbo_diesel_parts
 from .shaft import SPEED
 

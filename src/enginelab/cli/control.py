@@ -78,7 +78,8 @@ def speed(preset_name: Annotated[str, typer.Option("--preset", help="An engine w
           config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
           overwrite: OverwriteOption = False, plot: PlotOption = True, format: FormatOption = OutputFormat.table):
     """Design speed controllers for an engine preset and run them in closed loop on the nonlinear engine."""
-    from .. import plotting, speed_control
+    from .. import plotting
+    from ..control import speed_control
 
     def act():
         chosen, params = engine_preset(preset_name, config, set_)
@@ -146,7 +147,7 @@ def _json(value: float):
 
 
 def _report(plant, designs, metrics, batches, fmt_: OutputFormat, files: list[Path]):
-    from ..speed_control import ROBUSTNESS_PARAMETERS, robustness_variations
+    from ..control.speed_control import ROBUSTNESS_PARAMETERS, robustness_variations
 
     variations = robustness_variations()
     worst = {name: _worst(batch) for name, batch in batches.items()}
@@ -216,8 +217,8 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
                 format: FormatOption = OutputFormat.table):
     """The λ loop of an engine preset: its gain and phase margins against the transport delay."""
     from .. import plotting
-    from ..lambda_control import LambdaLoop, margins_against_delay
-    from ..operating_point import find_operating_point
+    from ..analysis.operating_point import find_operating_point
+    from ..control.lambda_control import LambdaLoop, margins_against_delay
 
     def act():
         chosen, params = engine_preset(preset_name, config, set_)

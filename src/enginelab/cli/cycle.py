@@ -12,7 +12,7 @@ from typing import Annotated, Optional
 import numpy as np
 import typer
 
-from ..cycle_params import SPECS
+from ..analysis.cycle_params import SPECS
 from ..errors import ParameterError, Problem, unknown_key
 from ..io import atomic_write
 from ..params import bounds_text, load_mapping, parse_overrides
@@ -115,7 +115,7 @@ def _make_cycle_command(name: str):
     shortcuts = [key for key in SHORTCUTS if key in fields]
 
     def command(**options):
-        from ..cycles import evaluate
+        from ..analysis.cycles import evaluate
 
         def act():
             values = dict(load_mapping(options["config"])) if options["config"] else {}
@@ -168,7 +168,7 @@ def cycle_compare(kinds: Annotated[Optional[list[str]], typer.Argument(help="Cyc
 
     Each option and --set applies to every cycle that has that parameter; --format csv prints the
     comparison table."""
-    from ..cycles import efficiency_curves, evaluate, kind
+    from ..analysis.cycles import efficiency_curves, evaluate, kind
     from ..plotting import efficiency_vs_compression
 
     def act():

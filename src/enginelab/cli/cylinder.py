@@ -107,10 +107,10 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
     """Run a crank-angle single-zone cylinder preset through its four-stroke cycle: its indicated and
     brake figures, the engine's gas torque, and plots of pressure, burn and torque."""
     def act():
-        from .. import cylinder_cycle as cc
         from .. import plotting
-        from ..cylinder_presets import cylinder_preset
+        from ..components import cylinder_cycle as cc
         from ..physics import kinematics
+        from ..presets.cylinders import cylinder_preset
 
         chosen = cylinder_preset(preset_name)
         premixed = chosen.model.premixed
@@ -159,7 +159,7 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
 def _engine_figures(result, gas, inertia, params, conditions, cylinder_count: int) -> dict:
     """The engine's figures from its cylinders' cycle: mean gas torque (eq. 3.10), brake torque and
     power from the BMEP (T = bmep V_d/4π), fuel flow, and the orders of its gas and inertia torque."""
-    from ..cylinder_cycle import displaced_volume_m3, torque_orders
+    from ..components.cylinder_cycle import displaced_volume_m3, torque_orders
     from ..physics.four_stroke import CYCLE_ANGLE_RAD
 
     displaced = float(displaced_volume_m3(params)) * cylinder_count

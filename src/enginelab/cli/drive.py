@@ -64,8 +64,8 @@ PART_AUDIT_ROWS = ("shaft_loss_j", "tyre_slip_j")
 
 
 def _cycle(name: str):
-    from .. import drive_cycles
-    from ..drives import WOT_NAME, wide_open_throttle
+    from ..analysis.drives import WOT_NAME, wide_open_throttle
+    from ..scenarios import drive_cycles
 
     if name.lower().endswith(".csv"):
         return drive_cycles.from_csv(Path(name))
@@ -99,8 +99,10 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
           data: Annotated[DataFormat, typer.Option(help="File format of the time series.")] = DataFormat.csv,
           plot: PlotOption = True):
     """Drive a vehicle through a cycle: fuel, CO₂ and trace error; time series and plots."""
-    from .. import drive_cycles, drives, presets
+    from .. import presets
+    from ..analysis import drives
     from ..assemblies.vehicle import engine_kind
+    from ..scenarios import drive_cycles
 
     def act():
         chosen = presets.vehicle(vehicle, engine)
@@ -129,7 +131,7 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
 
 def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str, data: DataFormat,
             plot: bool):
-    from ..drives import time_in_gear_s
+    from ..analysis.drives import time_in_gear_s
 
     rows = [[label, "—" if run.kpis[key] is None else convert(run.kpis[key])]
             for label, key, convert in DRIVE_KPIS if key in run.kpis]

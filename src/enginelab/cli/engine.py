@@ -68,8 +68,8 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
            = DataFormat.csv, plot: PlotOption = True):
     """Run a mean-value engine through a scenario: key figures at the end, time series and plots."""
     from .. import presets, scenarios
-    from ..engine_runs import run_engine
-    from ..integrators import ADAPTIVE, METHODS
+    from ..analysis.engine_runs import run_engine
+    from ..core.integrators import ADAPTIVE, METHODS
 
     def act():
         chosen = presets.preset(preset_name)
@@ -131,7 +131,7 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
             labels = [label for label, key, _ in ENGINE_KPIS if run.absent.get(key) == reason]
             console.print(f"— {escape(', '.join(labels))}: {escape(reason)}")
         if run.settling is not None and not run.settling.settled:
-            from ..engine_runs import SETTLED_DRIFT_PER_S
+            from ..analysis.engine_runs import SETTLED_DRIFT_PER_S
 
             drift = run.settling.drift_per_s
             worst = max(drift, key=drift.get)
@@ -156,8 +156,8 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
 def _engine_plot(chosen, plan, run, path: Path):
     """Manifold pressure, speed, torque (with the load) and air flow over time; a stall marked, and
     the stopped engine's torque and flows not drawn."""
+    from ..core.results import Result
     from ..plotting import time_series
-    from ..results import Result
 
     result = run.result
     s = chosen.signals

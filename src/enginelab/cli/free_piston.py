@@ -58,7 +58,7 @@ SHOWN = (("idp_m", "inner dead point (IDP)", 1 / INCH_M, "in", "m"),
 def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Optional[list[str]]):
     """(the model, the parameters with the config file's and the ``--set`` values), every problem
     with them reported at once."""
-    from .. import free_piston as fp
+    from ..components import free_piston as fp
 
     problems = []
     if combustion_model not in (1, 2):
@@ -79,7 +79,7 @@ def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Op
 
 def _settled(combustion_model, cycles, config, sets):
     """The inputs checked, and a run from the air start that did not fail."""
-    from .. import free_piston as fp
+    from ..components import free_piston as fp
 
     model, params = _inputs(combustion_model, cycles, config, sets)
     run = fp.simulate(params, model, cycles)
@@ -112,8 +112,8 @@ def run_command(combustion_model: Annotated[int, typer.Option(help="1: constant 
     """Run the gasifier from its air start until it settles: ME-240 Table 2's figures of the last
     cycle, and plots of the motion, each chamber's p–V loop and the settling."""
     def act():
-        from .. import free_piston as fp
         from .. import plotting
+        from ..components import free_piston as fp
 
         run = _settled(combustion_model, cycles, config, set_)
         stem = f"free-piston-model-{combustion_model}"
@@ -169,8 +169,8 @@ def sensitivity_command(combustion_model: Annotated[int, typer.Option(help="1 or
     parameter under the table's running conditions, by forward-mode AD through the periodic running
     and by ±1 % perturbations of it, side by side."""
     def act():
-        from .. import free_piston_sensitivity as sens
         from .. import plotting
+        from ..analysis import free_piston_sensitivity as sens
 
         run = _settled(combustion_model, cycles, config, set_)
         standard = sens.standard_running(run)
@@ -240,10 +240,10 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
     each becomes steady at, the settling its largest Floquet multiplier predicts, and the same
     equilibrium for all."""
     def act():
-        from .. import free_piston as fp
-        from .. import free_piston_periodic as periodic
         from .. import plotting
-        from ..free_piston import CUBIC_FOOT_M3
+        from ..analysis import free_piston_periodic as periodic
+        from ..components import free_piston as fp
+        from ..components.free_piston import CUBIC_FOOT_M3
 
         chosen = [quantity_option(text.strip(), "m³", "--volumes", "2ft3") for text in volumes.split(",")]
         model, params = _inputs(combustion_model, cycles, config, set_)
@@ -290,7 +290,7 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
 def _parameter_display(name: str) -> tuple[str, float, str]:
     """(label, factor from SI, unit) with which a swept parameter is shown: Table 2's where it is
     one of the table's."""
-    from .. import free_piston_sensitivity as sens
+    from ..analysis import free_piston_sensitivity as sens
     from ..units import unit_of
 
     shown = {row[0]: (row[1], row[2], row[3]) for row in sens.ROWS} | {"fuel_per_cycle_kg": ("fuel per cycle", 1e3,
@@ -314,8 +314,8 @@ def _swept_values(params, name: str, texts: str, option: str) -> tuple[list[floa
 def _sweep_inputs(parameter, values, curve, models, delivery_pressure, cycles, config, sets):
     """(the parameters, the swept values, the curves' parameter and values, the delivery target),
     every problem with the options reported at once."""
-    from .. import free_piston as fp
-    from ..free_piston_periodic import DeliveryTarget
+    from ..analysis.free_piston_periodic import DeliveryTarget
+    from ..components import free_piston as fp
 
     problems, params = [], fp.FreePistonParams()
     for model in models:
@@ -377,9 +377,9 @@ def sweep_command(parameter: Annotated[str, typer.Option(help="The parameter swe
     value of a parameter, for each combustion model and each value of a second parameter, found
     by Newton shooting continued from value to value."""
     def act():
-        from .. import free_piston as fp
-        from .. import free_piston_sweep as sweeps
         from .. import plotting
+        from ..analysis import free_piston_sweep as sweeps
+        from ..components import free_piston as fp
 
         models = combustion_model or [2]
         params, swept, curve_name, curve_values, target = _sweep_inputs(

@@ -62,11 +62,11 @@ def heat_release(trace: Annotated[Path, typer.Argument(help="CSV with a crank-an
     """Analyse a cylinder-pressure trace: apparent heat release, burn points by the first law and
     by Rassweiler-Withers, polytropic exponent, pegging and TDC offsets."""
     def act():
-        from .. import cylinder_cycle as cc
-        from .. import heat_release as hr
         from .. import plotting
-        from ..cylinder_presets import cylinder_preset
+        from ..analysis import heat_release as hr
+        from ..components import cylinder_cycle as cc
         from ..params import parse_overrides
+        from ..presets.cylinders import cylinder_preset
 
         if kappa is not None and not kappa > 1.0:
             raise ParameterError(Problem("--kappa", kappa, "must exceed 1"))

@@ -46,9 +46,9 @@ def ignition_control(preset_name: Annotated[str, typer.Option("--preset", help="
     """Hold CA50 by moving the ignition angle cycle by cycle (Kiencke & Nielsen Figure 3.13): the loop
     without variation and with seeded cycle-to-cycle variation of the burn, figures and a plot."""
     def act():
-        from .. import ignition_control as ic
         from .. import plotting
-        from ..cylinder_presets import cylinder_preset
+        from ..control import ignition_control as ic
+        from ..presets.cylinders import cylinder_preset
 
         chosen = cylinder_preset(preset_name)
         if not chosen.model.premixed:

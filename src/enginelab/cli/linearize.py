@@ -78,8 +78,9 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
               overwrite: OverwriteOption = False, plot: PlotOption = True,
               format: FormatOption = OutputFormat.table):
     """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
-    from .. import arifin_model, plotting
-    from ..operating_point import find_operating_point, linearize
+    from .. import plotting
+    from ..analysis import arifin_model
+    from ..analysis.operating_point import find_operating_point, linearize
 
     def act():
         chosen, params = engine_preset(preset_name, config, set_)

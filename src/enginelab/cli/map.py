@@ -69,9 +69,10 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
     """Map a cylinder preset's engine over speed and load: torque, BMEP, BSFC, air flow, volumetric
     efficiency and exhaust temperature, a BSFC contour plot, netCDF and CSV."""
     def act():
-        from .. import cylinder_maps, plotting
-        from ..cylinder_presets import cylinder_preset
+        from .. import plotting
+        from ..analysis import cylinder_maps
         from ..presets import describe
+        from ..presets.cylinders import cylinder_preset
 
         chosen = cylinder_preset(preset_name)
         field = cylinder_maps.load_field(chosen)
@@ -108,7 +109,7 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
 
 def _vehicle_file(vehicle: str, chosen, table, motoring_nm) -> str:
     """A vehicle file extending ``vehicle`` with the map as its map-based engine."""
-    from ..cylinder_maps import mapped_engine_parameters
+    from ..analysis.cylinder_maps import mapped_engine_parameters
 
     highest = float(np.max(table["brake_torque_nm"]))
     lowest = float(np.min(motoring_nm))

@@ -67,8 +67,8 @@ _CYLINDER_HEADINGS = ("Z", "bore mm", "stroke mm", "V_d L", "ε", "charge")
 
 
 def _cylinder_cells(name: str) -> list:
-    from ..cylinder_cycle import displaced_volume_m3
-    from ..cylinder_presets import cylinder_preset
+    from ..components.cylinder_cycle import displaced_volume_m3
+    from ..presets.cylinders import cylinder_preset
 
     chosen = cylinder_preset(name)
     p, count = chosen.params, chosen.cylinder_count

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
-from .base import Component
 
 
 class FrictionClutchParams(Params):

@@ -1,6 +1,6 @@
 """A linear speed controller and the electronic throttle it drives, for closed-loop runs of an
 engine with a designed controller (PI, H-infinity or any state-space controller; see
-:mod:`enginelab.speed_control`). The equations are in :mod:`enginelab.physics.control_loops`."""
+:mod:`enginelab.control.speed_control`). The equations are in :mod:`enginelab.physics.control_loops`."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ import math
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.component import Component
 from ..errors import Problem
 from ..params import Params, param
 from ..physics import control_loops
-from .base import Component
 
 
 class ThrottleActuatorParams(Params):

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import crankshaft
-from .base import Component
 
 
 class CrankshaftParams(Params):
@@ -25,7 +25,7 @@ class Crankshaft(Component):
     the stall speed is a located event after which the shaft stands still (ω = 0, ``stalled_frac`` = 1,
     ``stall_time_s`` the located time), so that no model is run backwards. (Off by default: the
     event-locating steps make a large engine's compilation about three times longer;
-    :func:`enginelab.engine_runs.run_engine` runs again with it the runs that stall.)"""
+    :func:`enginelab.analysis.engine_runs.run_engine` runs again with it the runs that stall.)"""
 
     Params = CrankshaftParams
     states = ("speed_rad_s",)

@@ -7,9 +7,9 @@ import math
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import crossley_cook as cc
-from .base import Component
 
 
 class ThrottleParams(Params):

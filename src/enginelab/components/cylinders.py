@@ -5,12 +5,12 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.component import Component
 from ..errors import Problem
 from ..params import Params, param, problems_where
 from ..physics import cylinder_charge, torque
 from ..physics.four_stroke import per_cycle
 from ..physics.fuels import fuel
-from .base import Component
 
 GASOLINE = fuel("gasoline")  # the defaults' fuel
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from ..core.component import Component
 from ..params import Params
-from .base import Component
 
 
 class DynamometerParams(Params):

@@ -5,10 +5,10 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.component import Component
 from ..params import Params, param, problems_where
 from ..physics import fuel_film, gas_injection, injection
 from ..physics.fuels import fuel
-from .base import Component
 from .fuel import InjectorsParams
 from .gas import GasInjectorsParams, open_flow_kg_s
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import flow
-from .base import Component
 
 
 class EgrValveParams(Params):

@@ -1,11 +1,11 @@
 """Energy audit of a vehicle: the work that crosses each part of the powertrain, integrated with
-the vehicle's own states (:mod:`enginelab.drives` turns it into the audit's table)."""
+the vehicle's own states (:mod:`enginelab.analysis.drives` turns it into the audit's table)."""
 
 from __future__ import annotations
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics.fuels import fuel
-from .base import Component
 
 GASOLINE = fuel("gasoline")  # the defaults' fuel
 

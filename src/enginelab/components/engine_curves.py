@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import engine_map
 from ..units import rpm_to_rad_s
-from .base import Component
 
 #: the speeds of the default curves and map (illustrative)
 DEFAULT_SPEEDS_RAD_S = tuple(rpm_to_rad_s(n) for n in (800, 1000, 1500, 2000, 3000, 4000, 5000, 6000, 6500))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import manifold
-from .base import Component
 
 
 class ManifoldParams(Params):

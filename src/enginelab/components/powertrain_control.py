@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import engine_map, shifting
 from ..units import rpm_to_rad_s
-from .base import Component
 
 
 class PowertrainControlParams(Params):

@@ -6,9 +6,9 @@ import math
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import flow
-from .base import Component
 
 
 class _OrificeParams(Params):

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import diesel_fueling, flow, manifold, turbocharger
 from ..physics.fuels import fuel
-from .base import Component
 
 DIESEL = fuel("diesel")  # the defaults' fuel
 

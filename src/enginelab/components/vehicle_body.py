@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
+from ..core.component import Component
 from ..params import Params, param
 from ..physics import road_load, tyre
 from ..physics.interpolation import curve
-from .base import Component
 
 
 class VehicleBodyParams(Params):

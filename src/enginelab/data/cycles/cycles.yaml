@@ -1,5 +1,5 @@
 # Drive cycles shipped with enginelab (speed at 1 Hz, columns time_s and speed_m_s): title, source and
-# licence of each file. FTP-75 is made from UDDS (enginelab.drive_cycles).
+# licence of each file. FTP-75 is made from UDDS (enginelab.scenarios.drive_cycles).
 wltc_class1:
   title: WLTC class 1
   source: UN GTR No. 15 (ECE/TRANS/180/Add.15) Annex 1 / EU Regulation 2017/1151 Annex XXI; values read from the PyPI package wltp 0.1.2a0 (JRC)

@@ -1,7 +1,7 @@
 name: luo-tracked-vehicle
 description: A tracked vehicle after Luo et al.'s, with the mean-value turbocharged DEUTZ BF6M1015CP (turbo-diesel-bf6m1015), a torque converter with lock-up clutch and a four-speed automatic gearbox, for the 0-32 km/h runs of Luo et al. section 4.1.
 illustrative: true
-source: "The engine is the engine preset turbo-diesel-bf6m1015 (its rated point and rotor inertia from Luo et al., the rest illustrative). Luo et al. give no vehicle, converter or gearbox figures: mass, road load, sprocket radius, gears, converter and shift schedule are illustrative, chosen by the enginelab developers for a 20 t tracked vehicle (rolling resistance of tracks on a hard road, 60 % grade in first gear at stall, about 65 km/h in top gear at rated speed); not a particular vehicle, and not measured data. The torque curves and the fuel map are the engine preset's steady full-load and motoring torques and fuel flows, computed by enginelab on a dynamometer (enginelab.engine_maps.steady_map: 50 s at each speed and pedal, 1 ms RK4 steps; tests/integration/test_tracked_vehicle.py checks them)."
+source: "The engine is the engine preset turbo-diesel-bf6m1015 (its rated point and rotor inertia from Luo et al., the rest illustrative). Luo et al. give no vehicle, converter or gearbox figures: mass, road load, sprocket radius, gears, converter and shift schedule are illustrative, chosen by the enginelab developers for a 20 t tracked vehicle (rolling resistance of tracks on a hard road, 60 % grade in first gear at stall, about 65 km/h in top gear at rated speed); not a particular vehicle, and not measured data. The torque curves and the fuel map are the engine preset's steady full-load and motoring torques and fuel flows, computed by enginelab on a dynamometer (enginelab.analysis.engine_maps.steady_map: 50 s at each speed and pedal, 1 ms RK4 steps; tests/integration/test_tracked_vehicle.py checks them)."
 citation: Luo et al., Analysis of vehicle powertrain dynamic performance (section 2, eq. 3-6, section 4.1); road load after Arifin et al. eq. 93.
 licence: MIT (part of enginelab)
 assembly: automatic_vehicle
@@ -30,7 +30,7 @@ parameters:
     initial_speed_rad_s: 1500.0
   engine:
     # the engine preset's steady brake torque at full and zero pedal and its steady fuel flow (see
-    # source; enginelab.engine_maps.steady_map); the governor cuts the fuel from 2100 to 2300 rpm
+    # source; enginelab.analysis.engine_maps.steady_map); the governor cuts the fuel from 2100 to 2300 rpm
     curve_speed_rad_s: &speeds [600 rpm, 700 rpm, 800 rpm, 1000 rpm, 1200 rpm, 1300 rpm, 1400 rpm, 1450 rpm, 1500 rpm, 1600 rpm, 1800 rpm, 2000 rpm, 2100 rpm, 2200 rpm]
     full_load_torque_nm: [909.9, 932.3, 957.1, 1018.2, 1107.4, 1173.0, 1268.4, 1337.6, 1427.1, 1421.5, 1408.1, 1389.6, 1376.9, 569.2]
     motoring_torque_nm: [-81.0, -86.3, -92.1, -104.9, -119.3, -127.0, -135.2, -139.4, -143.8, -152.7, -171.8, -192.5, -203.4, -214.7]

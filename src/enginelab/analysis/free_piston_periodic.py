@@ -22,7 +22,7 @@ import jax.numpy as jnp
 import numpy as np
 from scipy import optimize
 
-from . import free_piston as fp
+from ..components import free_piston as fp
 
 #: the states that carry over from one cycle to the next: position, the receiver, the charge trapped
 #: on the way in (blown down on the way out), and the anchors of the burn and the compressor at IDP
@@ -132,7 +132,7 @@ def _scale(section: Section, p: fp.FreePistonParams):
 
 @dataclasses.dataclass(frozen=True)
 class PeriodicRunning:
-    """The periodic running: its figures (:func:`~enginelab.free_piston.cycle_figures`), the fuel per
+    """The periodic running: its figures (:func:`~enginelab.components.free_piston.cycle_figures`), the fuel per
     cycle it needed, the Floquet multipliers of the cycle-to-cycle map at that fuel, whether Newton
     converged, and what the derivatives need (the unknowns, their scale, the section)."""
 

@@ -38,11 +38,11 @@ import jax.numpy as jnp
 import numpy as np
 import optimistix as optx
 
-from .params import Params, param, problems_where
-from .physics import flow
-from .physics import free_piston as fp
-from .physics.fuels import fuel as fuel_named
-from .units import FOOT_M, INCH_M, POUND_FORCE_N, POUND_MASS_KG, PSI_PA
+from ..params import Params, param, problems_where
+from ..physics import flow
+from ..physics import free_piston as fp
+from ..physics.fuels import fuel as fuel_named
+from ..units import FOOT_M, INCH_M, POUND_FORCE_N, POUND_MASS_KG, PSI_PA
 
 SQUARE_INCH_M2 = INCH_M**2
 CUBIC_INCH_M3 = INCH_M**3

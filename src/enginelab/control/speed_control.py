@@ -3,7 +3,7 @@ a PI and an H-infinity mixed-sensitivity controller (Arifin et al. build their e
 state-space model for this, eq. 109-142), and closed-loop runs of the designed controller on
 the nonlinear engine with the electronic throttle's limits.
 
-The plant is the engine trimmed at a speed and load (:func:`~enginelab.operating_point.find_operating_point`,
+The plant is the engine trimmed at a speed and load (:func:`~enginelab.analysis.operating_point.find_operating_point`,
 the pedal free), linearised there, reduced to its minimal part from the pedal to the speed
 (python-control's ``minreal``), and put in series with the throttle's position lag.
 
@@ -30,12 +30,12 @@ import control
 import numpy as np
 from slycot import sb10ad
 
-from .components.controllers import SpeedController, SpeedControllerParams, ThrottleActuator, ThrottleActuatorParams
-from .components.crankshaft import Crankshaft
-from .errors import ParameterError, Problem, unknown_choice
-from .operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
-from .presets import Preset
-from .system import System, SystemParams
+from ..analysis.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
+from ..components.controllers import SpeedController, SpeedControllerParams, ThrottleActuator, ThrottleActuatorParams
+from ..components.crankshaft import Crankshaft
+from ..core.system import System, SystemParams
+from ..errors import ParameterError, Problem, unknown_choice
+from ..presets import Preset
 
 #: H-infinity performance weight W_1: largest sensitivity M and low-frequency sensitivity A
 PEAK_SENSITIVITY_RATIO, LOW_FREQUENCY_SENSITIVITY_RATIO = 2.0, 1e-3
@@ -340,11 +340,11 @@ def speed_test(chosen: Preset, params: SystemParams, design: SpeedControllerDesi
     plant's operating point: (Result, with the set speed and the load recorded too; metrics of
     :func:`speed_test_metrics`). With ``variations``
     (dotted parameter -> factors, one per member) the engines of a batch, each of its parameters
-    scaled so, run in one compiled call (:meth:`~enginelab.simulation.Simulation.run_batch`); the
+    scaled so, run in one compiled call (:meth:`~enginelab.core.simulation.Simulation.run_batch`); the
     metrics then hold one value per member. ``stall_time_s`` is when the engine stalled (NaN: it
     did not; the metrics of a run that stalled describe a stall, not a control)."""
-    from .results import Result
-    from .simulation import Simulation
+    from ..core.results import Result
+    from ..core.simulation import Simulation
 
     test = test or SpeedTest()
     system, loop_params = closed_loop(chosen, params, design, plant, sample_period_s)

@@ -30,9 +30,9 @@ import jax.numpy as jnp
 import numpy as np
 import scipy.stats
 
-from .errors import ParameterError, Problem, SimulationError, unknown_choice
-from .io import atomic_write
-from .system import System, SystemParams
+from ..core.system import System, SystemParams
+from ..errors import ParameterError, Problem, SimulationError, unknown_choice
+from ..io import atomic_write
 
 #: the largest scaled residual a trim may leave: rates per second relative to each state's size,
 #: and target errors relative to the target

@@ -22,11 +22,11 @@ import jax
 import jax.numpy as jnp
 import optimistix as optx
 
-from .assemblies.vehicle import vehicle_coupling
-from .components.gearbox import Gearbox
-from .components.vehicle_body import VehicleBody
-from .physics import driveline, road_load, shifting
-from .system import System, SystemParams
+from ..components.gearbox import Gearbox
+from ..components.vehicle_body import VehicleBody
+from ..core.system import System, SystemParams
+from ..physics import driveline, road_load, shifting
+from .vehicle import vehicle_coupling
 
 #: highest engine speed the converter's steady point is looked for below, rad/s above the turbine's
 _PUMP_SEARCH_RAD_S = 2000.0
@@ -113,7 +113,7 @@ def _interval(system: System, params: SystemParams, gear_count, speed_m_s, accel
             "road_load_force_n": road, "wheel_torque_nm": wheel_torque, "overall_ratio": ratio,
             "locked_frac": jnp.where(locked, 1.0, 0.0), "missed_frac": jnp.where(needed > torque + 1e-9, 1.0, 0.0),
             "pedal_frac": pedal, "slip_speed_rad_s": engine_speed - input_speed,
-            # the powers of the energy audit (enginelab.drives.energy_audit)
+            # the powers of the energy audit (enginelab.analysis.drives.energy_audit)
             "accessory_power_w": accessory * engine_speed,
             "coupling_input_power_w": (torque - accessory) * engine_speed,
             "coupling_output_power_w": delivered * input_speed,

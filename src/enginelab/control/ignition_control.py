@@ -1,8 +1,8 @@
 """Closed-loop ignition control across cycles (Kiencke & Nielsen section 3.1.6, Figure 3.13).
 
-Cycle after cycle, the crank-angle cylinder (:mod:`enginelab.cylinder_cycle`) runs with the
+Cycle after cycle, the crank-angle cylinder (:mod:`enginelab.components.cylinder_cycle`) runs with the
 ignition angle the controller set; the angle of 50 % burnt (CA50), found from the cycle's own
-pressure trace by the heat-release analysis (:mod:`enginelab.heat_release`) as an ECU with a
+pressure trace by the heat-release analysis (:mod:`enginelab.analysis.heat_release`) as an ECU with a
 pressure sensor would, is compared with its target, and an integral controller moves the
 ignition angle for the next cycle:
 
@@ -27,13 +27,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import cylinder_cycle as cc
-from . import heat_release
-from .errors import ParameterError, Problem
-from .physics import combustion
-
-#: how far inside the closed part of the cycle the controller keeps the ignition, rad (about 3°)
-IGNITION_MARGIN_RAD = 0.05
+from ..analysis import heat_release
+from ..components import cylinder_cycle as cc
+from ..errors import ParameterError, Problem
+from ..physics import combustion
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,7 +60,7 @@ class IgnitionControl:
 
 def _ca50(model, p, angles, history):
     """CA50 of a cycle from its pressure trace: the apparent heat release with the compression's
-    polytropic exponent (as :func:`enginelab.heat_release.analyse`), over the closed cycle."""
+    polytropic exponent (as :func:`enginelab.analysis.heat_release.analyse`), over the closed cycle."""
     traces = jax.vmap(lambda a, x: cc.pressure_pa(model, p, a, x))(angles, history)
     volume = jax.vmap(lambda a: cc.volume_m3(a, p))(angles)
     first, last = heat_release.COMPRESSION_WINDOW_RAD
@@ -78,7 +75,7 @@ def _ca50(model, p, angles, history):
 def run(model: cc.CylinderModel, p: cc.CylinderParams, c: cc.CycleConditions, loop: IgnitionControl,
         steps_per_cycle: int = 720) -> dict:
     """The controlled cycles, the first at the conditions' ignition angle after three cycles there
-    from :func:`~enginelab.cylinder_cycle.initial_state`: per cycle the ignition angle used, the
+    from :func:`~enginelab.components.cylinder_cycle.initial_state`: per cycle the ignition angle used, the
     CA50 found and the net IMEP (numpy arrays), with the seed's variations applied."""
     if problems := loop.problems() + cc.condition_problems(p, c):
         raise ParameterError(problems)
@@ -104,7 +101,8 @@ def _run(model, p, c, target, gain, shifts, stretches, ivc, evo, steps_per_cycle
         history, latches = cc.integrate(model, varied, conditions, x, held, angles)
         ca50 = _ca50(model, varied, angles, history)
         work = history[-1, cc.STATES.index("work_j")] - history[0, cc.STATES.index("work_j")]
-        following = jnp.clip(ignition - gain * (ca50 - target), ivc + IGNITION_MARGIN_RAD, evo - IGNITION_MARGIN_RAD)
+        margin = cc.IGNITION_MARGIN_RAD
+        following = jnp.clip(ignition - gain * (ca50 - target), ivc + margin, evo - margin)
         return ((history[-1], latches[-1]), following), (ignition, ca50, work / cc.displaced_volume_m3(p))
     _, (ignitions, ca50s, imeps) = jax.lax.scan(one, ((history[-1], latches[-1]), c.ignition_rad), (shifts, stretches))
     return {"ignition_rad": ignitions, "ca50_rad": ca50s, "net_imep_pa": imeps}

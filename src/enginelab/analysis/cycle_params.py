@@ -1,5 +1,5 @@
 """The ideal cycles' parameter sets and names, without their physics (no JAX import: the command
-line builds its help from them). :mod:`enginelab.cycles` evaluates them."""
+line builds its help from them). :mod:`enginelab.analysis.cycles` evaluates them."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import dataclasses
 
 import numpy as np
 
-from .errors import Problem
-from .params import Params, param, problems_where
+from ..errors import Problem
+from ..params import Params, param, problems_where
 
 
 class CycleParams(Params):

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import ParameterError, Problem, unknown_choice
-from .io import load_yaml
-from .io.columns import not_finite, not_increasing, read_text_file, row_name, unit_columns
+from ..errors import ParameterError, Problem, unknown_choice
+from ..io import load_yaml
+from ..io.columns import not_finite, not_increasing, read_text_file, row_name, unit_columns
 
 #: the largest acceleration or deceleration a cycle may ask of a road vehicle (about 1 g; the
 #: steepest regulatory cycle, US06, reaches 3.8 m/s²)

@@ -21,12 +21,12 @@ import math
 
 import numpy as np
 
-from .components.crankshaft import Crankshaft
-from .errors import SimulationError
-from .physics.fuels import fuel
-from .results import Result
-from .scenarios import Scenario
-from .simulation import Simulation
+from ..components.crankshaft import Crankshaft
+from ..core.results import Result
+from ..core.simulation import Simulation
+from ..errors import SimulationError
+from ..physics.fuels import fuel
+from ..scenarios import Scenario
 
 #: λ outside this window is not a mixture an engine burns (a figure there is reported absent)
 PLAUSIBLE_LAMBDA_RATIO = (0.3, 30.0)

@@ -9,9 +9,9 @@ import io
 import jax
 import numpy as np
 
-from .errors import unknown_choice
-from .io import atomic_write
-from .units import unit_of
+from ..errors import unknown_choice
+from ..io import atomic_write
+from ..units import unit_of
 
 
 @dataclasses.dataclass(frozen=True)

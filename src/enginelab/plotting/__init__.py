@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .io import atomic_write
-from .units import pa_to_bar
+from ..io import atomic_write
+from ..units import pa_to_bar
 
 
 def _pyplot():
@@ -108,7 +108,7 @@ def time_series(result, panels: list[tuple[str, str | tuple[str, ...], float]], 
 def drive_trace(run, path: Path) -> Path:
     """A drive run over time: the vehicle's speed against the cycle's (for a pull, with its
     acceleration times), the gear, and the slip of the converter (or clutch) with the clutch's state."""
-    from .drives import ACCELERATION_TIMES_KM_H, WOT_NAME
+    from ..analysis.drives import ACCELERATION_TIMES_KM_H, WOT_NAME
 
     plt = _pyplot()
     c = run.columns
@@ -178,7 +178,7 @@ def operating_points(run, engine, engine_params, path: Path) -> Path:
 def drive_histograms(run, engine_params, path: Path) -> Path:
     """Where a drive run spent its time: in each gear, and over the engine's speed and torque (a
     histogram weighted by time, with the full-load and motoring curves)."""
-    from .drives import time_in_gear_s
+    from ..analysis.drives import time_in_gear_s
 
     plt = _pyplot()
     p, c = engine_params, run.columns
@@ -287,7 +287,7 @@ def lambda_margins(delays_s: np.ndarray, margins: dict, sensor_delay_s: float, d
 
 def linear_responses(model, folder: Path) -> list[Path]:
     """Step responses (``step.png``) and Bode diagrams (``bode.png``) of a
-    :class:`~enginelab.operating_point.LinearModel`, from each input to each output: the steps are
+    :class:`~enginelab.analysis.operating_point.LinearModel`, from each input to each output: the steps are
     1 % of each input's value at the operating point (1 of its unit where that is zero), the Bode
     gains per unit of input, over the model's own time scales (its modes, those that the inputs
     reach)."""
@@ -339,12 +339,12 @@ def _plain_ticks():
 
 
 def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: Path) -> list[Path]:
-    """The plots of a crank-angle cylinder cycle (:class:`~enginelab.cylinder_cycle.CycleResult`):
+    """The plots of a crank-angle cylinder cycle (:class:`~enginelab.components.cylinder_cycle.CycleResult`):
     pressure over crank angle and log p over log V (``pressure.png``), the heat-release rate and the
     mass fraction burned (``burn.png``), and the gas torque of each cylinder and of the engine with
     its oscillating masses' inertia torque over crank angle, with the engine torque's orders
     (``torque.png``; ``gas_nm`` and ``inertia_nm`` [cylinders, points])."""
-    from .cylinder_cycle import torque_orders
+    from ..components.cylinder_cycle import torque_orders
 
     plt = _pyplot()
     angle_deg = np.degrees(result.angles_rad)
@@ -397,7 +397,7 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
 
 
 def heat_release_analysis(analysis: dict, folder: Path) -> list[Path]:
-    """The plots of a heat-release analysis (:func:`enginelab.heat_release.analyse`): the apparent
+    """The plots of a heat-release analysis (:func:`enginelab.analysis.heat_release.analyse`): the apparent
     heat-release rate and the heat released, and the mass fraction burned by the first law and by
     Rassweiler-Withers with the burn points (``heat_release.png``); log p over log V with the
     compression's polytrope (``log_p_log_v.png``)."""
@@ -434,7 +434,7 @@ def heat_release_analysis(analysis: dict, folder: Path) -> list[Path]:
 
 def ignition_control(runs: dict, target_rad: float, path: Path) -> Path:
     """CA50 and the ignition angle over the cycles of closed-loop ignition control, for each run
-    (label -> the arrays of :func:`enginelab.ignition_control.run`), with the target."""
+    (label -> the arrays of :func:`enginelab.control.ignition_control.run`), with the target."""
     plt = _pyplot()
     fig, (ax_ca50, ax_ignition, ax_imep) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     for label, run in runs.items():
@@ -453,7 +453,7 @@ def ignition_control(runs: dict, target_rad: float, path: Path) -> Path:
 
 
 def bsfc_map(table, path: Path) -> Path:
-    """The BSFC of an engine map (:func:`enginelab.cylinder_maps.cylinder_map`) as filled contours over
+    """The BSFC of an engine map (:func:`enginelab.analysis.cylinder_maps.cylinder_map`) as filled contours over
     speed and brake torque, with the map's points and its full-load line."""
     plt = _pyplot()
     speed_rpm = np.asarray(table.speed_rad_s) * 30.0 / np.pi
@@ -480,11 +480,11 @@ def bsfc_map(table, path: Path) -> Path:
 
 
 def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
-    """The plots of a free-piston run (:class:`~enginelab.free_piston.FreePistonRun`) in the units of
+    """The plots of a free-piston run (:class:`~enginelab.components.free_piston.FreePistonRun`) in the units of
     its report (NRC ME-240: inches, psi): the pistons' position and speed over one settled cycle
     (``motion.png``), the p–V loop of each chamber (``pv.png``) and the dead points, receiver
     pressure and frequency cycle by cycle from the start (``settling.png``)."""
-    from .units import INCH_M, PSI_PA
+    from ..units import INCH_M, PSI_PA
 
     plt = _pyplot()
     time_ms = trace["time_s"] * 1e3
@@ -550,7 +550,7 @@ def small_changes(labels: list[str], outputs: list[str], elasticities: np.ndarra
 def free_piston_stability(runs: dict, path: Path) -> Path:
     """Settling from the air start for several receiver volumes (NRC ME-240 Figure 21): the inner dead
     point and the receiver pressure cycle by cycle, one line per volume (``runs``: label -> run)."""
-    from .units import INCH_M, PSI_PA
+    from ..units import INCH_M, PSI_PA
 
     plt = _pyplot()
     fig, (ax_idp, ax_p) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, layout="constrained")

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import dataclasses
 
-from .cylinder_cycle import CycleConditions, CylinderModel, CylinderParams
-from .presets import describe, file_data, names
+from ..components.cylinder_cycle import CycleConditions, CylinderModel, CylinderParams
+from . import describe, file_data, names
 
 KIND = "cylinder"
 

@@ -27,13 +27,13 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from .components.ecu import LambdaLoopParams
-from .components.fuel import LambdaSensorParams
-from .errors import ParameterError, Problem
-from .operating_point import OperatingPoint, linearize
-from .params import problems_where
-from .presets import Preset
-from .system import SystemParams
+from ..analysis.operating_point import OperatingPoint, linearize
+from ..components.ecu import LambdaLoopParams
+from ..components.fuel import LambdaSensorParams
+from ..core.system import SystemParams
+from ..errors import ParameterError, Problem
+from ..params import problems_where
+from ..presets import Preset
 
 
 @dataclasses.dataclass(frozen=True)

@@ -23,9 +23,9 @@ from typing import Any
 import jax
 import jax.numpy as jnp
 
-from .components.base import Component, Signals
-from .errors import ParameterError, Problem, WiringError, unknown_choice
-from .units import unit_of
+from ..errors import ParameterError, Problem, WiringError, unknown_choice
+from ..units import unit_of
+from .component import Component, Signals
 
 SystemParams = dict[str, Any]  # component name -> Params
 _NOT_YET = float("nan")  # the value of an input that is not computed yet when an output is evaluated

@@ -14,12 +14,12 @@ import functools
 
 import numpy as np
 
-from .assemblies.vehicle import engine_kind, vehicle_coupling
-from .drive_cycles import DriveCycle
-from .errors import ParameterError, Problem
-from .physics.fuels import fuel as fuel_properties
-from .presets import Preset
-from .units import rad_s_to_rpm
+from ..assemblies.vehicle import engine_kind, vehicle_coupling
+from ..errors import ParameterError, Problem
+from ..physics.fuels import fuel as fuel_properties
+from ..presets import Preset
+from ..scenarios.drive_cycles import DriveCycle
+from ..units import rad_s_to_rpm
 
 #: the columns of every drive run: name -> the forward system's signal that gives it (``coupling``:
 #: the converter or the clutch, :func:`enginelab.assemblies.vehicle.vehicle_coupling`)
@@ -134,7 +134,7 @@ def cycle_inputs(cycle: DriveCycle, time_s: np.ndarray) -> dict[str, np.ndarray]
 def _simulation(system, step_s: float, duration_s: float, output_step_s: float, fixed_params: tuple | None = None):
     """The forward run's simulation of a vehicle, step and duration (and ``fixed_params``, as
     (component, Params) pairs), kept for the next run: a second run compiles nothing."""
-    from .simulation import Simulation
+    from ..core.simulation import Simulation
 
     return Simulation(system, step_s, duration_s, output_step_s=output_step_s, max_events=3,
                       fixed_params=None if fixed_params is None else dict(fixed_params))
@@ -207,10 +207,10 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
 
 
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
-    """The powertrain worked back from the cycle (:mod:`enginelab.quasi_static`)."""
+    """The powertrain worked back from the cycle (:mod:`enginelab.assemblies.quasi_static`)."""
     import jax
 
-    from . import quasi_static
+    from ..assemblies import quasi_static
 
     if cycle.name == WOT_NAME:
         raise ParameterError(Problem("mode", "quasi-static", "a wide-open-throttle pull runs forward only: the "

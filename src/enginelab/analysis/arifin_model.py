@@ -25,10 +25,10 @@ import math
 import jax
 import numpy as np
 
-from .errors import ParameterError, Problem
+from ..core.system import System, SystemParams
+from ..errors import ParameterError, Problem
+from ..physics import flow, torque
 from .operating_point import LinearModel, OperatingPoint, linearize, signals_at
-from .physics import flow, torque
-from .system import System, SystemParams
 
 #: the model's states and inputs, in the exact linearisation's names where it has them
 STATES = ("manifold.pressure_pa", "crankshaft.speed_rad_s", "charge_mass_kg")

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import ParameterError, Problem
-from .presets import Preset, on_dynamometer
+from ..errors import ParameterError, Problem
+from ..presets import Preset, on_dynamometer
 
 #: a map point has settled when its torque drifts by less than this over its run's last window, N·m/s
 SETTLED_TORQUE_DRIFT_NM_S = 0.05
@@ -24,7 +24,7 @@ def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s
     :data:`SETTLED_TORQUE_DRIFT_NM_S` over the last :data:`DRIFT_WINDOW_S`) is refused, naming it."""
     import xarray as xr
 
-    from .simulation import Simulation
+    from ..core.simulation import Simulation
 
     speeds, pedals = np.asarray(speeds_rad_s, dtype=float), np.asarray(pedals_frac, dtype=float)
     bench = on_dynamometer(chosen, float(speeds[0]))

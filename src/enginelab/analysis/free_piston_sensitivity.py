@@ -16,9 +16,9 @@ import dataclasses
 
 import numpy as np
 
-from . import free_piston as fp
+from ..components import free_piston as fp
+from ..units import INCH_M, POUND_FORCE_N, PSI_PA
 from . import free_piston_periodic as periodic
-from .units import INCH_M, POUND_FORCE_N, PSI_PA
 
 CONSTANT_FUEL = "constant fuel per cycle"
 CONSTANT_PRESSURE = "constant delivery pressure"

@@ -4,7 +4,7 @@
 file, which states source, licence and whether the numbers are illustrative) and that metadata.
 :func:`names` and :func:`describe` list the presets without building them (nor importing JAX).
 Engines are in ``data/presets``; vehicles (``kind="vehicle"``) in ``data/vehicles``, the same way;
-crank-angle cylinders (``kind="cylinder"``, :mod:`enginelab.cylinder_presets`) in ``data/cylinders``.
+crank-angle cylinders (``kind="cylinder"``, :mod:`enginelab.presets.cylinders`) in ``data/cylinders``.
 """
 
 from __future__ import annotations
@@ -15,11 +15,11 @@ from functools import cache
 from importlib import resources
 from typing import TYPE_CHECKING
 
-from .errors import ParameterError, Problem, unknown_choice, unknown_key
-from .io import load_yaml
+from ..errors import ParameterError, Problem, unknown_choice, unknown_key
+from ..io import load_yaml
 
 if TYPE_CHECKING:
-    from .system import System, SystemParams
+    from ..core.system import System, SystemParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,7 +88,7 @@ def _provenance(data: dict) -> dict:
 
 def _inputs(values: dict) -> dict[str, float]:
     """An operating point's input values in SI units (a file may give them with units)."""
-    from .units import parse_quantity, unit_of
+    from ..units import parse_quantity, unit_of
 
     return {k: parse_quantity(v, unit_of(k)) if isinstance(v, str) else float(v) for k, v in values.items()}
 
@@ -99,7 +99,7 @@ FUEL_PROPERTIES = ("stoichiometric_afr_ratio", "lower_heating_value_j_kg")
 
 
 def _fuel_parameters(system: System, fuel_name: str) -> dict[str, dict[str, float]]:
-    from .physics.fuels import fuel
+    from ..physics.fuels import fuel
 
     properties = fuel(fuel_name)
     values = {name: {field: getattr(properties, field) for field in FUEL_PROPERTIES
@@ -134,7 +134,7 @@ def preset(name: str, kind: str = "engine") -> Preset:
 
 
 def _built(name: str, data: dict, kind: str) -> Preset:
-    from . import assemblies
+    from .. import assemblies
 
     parameters = _parameters_in_file(data, kind)
     assembly = getattr(assemblies, data["assembly"])
@@ -191,7 +191,7 @@ def _vehicle_options(data: dict, parameters: dict) -> dict:
     options = dict(data.get("options") or {})
     engine = options.setdefault("engine", "fuel-map")
     if engine == "mean-value":
-        from .assemblies.vehicle import MEAN_VALUE_ENGINES
+        from ..assemblies.vehicle import MEAN_VALUE_ENGINES
 
         carried = [name for name in names() if _data(name)["assembly"] in MEAN_VALUE_ENGINES]
         if str(data.get("engine_preset")) not in carried:
@@ -210,7 +210,7 @@ def _for_its_engine(parameters: dict, data: dict, system: System) -> dict:
     """A vehicle's parameters without those of the engine it does not run: the parts of its
     carried engine preset when it runs its mapped engine, the mapped engines' own figures when it
     runs another (a file may give both engines)."""
-    from .assemblies.vehicle import ENGINES
+    from ..assemblies.vehicle import ENGINES
 
     carried = _parameters_in_file(_data(str(data["engine_preset"]))) if "engine_preset" in data else {}
     parameters = {k: v for k, v in parameters.items() if k in system.components or k not in carried}
@@ -251,8 +251,8 @@ def vehicle_from_file(path, field: str = "--vehicle") -> Preset:
 def _vehicle_file(path, field: str = "--vehicle") -> tuple[str, dict]:
     from pathlib import Path
 
-    from .params import load_mapping
-    from .physics.fuels import fuel
+    from ..params import load_mapping
+    from ..physics.fuels import fuel
 
     data = load_mapping(path, field)
     for key in data:
@@ -279,8 +279,8 @@ def parameters(name: str) -> list[dict]:
     """Every parameter of the named preset: its dotted key, the preset's value, its SI unit, the
     component's default, its bounds, what it means and where the value comes from (the preset's
     file, the fuel table, or the component's default)."""
-    from .params import Params, bounds_text
-    from .units import unit_of
+    from ..params import Params, bounds_text
+    from ..units import unit_of
 
     chosen = preset(name)
     from_file = _parameters_in_file(_data(name))
@@ -307,7 +307,7 @@ def on_dynamometer(chosen: Preset, speed_rad_s: float) -> Preset:
     """The same engine on a test bench: a dynamometer holds ``speed_rad_s`` in place of the
     crankshaft and its load (input ``dynamometer.set_speed_rad_s``; see
     :func:`enginelab.assemblies.on_dynamometer`)."""
-    from .assemblies import on_dynamometer as bench
+    from ..assemblies import on_dynamometer as bench
 
     system = bench(chosen.system)
     params = {**{k: v for k, v in chosen.params.items() if k in system.components},

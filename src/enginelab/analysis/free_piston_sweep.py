@@ -17,14 +17,14 @@ import dataclasses
 
 import numpy as np
 
-from . import free_piston as fp
+from ..components import free_piston as fp
 from . import free_piston_periodic as periodic
 
 
 @dataclasses.dataclass(frozen=True)
 class SweepPoint:
     """The periodic running at one value of the swept parameter: its figures
-    (:func:`~enginelab.free_piston.cycle_figures`, None where there is none), the fuel per cycle it
+    (:func:`~enginelab.components.free_piston.cycle_figures`, None where there is none), the fuel per cycle it
     took, its largest Floquet multiplier, and a note where it is missing or unstable."""
 
     value: float

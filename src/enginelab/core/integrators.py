@@ -27,7 +27,7 @@ import functools
 import jax
 import jax.numpy as jnp
 
-from .components.base import EVENT_DIRECTIONS
+from .component import EVENT_DIRECTIONS
 
 #: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
 #: Simulink's ode1, ode2 and ode4.

@@ -22,11 +22,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import cylinder_cycle as cc
-from .cylinder_presets import CylinderPreset
-from .errors import ParameterError, Problem
-from .ignition_control import IGNITION_MARGIN_RAD
-from .physics.four_stroke import CYCLE_ANGLE_RAD
+from ..components import cylinder_cycle as cc
+from ..errors import ParameterError, Problem
+from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..presets.cylinders import CylinderPreset
 
 #: ignition angles sampled between IVC and TDC to find the earliest start of combustion
 IGNITION_SAMPLES = 128
@@ -65,7 +64,7 @@ def _ignition_for(p, c, latched, ignition, ca50_error, ivc, evo):
     def start(angle):
         return cc.start_of_combustion_rad(p, dataclasses.replace(c, ignition_rad=angle), latched)
     wanted = start(ignition) - ca50_error
-    low, high = ivc + IGNITION_MARGIN_RAD, jnp.minimum(evo - IGNITION_MARGIN_RAD, 0.0)
+    low, high = ivc + cc.IGNITION_MARGIN_RAD, jnp.minimum(evo - cc.IGNITION_MARGIN_RAD, 0.0)
     candidates = jnp.linspace(low, high, IGNITION_SAMPLES)
     earliest = candidates[jnp.argmin(jax.vmap(start)(candidates))]
     # SOC rises from the lower end (flip=False: no check of the bracket); a target outside the
@@ -90,8 +89,8 @@ def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
 
     def falling_slope(angle, _):  # -dBMEP/dα_ign rises through zero at MBT
         return -jax.jvp(bmep_pa, (angle,), (jnp.ones_like(angle),))[1]
-    lower = jnp.maximum(ignition - MBT_BRACKET_RAD, ivc + IGNITION_MARGIN_RAD)
-    upper = jnp.minimum(ignition + MBT_BRACKET_RAD, jnp.minimum(evo - IGNITION_MARGIN_RAD, 0.0))
+    lower = jnp.maximum(ignition - MBT_BRACKET_RAD, ivc + cc.IGNITION_MARGIN_RAD)
+    upper = jnp.minimum(ignition + MBT_BRACKET_RAD, jnp.minimum(evo - cc.IGNITION_MARGIN_RAD, 0.0))
     found = optx.root_find(falling_slope, optx.Bisection(rtol=0.0, atol=MBT_TOLERANCE_RAD, flip=False), ignition,
                            options={"lower": lower, "upper": upper}, throw=False)
     return jnp.clip(found.value, lower, upper)
@@ -214,7 +213,7 @@ NO_FUEL_LAMBDA_RATIO = 1e9
 def mapped_engine_parameters(table, motoring_nm, torques_nm) -> dict:
     """The ``engine`` parameters of a vehicle's map-based engine from a map: its speeds, full-load
     torque (the highest load's brake torque at each speed), the motoring torque given, and the fuel
-    flow over speed × ``torques_nm`` (:func:`enginelab.engine_maps.fuel_map_over_torque`)."""
+    flow over speed × ``torques_nm`` (:func:`enginelab.analysis.engine_maps.fuel_map_over_torque`)."""
     from .engine_maps import fuel_map_over_torque
 
     speeds = np.asarray(table.speed_rad_s, float)

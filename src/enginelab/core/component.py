@@ -4,7 +4,7 @@ A component adds no physics: its methods call functions of :mod:`enginelab.physi
 them to named signals. Everything it needs comes in as arguments (time, states, inputs,
 parameters), so one component object serves every parameter set and every run.
 
-Names are local ("pressure_pa"); inside a :class:`~enginelab.system.System` they become dotted
+Names are local ("pressure_pa"); inside a :class:`~enginelab.core.system.System` they become dotted
 ("manifold.pressure_pa"). Every name carries a unit suffix (see :mod:`enginelab.units`).
 """
 

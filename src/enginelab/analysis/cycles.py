@@ -20,6 +20,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..errors import ParameterError, Problem, SimulationError, unknown_choice
+from ..physics import gas as g
+from ..physics import ideal_cycles as ic
+from ..physics.processes import GasState, path
 from .cycle_params import (  # noqa: F401  (the parameter sets are part of this module's interface)
     SPECS,
     BraytonParams,
@@ -32,10 +36,6 @@ from .cycle_params import (  # noqa: F401  (the parameter sets are part of this 
     SteamParams,
     StirlingParams,
 )
-from .errors import ParameterError, Problem, SimulationError, unknown_choice
-from .physics import gas as g
-from .physics import ideal_cycles as ic
-from .physics.processes import GasState, path
 
 PROPERTIES = ("constant", "temperature-dependent")
 

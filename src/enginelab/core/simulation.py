@@ -27,9 +27,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .errors import ParameterError, Problem, SimulationError, unknown_choice
+from ..errors import ParameterError, Problem, SimulationError, unknown_choice
+from ..params import bounds_text, violates
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step, switched_by_update
-from .params import bounds_text, violates
 from .preparation import prepared
 from .results import Result
 from .system import System, SystemParams
@@ -115,7 +115,7 @@ class Simulation:
 
     By default the parameters are arguments of the compiled run, so any parameter set reuses one
     compilation (sweeps, calibration, gradients); what depends on the parameters alone is computed
-    once per run, before the time loop (:mod:`enginelab.preparation`). ``fixed_params`` instead
+    once per run, before the time loop (:mod:`enginelab.core.preparation`). ``fixed_params`` instead
     compiles one parameter set in as constants, for XLA to fold: a step is then somewhat faster
     still (1.1-1.5× on the presets, see BENCHMARKS.md), at the price of a compilation per set.
 
@@ -270,7 +270,7 @@ class Simulation:
 
         ``traced``: the run behind ``solve``, which the caller may transform. Its divergence check is
         compiled in (equinox); fixed steps without events are differentiated by their tangent-linear
-        recurrence (:mod:`enginelab.tangent`); elsewhere JAX differentiates the step itself, whose
+        recurrence (:mod:`enginelab.core.tangent`); elsewhere JAX differentiates the step itself, whose
         prepared values are then not bundled: a bundle's tangent is one array, so a derivative by one
         parameter would carry a tangent of every prepared value through every step (grad 3-4 times
         dearer, measured). ``forward_mode``: the adaptive solves are differentiated by ``jax.jvp``
@@ -406,7 +406,7 @@ class Simulation:
             final, history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))
             history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
         elif traced and self.method in METHODS and not batch:  # every step's start, differentiated by the
-            # tangent-linear recurrence (see enginelab.tangent: grad and jacfwd 3-5 times cheaper)
+            # tangent-linear recurrence (see enginelab.core.tangent: grad and jacfwd 3-5 times cheaper)
             def loop_step(p, u):  # the prepared step of the loop, which JAX does not differentiate
                 function = step_function(False, p, u, differentiated=False)
                 return lambda x, i: function(x, i)[0]
@@ -623,7 +623,7 @@ class Simulation:
 
         All k derivatives come from one compiled pass, the k tangents mapped (``jax.vmap``) over the
         run of :meth:`solve`: with fixed steps and no events that run's tangent-linear recurrence
-        (:mod:`enginelab.tangent`; BENCHMARKS.md: 3 parameters of idle-4 for about 5-6 runs); with
+        (:mod:`enginelab.core.tangent`; BENCHMARKS.md: 3 parameters of idle-4 for about 5-6 runs); with
         events or adaptive steps JAX's own rule, diffrax solving in its ``ForwardMode``."""
         if self.fixed_params is not None:
             raise ParameterError(Problem("wrt", list(wrt), "this Simulation has its parameters compiled in "

@@ -25,7 +25,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .physics import combustion, gas
+from ..physics import combustion, gas
 
 
 def apparent_heat_release_rate_j_rad(angles_rad, pressure_pa, volume_m3, heat_capacity_ratio):
@@ -54,7 +54,7 @@ def burning_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, burned_gas_frac
     """κ(T, x) of a charge whose mass share x is burned gas (eq. 2.28's mass-weighted c_p and c_v), at
     its mean temperature T = pV/(m R(x)): the κ model of Gatowski et al. (SAE 841359), whose κ falls
     as the charge burns and heats."""
-    from .physics import single_zone
+    from ..physics import single_zone
 
     share = jnp.clip(burned_gas_frac, 0.0, 1.0)
     temperature = mean_temperature_k(pressure_pa, volume_m3, mass_kg,
@@ -146,7 +146,7 @@ def _burning_kappa(angles_rad, pressure_pa, volume_m3, mass_kg, fuel_name: str):
     """κ of :func:`burning_heat_capacity_ratio` with the burned gas the fuel burnt so far makes,
     (1 + L_st) Q(α)/H_u (its air with it), Q(α) the apparent heat from the κ of the pass before
     (air's κ(T) first)."""
-    from .physics import fuels
+    from ..physics import fuels
 
     burning = fuels.fuel(fuel_name)
     fresh, burned = gas.air(), fuels.burned_gas(fuel_name)
@@ -187,7 +187,7 @@ def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, 
     inside = (angles >= window_rad[0]) & (angles <= window_rad[1])
     used = inside | compression
     if not (pressure[used] > 0.0).all():
-        from .errors import ParameterError, Problem
+        from ..errors import ParameterError, Problem
 
         first = int(np.flatnonzero(used & ~(pressure > 0.0))[0])
         raise ParameterError(Problem(f"pressure at {np.degrees(angles[first]):g}°", float(pressure[first]),
@@ -230,8 +230,8 @@ def read_trace(path) -> tuple[np.ndarray, np.ndarray]:
     finite, the angles strictly increasing."""
     from pathlib import Path
 
-    from .errors import DataError, ParameterError, Problem
-    from .io.columns import not_finite, not_increasing, read_text_file, unit_columns
+    from ..errors import DataError, ParameterError, Problem
+    from ..io.columns import not_finite, not_increasing, read_text_file, unit_columns
 
     path = Path(path)
     where = f"trace {path.name}"

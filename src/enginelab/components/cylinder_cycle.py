@@ -33,18 +33,21 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .integrators import runge_kutta_step
-from .params import Params, param, problems_where
-from .physics import combustion, gas, heat_transfer, kinematics, single_zone, torque
-from .physics.four_stroke import CYCLE_ANGLE_RAD
-from .physics.fuels import burned_gas
-from .physics.fuels import fuel as fuel_named
+from ..core.integrators import runge_kutta_step
+from ..params import Params, param, problems_where
+from ..physics import combustion, gas, heat_transfer, kinematics, single_zone, torque
+from ..physics.four_stroke import CYCLE_ANGLE_RAD
+from ..physics.fuels import burned_gas
+from ..physics.fuels import fuel as fuel_named
 
 #: the cycle's first angle: gas-exchange top dead centre, 360° before firing TDC
 CYCLE_START_RAD = -CYCLE_ANGLE_RAD / 2.0
 #: a run has settled when the mass and temperature at its last cycle's start differ from the cycle
 #: before's by less than this, relative
 SETTLED_CHANGE_RATIO = 1e-3
+#: how far inside the closed part of the cycle (after IVC, before EVO) an ignition is kept when it
+#: is found or controlled, rad (about 3°)
+IGNITION_MARGIN_RAD = 0.05
 
 
 def _deg(value):
@@ -344,7 +347,7 @@ def initial_state(model: CylinderModel, p: CylinderParams, c: CycleConditions):
 
 def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state, latched, angles_rad,
               method: str = "rk4"):
-    """Fixed steps (``method`` of :data:`~enginelab.integrators.METHODS`) over the equally spaced
+    """Fixed steps (``method`` of :data:`~enginelab.core.integrators.METHODS`) over the equally spaced
     ``angles_rad`` from ``state`` and ``latched`` at the first: the states and latched values at
     every angle ([points, states], [points, latched])."""
     step = angles_rad[1] - angles_rad[0]
@@ -520,7 +523,7 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
     """Run ``cycles`` cycles at ``steps_per_cycle`` steps each (720: 1 °CA) and give the last one.
     Raises ParameterError for an operating point that does not fit (:func:`condition_problems`),
     SimulationError for a run that diverges."""
-    from .errors import ParameterError, SimulationError
+    from ..errors import ParameterError, SimulationError
 
     if problems := condition_problems(p, c):
         raise ParameterError(problems)
