@@ -2,6 +2,7 @@
 
 import math
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -250,3 +251,99 @@ def test_a_condition_switched_by_a_sampled_update_is_an_event_at_the_update():
     result = Simulation(system, 0.01, 1.0).run()
     assert float(result["latch.released_frac"][-1]) == 1.0
     assert float(result["latch.release_time_s"][-1]) == pytest.approx(0.5, abs=1e-12)
+
+
+class MarksParams(Params):
+    early_s: float = param(0.3, doc="time of the first event", gt=0.0)
+    late_s: float = param(0.6, doc="time of the second event", gt=0.0)
+    together_s: float = param(0.8, doc="time of the two events that happen together", gt=0.0)
+
+
+class Marks(Component):
+    """A clock with four events: at 0.3 s, at 0.6 s, and two at 0.8 s. Each appends its digit to a
+    code (code → 10 code + digit), so that the code tells which effects applied and in what order."""
+
+    Params = MarksParams
+    states = ("clock_s",)
+    discrete_states = ("code_count",)
+    outputs = ("clock_s",)
+    feedthrough = False
+    events = {"early": "rising", "late": "rising", "together_a": "rising", "together_b": "rising"}
+
+    def initial_state(self, p):
+        return {"clock_s": 0.0}
+
+    def initial_discrete_state(self, p):
+        return {"code_count": 0.0}
+
+    def rhs(self, t, x, u, p):
+        return {"clock_s": 1.0 + 0.0 * x["clock_s"]}
+
+    def output(self, t, x, u, p):
+        return {"clock_s": x["clock_s"]}
+
+    def event_conditions(self, t, x, u, p):
+        clock = x["clock_s"]
+        return {"early": clock - p.early_s, "late": clock - p.late_s, "together_a": clock - p.together_s,
+                "together_b": 2.0 * (clock - p.together_s)}
+
+    def on_event(self, name, t, x, d, u, p):
+        digit = {"early": 1.0, "late": 2.0, "together_a": 3.0, "together_b": 4.0}[name]
+        return x, {"code_count": 10.0 * d["code_count"] + digit}
+
+
+@pytest.mark.parametrize("method", ["rk4", "tsit5"])
+def test_events_crossed_in_one_step_are_all_applied_in_time_order(method):
+    """Four crossings in one step of 1 s: each effect applies on the states the one before left, in
+    time order, and the two at the same time in the order the component declares them (code 1234)."""
+    simulation = Simulation(System([Marks("marks")]), 1.0, 2.0, method=method, max_events=3)
+    assert simulation.run().final()["marks.code_count"] == 1234.0
+
+
+def test_two_events_switched_by_one_update_are_both_applied():
+    """One sampled command releases two latches at the same update: both are released at 0.5 s
+    (the second effect does not undo the first)."""
+    system = System([SampledSwitch("controller", sample_period_s=0.1), Latch("first"), Latch("second")],
+                    connections={"first.command_frac": "controller.command_frac",
+                                 "second.command_frac": "controller.command_frac"})
+    final = Simulation(system, 0.01, 1.0).run().final()
+    assert final["first.released_frac"] == final["second.released_frac"] == 1.0
+    assert final["first.release_time_s"] == pytest.approx(0.5, abs=1e-12)
+    assert final["second.release_time_s"] == pytest.approx(0.5, abs=1e-12)
+
+
+class TurningShafts(LockingShafts):
+    """The locking shafts with side a's angle: after the lock it turns at the common speed, so its
+    angle at the end depends on when the lock happened."""
+
+    states = (*LockingShafts.states, "angle_a_rad")
+
+    def initial_state(self, p):
+        return {**super().initial_state(p), "angle_a_rad": 0.0}
+
+    def rhs(self, t, x, u, p):
+        return {**super().rhs(t, x, u, p), "angle_a_rad": x["speed_a_rad_s"]}
+
+    def on_event(self, name, t, x, d, u, p):
+        speeds, mode = super().on_event(name, t, x, d, u, p)
+        return {**speeds, "angle_a_rad": x["angle_a_rad"]}, mode
+
+
+def test_reverse_mode_gradient_through_a_located_clutch_lock():
+    """θ_a(2 s) = ω₀ t_l - T t_l²/(2 J_a) + ω_c (2 s - t_l) with the lock at t_l = ω₀ / (T (1/J_a +
+    1/J_b)); side a meets ω_c at the lock, so dθ_a/dT = -t_l²/(2 J_a) = -2.5 rad per N·m at T = 30
+    N·m. The gradient by reverse mode through the located lock agrees with it and with central
+    differences of the run."""
+    steps = 666
+    simulation = Simulation(System([TurningShafts("clutch")]), 3e-3, steps * 3e-3, output_step_s=steps * 3e-3)
+    base = ShaftsParams()
+
+    def angle(capacity_nm):
+        return simulation.solve({"clutch": base.replace(capacity_nm=capacity_nm)})["clutch.angle_a_rad"][-1]
+
+    gradient = float(jax.grad(angle)(30.0))
+    h = 1e-3
+    central = (float(angle(30.0 + h)) - float(angle(30.0 - h))) / (2 * h)
+    lock_s = base.initial_speed_a_rad_s / (30.0 * (1 / base.inertia_a_kg_m2 + 1 / base.inertia_b_kg_m2))
+    assert gradient == pytest.approx(-lock_s ** 2 / (2 * base.inertia_a_kg_m2), rel=1e-6)
+    assert gradient == pytest.approx(central, rel=1e-6)

@@ -8,16 +8,20 @@ the events' conditions (name -> number), and ``effects(t, x, u, d)`` each event'
 - Fixed steps (:data:`METHODS`): an explicit Runge-Kutta step. If an event's condition changed sign
   in its direction over the step, the crossing is located by bisection (optimistix), to 1e-12 s, on
   the cubic Hermite interpolant of the states and rates at the step's ends (exact for motion up to
-  third order in time, otherwise to O(Δt⁴)); the method steps to the event,
-  the effect applies there, and the step is finished from that point, where the next crossing is
-  looked for, up to ``max_events`` in one step. A condition that a discrete update switches (between
-  two steps) is an event at the update (:func:`switched_by_update`).
+  third order in time, otherwise to O(Δt⁴)); the method steps to the event, just past the crossing
+  (by twice the tolerance, so that the step goes on from beyond it), the effects apply there, and
+  the step is finished from that point, where the next crossing is looked for, up to
+  ``max_events`` in one step. Events crossed in one step thus apply in time order; those crossed at
+  the same time (within the tolerance) apply together, in the order the system declares them, each
+  on the states the one before left (:func:`apply_events`). A condition that a discrete update
+  switches (between two steps) is an event at the update (:func:`switched_by_update`).
   Within a mode the rates must be smooth: a mode (slipping or locked, a clutch's direction of slip)
   is a discrete state that events switch, not a sign taken of a state inside ``rhs``.
 - Adaptive steps (:data:`ADAPTIVE`): diffrax's error-controlled solvers (explicit Runge-Kutta pairs,
   and ESDIRK methods for stiff models) over the step, with diffrax's located events (Newton on the
-  dense output, optimistix): after an effect the solve resumes from the event, up to ``max_events``
-  times within one step.
+  dense output, optimistix): after the effects the solve resumes from just past the event, up to
+  ``max_events`` times within one step. diffrax stops for one event at a time; another crossed in
+  the same internal step of its solver applies with it, at its time.
 """
 
 from __future__ import annotations
@@ -71,26 +75,47 @@ def _crossed(before, after, direction: str):
     return {"rising": rising, "falling": falling, "either": rising | falling}[direction]
 
 
+def _crossings(before: dict, after: dict, events: dict[str, str]) -> dict:
+    """Each event's crossing between ``before`` and ``after`` (name -> boolean)."""
+    return {name: _crossed(before[name], after[name], way) for name, way in events.items()}
+
+
 def crossed_any(before: dict, after: dict, events: dict[str, str]):
     """Whether any event's condition crossed zero in its direction between ``before`` and ``after``."""
-    return jnp.any(jnp.stack([_crossed(before[name], after[name], way) for name, way in events.items()]))
+    return jnp.any(jnp.stack(list(_crossings(before, after, events).values())))
+
+
+def apply_events(effects, events: dict[str, str], time_s, x, discrete, inputs, hits: dict):
+    """The effects of the events that ``hits`` marks (name -> boolean), applied at ``time_s`` one
+    after another in the order of ``events``, each on the states the one before left: the new (x,
+    d). ``effects(t, x, u, d)`` gives every event's (x, d) from one evaluation of the signals; it is
+    evaluated once for each event that happens (an event whose crossing an earlier one's effect
+    undoes is still applied: both crossed)."""
+    names = list(events)
+    flags = jnp.stack([jnp.asarray(hits[name]) for name in names])
+
+    def one(index, carry):
+        y, d = carry
+
+        def hit():
+            effect = effects(time_s, y, inputs, d)
+            return jax.tree.map(lambda *options: jnp.stack(options)[index], *(effect[name] for name in names))
+        return jax.lax.cond(flags[index], hit, lambda: (y, d))
+    if len(names) == 1:
+        return one(0, (x, discrete))
+    return jax.lax.fori_loop(0, len(names), one, (x, discrete))  # static bounds: a scan, reverse-differentiable
 
 
 def switched_by_update(conditions, effects, events: dict[str, str], time_s, before, after, inputs, apply: bool):
     """The events whose conditions a discrete update made cross (``before`` and ``after`` are the
-    (x, d) on either side of the update at ``time_s``): with ``apply``, their effects, in the order of
-    ``events``, on ``after``; and whether any crossed. (A sampled controller's command can switch a
+    (x, d) on either side of the update at ``time_s``): with ``apply``, their effects on ``after``
+    (:func:`apply_events`); and whether any crossed. (A sampled controller's command can switch a
     condition between two steps, where no step would see it cross.)"""
-    old, new = conditions(time_s, before[0], inputs, before[1]), conditions(time_s, after[0], inputs, after[1])
-    crossed = {name: _crossed(old[name], new[name], way) for name, way in events.items()}
-    x, d = after
+    crossed = _crossings(conditions(time_s, before[0], inputs, before[1]),
+                         conditions(time_s, after[0], inputs, after[1]), events)
     if apply:
-        effect = effects(time_s, x, inputs, d)
-        for name in events:
-            new_x, new_d = effect[name]
-            x = jnp.where(crossed[name], new_x, x)
-            d = jax.tree.map(lambda a, b, hit=crossed[name]: jnp.where(hit, a, b), new_d, d)
-    return (x, d), jnp.any(jnp.stack(list(crossed.values())))
+        after = apply_events(effects, events, time_s, *after, inputs, crossed)
+    return after, jnp.any(jnp.stack(list(crossed.values())))
 
 
 def fixed_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,
@@ -106,10 +131,11 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
     to_end, to_event, done = 0, 1, 2
 
     def crossings(before, after):
-        return {name: _crossed(before[name], after[name], way) for name, way in events.items()}
+        return _crossings(before, after, events)
 
     def locate(start, y, d, y_end, before, after):
-        """The time of the earliest crossing between ``start`` and the end, and its event's index."""
+        """The time of the earliest crossing between ``start`` and the end, and the events that
+        happen there (name -> boolean)."""
         crossed, span = crossings(before, after), end_s - start
         # the states between ``start`` and the end as a cubic Hermite interpolant of the states and
         # their rates at both ends (exact for motion of up to third order in time)
@@ -130,38 +156,38 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
         solver = optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S, flip=True)
         h = optx.root_find(residual, solver, 0.5 * span,  # from just after a reset at ``start``
                            options={"lower": EVENT_TIME_TOLERANCE_S, "upper": span}, throw=False).value
-        # the crossed event whose condition is furthest past zero (a condition that jumps, as at an
-        # input's switch, may not have reached zero at the located time: it is still the one crossed)
+        # the event happens just past the crossing (by twice the tolerance), so that the step goes on
+        # from beyond it; with it every other event crossed by then, and the crossed one whose
+        # condition is furthest past zero (a condition that jumps, as at an input's switch, may not
+        # have reached zero at the located time: it is still the one crossed)
+        h = jnp.minimum(h + 2.0 * EVENT_TIME_TOLERANCE_S, span)
         values = ahead(h)
         first = jnp.argmin(jnp.stack([jnp.where(crossed[name], values[name], jnp.inf) for name in events]))
-        return start + h, first.astype(int)
+        return start + h, {name: crossed[name] & ((values[name] <= 0.0) | (first == index))
+                           for index, name in enumerate(events)}
 
     def sub_step(carry):
-        phase, start, y, d, target, before, first, count = carry
+        phase, start, y, d, target, before, hits, count = carry
         reached = runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(target), target - start)
 
         def at_end():  # a crossing located, or the step done
             after = conditions(end_s, reached, next_inputs, d)
 
             def located():
-                event_s, index = locate(start, y, d, reached, before, after)
-                return to_event, start, y, d, event_s, before, index, count
+                event_s, happening = locate(start, y, d, reached, before, after)
+                return to_event, start, y, d, event_s, before, happening, count
             return jax.lax.cond(jnp.any(jnp.stack(list(crossings(before, after).values()))) & (count < max_events),
-                                located, lambda: (done, end_s, reached, d, end_s, after, first, count))
+                                located, lambda: (done, end_s, reached, d, end_s, after, hits, count))
 
-        def at_event():  # the event's effect, then on to the end
-            effect, y_new, d_new = effects(target, reached, inputs_at(target), d), reached, d
-            for index, name in enumerate(events):
-                new_x, new_d = effect[name]
-                y_new = jnp.where(first == index, new_x, y_new)
-                d_new = jax.tree.map(lambda a, b, index=index: jnp.where(first == index, a, b), new_d, d_new)
-            return (to_end, target, y_new, d_new, end_s, conditions(target, y_new, inputs_at(target), d_new), first,
+        def at_event():  # the events' effects, then on to the end
+            y_new, d_new = apply_events(effects, events, target, reached, d, inputs_at(target), hits)
+            return (to_end, target, y_new, d_new, end_s, conditions(target, y_new, inputs_at(target), d_new), hits,
                     count + 1)
         return jax.lax.cond(phase == to_event, at_event, at_end)
 
     start = jnp.asarray(time_s, dtype=float)
     carry = (jnp.asarray(to_end), start, x, discrete, end_s, conditions(time_s, x, inputs, discrete),
-             jnp.asarray(0), jnp.asarray(0))
+             {name: jnp.asarray(False) for name in events}, jnp.asarray(0))
     # each event takes two sub-steps (to the end, where it is located, and to it), the last one to the end
     carry = jax.lax.fori_loop(0, 2 * max_events + 1,
                               lambda _, c: jax.lax.cond(c[0] == done, lambda: c, lambda: sub_step(c)), carry)
@@ -189,20 +215,24 @@ def adaptive_step(method: str, derivative, conditions, effects, events: dict[str
                               direction={name: EVENT_DIRECTIONS[way] for name, way in events.items()})
 
     def solve(carry):
-        start, y, d = carry
+        start, y0, d = carry
         # throw=False: a failed solve (too many steps) gives NaN states, which the run reports as a
         # divergence, instead of a host callback that would keep the run out of the persistent cache
-        solution = diffrax.diffeqsolve(term, solver, start, end_s, step_s, y, args=d, event=event,
+        solution = diffrax.diffeqsolve(term, solver, start, end_s, step_s, y0, args=d, event=event,
                                        stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
                                        saveat=diffrax.SaveAt(t1=True), throw=False,
                                        adjoint=adjoint)
         stop, y = solution.ts[-1], jnp.where(diffrax.is_okay(solution.result), solution.ys[-1], jnp.nan)
-        effect = effects(stop, y, inputs_at(stop), d)
-        for name in events:
-            new_y, new_d = effect[name]
-            hit = solution.event_mask[name]
-            y = jnp.where(hit, new_y, y)
-            d = jax.tree.map(lambda a, b, hit=hit: jnp.where(hit, a, b), new_d, d)
+        if events:  # diffrax stops for one event (the first by name of those crossed in its last step):
+            # the others crossed since the solve's start are applied with it, just past the crossing
+            # (an Euler step of twice the tolerance), so that the next solve starts beyond it
+            happened = jnp.any(jnp.stack(list(solution.event_mask.values())))
+            nudge = jnp.where(happened, jnp.minimum(2.0 * EVENT_TIME_TOLERANCE_S, end_s - stop), 0.0)
+            y, stop = y + nudge * derivative(stop, y, inputs_at(stop), d), stop + nudge
+            since = _crossings(conditions(start, y0, inputs_at(start), d), conditions(stop, y, inputs_at(stop), d),
+                               events)
+            y, d = apply_events(effects, events, stop, y, d, inputs_at(stop),
+                                {name: happened & (solution.event_mask[name] | since[name]) for name in events})
         return stop, y, d
 
     carry = (jnp.asarray(time_s, dtype=float), x, discrete)

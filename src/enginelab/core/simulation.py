@@ -212,13 +212,12 @@ class Simulation:
         self._mapped_runs: dict = {}
         self._sensitivity_runs: dict = {}
 
-    def _function(self, traced: bool):
-        """The run ``(params, initial_state, inputs) -> table``: for ``run`` or, ``traced``, for ``solve``
-        (see :meth:`_integrate`); with
-        ``fixed_params`` it ignores its first argument and has the parameters as constants."""
+    def _function(self):
+        """The run ``(params, initial_state, inputs) -> table`` of ``run_batch``; with ``fixed_params``
+        it ignores its first argument and has the parameters as constants."""
         if self.fixed_params is None:
-            return functools.partial(self._integrate, traced=traced)
-        return lambda _, *args: self._integrate(self.fixed_params, *args, traced=traced)
+            return functools.partial(self._integrate, traced=False)
+        return lambda _, *args: self._integrate(self.fixed_params, *args, traced=False)
 
     def _compile(self, function):
         """``function(params, *args)`` compiled; with ``fixed_params`` those are its constants and
@@ -254,7 +253,7 @@ class Simulation:
             params_axes, initial_axes, input_axes = axes
             if self.fixed_params is not None:
                 params_axes = None  # the parameters are constants of the run
-            self._mapped_runs[key] = jax.jit(jax.vmap(self._function(False),
+            self._mapped_runs[key] = jax.jit(jax.vmap(self._function(),
                                                       in_axes=(params_axes, initial_axes, input_axes)))
         return self._mapped_runs[key]
 

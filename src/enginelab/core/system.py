@@ -239,8 +239,3 @@ class System(Component):
             effects[event] = ({**states, **{f"{name}.{k}": v for k, v in x.items()}},
                               {**discrete, **{f"{name}.{k}": v for k, v in d.items()}})
         return effects
-
-    def connection_table(self) -> list[tuple[str, str]]:
-        """(input, source) for every component input: another output or "external"."""
-        return [(f"{n}.{i}", self.connections.get(f"{n}.{i}", "external"))
-                for n, c in self.components.items() for i in c.inputs]
