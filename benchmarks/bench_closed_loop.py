@@ -58,7 +58,7 @@ def loop_rhs(t, x, set_speed_rad_s, load_torque_nm, battery_voltage_v, coolant_t
 
 
 def run() -> list[Measurement]:
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     plant = speed_control.speed_plant(engine, engine.params, SPEED_RAD_S, LOAD_NM)
     design = speed_control.hinf_design(plant)
     system, params = speed_control.closed_loop(engine, engine.params, design, plant)

@@ -36,7 +36,7 @@ def _inertias(engine, values):
 
 
 def _batch(method: str) -> Measurement:
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     simulation = Simulation(engine.system, STEP_S, DURATION_S, method=method, record=[])
     inertias = np.linspace(0.15, 0.25, MEMBERS)
     batch = _inertias(engine, inertias)
@@ -53,7 +53,7 @@ def _batch(method: str) -> Measurement:
 
 
 def _gradients() -> list[Measurement]:
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     simulation = Simulation(engine.system, STEP_S, DURATION_S, record=[])
 
     def final_speed(x):
@@ -94,7 +94,7 @@ def _gradients() -> list[Measurement]:
 def _diffrax_constant_step() -> Measurement:
     import diffrax
 
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     system, params = engine.system, engine.params
     simulation = Simulation(system, STEP_S, DURATION_S, fixed_params=params, method="heun", record=[])
     names = system.states
@@ -145,7 +145,7 @@ def status(field):
     line = next(l for l in Path("/proc/self/status").read_text().splitlines() if l.startswith(field))
     return int(line.split()[1]) * 1024
 
-engine = presets.preset("si-2l")
+engine = presets.load("si-2l")
 simulation = Simulation(engine.system, 1e-3, 1000.0, fixed_params=engine.params)
 result = simulation.run(inputs=engine.operating_point)  # compiles
 table = sum(v.nbytes for v in result.signals.values())

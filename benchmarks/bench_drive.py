@@ -37,7 +37,7 @@ VARIANTS, LOOPED, REPEATS = 1000, 50, 5
 def _fastsim_cycle(fsim, name):
     if CYCLES[name]:
         return fsim.Cycle.from_resource(CYCLES[name])
-    cycle = drive_cycles.bundled(name)
+    cycle = drive_cycles.load(name)
     return fsim.Cycle.from_dict({"time_seconds": [float(t) for t in cycle.time_s],
                                  "speed_meters_per_second": [float(v) for v in cycle.speed_m_s]})
 
@@ -68,7 +68,7 @@ def _per_cycle(fsim, car) -> list[Measurement]:
     vehicle = _fastsim_vehicle(fsim)
     rows = []
     for name in CYCLES:
-        cycle, theirs = drive_cycles.bundled(name), _fastsim_cycle(fsim, name)
+        cycle, theirs = drive_cycles.load(name), _fastsim_cycle(fsim, name)
         run = jax.jit(lambda p, cycle=cycle: _fuel_j(car)(p, cycle))
         ours_j = float(run(car.params))
         fastsim_j = _fastsim_fuel_j(fsim, vehicle, theirs)
@@ -90,7 +90,7 @@ def _variants(rng):
 
 
 def _batch(fsim, car) -> Measurement:
-    cycle, theirs = drive_cycles.bundled("wltc_class3b"), _fastsim_cycle(fsim, "wltc_class3b")
+    cycle, theirs = drive_cycles.load("wltc_class3b"), _fastsim_cycle(fsim, "wltc_class3b")
     mass, drag, rolling = _variants(np.random.default_rng(0))
     body = car.params["body"]
 
@@ -128,8 +128,8 @@ def _batch(fsim, car) -> Measurement:
 def _forward() -> list[Measurement]:
     """The forward run with its parameters compiled in (as ``enginelab drive`` runs it) and as
     arguments (a sweep's form), timed in turn, the best of each."""
-    car = presets.preset("midsize-6at", "vehicle")
-    cycle = drive_cycles.bundled("wltc_class3b")
+    car = presets.load("midsize-6at", "vehicle")
+    cycle = drive_cycles.load("wltc_class3b")
     reference = drives.run_forward(car, cycle, step_s=1e-3)
     forms = {"parameters compiled in, as enginelab drive runs it": True, "parameters as arguments": False}
     runs = {form: drives.run_forward(car, cycle, compile_params=compiled) for form, compiled in forms.items()}
@@ -154,5 +154,5 @@ def run() -> list[Measurement]:
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core, before JAX starts its threads
     import fastsim as fsim
 
-    car = presets.preset("fastsim-2012-ford-fusion", "vehicle")
+    car = presets.load("fastsim-2012-ford-fusion", "vehicle")
     return [*_per_cycle(fsim, car), _batch(fsim, car), *_forward()]

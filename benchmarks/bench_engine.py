@@ -119,7 +119,7 @@ def _row(name, seconds, error, baseline_label, baseline_seconds, baseline_error)
 
 
 def _idle() -> list[Measurement]:
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     names = handwritten_idle4.STATES
     assert engine.system.states == names, "handwritten_idle4 no longer matches idle-4's states"
     p = handwritten_idle4.parameters(engine.params, engine.operating_point)
@@ -181,7 +181,7 @@ def _python_control(ours, problem, error, pedal, battery, p) -> Measurement:
 
 
 def _si() -> list[Measurement]:
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     names = handwritten_si2l.STATE_NAMES
     assert engine.system.states == names, "handwritten_si2l no longer matches si-2l's states"
     p = handwritten_si2l.parameters(engine.params)

@@ -28,7 +28,7 @@ import numpy as np
 from bench_engine import _alternate
 
 from enginelab import presets
-from enginelab.analysis.operating_point import _evaluated, find_operating_point, linearize
+from enginelab.analysis.operating_point import _evaluated, linearize, trim
 
 import handwritten_si2l
 from harness import Measurement
@@ -39,11 +39,11 @@ SPEED_RAD_S = 1500 * np.pi / 30
 
 def _trimmed(name: str, free: str, fixed: dict, overrides: dict | None = None):
     """(preset, its parameters with ``overrides``, the steady state at 1500 rpm with ``free`` moved)."""
-    engine = presets.preset(name)
+    engine = presets.load(name)
     params = engine.system.params_from_dict(overrides or {}, base=engine.params)
     others = {k: v for k, v in engine.operating_point.items() if k != free}
-    point = find_operating_point(engine.system, params, {engine.signals["speed"]: SPEED_RAD_S}, [free],
-                                 {**others, **fixed}, guess={free: engine.operating_point[free]})
+    point = trim(engine.system, params, {engine.signals["speed"]: SPEED_RAD_S}, [free],
+                 {**others, **fixed}, guess={free: engine.operating_point[free]})
     return engine, params, point
 
 

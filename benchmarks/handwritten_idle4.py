@@ -128,7 +128,7 @@ def laminar_coefficients(laminar_ratio: float, kappa: float) -> tuple[float, flo
 
 def parameters(params, inputs=None) -> np.ndarray:
     """The flat float64 parameter vector of the transcription from enginelab's parameters of
-    idle-4 (``params``: component name -> Params, e.g. ``presets.preset("idle-4").params``),
+    idle-4 (``params``: component name -> Params, e.g. ``presets.load("idle-4").params``),
     with the values that depend on parameters alone prepared as enginelab prepares them (reciprocals
     of divisors, products, the flow function's constants). The entries are indexed by this
     module's constants (``MAN_PRESSURE_GAIN_PA_KG`` …).
@@ -476,7 +476,7 @@ def check(step_s: float = 1e-3, duration_s: float = 10.0, tolerance: float = 1e-
     from enginelab import presets
     from enginelab.core.simulation import Simulation
 
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     assert engine.system.states == STATES, f"the states of idle-4 are now {engine.system.states}"
     assert not engine.system.discrete_states, "idle-4 now has discrete states"
     assert set(engine.system.inputs) == {PEDAL, LOAD, BATTERY}, f"the inputs are now {engine.system.inputs}"

@@ -427,7 +427,7 @@ def check(rhs_tolerance: float = 1e-12, final_tolerance: float = 1e-9) -> bool:
     from enginelab import presets
     from enginelab.core.simulation import Simulation
 
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     system, point = engine.system, engine.operating_point
     assert system.states == STATE_NAMES, system.states
     assert system.discrete_states == ("ecu.fuel_cut_frac",), system.discrete_states

@@ -10,13 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
-from enginelab import presets
-from enginelab.core.simulation import Simulation
+import enginelab as el
 from enginelab.plotting import time_series
 
 out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
-engine = presets.preset("idle-4")
-simulation = Simulation(engine.system, step_s=1e-3, duration_s=8.0)
+engine = el.presets.load("idle-4")
+simulation = el.Simulation(engine.system, step_s=1e-3, duration_s=8.0)
 load = np.where(simulation.time_s >= 4.0, 20.0, 10.0)
 inputs = {**engine.operating_point, "crankshaft.load_torque_nm": load}
 target = engine.params["idle"].idle_speed_rad_s

@@ -10,15 +10,15 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from enginelab.analysis import cycles
+import enginelab as el
 
 out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
 eps = np.linspace(4.0, 16.0, 13)
-real_gas = jax.vmap(cycles.cycle_function("otto", "temperature-dependent"))
+real_gas = jax.vmap(el.cycles.cycle_function("otto", "temperature-dependent"))
 
 curves = {}
 for chi in (2.0, 3.0, 4.0):
-    batch = cycles.OttoParams(*(np.full(eps.size, v) for v in (1e5, 300.0, 5e-4, 1.4, 287.05)), eps,
+    batch = el.cycles.OttoParams(*(np.full(eps.size, v) for v in (1e5, 300.0, 5e-4, 1.4, 287.05)), eps,
                               np.full(eps.size, chi))
     cycle, closed_form = real_gas(batch)
     curves["air standard (eq. 2.71)"] = np.asarray(closed_form)

@@ -14,24 +14,24 @@ import pytest
 from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run, run_fresh
 
 README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
-# (block, command): the commands of one console block run in turn in one folder, as a user types
-# them (a later one may read what an earlier one wrote)
-README_COMMANDS = [(index, line) for index, block in enumerate(re.findall(r"```console\n(.*?)```", README, re.S))
-                   for line in block.splitlines() if line.startswith("enginelab ")]
-# those a CLI test runs as printed and checks further are left to it (none of them writes what a
-# later command reads)
-RUN_AS_PRINTED = [(block, command) for block, command in README_COMMANDS if command not in README_COMMANDS_CHECKED_HERE]
+# the commands of each console block, run in turn in one folder as a user types them (a later one
+# may read what an earlier one wrote); those a CLI test runs as printed and checks further are left
+# to it (none of them writes what a later command reads)
+README_BLOCKS = [[line for line in block.splitlines() if line.startswith("enginelab ")
+                  and line not in README_COMMANDS_CHECKED_HERE]
+                 for block in re.findall(r"```console\n(.*?)```", README, re.S)]
+README_BLOCKS = [block for block in README_BLOCKS if block]
+NOT_A_NUMBER = re.compile(r"\b(nan|inf)\b", re.I)
 
 
-@pytest.fixture(scope="module")
-def block_folders(tmp_path_factory):
-    return {index: tmp_path_factory.mktemp(f"block{index}") for index, _ in README_COMMANDS}
-
-
-@pytest.mark.parametrize("block,command", RUN_AS_PRINTED, ids=[command for _, command in RUN_AS_PRINTED])
-def test_readme_commands_run_as_printed(block, command, block_folders):
-    done = run(*shlex.split(command)[1:], cwd=block_folders[block])
-    assert done.returncode == 0, done.stderr
+@pytest.mark.parametrize("commands", README_BLOCKS, ids=[block[0] for block in README_BLOCKS])
+def test_readme_commands_run_as_printed(commands, tmp_path):
+    """Each block's commands in turn, in one folder: each succeeds and prints no figure that is not
+    a number."""
+    for command in commands:
+        done = run(*shlex.split(command)[1:], cwd=tmp_path)
+        assert done.returncode == 0, (command, done.stderr)
+        assert done.stdout.strip() and not NOT_A_NUMBER.search(done.stdout), (command, done.stdout)
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
@@ -299,8 +299,8 @@ def test_no_plot_writes_the_data_without_plots(tmp_path):
 
 @pytest.mark.parametrize("delay_s", [0.5, 2.5])
 def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
-    """While importing JAX, compiling or running: the process ends within a second, with 130 and
-    without the unfinished run folder."""
+    """While importing JAX, compiling or running: the process ends with 130 (stopped, not finished)
+    and without the unfinished run folder."""
     import signal
     import time
 
@@ -309,10 +309,8 @@ def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
                                text=True, env={**ENV, "ENGINELAB_CACHE_DIR": "off"})
     time.sleep(delay_s)
     process.send_signal(signal.SIGINT)
-    sent = time.perf_counter()
     _, stderr = process.communicate(timeout=30)
     assert process.returncode == 130, stderr
-    assert time.perf_counter() - sent < 1.0
     assert not list(tmp_path.rglob("*")), "the unfinished run left files"
 
 

@@ -12,7 +12,7 @@ SPEED = 2000 * np.pi / 30
 
 @pytest.fixture(scope="module")
 def bench():
-    engine = presets.on_dynamometer(presets.preset("cng-4hf1"), SPEED)
+    engine = presets.on_dynamometer(presets.load("cng-4hf1"), SPEED)
     return Simulation(engine.system, 1e-3, 6.0), engine
 
 

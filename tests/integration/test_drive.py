@@ -15,7 +15,7 @@ from enginelab.scenarios import drive_cycles
 
 @pytest.fixture(scope="module")
 def car():
-    return presets.preset("midsize-6at", "vehicle")
+    return presets.load("midsize-6at", "vehicle")
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +25,7 @@ def forward_runs(car):
 
     def run(name):
         if name not in runs:
-            runs[name] = drives.run_forward(car, drive_cycles.bundled(name))
+            runs[name] = drives.run_forward(car, drive_cycles.load(name))
         return runs[name]
     return run
 
@@ -34,7 +34,7 @@ def forward_runs(car):
 def both_modes(car, forward_runs):
     """WLTC class 3b, the longest and most transient bundled cycle (one forward compilation; the
     quasi-static mode's agreement with FASTSim on the others is in test_fastsim_fusion.py)."""
-    return forward_runs("wltc_class3b"), drives.run_quasi_static(car, drive_cycles.bundled("wltc_class3b"))
+    return forward_runs("wltc_class3b"), drives.run_quasi_static(car, drive_cycles.load("wltc_class3b"))
 
 
 def test_forward_and_quasi_static_agree_on_fuel_within_two_percent(both_modes):
@@ -74,7 +74,7 @@ def test_a_car_at_rest_is_held_by_its_brakes(forward_runs):
 
 
 def test_quasi_static_batches_over_vehicles_as_single_runs(car):
-    cycle = drive_cycles.bundled("udds")
+    cycle = drive_cycles.load("udds")
 
     def fuel_kg(mass_kg):
         params = {**car.params, "body": dataclasses.replace(car.params["body"], mass_kg=mass_kg)}
@@ -91,7 +91,7 @@ def test_a_climb_on_the_route_costs_the_potential_energy_of_its_height(car):
     """HWFET with the route climbing 4 % after its first 5 km: the road load's work grows by
     m g h, h = sin(atan 0.04) x (the distance past 5 km) (the rolling resistance's change on
     the normal force, C_r (cos θ - 1), is 1e-5 of it)."""
-    cycle = drive_cycles.bundled("hwfet")
+    cycle = drive_cycles.load("hwfet")
     hill = {**car.params, "body": car.params["body"].replace(grade_distance_m=(0.0, 5000.0, 5000.001, 1e5),
                                                              grade_profile_frac=(0.0, 0.0, 0.04, 0.04))}
     flat, climbing = drives.run_quasi_static(car, cycle), drives.run_quasi_static(car, cycle, hill)
@@ -106,7 +106,7 @@ def test_a_car_too_heavy_for_its_engine_misses_the_trace_and_says_where(car, for
     and the warning names the times, the gears and the engine speeds where the speed fell behind."""
     forward_runs("wltc_class3b")  # compiled once for the cycle: this run changes parameters only
     heavy = {**car.params, "body": car.params["body"].replace(mass_kg=7500.0)}
-    run = drives.run_forward(car, drive_cycles.bundled("wltc_class3b"), heavy)
+    run = drives.run_forward(car, drive_cycles.load("wltc_class3b"), heavy)
     missed = [w for w in run.warnings if w.startswith("trace missed")]
     assert len(missed) == 1 and "(gear " in missed[0] and " rpm)" in missed[0]
     assert run.kpis["trace_max_error_m_s"] > drives.MISSED_SPEED_M_S

@@ -12,7 +12,7 @@ CLOSED = np.radians(7.0)
 
 @pytest.fixture(scope="module")
 def engine():
-    return presets.preset("si-2l")
+    return presets.load("si-2l")
 
 
 def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):

@@ -15,7 +15,7 @@ SPEED = 2000 * np.pi / 30
 
 @pytest.fixture(scope="module")
 def bench():
-    return presets.on_dynamometer(presets.preset("si-2l-egr"), SPEED)
+    return presets.on_dynamometer(presets.load("si-2l-egr"), SPEED)
 
 
 def _run(bench, command, duration_s=4.0):

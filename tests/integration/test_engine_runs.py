@@ -23,7 +23,7 @@ def _steady(speed, torque, air, fuel):
 def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
     """Crossley & Cook's engine under its load step: the speed falls through the stall speed (30 rad/s)
     at the time the run without the event crosses it too (linear between its steps), then stays 0."""
-    chosen = presets.preset("crossley-cook")
+    chosen = presets.load("crossley-cook")
     plan = scenarios.built_in("load-step", chosen.operating_point)
     run = run_engine(chosen, plan, chosen.params)
     free = Simulation(chosen.system, plan.step_s, plan.duration_s).run(
@@ -59,7 +59,7 @@ def test_a_steady_run_starts_where_the_engine_has_settled():
     settle, the engine runs on in 6 s runs, each from where the last ended, until the drift is under
     1e-4 per second, and the run starts there: steady throughout, carrying its load (brake torque
     = load torque, which the drift criterion does not test) thousands of times closer."""
-    chosen = presets.preset("turbo-diesel-bf6m1015")
+    chosen = presets.load("turbo-diesel-bf6m1015")
     plan = scenarios.built_in("steady", chosen.operating_point, 6.0)
     first = run_engine(chosen, plan, chosen.params)
     assert first.settling is None
@@ -75,7 +75,7 @@ def test_a_steady_run_starts_where_the_engine_has_settled():
 def test_a_transient_starts_from_the_steady_state_of_its_first_inputs():
     """si-2l's tip-in: before the step at 1 s the engine holds its speed, where a run from the
     preset's initial state (1500 rpm) would still be speeding up towards 2400 rpm."""
-    chosen = presets.preset("si-2l")
+    chosen = presets.load("si-2l")
     plan = scenarios.built_in("tip-in", chosen.operating_point, 2.0)
     run = run_engine(chosen, plan, chosen.params, settle=True)
     before = run.result["crankshaft.speed_rad_s"][np.asarray(run.result.time_s) < 1.0]
@@ -85,7 +85,7 @@ def test_a_transient_starts_from_the_steady_state_of_its_first_inputs():
 
 
 def test_a_run_that_cannot_settle_in_time_says_so():
-    chosen = presets.preset("turbo-diesel-bf6m1015")
+    chosen = presets.load("turbo-diesel-bf6m1015")
     heavy = chosen.system.params_from_dict({"crankshaft": {"inertia_kg_m2": 300.0}}, base=chosen.params)
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 1.0), heavy, settle=True)
     assert run.settling.settled is False and run.settling.after_s == pytest.approx(100.0)  # 100 runs of 1 s
@@ -93,7 +93,7 @@ def test_a_run_that_cannot_settle_in_time_says_so():
 
 
 def test_a_run_that_does_not_stall_keeps_the_presets_system():
-    chosen = presets.preset("si-2l")
+    chosen = presets.load("si-2l")
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 2.0), chosen.params)
     assert run.stalled_at_s is None and not run.absent
     assert "crankshaft.stalled_frac" not in run.result.signals
@@ -123,7 +123,7 @@ def test_a_running_engine_has_every_figure():
 
 
 def test_replacing_a_component_needs_one_of_that_name():
-    system = presets.preset("crossley-cook").system
+    system = presets.load("crossley-cook").system
     stalling = system.replaced(Crankshaft("crankshaft", stall=True))
     assert set(stalling.events) - set(system.events) == {"crankshaft.stall"}
     assert stalling.connections == system.connections and stalling.inputs == system.inputs
@@ -134,7 +134,7 @@ def test_replacing_a_component_needs_one_of_that_name():
 def test_an_engine_that_slows_to_a_stall_under_a_load_stalls_instead_of_diverging():
     """si-2l under 200 N·m: without the stall its equations run past it and the manifold pressure
     diverges at 2.9 s; with it the engine stops at 1.30 s."""
-    chosen = presets.preset("si-2l")
+    chosen = presets.load("si-2l")
     plan = scenarios.from_mapping({"duration_s": 4.0, "inputs": {"crankshaft.load_torque_nm": [[0.0, 40.0],
                                                                                                [1.0, 200.0]]}},
                                   chosen.operating_point, "heavy load")

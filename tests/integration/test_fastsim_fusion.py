@@ -16,7 +16,7 @@ FASTSIM_FUEL_MJ = {"udds": 26.2919, "hwfet": 26.4877}
 
 @pytest.fixture(scope="module")
 def fusion():
-    return presets.preset("fastsim-2012-ford-fusion", "vehicle")
+    return presets.load("fastsim-2012-ford-fusion", "vehicle")
 
 
 def _fuel_mj(run, vehicle):
@@ -25,14 +25,14 @@ def _fuel_mj(run, vehicle):
 
 @pytest.mark.parametrize("cycle", sorted(FASTSIM_FUEL_MJ))
 def test_quasi_static_fuel_is_within_two_percent_of_fastsim(fusion, cycle):
-    run = drives.run_quasi_static(fusion, drive_cycles.bundled(cycle))
+    run = drives.run_quasi_static(fusion, drive_cycles.load(cycle))
     assert run.warnings == []
     assert _fuel_mj(run, fusion) == pytest.approx(FASTSIM_FUEL_MJ[cycle], rel=0.02)
 
 
 @pytest.fixture(scope="module")
 def forward_udds(fusion):
-    return drives.run_forward(fusion, drive_cycles.bundled("udds"))
+    return drives.run_forward(fusion, drive_cycles.load("udds"))
 
 
 def test_the_automated_manual_car_launches_shifts_and_follows_udds(fusion, forward_udds):
@@ -64,7 +64,7 @@ def test_a_wide_open_throttle_pull_holds_the_engine_at_full_load(fusion, forward
     full-load torque that moves with the speed); the times come in order."""
     from enginelab.physics.engine_map import curve_torque_nm
 
-    udds = drive_cycles.bundled("udds")  # a pull as long as UDDS runs on the simulation compiled for it
+    udds = drive_cycles.load("udds")  # a pull as long as UDDS runs on the simulation compiled for it
     run = drives.run_forward(fusion, drives.wide_open_throttle(udds.duration_s - drives.WOT_HOLD_S))
     c, engine = run.columns, fusion.params["engine"]
     shifted = c["time_s"][np.flatnonzero(np.diff(c["gear_count"])) + 1]

@@ -19,7 +19,7 @@ def _inputs(pedal_rad, voltage_v=14.0, coolant_k=363.0):
 @pytest.fixture(scope="module")
 def bench():
     """The si-2l engine held at 2000 rpm on a dynamometer."""
-    engine = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    engine = presets.on_dynamometer(presets.load("si-2l"), SPEED)
     return Simulation(engine.system, step_s=5e-4, duration_s=3.0), engine.params
 
 

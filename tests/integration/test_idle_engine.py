@@ -11,7 +11,7 @@ from enginelab.core.simulation import Simulation
 
 @pytest.fixture(scope="module")
 def engine():
-    return presets.preset("idle-4")
+    return presets.load("idle-4")
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from enginelab.physics.four_stroke import CYCLE_ANGLE_RAD
 
 def _full_load(name, rpm, pedal_input, pedal, duration_s):
     """(speed, brake torque, fuel flow) of ``name`` held at each speed with the pedal at ``pedal``."""
-    base = presets.preset(name)
+    base = presets.load(name)
     rows = []
     for speed in np.asarray(rpm) * np.pi / 30:
         bench = presets.on_dynamometer(base, speed)

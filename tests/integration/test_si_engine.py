@@ -14,7 +14,7 @@ SPEED = 2000 * np.pi / 30
 @pytest.fixture(scope="module")
 def bench():
     """The si-2l engine held at 2000 rpm on a dynamometer."""
-    engine = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    engine = presets.on_dynamometer(presets.load("si-2l"), SPEED)
     return Simulation(engine.system, step_s=1e-4, duration_s=0.6), engine.params
 
 
@@ -24,15 +24,15 @@ def _bench_inputs(angle, speed=SPEED):
 
 
 def test_preset_states_that_it_is_illustrative():
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     assert engine.metadata["illustrative"] is True and "licence" in engine.metadata
     assert engine.params["throttle"].closed_angle_rad == pytest.approx(np.radians(7.0))
     with pytest.raises(ParameterError, match="did you mean 'si-2l'"):
-        presets.preset("si2l")
+        presets.load("si2l")
 
 
 def test_steady_state_throttle_flow_equals_cylinder_flow():
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     result = Simulation(engine.system, 1e-3, 24.0).run(engine.params, inputs=engine.operating_point)
     final = result.final()
     assert final["throttle.mass_flow_kg_s"] == pytest.approx(final["air.air_flow_kg_s"], rel=1e-9)
@@ -76,7 +76,7 @@ def test_reverse_flow_when_the_manifold_is_above_ambient(bench):
 
 
 def test_dynamometer_variant_replaces_crankshaft_and_load():
-    bench = presets.on_dynamometer(presets.preset("si-2l"), SPEED)
+    bench = presets.on_dynamometer(presets.load("si-2l"), SPEED)
     assert "crankshaft" not in bench.system.components and "crankshaft.load_torque_nm" not in bench.operating_point
     assert bench.operating_point["dynamometer.set_speed_rad_s"] == SPEED
     with pytest.raises(WiringError, match="has no crankshaft"):
@@ -86,7 +86,7 @@ def test_dynamometer_variant_replaces_crankshaft_and_load():
 def test_an_engine_held_at_its_own_steady_speed_makes_the_torque_of_its_free_steady_state():
     """The generic test-bench rewrite on Crossley & Cook's engine: at the speed where the free
     engine carries its 25 N·m, the dynamometer sees the same 25 N·m."""
-    engine = presets.preset("crossley-cook")
+    engine = presets.load("crossley-cook")
     free = Simulation(engine.system, 1e-3, 8.0).run(engine.params, engine.operating_point).final()
     bench = presets.on_dynamometer(engine, free["crankshaft.speed_rad_s"])
     held = Simulation(bench.system, 1e-3, 8.0).run(bench.params, bench.operating_point).final()

@@ -41,7 +41,7 @@ def test_the_curves_and_the_fuel_map_are_the_engine_presets_steady_running(track
     against the engine preset on a dynamometer, 50 s at each speed and pedal: a change of the
     engine that leaves them behind fails here."""
     curves = tracked.params["engine"]
-    table = engine_maps.steady_map(presets.preset("turbo-diesel-bf6m1015"), curves.curve_speed_rad_s,
+    table = engine_maps.steady_map(presets.load("turbo-diesel-bf6m1015"), curves.curve_speed_rad_s,
                                    np.linspace(0.0, 1.0, 11), "fueling.pedal_frac")
     torque = np.asarray(table["brake_torque_nm"])
     np.testing.assert_allclose(torque[:, 0], curves.motoring_torque_nm, atol=0.06)  # the file's one decimal

@@ -13,7 +13,7 @@ PART = 1500 * np.pi / 30
 
 @pytest.fixture(scope="module")
 def engine():
-    return presets.preset("turbo-diesel-bf6m1015")
+    return presets.load("turbo-diesel-bf6m1015")
 
 
 def _bench_run(engine, speed, pedal, duration_s, **changes):

@@ -10,7 +10,7 @@ import pytest
 
 from enginelab import presets
 from enginelab.analysis.arifin_model import arifin_model, comparison, exact_counterpart
-from enginelab.analysis.operating_point import find_operating_point
+from enginelab.analysis.operating_point import trim
 from enginelab.errors import ParameterError
 
 PEDAL, LOAD, SPEED = "idle.pedal_angle_rad", "crankshaft.load_torque_nm", "crankshaft.speed_rad_s"
@@ -18,13 +18,13 @@ PEDAL, LOAD, SPEED = "idle.pedal_angle_rad", "crankshaft.load_torque_nm", "crank
 
 @pytest.fixture(scope="module")
 def engine():
-    return presets.preset("cng-4hf1")
+    return presets.load("cng-4hf1")
 
 
 @pytest.fixture(scope="module")
 def models(engine):
-    point = find_operating_point(engine.system, engine.params, {SPEED: 1500 * np.pi / 30}, [PEDAL], {LOAD: 150.0},
-                                 guess={PEDAL: engine.operating_point[PEDAL]})
+    point = trim(engine.system, engine.params, {SPEED: 1500 * np.pi / 30}, [PEDAL], {LOAD: 150.0},
+                 guess={PEDAL: engine.operating_point[PEDAL]})
     paper = arifin_model(engine.system, engine.params, point)
     with warnings.catch_warnings():  # the λ loop's kink; the entries compared here are smooth
         warnings.simplefilter("ignore")
@@ -76,6 +76,6 @@ def test_the_printed_signs_make_the_manifold_unstable_and_the_load_accelerate(mo
 
 
 def test_a_preset_without_gas_injection_is_refused():
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     with pytest.raises(ParameterError, match="must be a CNG engine"):
         exact_counterpart(engine.system, engine.params, None)

@@ -19,7 +19,7 @@ MILE_M = 1609.344
 ])
 def test_a_bundled_cycle_has_its_published_duration_distance_and_top_speed(name, duration_s, distance_m,
                                                                           max_speed_km_h, distance_tol_m):
-    cycle = dc.bundled(name)
+    cycle = dc.load(name)
     assert cycle.duration_s == duration_s
     assert cycle.distance_m == pytest.approx(distance_m, abs=distance_tol_m)
     assert cycle.max_speed_m_s * 3.6 == pytest.approx(max_speed_km_h, abs=0.06)
@@ -30,16 +30,16 @@ def test_a_bundled_cycle_has_its_published_duration_distance_and_top_speed(name,
     ("wltc_class1", 1022.0, 64.4), ("wltc_class2", 1800.0, 123.1), ("wltc_class3a", 1800.0, 131.3)])
 def test_the_other_wltc_classes_have_their_duration_and_top_speed(name, duration_s, max_speed_km_h):
     """UN GTR No. 15 Annex 1: class 1 is Low-Medium-Low (1022 s); classes 2 and 3 run 1800 s."""
-    cycle = dc.bundled(name)
+    cycle = dc.load(name)
     assert cycle.duration_s == duration_s and cycle.max_speed_m_s * 3.6 == pytest.approx(max_speed_km_h, abs=0.06)
 
 
 def test_ftp75_repeats_the_first_505_seconds_of_udds():
-    udds, ftp = dc.bundled("udds"), dc.bundled("ftp75")
+    udds, ftp = dc.load("udds"), dc.load("ftp75")
     np.testing.assert_array_equal(ftp.speed_m_s[udds.time_s.size:], udds.speed_m_s[1:506])
     assert ftp.mean_speed_m_s * 3600 / MILE_M == pytest.approx(21.2, abs=0.1)  # EPA: 21.2 mph on average
     with pytest.raises(ParameterError, match="did you mean 'udds'"):
-        dc.bundled("uds")
+        dc.load("uds")
 
 
 def test_a_users_cycle_is_read_with_the_units_of_its_header(tmp_path):
@@ -89,7 +89,7 @@ def test_a_csv_without_units_or_columns_is_refused(tmp_path):
 
 def test_the_nedc_is_four_urban_cycles_of_1013_m_and_the_extra_urban_cycle():
     """UN ECE R83: each ECE-15 runs 195 s over 1.013 km; the EUDC 400 s over 6.955 km at 62.6 km/h."""
-    cycle = dc.bundled("nedc")
+    cycle = dc.load("nedc")
     urban = [np.trapezoid(cycle.speed_m_s[i * 195:(i + 1) * 195 + 1], cycle.time_s[i * 195:(i + 1) * 195 + 1])
              for i in range(4)]
     extra = cycle.speed_m_s[780:]

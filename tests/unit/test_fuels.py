@@ -99,7 +99,7 @@ def test_every_preset_takes_its_fuels_properties_from_the_fuel_table_unless_its_
     its data file states (idle-4's textbook σ0 = 14.7 and H_l = 42.5 MJ/kg)."""
     stated = set()
     for name in presets.names():
-        table = f.fuel(presets.preset(name).fuel)
+        table = f.fuel(presets.load(name).fuel)
         for row in presets.parameters(name):
             field = row["parameter"].rsplit(".", 1)[-1]
             if field in presets.FUEL_PROPERTIES and row["origin"] == "the preset's file":
@@ -108,5 +108,5 @@ def test_every_preset_takes_its_fuels_properties_from_the_fuel_table_unless_its_
                 assert row["value"] == pytest.approx(getattr(table, field), rel=1e-15), (name, row)
     assert stated == {("idle-4", "ecu.stoichiometric_afr_ratio"), ("idle-4", "combustion.stoichiometric_afr_ratio"),
                       ("idle-4", "combustion.lower_heating_value_j_kg")}
-    idle = presets.preset("idle-4").params
+    idle = presets.load("idle-4").params
     assert idle["combustion"].stoichiometric_afr_ratio == idle["ecu"].stoichiometric_afr_ratio == 14.7

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets
-from enginelab.analysis.operating_point import find_operating_point, linearize
+from enginelab.analysis.operating_point import linearize, trim
 from enginelab.components.fuel import LambdaSensorParams
 from enginelab.control.lambda_control import LambdaLoop, margins_against_delay
 from enginelab.errors import ParameterError
@@ -53,10 +53,10 @@ def test_at_the_delay_margin_the_closed_loop_has_poles_on_the_imaginary_axis():
 def test_the_loop_is_the_engines_own():
     """cng-4hf1 at 1500 rpm and 150 N·m: the λ states of the exact linearisation have the closed-
     loop poles of the loop with the first-order Padé delay the sensor uses, to round-off."""
-    engine = presets.preset("cng-4hf1")
+    engine = presets.load("cng-4hf1")
     pedal = "idle.pedal_angle_rad"
-    point = find_operating_point(engine.system, engine.params, {"crankshaft.speed_rad_s": 50 * np.pi}, [pedal],
-                                 {"crankshaft.load_torque_nm": 150.0}, guess={pedal: engine.operating_point[pedal]})
+    point = trim(engine.system, engine.params, {"crankshaft.speed_rad_s": 50 * np.pi}, [pedal],
+                 {"crankshaft.load_torque_nm": 150.0}, guess={pedal: engine.operating_point[pedal]})
     loop = LambdaLoop.of_engine(engine, engine.params, point)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -67,7 +67,7 @@ def test_the_loop_is_the_engines_own():
                                np.sort_complex(control.feedback(loop.open_loop(), 1).poles()), rtol=1e-9)
     assert 1.0 < loop.plant_gain_ratio < 1.1  # λ_0/c: the loop corrects the backflow's 5 % lean error
     with pytest.raises(ParameterError, match="closed λ loop"):
-        LambdaLoop.of_engine(presets.preset("crossley-cook"), presets.preset("crossley-cook").params, point)
+        LambdaLoop.of_engine(presets.load("crossley-cook"), presets.load("crossley-cook").params, point)
 
 
 def test_bad_delays_and_orders_are_refused():

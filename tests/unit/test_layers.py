@@ -81,6 +81,7 @@ def test_no_module_imports_a_layer_below_its_own(path, parts):
 
 
 def test_the_check_sees_imports_from_below_inside_functions():
-    source = "import numpy\nfrom ..physics import gas\n\ndef f():\n    from ..cli import common\n    import enginelab.plotting\n"
+    source = ("import numpy\nfrom ..physics import gas\n\ndef f():\n    from ..cli import common\n"
+              "    import enginelab.plotting\n")
     assert list(_imported(source, ("core", "probe"))) == [(2, "physics"), (5, "cli"), (6, "plotting")]
     assert list(_imported("from . import units\n", ("__init__",))) == [(1, "units")]

@@ -29,7 +29,7 @@ def test_a_component_signal_without_a_unit_suffix_is_refused_when_its_class_is_d
 @pytest.mark.parametrize("name", presets.names())
 def test_signals_a_component_sets_when_built_carry_a_unit_suffix(name):
     """Signals set per instance (the stall event's discrete states) escape the class-level check."""
-    system = presets.preset(name).system
+    system = presets.load(name).system
     if "crankshaft" in system.components:
         system = system.replaced(Crankshaft("crankshaft", stall=True))
     for signal in (*system.states, *system.discrete_states, *system.inputs, *system.outputs):
@@ -46,7 +46,7 @@ def _documented_fields(params_class):
 
 @pytest.mark.parametrize("name", presets.names())
 def test_every_parameter_of_every_preset_is_documented(name):
-    for component, values in presets.preset(name).params.items():
+    for component, values in presets.load(name).params.items():
         for field in _documented_fields(type(values)):
             assert len(field.metadata["doc"].split()) >= 2, f"{component}.{field.name}"
 

@@ -9,7 +9,7 @@ import scipy.io
 import scipy.linalg
 
 from enginelab import presets
-from enginelab.analysis.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
+from enginelab.analysis.operating_point import LinearModel, OperatingPoint, linearize, trim
 from enginelab.core.simulation import Simulation
 from enginelab.errors import ParameterError, SimulationError
 
@@ -19,12 +19,12 @@ TARGET_RAD_S = 1500 * np.pi / 30
 
 @pytest.fixture(scope="module")
 def engine():
-    return presets.preset("cng-4hf1")
+    return presets.load("cng-4hf1")
 
 
 @pytest.fixture(scope="module")
 def trimmed(engine):
-    return find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], {PEDAL: 0.35})
+    return trim(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], {PEDAL: 0.35})
 
 
 def _run(engine, op, pedal_rad, duration_s):
@@ -59,17 +59,17 @@ def test_the_linear_model_predicts_a_small_pedal_step_to_first_order(engine, tri
 def test_a_speed_the_engine_cannot_hold_under_its_load_is_reported_with_the_residuals(engine):
     with pytest.raises(SimulationError, match=r"no steady state meets them \(largest scaled residuals: "
                                               r"d\(crankshaft.speed_rad_s\)/dt"):
-        find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [PEDAL], {LOAD: 2000.0})
+        trim(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [PEDAL], {LOAD: 2000.0})
 
 
 def test_bad_names_and_counts_are_refused_naming_the_field(engine):
     system, params = engine.system, engine.params
     with pytest.raises(ParameterError, match="targets = 'crankshaft.sped_rad_s': unknown targets; did you mean"):
-        find_operating_point(system, params, {"crankshaft.sped_rad_s": 100.0}, [LOAD], {PEDAL: 0.3})
+        trim(system, params, {"crankshaft.sped_rad_s": 100.0}, [LOAD], {PEDAL: 0.3})
     with pytest.raises(ParameterError, match="fixed_inputs.idle.pedal_angle_rad = 'missing'"):
-        find_operating_point(system, params, {SPEED: 100.0}, [LOAD], {})
+        trim(system, params, {SPEED: 100.0}, [LOAD], {})
     with pytest.raises(ParameterError, match=r"must be as many as the free inputs \(1"):
-        find_operating_point(system, params, {SPEED: 100.0, "manifold.pressure_pa": 5e4}, [LOAD], {PEDAL: 0.3})
+        trim(system, params, {SPEED: 100.0, "manifold.pressure_pa": 5e4}, [LOAD], {PEDAL: 0.3})
 
 
 def test_the_lambda_corner_is_reported_as_a_kink_with_both_slopes(engine, trimmed):
@@ -109,9 +109,9 @@ def test_structure_modes_and_files(engine, trimmed, tmp_path):
 def test_a_state_that_starts_at_zero_is_trimmed_from_the_presets_start():
     # si-2l's wall film starts at 0 kg; one Newton step on its own rate starts it near its steady
     # mass, and the trim then holds in the nonlinear run
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     fixed = {k: v for k, v in engine.operating_point.items() if k != LOAD}
-    op = find_operating_point(engine.system, engine.params, {SPEED: 2500 * np.pi / 30}, [LOAD], fixed)
+    op = trim(engine.system, engine.params, {SPEED: 2500 * np.pi / 30}, [LOAD], fixed)
     assert 1e-5 < op.states["film.film_mass_kg"] < 1e-3
     simulation = Simulation(engine.system, 1e-3, 1.0, output_step_s=1.0)
     final = simulation.run(engine.params, op.inputs, initial_state={**op.states, **op.discrete}).final()
@@ -149,9 +149,9 @@ def test_a_guess_that_ends_off_a_steady_state_is_restarted():
     """si-2l at 1500 rpm with its pedal at 15°: from a load of 0 N·m least squares stalls where the
     λ correction is at its limit (no steady state); the restarts find the steady state that a good
     guess (the preset's 40 N·m) finds at once, λ = 1, and not the lean one the λ loop latches open."""
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     fixed = {k: v for k, v in engine.operating_point.items() if k != LOAD}
-    found = [find_operating_point(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], fixed,
-                                  guess={LOAD: guess}) for guess in (40.0, 0.0)]
+    found = [trim(engine.system, engine.params, {SPEED: TARGET_RAD_S}, [LOAD], fixed,
+                  guess={LOAD: guess}) for guess in (40.0, 0.0)]
     assert found[1].inputs[LOAD] == pytest.approx(found[0].inputs[LOAD], rel=1e-9)
     assert found[1].states["lambda_sensor.measured_lambda_ratio"] == pytest.approx(1.0, abs=1e-9)

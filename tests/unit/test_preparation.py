@@ -70,7 +70,7 @@ def test_prepared_step_gives_the_same_values_and_derivatives():
 def test_parameters_as_arguments_run_as_compiled_in(name):
     """The preset's run with its parameters as arguments (prepared) and compiled in (folded by XLA)
     agree to rounding: with events (crossley-cook) too."""
-    engine = presets.preset(name)
+    engine = presets.load(name)
     runs = [Simulation(engine.system, 1e-3, 1.0, fixed_params=fixed, record=()).run(engine.params,
                                                                                    engine.operating_point)
             for fixed in (None, engine.params)]

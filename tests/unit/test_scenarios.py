@@ -93,7 +93,7 @@ def test_the_documented_scenario_files_run_as_written():
 
     text = (Path(__file__).resolve().parents[2] / "docs" / "scenarios.md").read_text()
     (toml,), (yml,) = re.findall(r"```toml\n(.*?)```", text, re.S), re.findall(r"```yaml\n(.*?)```", text, re.S)
-    chosen = presets.preset("si-2l")
+    chosen = presets.load("si-2l")
     point = chosen.operating_point
     from_toml = scenarios.from_mapping(tomllib.loads(toml), point, names=chosen.inputs)
     from_yaml = scenarios.from_mapping(load_yaml(yml), point, names=chosen.inputs)
@@ -111,17 +111,17 @@ def test_every_preset_names_its_user_inputs_alike():
 
     units = {}
     for name in presets.names():
-        chosen = presets.preset(name)
+        chosen = presets.load(name)
         assert set(chosen.inputs.values()) == set(chosen.system.inputs), name
         for short, dotted in chosen.inputs.items():
             assert units.setdefault(short, unit_of(short)) == unit_of(dotted), (name, short)
     plan = {"duration_s": 2.0, "inputs": {"pedal_angle_rad": [[0.0, "9 deg"], [1.0, "12 deg"]]}}
     for name, dotted in (("crossley-cook", "throttle.angle_rad"), ("si-2l", "idle.pedal_angle_rad")):
-        chosen = presets.preset(name)
+        chosen = presets.load(name)
         schedule = scenarios.from_mapping(plan, chosen.operating_point, names=chosen.inputs).schedules[dotted]
         assert schedule[1] == (1.0, pytest.approx(np.radians(12.0)))
     with pytest.raises(ParameterError, match="is the same input as 'pedal_angle_rad', given twice"):
         scenarios.from_mapping({"duration_s": 2.0, "inputs": {"pedal_angle_rad": 0.1, "throttle.angle_rad": 0.2}},
                                POINT, names={"pedal_angle_rad": "throttle.angle_rad"})
-    bench = presets.on_dynamometer(presets.preset("si-2l"), 200.0)
+    bench = presets.on_dynamometer(presets.load("si-2l"), 200.0)
     assert bench.inputs["set_speed_rad_s"] == "dynamometer.set_speed_rad_s" and "load_torque_nm" not in bench.inputs

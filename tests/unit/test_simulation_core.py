@@ -20,7 +20,7 @@ DURATION_S = 1.0
 @pytest.fixture(scope="module")
 def si_engine():
     """si-2l for 1 s after a 5° tip-in at 0.2 s: a smooth run (no cut-off, no limit reached)."""
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     simulation = Simulation(engine.system, 1e-3, DURATION_S, record=["combustion.torque_nm"])
     inputs = {**engine.operating_point,
               "idle.pedal_angle_rad": np.where(simulation.time_s < 0.2, np.radians(15.0), np.radians(20.0))}
@@ -174,7 +174,7 @@ def test_an_update_with_a_sample_period_runs_only_at_its_period_ends():
 
 
 def test_a_sample_period_equal_to_the_step_changes_nothing():
-    engine = presets.preset("si-2l")
+    engine = presets.load("si-2l")
     runs = []
     for period in (None, 1e-3):
         system = assemblies.si_engine()
@@ -204,7 +204,7 @@ def test_decimated_and_final_only_recording_keep_the_same_points():
 
 
 def test_a_batch_gives_each_member_its_single_run():
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
     simulation = Simulation(engine.system, 1e-3, 2.0, record=["combustion.torque_nm"])
     inertias, loads = np.array([0.15, 0.2, 0.25]), np.array([[8.0], [10.0], [14.0]])
     params = _with(engine.params, "crankshaft", inertia_kg_m2=inertias)
@@ -221,7 +221,7 @@ def test_a_batch_gives_each_member_its_single_run():
 
 def test_each_members_inputs_are_checked_against_the_inputs_bounds():
     """A dynamometer's set speed must be > 0: a batch of speeds is taken, one with a zero refused by member."""
-    bench = presets.on_dynamometer(presets.preset("idle-4"), 100.0)
+    bench = presets.on_dynamometer(presets.load("idle-4"), 100.0)
     simulation = Simulation(bench.system, 1e-3, 0.01, output_step_s=0.01)
     point = {**bench.operating_point, "dynamometer.set_speed_rad_s": np.array([[80.0], [120.0]])}
     assert simulation.run_batch(bench.params, point)["dynamometer.speed_rad_s"][:, -1] == pytest.approx([80.0, 120.0])
@@ -430,7 +430,7 @@ def test_batch_results_give_final_values_and_csv_per_member(tmp_path):
 
 
 def test_api_arguments_of_the_wrong_type_are_parameter_errors():
-    engine = presets.preset("crossley-cook")
+    engine = presets.load("crossley-cook")
     simulation = Simulation(engine.system, 1e-3, 0.01)
     point = engine.operating_point
     cases = [({**point, "throttle.angle_rad": "10 deg"}, engine.params, r"throttle.angle_rad = '10 deg': must be a "
@@ -438,7 +438,7 @@ def test_api_arguments_of_the_wrong_type_are_parameter_errors():
              ({**point, "throttle.angle_rad": None}, engine.params, "throttle.angle_rad = None: must be a number"),
              ({**point, "throttle.angle_rad": {"a": 1}}, engine.params, "throttle.angle_rad = 'a dict': must be"),
              (point, "si-2l", "params = 'a str': must be a dict of component name"),
-             (point, {**engine.params, "manifold": presets.preset("si-2l").params["manifold"]},
+             (point, {**engine.params, "manifold": presets.load("si-2l").params["manifold"]},
               "params.manifold = 'enginelab.components.manifold.ManifoldParams': must be "
               "enginelab.components.crossley_cook.ManifoldParams")]
     for inputs, params, message in cases:
@@ -447,7 +447,7 @@ def test_api_arguments_of_the_wrong_type_are_parameter_errors():
 
 
 def test_an_input_outside_its_range_is_refused_with_the_time_it_leaves_it():
-    engine = presets.preset("turbo-diesel-bf6m1015")
+    engine = presets.load("turbo-diesel-bf6m1015")
     simulation = Simulation(engine.system, 1e-3, 2.0)
     pedal = np.where(simulation.time_s >= 1.5, 1.2, 0.6)
     with pytest.raises(ParameterError, match=r"fueling.pedal_frac = 1.2: must be a finite number ≥ 0 and ≤ 1 "

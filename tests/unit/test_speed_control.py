@@ -10,19 +10,19 @@ import numpy as np
 import pytest
 import scipy.signal
 
+from enginelab import presets
 from enginelab.components.controllers import ThrottleActuator, ThrottleActuatorParams
 from enginelab.control import speed_control
 from enginelab.core.simulation import Simulation
 from enginelab.errors import ParameterError
 from enginelab.physics import control_loops
-from enginelab.presets import preset
 
 SPEED_RAD_S, LOAD_NM = 1500 * np.pi / 30, 150.0
 
 
 @pytest.fixture(scope="module")
 def engine():
-    return preset("cng-4hf1")
+    return presets.load("cng-4hf1")
 
 
 @pytest.fixture(scope="module")
@@ -166,7 +166,7 @@ def test_a_high_order_controller_gets_its_antiwindup_and_an_engine_with_more_inp
     """si-2l's H-infinity controller has order 9 and poles to -350 1/s: its anti-windup poles are
     placed all the same (in scaled time), and its speed test holds the engine's other inputs
     (battery voltage, coolant temperature) at the operating point's values."""
-    engine = preset("si-2l")
+    engine = presets.load("si-2l")
     plant = speed_control.speed_plant(engine, engine.params, SPEED_RAD_S, 40.0)
     design = speed_control.hinf_design(plant)
     k = design.controller

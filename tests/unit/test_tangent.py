@@ -60,7 +60,7 @@ def test_derivatives_equal_those_of_the_plain_loop(monkeypatch, block_steps):
 def test_a_run_in_blocks_has_the_gradient_of_a_run_in_one(monkeypatch):
     """idle-4 over 0.5 s: the gradient of its final speed with the steps in one block and in blocks
     of 64 (reverse mode recomputing each block) agree to rounding."""
-    engine = presets.preset("idle-4")
+    engine = presets.load("idle-4")
 
     def gradient():
         simulation = Simulation(engine.system, 1e-3, 0.5, record=[])

@@ -251,10 +251,9 @@ def _started(start: dict, system: System, params, discrete, inputs) -> dict:
     return {n: float(v) for n, v in zip(names, moved)}
 
 
-def find_operating_point(system: System, params: SystemParams, targets: Mapping[str, float],
-                         free_inputs: Iterable[str], fixed_inputs: Mapping[str, float],
-                         guess: Mapping[str, float] | None = None,
-                         initial_state: Mapping[str, float] | None = None) -> OperatingPoint:
+def trim(system: System, params: SystemParams, targets: Mapping[str, float], free_inputs: Iterable[str],
+         fixed_inputs: Mapping[str, float], guess: Mapping[str, float] | None = None,
+         initial_state: Mapping[str, float] | None = None) -> OperatingPoint:
     """The steady state where each of ``targets`` (a state or output: its value) is met by as many
     ``free_inputs``, the other inputs at ``fixed_inputs`` (see the module docstring). ``guess``
     starts the free inputs (default 0, or the middle of their bounds); ``initial_state`` the states

@@ -181,7 +181,7 @@ def engine_preset(name: str, config: Path | None, sets: list[str] | None):
     from .. import presets
     from ..params import load_mapping, parse_overrides
 
-    chosen = presets.preset(name)
+    chosen = presets.load(name)
     overrides = {**(load_mapping(config) if config else {}), **parse_overrides(sets or [])}
     return chosen, chosen.system.params_from_dict(overrides, base=chosen.params)
 

@@ -217,7 +217,7 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
                 format: FormatOption = OutputFormat.table):
     """The λ loop of an engine preset: its gain and phase margins against the transport delay."""
     from .. import plotting
-    from ..analysis.operating_point import find_operating_point
+    from ..analysis.operating_point import trim
     from ..control.lambda_control import LambdaLoop, margins_against_delay
 
     def act():
@@ -230,9 +230,9 @@ def lambda_loop(preset_name: Annotated[str, typer.Option("--preset", help="An en
         if problems:
             raise ParameterError(problems)
         pedal = chosen.inputs["pedal_angle_rad"]
-        point = find_operating_point(chosen.system, params, targets, [pedal],
-                                     {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, **fixed},
-                                     guess={pedal: chosen.operating_point[pedal]})
+        point = trim(chosen.system, params, targets, [pedal],
+                     {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, **fixed},
+                     guess={pedal: chosen.operating_point[pedal]})
         loop = LambdaLoop.of_engine(chosen, params, point)
         table_delays = np.unique(np.append(np.linspace(longest / 10, longest, 10), loop.sensor.transport_delay_s))
         orders = tuple(pade_order or (1, 2, 3, 5))

@@ -67,11 +67,7 @@ def _cycle(name: str):
     from ..analysis.drives import WOT_NAME, wide_open_throttle
     from ..scenarios import drive_cycles
 
-    if name.lower().endswith(".csv"):
-        return drive_cycles.from_csv(Path(name))
-    if name == WOT_NAME:
-        return wide_open_throttle()
-    return drive_cycles.bundled(name)
+    return wide_open_throttle() if name == WOT_NAME else drive_cycles.load(name)
 
 
 @app.command("drive")

@@ -72,7 +72,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
     from ..core.integrators import ADAPTIVE, METHODS
 
     def act():
-        chosen = presets.preset(preset_name)
+        chosen = presets.load(preset_name)
         overrides = {**(load_mapping(config) if config else {}), **parse_overrides(set_ or [])}
         params = chosen.system.params_from_dict(overrides, base=chosen.params)
         plan = scenarios.resolve(scenario, chosen, duration_s)

@@ -80,7 +80,7 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
     """Trim an engine to an operating point and linearise it there: matrices, modes, structure, files."""
     from .. import plotting
     from ..analysis import arifin_model
-    from ..analysis.operating_point import find_operating_point, linearize
+    from ..analysis.operating_point import linearize, trim
 
     def act():
         chosen, params = engine_preset(preset_name, config, set_)
@@ -92,8 +92,8 @@ def linearize(preset_name: Annotated[str, typer.Option("--preset", help="An engi
             raise ParameterError(Problem("--horizon", horizon, "must be a positive time"))
         moved = list(free or [name for name in chosen.system.inputs if "pedal" in name])
         fixed = {**{k: v for k, v in chosen.operating_point.items() if k not in moved}, **fixed}
-        point = find_operating_point(chosen.system, params, targets, moved, fixed,
-                                     guess={k: v for k, v in chosen.operating_point.items() if k in moved})
+        point = trim(chosen.system, params, targets, moved, fixed,
+                     guess={k: v for k, v in chosen.operating_point.items() if k in moved})
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             model = linearize(chosen.system, params, point, [*moved, *(k for k in fixed if k not in moved)],

@@ -97,7 +97,7 @@ def _describe(name: str, fmt: OutputFormat) -> None:
     from .. import presets, scenarios
 
     rows = presets.parameters(name)
-    chosen = presets.preset(name)
+    chosen = presets.load(name)
     supported = [s for s in scenarios.BUILT_IN if s != "idle" or chosen.idle_point is not None]
     header = ["parameter", "value", "unit", "default", "allowed", "origin", "meaning"]
     if fmt is OutputFormat.json:

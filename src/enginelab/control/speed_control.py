@@ -3,7 +3,7 @@ a PI and an H-infinity mixed-sensitivity controller (Arifin et al. build their e
 state-space model for this, eq. 109-142), and closed-loop runs of the designed controller on
 the nonlinear engine with the electronic throttle's limits.
 
-The plant is the engine trimmed at a speed and load (:func:`~enginelab.analysis.operating_point.find_operating_point`,
+The plant is the engine trimmed at a speed and load (:func:`~enginelab.analysis.operating_point.trim`,
 the pedal free), linearised there, reduced to its minimal part from the pedal to the speed
 (python-control's ``minreal``), and put in series with the throttle's position lag.
 
@@ -30,7 +30,7 @@ import control
 import numpy as np
 from slycot import sb10ad
 
-from ..analysis.operating_point import LinearModel, OperatingPoint, find_operating_point, linearize
+from ..analysis.operating_point import LinearModel, OperatingPoint, linearize, trim
 from ..components.controllers import SpeedController, SpeedControllerParams, ThrottleActuator, ThrottleActuatorParams
 from ..components.crankshaft import Crankshaft
 from ..core.system import System, SystemParams
@@ -101,8 +101,8 @@ def speed_plant(chosen: Preset, params: SystemParams, speed_rad_s: float, load_n
     actuator = actuator or ThrottleActuatorParams()
     pedal, load, speed = chosen.inputs["pedal_angle_rad"], chosen.inputs["load_torque_nm"], chosen.signals["speed"]
     fixed = {**{k: v for k, v in chosen.operating_point.items() if k != pedal}, load: float(load_nm)}
-    point = find_operating_point(chosen.system, params, {speed: float(speed_rad_s)}, [pedal], fixed,
-                                 guess={pedal: chosen.operating_point[pedal]})
+    point = trim(chosen.system, params, {speed: float(speed_rad_s)}, [pedal], fixed,
+                 guess={pedal: chosen.operating_point[pedal]})
     with warnings.catch_warnings():  # a kink (cng-4hf1's λ corner) leaves the speed loop's entries smooth
         warnings.simplefilter("ignore")
         model = linearize(chosen.system, params, point, [pedal, load], [speed])

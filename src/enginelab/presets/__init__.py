@@ -1,10 +1,11 @@
 """The shipped presets: an assembly of :mod:`enginelab.assemblies` with its parameter set.
 
-``preset("si-2l")`` returns a :class:`Preset`: the System, its parameters (from the bundled YAML
+``load("si-2l")`` returns a :class:`Preset`: the System, its parameters (from the bundled YAML
 file, which states source, licence and whether the numbers are illustrative) and that metadata.
 :func:`names` and :func:`describe` list the presets without building them (nor importing JAX).
 Engines are in ``data/presets``; vehicles (``kind="vehicle"``) in ``data/vehicles``, the same way;
-crank-angle cylinders (``kind="cylinder"``, :mod:`enginelab.presets.cylinders`) in ``data/cylinders``.
+crank-angle cylinders (``load("si-2l", kind="cylinder")``, a
+:class:`~enginelab.presets.cylinders.CylinderPreset`) in ``data/cylinders``.
 """
 
 from __future__ import annotations
@@ -57,6 +58,8 @@ def _preset_file(file: str, kind: str = "engine") -> dict:
 @cache
 def _files(kind: str = "engine") -> dict[str, str]:
     """Preset name -> its file in the kind's folder."""
+    if kind not in FOLDERS:
+        raise ParameterError(unknown_choice("kind", kind, list(FOLDERS)))
     folder = resources.files("enginelab").joinpath(FOLDERS[kind])
     return {_preset_file(entry.name, kind)["name"]: entry.name
             for entry in sorted(folder.iterdir(), key=lambda e: e.name) if entry.name.endswith(".yaml")}
@@ -128,8 +131,15 @@ def _parameters_in_file(data: dict, kind: str = "engine") -> dict:
     return merged
 
 
-def preset(name: str, kind: str = "engine") -> Preset:
-    """The named engine (or vehicle) with its shipped parameters; unknown names raise ParameterError."""
+def load(name: str, kind: str = "engine"):
+    """The named preset of a kind of :data:`FOLDERS` with its shipped parameters: an engine or a
+    vehicle as a :class:`Preset`, a cylinder as a
+    :class:`~enginelab.presets.cylinders.CylinderPreset`. An unknown kind or name raises
+    ParameterError with the names there are."""
+    if kind == "cylinder":
+        from .cylinders import cylinder_preset
+
+        return cylinder_preset(name)
     return _built(name, _data(name, kind), kind)
 
 
@@ -282,7 +292,7 @@ def parameters(name: str) -> list[dict]:
     from ..params import Params, bounds_text
     from ..units import unit_of
 
-    chosen = preset(name)
+    chosen = load(name)
     from_file = _parameters_in_file(_data(name))
     from_fuel = _fuel_parameters(chosen.system, chosen.fuel)
     rows = []

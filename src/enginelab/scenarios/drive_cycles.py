@@ -1,10 +1,10 @@
 """Drive cycles: the vehicle speed over time that a vehicle run follows.
 
-``bundled("udds")`` gives a shipped regulatory cycle (``data/cycles``, each with its source and
+``load("udds")`` gives a shipped regulatory cycle (:func:`names` lists them) (``data/cycles``, each with its source and
 licence): the EPA's UDDS and HWFET, FTP-75 (UDDS followed by its first 505 s again, the hot-start
 phase after the 10-minute soak, 40 CFR 86), the NEDC (made from the corner points of its
 operations, UN ECE R83), and the WLTC of UN GTR No. 15 for vehicle classes 1, 2, 3a and 3b.
-``from_csv(path)`` reads a user's cycle (US06 and others): a time column, a speed column and
+``load("us06.csv")`` (or ``from_csv(path)``) reads a user's cycle (US06 and others): a time column, a speed column and
 optionally a grade column, each with its unit in the header (``time_s``, ``time [s]``,
 ``speed_km_h``, ``speed [mph]``, ``grade_frac``, ``grade [%]``), checked row by row.
 """
@@ -76,12 +76,24 @@ def _provenance() -> dict:
     return load_yaml(resources.files("enginelab").joinpath("data/cycles/cycles.yaml").read_text())
 
 
-def bundled(name: str) -> DriveCycle:
-    """One of :data:`BUNDLED`."""
+def names() -> list[str]:
+    """The bundled cycles."""
+    return list(BUNDLED)
+
+
+def load(name: str | Path) -> DriveCycle:
+    """A bundled cycle by name (one of :data:`BUNDLED`), or a user's cycle from a CSV file
+    (:func:`from_csv`)."""
+    if isinstance(name, Path) or str(name).lower().endswith(".csv"):
+        return from_csv(name)
+    return _bundled(name)
+
+
+def _bundled(name: str) -> DriveCycle:
     if name not in BUNDLED:
         raise ParameterError(unknown_choice("cycle", name, list(BUNDLED)))
     if name == "ftp75":
-        udds = bundled("udds")
+        udds = _bundled("udds")
         again = slice(1, FTP75_REPEATED_S + 1)
         return DriveCycle("ftp75", np.concatenate([udds.time_s, udds.time_s[-1] + udds.time_s[again]]),
                           np.concatenate([udds.speed_m_s, udds.speed_m_s[again]]),
