@@ -78,8 +78,8 @@ def _delay(v, latched):
 
 def _cycles(chosen, start, angles) -> list[Measurement]:
     model, p, c = chosen.model, chosen.params, chosen.conditions
-    one = jax.jit(lambda s: cc.integrate(model, p, c, *s, angles)[0])
-    batch = jax.jit(jax.vmap(lambda s: cc.integrate(model, p, c, *s, angles)[0]))
+    one = jax.jit(lambda s: cc.integrate(model, p, c, *s, cc.CYCLE_START_RAD, STEPS, STEPS)[1])
+    batch = jax.jit(jax.vmap(lambda s: cc.integrate(model, p, c, *s, cc.CYCLE_START_RAD, STEPS, STEPS)[1]))
     many = jax.tree.map(lambda v: jnp.broadcast_to(v, (BATCH, *v.shape)), start)
     ours = np.asarray(one(start))
     batch(many).block_until_ready()

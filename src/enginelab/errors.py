@@ -55,8 +55,9 @@ class DataError(EngineLabError, ValueError):
 class SimulationError(EngineLabError, RuntimeError):
     """A computation failed: names the state (or quantity) and where it went wrong."""
 
-    def __init__(self, quantity: str, where: str, detail: str):
-        self.quantity, self.where = quantity, where
+    def __init__(self, quantity: str, where: str, detail: str, point: float | None = None):
+        #: ``point``: where, as a number (the time in s, or a run's crank angle from its start in rad)
+        self.quantity, self.where, self.detail, self.point = quantity, where, detail, point
         super().__init__(f"{quantity} {detail} at {where}")
 
 

@@ -310,7 +310,9 @@ def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
     time.sleep(delay_s)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=30)
-    assert process.returncode == 130, stderr
+    # 130, or death by the signal itself when it comes before Python can take it (on a loaded
+    # machine, while the interpreter starts): a shell reports 130 for both
+    assert process.returncode in (130, -signal.SIGINT), stderr
     assert not list(tmp_path.rglob("*")), "the unfinished run left files"
 
 

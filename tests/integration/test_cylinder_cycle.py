@@ -16,7 +16,6 @@ from enginelab.physics import gas, ideal_cycles, kinematics, single_zone
 
 KAPPA = 1.4
 CLOSED = cc.CylinderParams(intake_max_lift_m=0.0, exhaust_max_lift_m=0.0, heat_transfer_ratio=0.0)
-_integrate = jax.jit(cc.integrate, static_argnums=0)
 
 
 def _closed_start(model, p, c=None):
@@ -24,10 +23,16 @@ def _closed_start(model, p, c=None):
     return cc.charged_state(model, p, c or cc.CycleConditions(), 1e5, 300.0, -math.pi)
 
 
+def _closed_run(model, p, c, steps_per_cycle=1440):
+    """The closed cylinder from BDC to BDC through firing TDC (0.5 °CA): (angles, states)."""
+    angles, history, _ = cc.integrate(model, p, c, *_closed_start(model, p, c), -math.pi, steps_per_cycle // 2,
+                                      steps_per_cycle)
+    return angles, history
+
+
 def test_a_motored_adiabatic_closed_cylinder_follows_its_isentrope_and_returns_to_its_start():
     model = cc.CylinderModel(premixed=False, constant_heat_capacity_ratio=KAPPA)
-    angles = jnp.linspace(-math.pi, math.pi, 721)  # 0.5 °CA
-    history, _ = _integrate(model, CLOSED, cc.CycleConditions(), *_closed_start(model, CLOSED), angles)
+    angles, history = _closed_run(model, CLOSED, cc.CycleConditions())  # 0.5 °CA
     volume = np.asarray(jax.vmap(lambda a: cc.volume_m3(a, CLOSED))(angles))
     pressure = np.asarray(jax.vmap(lambda a, x: cc.pressure_pa(model, CLOSED, a, x))(angles, history))
     np.testing.assert_allclose(pressure * volume ** KAPPA, pressure[0] * volume[0] ** KAPPA, rtol=1e-8)
@@ -39,8 +44,7 @@ def _otto_eff(duration_deg):
     model = cc.CylinderModel(premixed=True, constant_heat_capacity_ratio=KAPPA)
     p = CLOSED.replace(wiebe_duration_rad=(math.radians(duration_deg),), ignition_delay_ratio=0.0)
     c = cc.CycleConditions(lambda_ratio=5.0, ignition_rad=-math.radians(duration_deg) / 2)  # centred on TDC
-    angles = jnp.linspace(-math.pi, math.pi, 2881)  # 0.125 °CA
-    history, _ = _integrate(model, p, c, *_closed_start(model, p, c), angles)
+    angles, history = _closed_run(model, p, c, steps_per_cycle=5760)  # 0.125 °CA
     return float(history[-1, cc.STATES.index("work_j")] / history[-1, cc.STATES.index("fuel_heat_j")])
 
 

@@ -23,9 +23,8 @@ def trace():
     p = cc.CylinderParams(intake_max_lift_m=0.0, exhaust_max_lift_m=0.0, heat_transfer_ratio=0.0,
                           wiebe_duration_rad=(DURATION,), ignition_delay_ratio=0.0)
     c = cc.CycleConditions(lambda_ratio=1.5, ignition_rad=START)
-    angles = jnp.linspace(-math.pi, math.pi, 721)
-    history, _ = jax.jit(cc.integrate, static_argnums=0)(model, p, c, *cc.charged_state(model, p, c, 1e5, 300.0,
-                                                                                         -math.pi), angles)
+    angles, history, _ = cc.integrate(model, p, c, *cc.charged_state(model, p, c, 1e5, 300.0, -math.pi), -math.pi,
+                                      720, 1440)  # 0.5 °CA
     pressure = jax.vmap(lambda a, y: cc.pressure_pa(model, p, a, y))(angles, history)
     burned = history[:, cc.STATES.index("fuel_burned_kg")]
     return {"angles": angles, "pressure": pressure, "volume": jax.vmap(lambda a: cc.volume_m3(a, p))(angles),

@@ -4,7 +4,6 @@ ideal-gas reactor compressed by a moving wall on the same crank-slider geometry.
 import math
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -23,9 +22,8 @@ def test_a_motored_compression_and_expansion_is_cantera_s_within_its_property_fi
     p = cc.CylinderParams(intake_max_lift_m=0.0, exhaust_max_lift_m=0.0, heat_transfer_ratio=0.0)
     c = cc.CycleConditions(fuel_per_cycle_kg=0.0)
     start_volume = float(cc.volume_m3(-math.pi, p))
-    angles = jnp.linspace(-math.pi, math.pi, 721)
-    history, _ = jax.jit(cc.integrate, static_argnums=0)(model, p, c, *cc.charged_state(model, p, c, 1e5, 300.0,
-                                                                                         -math.pi), angles)
+    angles, history, _ = cc.integrate(model, p, c, *cc.charged_state(model, p, c, 1e5, 300.0, -math.pi), -math.pi,
+                                      720, 1440)  # 0.5 °CA
     pressure = np.asarray(jax.vmap(lambda a, y: cc.pressure_pa(model, p, a, y))(angles, history))
     temperature = np.asarray(history[:, cc.STATES.index("temperature_k")])
 

@@ -25,7 +25,9 @@ class Crankshaft(Component):
     the stall speed is a located event after which the shaft stands still (ω = 0, ``stalled_frac`` = 1,
     ``stall_time_s`` the located time), so that no model is run backwards. (Off by default: the
     event-locating steps make a large engine's compilation about three times longer;
-    :func:`enginelab.analysis.engine_runs.run_engine` runs again with it the runs that stall.)"""
+    :func:`enginelab.analysis.engine_runs.run_engine` runs again with it the runs that stall.) Built
+    with ``angle=True`` it also turns the crank angle α, dα/dt = ω, for models resolved in crank
+    angle (its start is the run's initial state ``crank_angle_rad``)."""
 
     Params = CrankshaftParams
     states = ("speed_rad_s",)
@@ -33,13 +35,15 @@ class Crankshaft(Component):
     outputs = ("speed_rad_s",)
     feedthrough = False
 
-    def __init__(self, name: str, sample_period_s: float | None = None, stall: bool = False):
+    def __init__(self, name: str, sample_period_s: float | None = None, stall: bool = False, angle: bool = False):
         super().__init__(name, sample_period_s)
         if stall:
             self.events, self.discrete_states = {"stall": "falling"}, ("stalled_frac", "stall_time_s")
+        if angle:
+            self.states, self.outputs = ("speed_rad_s", "crank_angle_rad"), ("speed_rad_s", "crank_angle_rad")
 
     def initial_state(self, p):
-        return {"speed_rad_s": p.initial_speed_rad_s}
+        return {"speed_rad_s": p.initial_speed_rad_s, **({"crank_angle_rad": 0.0} if len(self.states) > 1 else {})}
 
     def initial_discrete_state(self, p):
         return {"stalled_frac": 0.0, "stall_time_s": 0.0} if self.events else {}
@@ -47,10 +51,11 @@ class Crankshaft(Component):
     def rhs(self, time_s, x, u, p):
         rate = crankshaft.speed_rate_rad_s2(u["engine_torque_nm"], u["load_torque_nm"], x["speed_rad_s"],
                                             p.inertia_kg_m2, p.friction_nm_s, p.load_ratio)
-        return {"speed_rad_s": jnp.where(x["stalled_frac"] > 0.5, 0.0, rate) if self.events else rate}
+        angle = {"crank_angle_rad": x["speed_rad_s"]} if len(self.states) > 1 else {}
+        return {"speed_rad_s": jnp.where(x["stalled_frac"] > 0.5, 0.0, rate) if self.events else rate, **angle}
 
     def output(self, time_s, x, u, p):
-        return {"speed_rad_s": x["speed_rad_s"]}
+        return {name: x[name] for name in self.outputs}
 
     def event_conditions(self, time_s, x, u, p):
         return {"stall": jnp.where(x["stalled_frac"] > 0.5, 1.0, x["speed_rad_s"] - p.stall_speed_rad_s)}

@@ -1,7 +1,9 @@
 """A crank-angle-resolved single-zone cylinder over the full four-stroke cycle.
 
-One cylinder between an intake and an exhaust port, integrated in crank angle α (0 at firing top
-dead centre, the cycle from -360° to 360°) with fixed Runge-Kutta steps in one ``lax.scan``:
+One cylinder between an intake and an exhaust port, resolved in crank angle α (0 at firing top
+dead centre, the cycle from -360° to 360°): the component :class:`Cylinder`, driven by a crank
+angle and speed, run by the core's :class:`~enginelab.core.simulation.Simulation` in crank angle
+(fixed Runge-Kutta steps, :func:`integrate`):
 
 - crank-slider volume (:mod:`.physics.kinematics`, Kiencke & Nielsen eq. 3.3);
 - intake and exhaust valves as compressible orifices (Arifin eq. 8-11) whose effective area is
@@ -19,8 +21,9 @@ dead centre, the cycle from -360° to 360°) with fixed Runge-Kutta steps in one
 The ports are reservoirs at fixed states: gas the cylinder pushes back into the intake returns as
 fresh charge at the intake's state (the assumption of Cantera's ``ic_engine`` example too).
 
-Several cycles run from residual gas at exhaust conditions at -360°; the last one is the result,
-and whether its start state repeated that of the cycle before says if the run settled.
+Several cycles run from residual gas at exhaust conditions at -360° (:func:`run_cycles`, on a
+dynamometer that holds the speed); the last one is the result, and whether its start state
+repeated that of the cycle before says if the run settled.
 """
 
 from __future__ import annotations
@@ -33,12 +36,15 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..core.integrators import runge_kutta_step
+from ..core.component import Component
+from ..core.simulation import Simulation
+from ..core.system import System
 from ..params import Params, param, problems_where
 from ..physics import combustion, gas, heat_transfer, kinematics, single_zone, torque
 from ..physics.four_stroke import CYCLE_ANGLE_RAD
 from ..physics.fuels import burned_gas
 from ..physics.fuels import fuel as fuel_named
+from .dynamometer import Dynamometer, DynamometerParams
 
 #: the cycle's first angle: gas-exchange top dead centre, 360° before firing TDC
 CYCLE_START_RAD = -CYCLE_ANGLE_RAD / 2.0
@@ -48,6 +54,8 @@ SETTLED_CHANGE_RATIO = 1e-3
 #: how far inside the closed part of the cycle (after IVC, before EVO) an ignition is kept when it
 #: is found or controlled, rad (about 3°)
 IGNITION_MARGIN_RAD = 0.05
+#: angles closer than this are one (the crank angle is integrated, and rounds)
+ANGLE_TOLERANCE_RAD = 1e-9
 
 
 def _deg(value):
@@ -267,7 +275,9 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
     burn = single_zone.burn_stream(fuel_kg * burn_rate, fuel.lower_heating_value_j_kg, fuel.stoichiometric_afr_ratio,
                                    model.premixed)
 
-    closed = (angle_rad >= in_cycle_rad(p.intake_closes_rad)) & (angle_rad < in_cycle_rad(p.exhaust_opens_rad))
+    # closed from IVC to EVO (to within the angles' rounding: a step that ends at IVC closes there)
+    closed = ((angle_rad >= in_cycle_rad(p.intake_closes_rad) - ANGLE_TOLERANCE_RAD)
+              & (angle_rad < in_cycle_rad(p.exhaust_opens_rad) - ANGLE_TOLERANCE_RAD))
     motored = heat_transfer.motored_pressure_pa(volume, latched[_L["ivc_pressure_pa"]], latched[_L["ivc_volume_m3"]])
     velocity = heat_transfer.woschni_velocity_m_s(
         kinematics.mean_piston_speed_m_s(p.stroke_m, speed), pressure, motored, displaced_volume_m3(p),
@@ -302,19 +312,27 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
             "fuel_heat_rate_j_rad": burn.energy_j_rad, "wall_heat_rate_j_rad": wall_heat,
             "intake_flow_kg_rad": intake.fresh_kg_rad + intake.burned_kg_rad, "exhaust_flow_kg_rad": exhaust_flow,
             "heat_transfer_coefficient_w_m2k": coefficient,
-            "rates": jnp.stack([rates[name] for name in STATES])}
+            "rates": rates}
+
+
+def _rate_vector(rates: dict):
+    return jnp.stack([rates[name] for name in STATES])
 
 
 def _latch(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_rad, x, latched):
-    """Until IVC the latched values follow the cylinder; from IVC on they hold."""
+    """After the cycle's start and until IVC the latched values follow the cylinder; from IVC on
+    they hold, to the cycle's end (α in the cycle's window: its end, 360°, is the next one's start,
+    where they still hold)."""
     fresh, burned = model.gases()
     mass = x[_S["fresh_kg"]] + x[_S["burned_kg"]]
     volume = volume_m3(angle_rad, p)
     frac = x[_S["burned_kg"]] / mass
     pressure = mass * single_zone.mixture_gas_constant_j_kgk(fresh, burned, frac) * x[_S["temperature_k"]] / volume
-    now = jnp.stack([x[_S["fresh_kg"]], pressure, volume, x[_S["temperature_k"]], 0.0])
+    now = jnp.stack(jnp.broadcast_arrays(x[_S["fresh_kg"]], pressure, volume, x[_S["temperature_k"]], 0.0 * pressure))
     now = now.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(p, c, now))
-    return jnp.where(angle_rad <= in_cycle_rad(p.intake_closes_rad), now, latched)
+    follows = ((angle_rad > CYCLE_START_RAD + ANGLE_TOLERANCE_RAD)
+               & (angle_rad <= in_cycle_rad(p.intake_closes_rad) + ANGLE_TOLERANCE_RAD))
+    return jnp.where(follows, now, latched)
 
 
 def trapped_fuel_kg(model: CylinderModel, c: CycleConditions, fresh_kg):
@@ -345,23 +363,130 @@ def initial_state(model: CylinderModel, p: CylinderParams, c: CycleConditions):
     return x, latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(p, c, latched))
 
 
-def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state, latched, angles_rad,
-              method: str = "rk4"):
-    """Fixed steps (``method`` of :data:`~enginelab.core.integrators.METHODS`) over the equally spaced
-    ``angles_rad`` from ``state`` and ``latched`` at the first: the states and latched values at
-    every angle ([points, states], [points, latched])."""
-    step = angles_rad[1] - angles_rad[0]
+#: the operating point's fields, which are the cylinder's inputs
+CONDITIONS = ("speed_rad_s", "intake_pressure_pa", "intake_temperature_k", "exhaust_pressure_pa",
+              "exhaust_temperature_k", "ambient_pressure_pa", "ignition_rad", "lambda_ratio", "fuel_per_cycle_kg")
+#: the signals of :func:`signals` a cylinder outputs (its temperature is a state)
+OUTPUTS = ("pressure_pa", "volume_m3", "mass_kg", "burned_mass_frac", "burn_rate_per_rad", "fuel_heat_rate_j_rad",
+           "wall_heat_rate_j_rad", "intake_flow_kg_rad", "exhaust_flow_kg_rad", "heat_transfer_coefficient_w_m2k")
 
-    def derivative(angle, x, u, discrete):
-        return signals(model, p, c, angle, x, discrete)["rates"]
 
-    def one_step(carry, angle):
-        x, held = carry
-        end = runge_kutta_step(method, derivative, angle, x, held, None, None, step)
-        return (end, _latch(model, p, c, angle + step, end, held)), (x, held)
+def _conditions(inputs) -> CycleConditions:
+    """The inputs read as the operating point (rebuilt as JAX rebuilds a pytree: not validated,
+    since the values may be traced)."""
+    return jax.tree.unflatten(jax.tree.structure(CycleConditions()), [inputs[name] for name in CONDITIONS])
 
-    (end, held), (history, latches) = jax.lax.scan(one_step, (state, latched), angles_rad[:-1])
-    return jnp.concatenate([history, end[None]]), jnp.concatenate([latches, held[None]])
+
+class Cylinder(Component):
+    """The crank-angle cylinder of the module docstring as a component: the states of
+    :data:`STATES` (their time derivatives, ω times the rates per radian of :func:`signals`), the
+    values latched at IVC as discrete states (:data:`LATCHED`, updated after every step), and as
+    inputs the crank angle (any turn: the cycle's window is taken), the speed and the rest of the
+    operating point (:class:`CycleConditions`). Its outputs are those of :data:`OUTPUTS` and the
+    gas torque on the crank (Kiencke & Nielsen eq. 3.8). ``model`` says what it burns and how its
+    gas is described. It starts at -360° with residual gas at the default operating point's exhaust
+    state (:func:`initial_state` gives the start of any other).
+
+    Built with ``firing_order`` (cylinders numbered 1..Z, ``(1, 3, 4, 2)``), it is the engine's Z
+    cylinders as one component: every state, discrete state and output has one entry per cylinder,
+    cylinder j at crank angle α where the first is at α - φ_j (:func:`~enginelab.physics.kinematics.
+    firing_offsets_rad`, Kiencke & Nielsen eq. 3.9), all of them starting at the same state, and
+    ``engine_torque_nm`` is their gas torques' sum (eq. 3.10)."""
+
+    Params = CylinderParams
+    states = STATES
+    discrete_states = LATCHED
+    inputs = ("crank_angle_rad", *CONDITIONS)
+    outputs = (*OUTPUTS, "gas_torque_nm", "engine_torque_nm")
+
+    def __init__(self, name: str, model: CylinderModel = CylinderModel(), firing_order: tuple[int, ...] = (1,)):
+        super().__init__(name)
+        self.model = model
+        self.offsets_rad = tuple(kinematics.firing_offsets_rad(firing_order, CYCLE_ANGLE_RAD).tolist())
+        if len(self.offsets_rad) > 1:
+            per_cylinder = (len(self.offsets_rad),)
+            self.shapes = {name: per_cylinder for name in (*STATES, *LATCHED, *OUTPUTS, "gas_torque_nm")}
+
+    def _each(self, function, *values):
+        """``function(offset, *values)`` for each cylinder: the values' entries (dicts of arrays
+        whose first axis is the cylinder's) mapped over, or the values themselves for one cylinder."""
+        if len(self.offsets_rad) == 1:
+            return function(self.offsets_rad[0], *values)
+        return jax.vmap(function)(jnp.asarray(self.offsets_rad), *values)
+
+    def _start(self, p: CylinderParams):
+        x, latched = initial_state(self.model, p, CycleConditions())
+        start = ({**dict(zip(STATES, x)), **dict(zip(LATCHED, latched))} if len(self.offsets_rad) == 1 else
+                 {name: jnp.full(len(self.offsets_rad), value) for name, value in
+                  (*zip(STATES, x), *zip(LATCHED, latched))})
+        return start
+
+    def initial_state(self, p: CylinderParams):
+        start = self._start(p)
+        return {name: start[name] for name in STATES}
+
+    def initial_discrete_state(self, p: CylinderParams):
+        start = self._start(p)
+        return {name: start[name] for name in LATCHED}
+
+    def _signals(self, x, u, p):
+        c = _conditions(u)
+
+        def one(offset, x):
+            angle = in_cycle_rad(u["crank_angle_rad"] - offset)
+            values = signals(self.model, p, c, angle, jnp.stack([x[name] for name in STATES]),
+                             jnp.stack([x[name] for name in LATCHED]))
+            g = _geometry(p)
+            torque = kinematics.gas_torque_nm(values["pressure_pa"], u["ambient_pressure_pa"], angle, g["bore_m"],
+                                              g["crank_radius_m"], g["rod_length_m"], g["pin_offset_m"])
+            return {**values, "gas_torque_nm": torque}
+        return self._each(one, {name: x[name] for name in (*STATES, *LATCHED)})
+
+    def rhs(self, time_s, x, u, p):
+        rates = self._signals(x, u, p)["rates"]
+        return {name: rates[name] * u["speed_rad_s"] for name in STATES}
+
+    def output(self, time_s, x, u, p):
+        values = self._signals(x, u, p)
+        return {**{name: values[name] for name in (*OUTPUTS, "gas_torque_nm")},
+                "engine_torque_nm": jnp.sum(values["gas_torque_nm"], axis=0) if len(self.offsets_rad) > 1
+                else values["gas_torque_nm"]}
+
+    def update(self, time_s, x, d, u, p):
+        c = _conditions(u)
+
+        def one(offset, x, d):
+            latched = _latch(self.model, p, c, in_cycle_rad(u["crank_angle_rad"] - offset),
+                             jnp.stack([x[name] for name in STATES]), jnp.stack([d[name] for name in LATCHED]))
+            return dict(zip(LATCHED, latched))
+        return x, self._each(one, x, d)
+
+
+@functools.cache
+def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: str = "rk4") -> Simulation:
+    """The cylinder on a dynamometer (``shaft``, which holds the speed and turns the crank), run
+    in crank angle for ``steps`` steps of 720°/``steps_per_cycle``, recording its states at every
+    step; one compiled program for each (model, steps, step, method)."""
+    system = System([Dynamometer("shaft", angle=True), Cylinder("cylinder", model)],
+                    connections={"cylinder.crank_angle_rad": "shaft.crank_angle_rad",
+                                 "cylinder.speed_rad_s": "shaft.speed_rad_s"},
+                    inputs=["shaft.set_speed_rad_s", *(f"cylinder.{name}" for name in CONDITIONS[1:])])
+    step = CYCLE_ANGLE_RAD / steps_per_cycle
+    # one large expression a step: XLA runs it faster with the parameters' arithmetic left in place
+    return Simulation.in_crank_angle(system, step, steps * step, speed="shaft.speed_rad_s", method=method, record=[],
+                                     prepare=False)
+
+
+def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state, latched, start_rad, steps: int,
+              steps_per_cycle: int = 720, method: str = "rk4"):
+    """``steps`` fixed steps (``method`` of :data:`~enginelab.core.integrators.METHODS`) of
+    720°/``steps_per_cycle`` from ``state`` and ``latched`` at crank angle ``start_rad``, through
+    the core's run (:func:`bench`; under ``jit``, ``vmap`` and ``grad``): the angles, the states at
+    every angle [points, states] and the latched values there [points, latched]."""
+    inputs, start = _inputs_and_start(c, state, latched, start_rad)
+    result = bench(model, steps, steps_per_cycle, method).solve({"shaft": DynamometerParams(), "cylinder": p}, inputs,
+                                                                start)
+    return result["crank_angle_rad"] + start_rad, _stacked(result, STATES), _stacked(result, LATCHED)
 
 
 def charged_state(model: CylinderModel, p: CylinderParams, c: CycleConditions, pressure_pa, temperature_k,
@@ -381,19 +506,15 @@ def run_cycles(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycl
                steps_per_cycle: int = 720, method: str = "rk4", start=None):
     """``cycles`` cycles from ``start`` (states and latched values at -360°; default
     :func:`initial_state`), each of ``steps_per_cycle`` fixed steps (720: 1 °CA), each cycle
-    starting where the one before ended (its integrals carried on): (angles of the last cycle's
-    points, its states there [points, states], its latched values there, the states at the start
-    of every cycle and at the end of the last [cycles + 1, states])."""
-    angles = CYCLE_START_RAD + CYCLE_ANGLE_RAD / steps_per_cycle * jnp.arange(steps_per_cycle + 1)
-
-    def one_cycle(carry, _):
-        history, latches = integrate(model, p, c, *carry, angles, method)
-        return (history[-1], latches[-1]), (history, latches)
-
+    starting where the one before ended (its integrals carried on), in one run of
+    :func:`integrate`: (angles of the last cycle's points, its states there [points, states], its
+    latched values there, the states at the start of every cycle and at the end of the last
+    [cycles + 1, states])."""
     start = initial_state(model, p, c) if start is None else start
-    _, (histories, latches) = jax.lax.scan(one_cycle, start, None, length=cycles)
-    starts = jnp.concatenate([histories[:, 0], histories[-1:, -1]])
-    return angles, histories[-1], latches[-1], starts
+    angles, history, latches = integrate(model, p, c, *start, CYCLE_START_RAD, cycles * steps_per_cycle,
+                                         steps_per_cycle, method)
+    last = slice(-(steps_per_cycle + 1), None)
+    return angles[last] - (cycles - 1) * CYCLE_ANGLE_RAD, history[last], latches[last], history[::steps_per_cycle]
 
 
 def pressure_pa(model: CylinderModel, p: CylinderParams, angle_rad, x):
@@ -430,7 +551,8 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     total = history[-1] - history[0]
     work = history[:, _S["work_j"]]
     gross = jnp.interp(jnp.pi, angles, work) - jnp.interp(-jnp.pi, angles, work)
-    rates = jax.vmap(lambda a, x, latched: signals(model, p, c, a, x, latched)["rates"])(angles, history, latches)
+    rates = jax.vmap(lambda a, x, latched: _rate_vector(signals(model, p, c, a, x, latched)["rates"]))(
+        angles, history, latches)
     pressure, slope = jax.vmap(lambda a, x, r: jax.jvp(lambda a, x: pressure_pa(model, p, a, x), (a, x),
                                                        (jnp.ones_like(a), r)))(angles, history, rates)
     peak, steepest = jnp.argmax(pressure), jnp.argmax(slope)
@@ -499,14 +621,30 @@ class CycleResult:
         return self.kpis["cycle_change_ratio"] < SETTLED_CHANGE_RATIO
 
 
-def _evaluate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles: int, steps_per_cycle: int):
-    angles, history, latches, starts = run_cycles(model, p, c, cycles, steps_per_cycle)
-    traces = jax.vmap(lambda a, x, held: signals(model, p, c, a, x, held))(angles, history, latches)
+def _inputs_and_start(c: CycleConditions, state, latched, start_rad) -> tuple[dict, dict]:
+    """The external inputs of :func:`bench`'s system at the operating point, and its states at the
+    start: the cylinder's, and the crank angle."""
+    inputs = {"shaft.set_speed_rad_s": c.speed_rad_s,
+              **{f"cylinder.{name}": getattr(c, name) for name in CONDITIONS[1:]}}
+    start = {"shaft.crank_angle_rad": start_rad, **{f"cylinder.{name}": state[i] for i, name in enumerate(STATES)},
+             **{f"cylinder.{name}": latched[i] for i, name in enumerate(LATCHED)}}
+    return inputs, start
+
+
+def _stacked(result, names, xp=jnp):
+    return xp.stack([result[f"cylinder.{name}"] for name in names], axis=-1)
+
+
+@functools.partial(jax.jit, static_argnums=(0, 4))
+def _figures(model: CylinderModel, p: CylinderParams, c: CycleConditions, history, steps_per_cycle: int):
+    """The last cycle's angles, traces (:func:`signals`) and figures (:func:`cycle_kpis`) from the
+    states and latched values at every step of a run from -360° ([points, states + latched])."""
+    states, latches = history[:, :len(STATES)], history[:, len(STATES):]
+    last = slice(-(steps_per_cycle + 1), None)
+    angles = CYCLE_START_RAD + CYCLE_ANGLE_RAD / steps_per_cycle * jnp.arange(steps_per_cycle + 1)
+    traces = jax.vmap(lambda a, x, held: signals(model, p, c, a, x, held))(angles, states[last], latches[last])
     traces.pop("rates")
-    return angles, traces, cycle_kpis(model, p, c, angles, history, latches, starts)
-
-
-_evaluated = jax.jit(_evaluate, static_argnums=(0, 3, 4))
+    return angles, traces, cycle_kpis(model, p, c, angles, states[last], latches[last], states[::steps_per_cycle])
 
 
 def condition_problems(p: CylinderParams, c: CycleConditions) -> list:
@@ -527,7 +665,16 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
 
     if problems := condition_problems(p, c):
         raise ParameterError(problems)
-    angles, traces, kpis = _evaluated(model, p, c, cycles, steps_per_cycle)
+    inputs, start = _inputs_and_start(c, *initial_state(model, p, c), CYCLE_START_RAD)
+    try:
+        result = bench(model, cycles * steps_per_cycle, steps_per_cycle).run(
+            {"shaft": DynamometerParams(), "cylinder": p}, inputs, start)
+    except SimulationError as error:  # where in its cycles the run diverged
+        cycle, angle = divmod(error.point, CYCLE_ANGLE_RAD)
+        raise SimulationError(error.quantity, f"α = {math.degrees(angle + CYCLE_START_RAD):g}° of cycle "
+                              f"{int(cycle) + 1}", error.detail, error.point) from None
+    history = _stacked(result, (*STATES, *LATCHED), np)
+    angles, traces, kpis = _figures(model, p, c, history, steps_per_cycle)
     traces = {k: np.asarray(v) for k, v in traces.items()}
     for name in ("pressure_pa", "temperature_k", "mass_kg"):
         bad = ~(np.isfinite(traces[name]) & (traces[name] > 0.0))

@@ -89,7 +89,6 @@ def run(model: cc.CylinderModel, p: cc.CylinderParams, c: cc.CycleConditions, lo
 
 @functools.partial(jax.jit, static_argnames=("model", "steps_per_cycle"))
 def _run(model, p, c, target, gain, shifts, stretches, ivc, evo, steps_per_cycle):
-    angles = cc.CYCLE_START_RAD + cc.CYCLE_ANGLE_RAD / steps_per_cycle * jnp.arange(steps_per_cycle + 1)
     _, history, latches, _ = cc.run_cycles(model, p, c, 3, steps_per_cycle)
 
     def one(carry, variation):
@@ -98,7 +97,8 @@ def _run(model, p, c, target, gain, shifts, stretches, ivc, evo, steps_per_cycle
         varied = dataclasses.replace(p, wiebe_start_rad=tuple(s + shift for s in p.wiebe_start_rad),
                                      wiebe_duration_rad=tuple(d * stretch for d in p.wiebe_duration_rad))
         conditions = dataclasses.replace(c, ignition_rad=ignition)
-        history, latches = cc.integrate(model, varied, conditions, x, held, angles)
+        angles, history, latches = cc.integrate(model, varied, conditions, x, held, cc.CYCLE_START_RAD,
+                                                steps_per_cycle, steps_per_cycle)
         ca50 = _ca50(model, varied, angles, history)
         work = history[-1, cc.STATES.index("work_j")] - history[0, cc.STATES.index("work_j")]
         margin = cc.IGNITION_MARGIN_RAD

@@ -79,6 +79,12 @@ CHUNK_STEPS = 32
 SEGMENT_STEPS = 16384
 #: recorded points whose outputs are evaluated together (vectorised) after the run
 OUTPUT_BATCH = 4096
+#: the most states whose fixed-step run is differentiated by its tangent-linear recurrence
+#: (:mod:`enginelab.core.tangent`, an n×n Jacobian a step); a larger one by JAX's own rule, one
+#: tangent a direction. The mean-value engines (4-10 states) gain 3-5× by the recurrence; the
+#: crank-angle cylinder (15) compiles its derivatives 2-4× longer by it (jvp of its IMEP over two
+#: cycles: 47 s against 13 s; grad 34 s against 24 s) for runs 1.4-2.8× shorter
+TANGENT_MAX_STATES = 12
 
 
 #: the most steps one run may take, and the most memory its recorded signals may fill: a run
@@ -118,6 +124,9 @@ class Simulation:
     once per run, before the time loop (:mod:`enginelab.core.preparation`). ``fixed_params`` instead
     compiles one parameter set in as constants, for XLA to fold: a step is then somewhat faster
     still (1.1-1.5× on the presets, see BENCHMARKS.md), at the price of a compilation per set.
+    ``prepare=False`` leaves the parameters' own arithmetic in the loop for XLA: a model whose step
+    is one large expression runs faster so (the crank-angle cylinder: 1.4× faster, and it compiles
+    in half the time), a model of many small components slower.
 
     A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
     applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
@@ -129,7 +138,8 @@ class Simulation:
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, *, _crank_speed: str | None = None):
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, prepare: bool = True, *,
+                 _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
         if problems := _positive(step, step_s):
             raise ParameterError(problems)
@@ -155,7 +165,7 @@ class Simulation:
         self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
-        self.fixed_params = fixed_params
+        self.fixed_params, self._prepare = fixed_params, bool(prepare)
         self._decimation, problems = (1, []) if output_step_s is None else _whole_multiple(
             "output_step_s", output_step_s, self.step_s, "step_s")
         if not problems and self.steps % self._decimation:
@@ -309,10 +319,12 @@ class Simulation:
                 states = named(x, discrete)
                 t = time_of(point, states)
                 rates = system.rhs(t, states, u, params)
-                if angle:  # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω
-                    speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
-                    rates = {**{k: v / speed for k, v in rates.items()}, "time_s": 1.0 / speed}
-                return self._states.pack(rates, batch)
+                if not angle:
+                    return self._states.pack(rates, batch)
+                # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω: the vector of time rates divided at once (a
+                # division of each rate before packing costs a kernel each)
+                speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
+                return self._states.pack({**rates, "time_s": jnp.ones_like(speed)}, batch) / speed
 
             def conditions(point, x, u, discrete):
                 states = named(x, discrete)
@@ -353,7 +365,7 @@ class Simulation:
         # the step, with what depends on the parameters alone prepared now, outside the loop (with
         # parameters compiled in XLA folds that itself)
         def step_function(located, params=params, given=inputs, differentiated=traced):
-            if self.fixed_params is not None:
+            if self.fixed_params is not None or not self._prepare:
                 function = functools.partial(step_of, params, given, located=located)
             else:
                 index = jax.ShapeDtypeStruct((), jnp.arange(1).dtype)
@@ -404,8 +416,9 @@ class Simulation:
         if system.events and self.method in METHODS:
             final, history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))
             history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
-        elif traced and self.method in METHODS and not batch:  # every step's start, differentiated by the
-            # tangent-linear recurrence (see enginelab.core.tangent: grad and jacfwd 3-5 times cheaper)
+        elif traced and self.method in METHODS and not batch and count <= TANGENT_MAX_STATES:
+            # every step's start, differentiated by the tangent-linear recurrence (see
+            # enginelab.core.tangent: grad and jacfwd 3-5 times cheaper)
             def loop_step(p, u):  # the prepared step of the loop, which JAX does not differentiate
                 function = step_function(False, p, u, differentiated=False)
                 return lambda x, i: function(x, i)[0]
@@ -603,12 +616,13 @@ class Simulation:
         """The Result of a concrete run's table, once its states are finite throughout and, in crank
         angle, its time advances with the angle (a :class:`SimulationError` says where not)."""
         signals = self._split(np.asarray(table))
-        _check_finite(signals, self.output_time_s, self.system.states)
+        _check_finite(signals, self.output_time_s, self.system.states, angle=self._crank_speed is not None)
         if self._crank_speed is not None:  # time must advance with the angle: ω > 0 throughout
             stopped = np.flatnonzero(~(np.diff(signals["time_s"]) > 0.0))
             if stopped.size:
-                raise SimulationError(f"speed {self._crank_speed}", f"crank angle {self.output_time_s[stopped[0]]:.6g}"
-                                      " rad", "fell to zero (a run in crank angle needs a turning shaft)")
+                point = float(self.output_time_s[stopped[0]])
+                raise SimulationError(f"speed {self._crank_speed}", f"{math.degrees(point):.6g}° of crank from the "
+                                      "run's start", "fell to zero (a run in crank angle needs a turning shaft)", point)
         return self._result(self.output_time_s, signals)
 
     def sensitivities(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
@@ -726,9 +740,11 @@ def _batch_size(values: Mapping[str, object]) -> int:
     return size
 
 
-def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...], batch: bool = False):
+def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tuple[str, ...], batch: bool = False,
+                  angle: bool = False):
     """A SimulationError for the first state that stops being finite (in the first such member of a
-    batch, whose signals have a leading member axis), with the time."""
+    batch, whose signals have a leading member axis), with the time (``angle``: the crank angle of
+    a run in crank angle)."""
     first = None  # (member, state, point)
     for name in states:
         value = np.asarray(signals[name])
@@ -740,4 +756,5 @@ def _check_finite(signals: dict[str, np.ndarray], time_s: np.ndarray, states: tu
     if first is not None:
         member, name, index = first
         raise SimulationError(f"state {name}" + (f" (batch member {member})" if batch else ""),
-                              f"t = {time_s[index]:.6g} s", "diverged (not finite)")
+                              f"{math.degrees(time_s[index]):.6g}° of crank from the run's start" if angle
+                              else f"t = {time_s[index]:.6g} s", "diverged (not finite)", float(time_s[index]))
