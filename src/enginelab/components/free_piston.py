@@ -109,8 +109,8 @@ class FreePistonParams(Params):
                                          "springs [assumed]", gt=1.0)
     negative_bounce_pressure_ratio: float = param(1.0, doc="negative bounce pressure at IML over ambient "
                                                   "[assumed: a sealed chamber charged to ambient]", gt=0.0)
-    fuel_heating_value_j_kg: float = param(fuel_named("diesel").lower_heating_value_j_kg,
-                                           doc="fuel's lower heating value HV (the fuel table's diesel)", gt=0.0)
+    lower_heating_value_j_kg: float = param(fuel_named("diesel").lower_heating_value_j_kg,
+                                            doc="fuel's lower heating value HV (the fuel table's diesel)", gt=0.0)
     timing_dead_band_m: float = param(0.003 * INCH_M, doc="model II: x_d5 follows IDP only when IDP moves by "
                                       "more (§3.1.2: 0.003 in)", ge=0.0)
     friction_speed_m_s: float = param(0.05, doc="speed over which Coulomb friction's sign is regularised",
@@ -333,7 +333,7 @@ FIRST_IDP_GUESS_M = 0.25 * INCH_M
 
 def fuel_heat_j(p: FreePistonParams):
     """m_f HV η: the heat a cycle's fuel gives the charge (ME-240 eq. 1)."""
-    return p.fuel_per_cycle_kg * p.fuel_heating_value_j_kg * p.diesel_eff
+    return p.fuel_per_cycle_kg * p.lower_heating_value_j_kg * p.diesel_eff
 
 
 def _diesel_volume_m3(p: FreePistonParams, y):
@@ -567,7 +567,7 @@ def cycle_figures(p: FreePistonParams, record) -> dict:
         "peak_pressure_pa": record["peak_pressure_pa"],
         "trapped_air_kg": record["trapped_kg"],
         "compressor_delivery_kg": record["delivered_kg"],
-        "gasifier_eff": gas_power_w / (fuel_flow_kg_s * p.fuel_heating_value_j_kg),
+        "gasifier_eff": gas_power_w / (fuel_flow_kg_s * p.lower_heating_value_j_kg),
         "friction_power_w": record["friction_work_j"] / period_s,
         "diesel_energy_residual_frac": diesel_residual_j / record["heat_j"],
         "mechanical_energy_residual_frac": mechanical_residual_j / record["diesel_work_j"],
