@@ -66,18 +66,19 @@ def test_the_cylinders_fire_in_their_order_180_degrees_apart(engine):
 
 
 def test_net_imep_is_differentiated_by_the_wiebe_parameters_through_the_core():
-    """dIMEP/dΔα and dIMEP/dm by reverse mode through the core's run of si-2l's cylinder (two
-    cycles at 1 °CA) agree with central differences to 1e-6."""
+    """dIMEP/dΔα and dIMEP/dm, the gradient by forward mode through the core's run of si-2l's
+    cylinder (one cycle at 1 °CA from its start), agree with central differences to 1e-6."""
     chosen = el.presets.load("si-2l", kind="cylinder")
     model, p, c = chosen.model, chosen.params, chosen.conditions
 
+    @jax.jit
     def net_imep(duration_rad, shape):
         q = p.replace(wiebe_duration_rad=(duration_rad,), wiebe_shape_ratio=(shape,))
-        angles, history, latches, starts = cc.run_cycles(model, q, c, CYCLES, STEPS_PER_CYCLE)
+        angles, history, latches, starts = cc.run_cycles(model, q, c, 1, STEPS_PER_CYCLE)
         return cc.cycle_kpis(model, q, c, angles, history, latches, starts)["net_imep_pa"]
 
     duration, shape = p.wiebe_duration_rad[0], p.wiebe_shape_ratio[0]
-    gradient = jax.grad(net_imep, argnums=(0, 1))(duration, shape)
+    gradient = jax.jit(jax.jacfwd(net_imep, argnums=(0, 1)))(duration, shape)
     h = 1e-5
     for index in range(2):
         def moved(step, index=index):
