@@ -1,6 +1,7 @@
 """``import enginelab as el``: the names a user needs, listed in ``__all__``, each loaded when
 first used (importing enginelab loads no JAX)."""
 
+import importlib
 import subprocess
 import sys
 
@@ -15,7 +16,8 @@ def test_every_public_name_is_there_and_listed():
         assert getattr(el, name) is not None, name
     assert set(el.__all__) <= set(dir(el))
     assert el.Simulation.__module__ == "enginelab.core.simulation"
-    assert el.presets.load is el.presets.load and el.drive_cycles.load
+    assert el.presets.load is importlib.import_module("enginelab.presets").load
+    assert el.drive_cycles is importlib.import_module("enginelab.scenarios.drive_cycles")
     with pytest.raises(AttributeError, match="Simulaton.*Simulation"):
         el.Simulaton  # noqa: B018
 

@@ -511,10 +511,17 @@ def run_cycles(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycl
     latched values there, the states at the start of every cycle and at the end of the last
     [cycles + 1, states])."""
     start = initial_state(model, p, c) if start is None else start
-    angles, history, latches = integrate(model, p, c, *start, CYCLE_START_RAD, cycles * steps_per_cycle,
-                                         steps_per_cycle, method)
+    _, history, latches = integrate(model, p, c, *start, CYCLE_START_RAD, cycles * steps_per_cycle, steps_per_cycle,
+                                    method)
+    return _last_cycle(history, latches, steps_per_cycle)
+
+
+def _last_cycle(history, latches, steps_per_cycle: int):
+    """Of a run's states and latched values at every step from -360°: the last cycle's angles, its
+    states and latched values there, and the states at the start of every cycle and at the end."""
     last = slice(-(steps_per_cycle + 1), None)
-    return angles[last] - (cycles - 1) * CYCLE_ANGLE_RAD, history[last], latches[last], history[::steps_per_cycle]
+    angles = CYCLE_START_RAD + CYCLE_ANGLE_RAD / steps_per_cycle * jnp.arange(steps_per_cycle + 1)
+    return angles, history[last], latches[last], history[::steps_per_cycle]
 
 
 def pressure_pa(model: CylinderModel, p: CylinderParams, angle_rad, x):
@@ -639,12 +646,11 @@ def _stacked(result, names, xp=jnp):
 def _figures(model: CylinderModel, p: CylinderParams, c: CycleConditions, history, steps_per_cycle: int):
     """The last cycle's angles, traces (:func:`signals`) and figures (:func:`cycle_kpis`) from the
     states and latched values at every step of a run from -360° ([points, states + latched])."""
-    states, latches = history[:, :len(STATES)], history[:, len(STATES):]
-    last = slice(-(steps_per_cycle + 1), None)
-    angles = CYCLE_START_RAD + CYCLE_ANGLE_RAD / steps_per_cycle * jnp.arange(steps_per_cycle + 1)
-    traces = jax.vmap(lambda a, x, held: signals(model, p, c, a, x, held))(angles, states[last], latches[last])
+    angles, states, latches, starts = _last_cycle(history[:, :len(STATES)], history[:, len(STATES):],
+                                                  steps_per_cycle)
+    traces = jax.vmap(lambda a, x, held: signals(model, p, c, a, x, held))(angles, states, latches)
     traces.pop("rates")
-    return angles, traces, cycle_kpis(model, p, c, angles, states[last], latches[last], states[::steps_per_cycle])
+    return angles, traces, cycle_kpis(model, p, c, angles, states, latches, starts)
 
 
 def condition_problems(p: CylinderParams, c: CycleConditions) -> list:
