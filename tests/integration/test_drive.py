@@ -55,6 +55,54 @@ def test_the_energy_audit_closes_and_its_losses_are_losses(both_modes):
         assert 0.05 * fuel < audit["road_load_j"] < 0.5 * fuel  # a car's engine turns a fifth or so into road work
 
 
+#: the quasi-static audit's closure: its terms are one balance, so only round-off remains
+QUASI_STATIC_CLOSURE_FRAC = 1e-9
+
+
+def _udds_table(car):
+    cycle = drive_cycles.load("udds")
+    table = quasi_static.run(car.system, car.params, cycle.time_s, cycle.speed_m_s, cycle.grade_frac)
+    return cycle, {k: np.asarray(v) for k, v in table.items()}
+
+
+def test_the_quasi_static_audit_gives_each_energy_its_own_term_on_udds(car):
+    """UDDS starts and ends at rest: the vehicle's kinetic energy ½ m v² and the rotating parts'
+    ½ J ω² change by nothing. What the rotating parts lose where the gear changes at once is a term
+    of its own, and a gain over the cycle: a car upshifts at higher speeds than it downshifts (the
+    schedule's hysteresis), and a shift gives up or takes ½ ΔJ (v/r)². The audit closes to
+    round-off, the engine following the trace throughout."""
+    cycle, table = _udds_table(car)
+    run = drives.run_quasi_static(car, cycle)
+    audit, fuel = run.audit, run.audit["fuel_energy_j"]
+    assert cycle.speed_m_s[0] == cycle.speed_m_s[-1] == 0.0
+    assert audit["vehicle_kinetic_j"] == 0.0 and audit["rotating_kinetic_j"] == 0.0
+    assert 0.0 < audit["shift_kinetic_j"] < 0.01 * fuel
+    assert run.warnings == [] and abs(audit["unaccounted_j"]) < QUASI_STATIC_CLOSURE_FRAC * fuel
+
+
+def test_the_quasi_static_vehicle_kinetic_energy_is_half_m_v_squared_of_a_cycle_ending_in_motion(car):
+    full = drive_cycles.load("udds")
+    end = int(np.argmax(full.speed_m_s > 15.0)) + 1  # the cycle cut where the car first passes 54 km/h
+    cycle = dataclasses.replace(full, time_s=full.time_s[:end], speed_m_s=full.speed_m_s[:end],
+                                grade_frac=full.grade_frac[:end])
+    audit = drives.run_quasi_static(car, cycle).audit
+    speed = cycle.speed_m_s[-1]
+    assert audit["vehicle_kinetic_j"] == pytest.approx(0.5 * car.params["body"].mass_kg * speed ** 2, rel=1e-12)
+    assert audit["rotating_kinetic_j"] > 0.0  # the wheels and the engine now turn
+    assert abs(audit["unaccounted_j"]) < QUASI_STATIC_CLOSURE_FRAC * audit["fuel_energy_j"]
+
+
+@pytest.mark.parametrize("omitted", ["rotating_inertia_kg_m2", "brake_force_n"])
+def test_a_quasi_static_audit_with_a_term_left_out_does_not_close(car, omitted):
+    """The residual can fail: with the rotating parts' inertia, or the brakes' force, left out of
+    the audit (the wheels' work still carries them), the audit misses by the shifts' or the
+    brakes' energy, far beyond its round-off closure."""
+    cycle, table = _udds_table(car)
+    fuel = drives.quasi_static_audit(table, cycle.speed_m_s, car.params)["fuel_energy_j"]
+    short = drives.quasi_static_audit({**table, omitted: 0.0 * table[omitted]}, cycle.speed_m_s, car.params)
+    assert abs(short["unaccounted_j"]) > 1e-3 * fuel > QUASI_STATIC_CLOSURE_FRAC * fuel
+
+
 def test_the_driver_follows_the_trace_without_stalling(both_modes):
     forward, _ = both_modes
     c = forward.columns

@@ -68,23 +68,26 @@ class DriveRun:
 
 def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupling_out_j, coupling_stored_j,
            gearbox_input_kinetic_j, wheel_j, shaft_energy_j, drive_j, road_j, brakes_j, tyre_slip_j,
-           vehicle_kinetic_j) -> dict[str, float]:
+           vehicle_kinetic_j, rotating_kinetic_j, shift_kinetic_j) -> dict[str, float]:
     """The audit from the work crossing each part: the engine turns fuel into brake work (less its
     losses), which feeds the accessories, the crankshaft's kinetic energy and the coupling; what
     leaves the coupling (less its losses and what its damper holds) enters the gearbox, whose
     output (less its losses and the work that sped up its input while it turned free in a shift)
     drives the wheels (through an elastic drive shaft, less its losses and the change of its
-    energy) against the road load, the brakes and the tyres' slip and speeds the vehicle up; the
-    free input's and the shaft's energies are counted with the vehicle's kinetic energy.
-    ``unaccounted_j`` is the fuel's energy less all the others: the model's (and the
-    integration's) energy error."""
+    energy) against the road load, the brakes and the tyres' slip, speeds the vehicle up (½ m v²,
+    its mass alone) and its rotating parts (the wheels and the driveline reflected to them, the free
+    gearbox input); ``shift_kinetic_j`` is the rotating parts' kinetic energy given up where the
+    quasi-static mode changes gear or closes a clutch at once (negative: taken; forward, 0: the
+    shifts are dynamics of the run). ``unaccounted_j`` is the fuel's energy less all the others:
+    the model's (and the integration's) energy error."""
     terms = {"fuel_energy_j": fuel_j, "engine_loss_j": fuel_j - brake_j, "accessory_j": accessory_j,
              "engine_kinetic_j": engine_kinetic_j,
              "coupling_loss_j": coupling_in_j - coupling_out_j - coupling_stored_j,
              "gearbox_loss_j": coupling_out_j - wheel_j - gearbox_input_kinetic_j,
-             "shaft_loss_j": wheel_j - drive_j - shaft_energy_j,
+             "shaft_loss_j": wheel_j - drive_j - shaft_energy_j, "shaft_energy_j": shaft_energy_j,
              "road_load_j": road_j, "brakes_j": brakes_j, "tyre_slip_j": tyre_slip_j,
-             "vehicle_kinetic_j": vehicle_kinetic_j + shaft_energy_j}
+             "vehicle_kinetic_j": vehicle_kinetic_j, "rotating_kinetic_j": rotating_kinetic_j,
+             "shift_kinetic_j": shift_kinetic_j}
     terms = {k: float(v) for k, v in terms.items()}
     return {**terms, "unaccounted_j": terms["fuel_energy_j"] - sum(v for k, v in terms.items() if k != "fuel_energy_j")}
 
@@ -197,13 +200,14 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
     if "shaft.energy_j" in result.names:
         handed_j = free_input_j - free_input_work_j
         shaft_j = change("shaft.energy_j", same) + handed_j
+    vehicle_j = change("body.speed_m_s", lambda v: 0.5 * params["body"].mass_kg * v ** 2)
     return _audit(work("fuel_energy_j"), work("brake_work_j"), work("accessory_work_j"),
                   change("crankshaft.speed_rad_s", lambda w: 0.5 * params["crankshaft"].inertia_kg_m2 * w ** 2),
                   work("coupling_input_work_j"), work("coupling_output_work_j"),
                   change(f"{coupling}.twist_rad", lambda twist: 0.5 * damper * twist ** 2), free_input_work_j,
                   work("wheel_work_j"), shaft_j, work("drive_work_j"), work("road_load_work_j"),
-                  work("braking_work_j"), work("tyre_slip_work_j"),
-                  change("body.kinetic_energy_j", same) + free_input_j - handed_j)
+                  work("braking_work_j"), work("tyre_slip_work_j"), vehicle_j,
+                  change("body.kinetic_energy_j", same) - vehicle_j + free_input_j - handed_j, 0.0)
 
 
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
@@ -226,22 +230,44 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
                **{name: table[name] for name in COLUMNS}}
     distance = float(np.sum(table["speed_m_s"] * table["duration_s"]))
     fuel_kg = float(np.sum(table["fuel_flow_kg_s"] * table["duration_s"]))
-
-    def work(name):
-        return np.sum(table[name] * table["duration_s"])
-    power = table["engine_torque_nm"] * table["engine_speed_rad_s"]
-    audit = _audit(fuel_kg * params["audit"].lower_heating_value_j_kg, np.sum(power * table["duration_s"]),
-                   work("accessory_power_w"), 0.0, work("coupling_input_power_w"), work("coupling_output_power_w"), 0.0,
-                   0.0, work("wheel_power_w"), 0.0, work("wheel_power_w"),  # a rigid shaft
-                   np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
-                   np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), 0.0,  # wheels rolling
-                   work("kinetic_power_w"))
+    audit = quasi_static_audit(table, cycle.speed_m_s, params)
     warnings = []
     if np.any(missed := table["missed_frac"] > 0.5):
         times = table["time_s"][missed]
         warnings.append(f"the engine could not give the trace's power in {missed.sum()} intervals, from "
                         f"{times[0]:.0f} s to {times[-1]:.0f} s")
     return _finished("quasi-static", vehicle, cycle, columns, distance, fuel_kg, warnings, audit)
+
+
+def quasi_static_audit(table: dict[str, np.ndarray], speed_m_s, params) -> dict[str, float]:
+    """The energy audit (:func:`_audit`) of a quasi-static run's ``table``
+    (:func:`enginelab.assemblies.quasi_static.run`) over a cycle of speeds ``speed_m_s`` at its
+    points. The works are the powers of each interval times its duration; the kinetic energies are
+    those at the cycle's points: the vehicle's ½ m (v_end² - v_start²), the rotating parts'
+    ½ J ω² at the wheels' speed ω = v/r with J the inertia reflected to the wheels in the first and
+    in the last interval, and at each point between two intervals of different gear or clutch
+    state the jump ½ (J_before - J_after) ω² given up in the shift. On each interval the wheels'
+    work at the interval's J and mean speed is ½ (m + J/r²)(v₂² - v₁²), so that these add up to it:
+    the audit closes to round-off where the engine follows the trace, and misses by the work the
+    engine could not give where it does not."""
+    body = params["body"]
+    speed_m_s, inertia = np.asarray(speed_m_s, dtype=float), table["rotating_inertia_kg_m2"]
+
+    def work(name):
+        return np.sum(table[name] * table["duration_s"])
+
+    def rotating_j(inertia_kg_m2, speed):
+        return 0.5 * inertia_kg_m2 * (speed / body.wheel_radius_m) ** 2
+    power = table["engine_torque_nm"] * table["engine_speed_rad_s"]
+    fuel_j = np.sum(table["fuel_flow_kg_s"] * table["duration_s"]) * params["audit"].lower_heating_value_j_kg
+    return _audit(fuel_j, np.sum(power * table["duration_s"]), work("accessory_power_w"), 0.0,
+                  work("coupling_input_power_w"), work("coupling_output_power_w"), 0.0, 0.0,
+                  work("wheel_power_w"), 0.0, work("wheel_power_w"),  # a rigid shaft
+                  np.sum(table["road_load_force_n"] * table["speed_m_s"] * table["duration_s"]),
+                  np.sum(table["brake_force_n"] * table["speed_m_s"] * table["duration_s"]), 0.0,  # wheels rolling
+                  0.5 * body.mass_kg * (speed_m_s[-1] ** 2 - speed_m_s[0] ** 2),
+                  rotating_j(inertia[-1], speed_m_s[-1]) - rotating_j(inertia[0], speed_m_s[0]),
+                  np.sum(rotating_j(inertia[:-1] - inertia[1:], speed_m_s[1:-1])))
 
 
 def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: float, fuel_kg: float,

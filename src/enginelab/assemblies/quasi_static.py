@@ -58,11 +58,15 @@ def _interval(system: System, params: SystemParams, gear_count, speed_m_s, accel
                                        body.drag_coefficient_ratio, body.frontal_area_m2, body.air_density_kg_m3,
                                        grade_frac)
 
+    def rotating_inertia_kg_m2(with_engine):
+        """The rotating parts' inertia reflected to the wheels: the wheels', the gearbox input's and
+        the engine's where it turns with the wheels."""
+        return body.wheel_inertia_kg_m2 + (gearbox.input_inertia_kg_m2
+                                           + jnp.where(with_engine, shaft.inertia_kg_m2, 0.0)) * ratio ** 2
+
     def inertial_mass_kg(with_engine):
-        """The vehicle's mass with its rotating parts, the engine's where it turns with the wheels."""
-        inertia = (body.wheel_inertia_kg_m2 + (gearbox.input_inertia_kg_m2
-                                               + jnp.where(with_engine, shaft.inertia_kg_m2, 0.0)) * ratio ** 2)
-        return body.mass_kg + inertia / body.wheel_radius_m ** 2
+        """The vehicle's mass with its rotating parts."""
+        return body.mass_kg + rotating_inertia_kg_m2(with_engine) / body.wheel_radius_m ** 2
 
     def input_torque_nm(with_engine):
         """The wheels' torque for the trace and the gearbox's input torque for it (eq. 5 inverted,
@@ -118,7 +122,7 @@ def _interval(system: System, params: SystemParams, gear_count, speed_m_s, accel
             "coupling_input_power_w": (torque - accessory) * engine_speed,
             "coupling_output_power_w": delivered * input_speed,
             "wheel_power_w": out_torque * speed_m_s / body.wheel_radius_m,
-            "kinetic_power_w": inertial_mass_kg(locked) * acceleration_m_s2 * speed_m_s}
+            "rotating_inertia_kg_m2": rotating_inertia_kg_m2(locked)}
 
 
 def run(system: System, params: SystemParams, time_s, speed_m_s, grade_frac):

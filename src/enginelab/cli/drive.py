@@ -56,11 +56,14 @@ DRIVE_KPIS = [("distance [km]", "distance_m", lambda v: v / 1e3), ("fuel [kg]", 
 AUDIT_ROWS = [("fuel energy", "fuel_energy_j"), ("engine losses", "engine_loss_j"), ("accessories", "accessory_j"),
               ("engine's kinetic energy, change", "engine_kinetic_j"),
               ("converter or clutch losses", "coupling_loss_j"), ("gearbox losses", "gearbox_loss_j"),
-              ("drive shaft losses", "shaft_loss_j"),
+              ("drive shaft losses", "shaft_loss_j"), ("drive shaft's energy, change", "shaft_energy_j"),
               ("road load (rolling, air, grade)", "road_load_j"), ("brakes", "brakes_j"), ("tyre slip", "tyre_slip_j"),
-              ("vehicle's kinetic energy, change", "vehicle_kinetic_j"), ("not accounted for", "unaccounted_j")]
-#: the rows of parts a vehicle may not have (an elastic drive shaft, slipping tyres), left out where they are nil
-PART_AUDIT_ROWS = ("shaft_loss_j", "tyre_slip_j")
+              ("vehicle's kinetic energy, change", "vehicle_kinetic_j"),
+              ("rotating parts' kinetic energy, change", "rotating_kinetic_j"),
+              ("rotating parts' energy given up in shifts", "shift_kinetic_j"), ("not accounted for", "unaccounted_j")]
+#: the rows left out where they are nil: of parts a vehicle may not have (an elastic drive shaft,
+#: slipping tyres), and the quasi-static mode's instantaneous shifts
+PART_AUDIT_ROWS = ("shaft_loss_j", "shaft_energy_j", "tyre_slip_j", "shift_kinetic_j")
 
 
 def _cycle(name: str):
