@@ -27,19 +27,22 @@ def test_preset_states_its_source(bench):
     assert engine.params["gas_injectors"].regulator_offset_pa == pytest.approx(4e5)  # 3-5 bar above p_m
 
 
-def test_backflow_leans_the_open_loop_mixture_and_the_lambda_loop_corrects_it(bench):
-    """The ECU meters gas for the inducted air; backflow returns φ ζ_f ṁ_a²/(ṁ_a + ṁ_g) of it to the
-    manifold, so open loop λ = trapped/inducted air < 1; the PI loop brings λ back to 1."""
+def test_backflow_enriches_the_open_loop_mixture_and_the_lambda_loop_corrects_it(bench):
+    """The ECU meters gas for its own speed-density estimate of the air (η̂_v = 0.83 against the
+    engine's 0.85 at its peak); backflow returns φ ζ_f ṁ_a²/(ṁ_a + ṁ_g) of the inducted air to the
+    manifold, so open loop λ = (trapped/inducted air) · η_v/η̂_v; the PI loop brings λ back to 1."""
     simulation, engine = bench
     open_loop = {**engine.params, "ecu": engine.params["ecu"].replace(proportional_gain_ratio=0.0)}
     free = simulation.run(open_loop, _inputs()).final()
     trapped_share = free["backflow.trapped_air_kg_s"] / free["air.air_flow_kg_s"]
-    assert 0.9 < trapped_share < 0.99
-    assert free["combustion.lambda_ratio"] == pytest.approx(trapped_share, rel=2e-3)
+    estimate_error = free["air.volumetric_eff"] / free["air_estimate.volumetric_eff"]
+    assert 0.9 < trapped_share < 0.99 and estimate_error == pytest.approx(0.85 / 0.83, rel=1e-12)
+    assert free["combustion.lambda_ratio"] == pytest.approx(trapped_share * estimate_error, rel=2e-3)
     closed = simulation.run(engine.params, _inputs()).final()
     assert closed["combustion.lambda_ratio"] == pytest.approx(1.0, abs=3e-3)
     no_backflow = {**open_loop, "backflow": engine.params["backflow"].replace(backflow_frac=0.0)}
-    assert simulation.run(no_backflow, _inputs()).final()["combustion.lambda_ratio"] == pytest.approx(1.0, abs=1e-3)
+    assert simulation.run(no_backflow, _inputs()).final()["combustion.lambda_ratio"] == pytest.approx(
+        estimate_error, rel=1e-3)
 
 
 def test_steady_state_throttle_flow_equals_trapped_air(bench):

@@ -4,7 +4,7 @@ CNG-converted engine of Arifin et al., and the four-state idle-speed engine."""
 from __future__ import annotations
 
 from ..components.cylinders import CylinderAir, MappedCylinderAir, SparkCombustion
-from ..components.ecu import FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
+from ..components.ecu import EgrAirEstimate, FeedforwardFuelControl, FuelControl, GasControl, IdleSpeedControl
 from ..components.egr import ChargeDilution, EgrValve
 from ..components.fuel import FuelFilm, Injectors, LambdaSensor
 from ..components.gas import Backflow, GasInjectors
@@ -59,12 +59,13 @@ def si_engine(egr: bool = False) -> System:
     volumetric-efficiency map (``air_estimate``, Kiencke & Nielsen eq. 3.37), which differs from the
     engine's. On a crankshaft (inputs ``idle.pedal_angle_rad``,
     ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``, ``ecu.coolant_temperature_k``). With ``egr`` the
-    manifold is adiabatic and also fed by an EGR valve (input ``egr.command_frac``); the cylinders
-    then burn the fresh-air share of their charge, which the ECU meters for (its estimate diluted
-    by the manifold's EGR fraction: the ECU is assumed to know it, from a model of its valve)."""
+    manifold is adiabatic and also fed by an EGR valve (input ``egr.command_frac``, the ECU's own
+    command); the cylinders then burn the fresh-air share of their charge, which the ECU meters for:
+    its charge estimate less the EGR flow its own model of the valve gives for its command
+    (``ecu_egr``, :class:`~enginelab.components.ecu.EgrAirEstimate`)."""
     speed = SPEED
     fresh_air = "dilution.fresh_air_flow_kg_s" if egr else "air.air_flow_kg_s"
-    estimated_air = "ecu_dilution.fresh_air_flow_kg_s" if egr else "air_estimate.air_flow_kg_s"
+    estimated_air = "ecu_egr.fresh_air_flow_kg_s" if egr else "air_estimate.air_flow_kg_s"
     connections = {
         **_throttled_engine(speed, trapped_air=fresh_air, fuel="film.cylinder_fuel_flow_kg_s",
                             manifold_outflow="air.air_flow_kg_s"),
@@ -88,11 +89,13 @@ def si_engine(egr: bool = False) -> System:
             "egr.manifold_temperature_k": "manifold.temperature_k",
             "dilution.charge_flow_kg_s": "air.air_flow_kg_s",
             "dilution.egr_frac": "manifold.egr_frac",
-            "ecu_dilution.charge_flow_kg_s": "air_estimate.air_flow_kg_s",
-            "ecu_dilution.egr_frac": "manifold.egr_frac",
+            "ecu_egr.command_frac": "egr.command_frac",
+            "ecu_egr.manifold_pressure_pa": "manifold.pressure_pa",
+            "ecu_egr.manifold_temperature_k": "manifold.temperature_k",
+            "ecu_egr.charge_flow_kg_s": "air_estimate.air_flow_kg_s",
         })
         parts = [EgrManifold("manifold") if part.name == "manifold" else part for part in parts]
-        parts += [EgrValve("egr"), ChargeDilution("dilution"), ChargeDilution("ecu_dilution")]
+        parts += [EgrValve("egr"), ChargeDilution("dilution"), EgrAirEstimate("ecu_egr")]
         inputs.append("egr.command_frac")
     return on_shaft(parts, connections, inputs, "si-engine-egr" if egr else "si-engine")
 
@@ -101,14 +104,20 @@ def cng_engine() -> System:
     """Mean-value CNG-converted engine (Arifin et al.): electronic throttle with idle control,
     orifice throttle, isothermal manifold, speed-density air flow, charge backflow, gas injectors fed
     from the regulator, combustion torque, λ sensor and a gas controller with PI λ loop (inputs
-    ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``)."""
+    ``idle.pedal_angle_rad`` and ``crankshaft.load_torque_nm``). The controller meters gas for its
+    own speed-density estimate of the air (``air_estimate``, Kiencke & Nielsen eq. 3.37 with the
+    ECU's volumetric efficiency, from the measured manifold pressure and temperature and the speed),
+    not for the air the cylinders take in; the λ loop corrects the estimate's error and the backflow."""
     speed = SPEED
     connections = {
         **_throttled_engine(speed, trapped_air="backflow.trapped_air_kg_s",
                             fuel="gas_injectors.gas_flow_kg_s"),
         "backflow.air_flow_kg_s": "air.air_flow_kg_s",
         "backflow.gas_flow_kg_s": "gas_injectors.gas_flow_kg_s",
-        "ecu.air_flow_kg_s": "air.air_flow_kg_s",
+        "air_estimate.speed_rad_s": speed,
+        "air_estimate.manifold_pressure_pa": "manifold.pressure_pa",
+        "air_estimate.manifold_temperature_k": "manifold.temperature_k",
+        "ecu.air_flow_kg_s": "air_estimate.air_flow_kg_s",
         "ecu.speed_rad_s": speed,
         "ecu.manifold_pressure_pa": "manifold.pressure_pa",
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
@@ -117,8 +126,8 @@ def cng_engine() -> System:
         "gas_injectors.manifold_pressure_pa": "manifold.pressure_pa",
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
-             Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"), SparkCombustion("combustion"),
-             LambdaSensor("lambda_sensor")]
+             CylinderAir("air_estimate"), Backflow("backflow"), GasControl("ecu"), GasInjectors("gas_injectors"),
+             SparkCombustion("combustion"), LambdaSensor("lambda_sensor")]
     return on_shaft(parts, connections, ["idle.pedal_angle_rad"], "cng-engine")
 
 

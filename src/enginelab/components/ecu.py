@@ -9,6 +9,7 @@ from ..core.component import Component
 from ..params import Params, param, problems_where
 from ..physics import fuel_film, gas_injection, injection
 from ..physics.fuels import fuel
+from .egr import EgrValve
 from .fuel import InjectorsParams
 from .gas import GasInjectorsParams, open_flow_kg_s
 
@@ -246,3 +247,21 @@ class GasControl(Component):
         open_flow = open_flow_kg_s(inj, u["manifold_pressure_pa"])
         return {"injection_time_s": injection.injection_time_s(per_injection, open_flow, inj.dead_time_s),
                 "correction_ratio": correction}
+
+
+class EgrAirEstimate(EgrValve):
+    """The ECU's estimate of the fresh air in a charge diluted by EGR, from what it knows: its own
+    model of its EGR valve (:class:`~enginelab.components.egr.EgrValve`'s orifice law with the
+    ECU's calibration in its parameters) gives the recirculated flow ṁ̂_egr for its valve command at
+    the measured manifold pressure and temperature. In steady running the manifold passes on what
+    it receives, so that its EGR fraction is ṁ_egr/(ṁ_air + ṁ_egr) (the steady state of
+    :func:`enginelab.physics.manifold.egr_fraction_rate`) and of the estimated charge ṁ̂_cyl the
+    fresh air is ṁ̂_cyl - ṁ̂_egr. In transients the manifold's EGR fraction lags the valve; the λ
+    loop takes out that error and the valve model's."""
+
+    inputs = (*EgrValve.inputs, "charge_flow_kg_s")
+    outputs = ("egr_flow_kg_s", "fresh_air_flow_kg_s")
+
+    def output(self, time_s, x, u, p):
+        egr = super().output(time_s, x, u, p)["mass_flow_kg_s"]
+        return {"egr_flow_kg_s": egr, "fresh_air_flow_kg_s": jnp.maximum(u["charge_flow_kg_s"] - egr, 0.0)}

@@ -35,6 +35,11 @@ parameters:
     peak_volumetric_eff: 0.85
     peak_volumetric_speed_rad_s: 2000 rpm
     volumetric_droop_ratio: 0.25
+  air_estimate:                     # the ECU's speed-density calibration: illustrative, its η_v law
+    displacement_m3: 4.3 L          # 0.83/0.85 of the engine's at every speed (droop 0.25 × 0.83/0.85)
+    peak_volumetric_eff: 0.83
+    peak_volumetric_speed_rad_s: 2000 rpm
+    volumetric_droop_ratio: 0.24411764705882352
   backflow:
     backflow_frac: 0.03
   gas_injectors:

@@ -1,7 +1,7 @@
 name: si-2l-egr
 description: si-2l with an adiabatic intake manifold and a cooled EGR valve from the exhaust; the fresh-air share of the charge burns and the ECU meters for it.
 illustrative: true
-source: si-2l's illustrative parameters; the EGR valve's and the manifold's extra numbers are illustrative defaults; not measured data.
+source: si-2l's illustrative parameters; the EGR valve's and the manifold's extra numbers are illustrative defaults, and so is the ECU's model of its valve (7 % under the valve's area); not measured data.
 citation: as si-2l.
 licence: MIT (part of enginelab)
 extends: si-2l.yaml                 # si-2l's parameters, on the assembly with EGR
@@ -28,3 +28,6 @@ operating_point:
   injectors.battery_voltage_v: 14.0
   ecu.coolant_temperature_k: 363.0
   egr.command_frac: 0.3
+parameters:
+  ecu_egr:                          # the ECU's model of its EGR valve: illustrative, its area 7 % under the valve's
+    max_area_m2: 1.4e-4
