@@ -6,6 +6,7 @@ import pytest
 
 from enginelab import presets
 from enginelab.core.simulation import Simulation
+from enginelab.physics import flow
 
 CLOSED = np.radians(7.0)
 
@@ -30,6 +31,41 @@ def test_fuel_is_cut_when_coasting_and_returns_with_the_throttle(engine):
     assert result["combustion.torque_nm"][np.searchsorted(t, 1.9)] < 0.0  # the engine drags
     assert result["ecu.fuel_cut_frac"][-1] == 0.0 and result["combustion.lambda_ratio"][-1] == pytest.approx(1.0,
                                                                                                               abs=0.02)
+
+
+@pytest.mark.parametrize("rpm", [2000, 3000])
+def test_coasting_with_the_throttle_shut_holds_the_manifold_at_a_fraction_of_a_bar(engine, rpm):
+    """Pedal released on the dynamometer: fuel is cut and the throttle holds its overrun opening.
+    Below the critical pressure ratio (0.53) the throttle is choked, ṁ = C_D A p_0 Ψ*/√(R ϑ_0), so
+    the steady manifold pressure is where the cylinders pump that flow away, p_m = ṁ R ϑ_m /
+    (η_v V_d ω/4π): 0.15-0.35 bar at 2000-3000 rpm, as in a real engine on overrun. With the
+    plate shut on its leakage alone (3e-6 m²) the same balance gives a few kPa."""
+    speed = rpm * np.pi / 30
+    bench = presets.on_dynamometer(engine, speed)
+    inputs = {**bench.operating_point, "idle.pedal_angle_rad": CLOSED}
+    simulation, throttle = Simulation(bench.system, 1e-3, 2.0), bench.params["throttle"]
+    final = simulation.run(bench.params, inputs).final()
+    assert final["ecu.fuel_cut_frac"] == 1.0
+    assert final["manifold.pressure_pa"] < 0.53 * throttle.ambient_pressure_pa
+    choked_kg_s = (throttle.discharge_coefficient_ratio * final["throttle.area_m2"] * throttle.ambient_pressure_pa
+                   * float(flow.choked_flow_function(1.4)) / np.sqrt(287.05 * throttle.ambient_temperature_k))
+    pumped_m3_s = final["air.volumetric_eff"] * engine.params["air"].displacement_m3 * speed / (4 * np.pi)
+    balance_pa = choked_kg_s * 287.05 * final["manifold.temperature_k"] / pumped_m3_s
+    assert final["manifold.pressure_pa"] == pytest.approx(balance_pa, rel=1e-3)
+    assert 0.15e5 < final["manifold.pressure_pa"] < 0.35e5
+    shut = {**bench.params, "idle": bench.params["idle"].replace(overrun_opening_rad=0.0)}
+    assert simulation.run(shut, inputs).final()["manifold.pressure_pa"] < 0.03e5
+
+
+def test_released_from_2500_rpm_the_engine_coasts_down_to_idle(engine):
+    """The overrun opening shuts below the fuel cut-off speed, so that when fuel returns only the
+    idle control's air is there: the speed settles at the idle speed instead of hunting."""
+    target = engine.params["idle"].idle_speed_rad_s
+    params = {**engine.params, "crankshaft": engine.params["crankshaft"].replace(initial_speed_rad_s=2500 * np.pi / 30)}
+    result = Simulation(engine.system, 1e-3, 8.0).run(params, {**engine.idle_point, "idle.pedal_angle_rad": CLOSED})
+    late = result.time_s > 6.0
+    assert result["ecu.fuel_cut_frac"].max() == 1.0 and np.all(result["ecu.fuel_cut_frac"][late] == 0.0)
+    assert np.all(np.abs(result["crankshaft.speed_rad_s"][late] - target) < 0.02 * target)
 
 
 def test_lambda_sensor_saturates_at_its_limit_in_the_lean_exhaust_of_a_long_fuel_cut(engine):

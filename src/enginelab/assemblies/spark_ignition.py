@@ -74,7 +74,7 @@ def si_engine(egr: bool = False) -> System:
         "air_estimate.manifold_pressure_pa": "manifold.pressure_pa",
         "air_estimate.manifold_temperature_k": "manifold.temperature_k",
         "ecu.measured_lambda_ratio": "lambda_sensor.measured_lambda_ratio",
-        "ecu.throttle_angle_rad": "idle.throttle_angle_rad",
+        "ecu.throttle_angle_rad": "idle.pedal_angle_rad",  # the closed-throttle switch: the driver's demand
     }
     parts = [IdleSpeedControl("idle"), Throttle("throttle"), IsothermalManifold("manifold"), CylinderAir("air"),
              MappedCylinderAir("air_estimate"), FuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),

@@ -171,6 +171,11 @@ class IdleSpeedControlParams(Params):
                                      "(0: spark path off)", ge=0.0)
     spark_gain_s: float = param(0.0, doc="spark advance per unit speed error (rad per rad/s); the retard "
                                 "stays within 0 … 2 × reserve", ge=0.0)
+    overrun_opening_rad: float = param(0.0, doc="opening held on overrun (pedal released, well above idle speed): "
+                                       "the dashpot air that keeps the manifold off a deep vacuum (0: off)", ge=0.0)
+    overrun_speed_rad_s: float = param(160.0, doc="speed from which the overrun opening opens (default about "
+                                       "1530 rpm)", ge=0.0)
+    overrun_ramp_rad_s: float = param(50.0, doc="speed rise over which the overrun opening opens in full", gt=0.0)
 
 
 class IdleSpeedControl(Component):
@@ -179,7 +184,12 @@ class IdleSpeedControl(Component):
     Fast: while idling, the spark is retarded from MBT by a reserve, and advanced in proportion to a
     speed drop, σ_retard = clip(reserve - k_σ(ω_idle - ω), 0, 2 reserve) — a torque change within
     the next combustion, where the throttle acts only after the manifold has filled. Off idle the
-    spark is at MBT."""
+    spark is at MBT. On overrun (pedal at its rest, the closed angle) the throttle holds at least
+    the overrun opening, ramped in with the speed above ``overrun_speed_rad_s``: with the plate
+    shut only the leakage feeds the manifold while the cylinders pump ṁ = η_v V_d (ω/4π) p_m/(R ϑ_m),
+    so p_m falls as 1/ω to a few kPa, where a real engine's dashpot (or idle-air valve) holds it
+    near 0.2-0.3 bar. Below the ramp, where fuel returns, the opening is gone and idle control
+    takes over."""
 
     Params = IdleSpeedControlParams
     states = ("speed_error_integral_rad",)
@@ -206,10 +216,15 @@ class IdleSpeedControl(Component):
     def _governs(self, opening, u, p):
         return u["pedal_angle_rad"] < p.closed_angle_rad + opening
 
+    def _overrun_opening(self, u, p):
+        ramp = jnp.clip((u["speed_rad_s"] - p.overrun_speed_rad_s) / p.overrun_ramp_rad_s, 0.0, 1.0)
+        return jnp.where(u["pedal_angle_rad"] <= p.closed_angle_rad, p.overrun_opening_rad * ramp, 0.0)
+
     def output(self, time_s, x, u, p):
         error, opening = self._opening(x, u, p)
         retard = jnp.clip(p.spark_reserve_rad - p.spark_gain_s * error, 0.0, 2.0 * p.spark_reserve_rad)
-        return {"throttle_angle_rad": jnp.maximum(u["pedal_angle_rad"], p.closed_angle_rad + opening),
+        held = jnp.maximum(opening, self._overrun_opening(u, p))
+        return {"throttle_angle_rad": jnp.maximum(u["pedal_angle_rad"], p.closed_angle_rad + held),
                 "idle_opening_rad": opening,
                 "spark_retard_rad": jnp.where(self._governs(opening, u, p), retard, 0.0)}
 

@@ -251,7 +251,9 @@ def closed_loop(chosen: Preset, params: SystemParams, design: SpeedControllerDes
              for name, part in engine.components.items()]  # a stall stops the run's shaft, not reverses it
     parts += [SpeedController("speed_control", design.controller.nstates, sample_period_s),
               ThrottleActuator("throttle_actuator")]
-    connections = {**engine.connections, plant.pedal: "throttle_actuator.angle_rad",
+    # what read the pedal (the idle control, an ECU's closed-throttle switch) reads the actuator
+    connections = {**{target: "throttle_actuator.angle_rad" if source == plant.pedal else source
+                      for target, source in engine.connections.items()}, plant.pedal: "throttle_actuator.angle_rad",
                    "speed_control.speed_rad_s": plant.speed,
                    "speed_control.limitation_rad": "throttle_actuator.limitation_rad",
                    "throttle_actuator.command_rad": "speed_control.command_rad"}

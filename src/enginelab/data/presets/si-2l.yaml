@@ -29,6 +29,10 @@ idle_point:
   injectors.battery_voltage_v: 14.0
   ecu.coolant_temperature_k: 363.0
 parameters:
+  idle:                             # the overrun (dashpot) opening: illustrative, chosen to hold the
+    overrun_opening_rad: 6 deg      # manifold at 0.2-0.3 bar when coasting at 2000-3000 rpm, fully open
+    overrun_speed_rad_s: 1530 rpm   # from 2000 rpm, shut below the coasting fuel cut-off's 1530 rpm
+    overrun_ramp_rad_s: 470 rpm
   throttle:
     bore_m: 0.060
     shaft_m: 0.008
