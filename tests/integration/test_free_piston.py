@@ -77,18 +77,21 @@ def test_a_larger_receiver_settles_later_towards_the_same_equilibrium(runs):
         assert gap[-1] < 0.06 and gap[-1] < gap[110] < gap[80] < gap[40], name
 
 
-def test_a_run_that_hits_a_limit_says_so_and_gives_no_figures_after():
+def test_a_run_that_hits_a_limit_ends_there_with_a_typed_failure_and_no_figures_after():
+    """The limit is a located failure event of the core: the run holds from it, its Result says
+    which, when; the cycles completed before it are the run's figures."""
     run = fp.simulate(fp.FreePistonParams(fuel_per_cycle_kg=0.1e-3), fp.FreePistonModel(2), cycles=CYCLES)
-    assert run.failure == "the pistons hit the outer mechanical limit"
-    assert run.end_position_m == pytest.approx(5.2 * INCH_M) and 0.0 < run.end_time_s < 1.0
-    assert run.settled_from is None and np.isnan(run.figures["idp_m"][-1])
+    assert run.failure.event == "piston.outer_limit" and run.result.failure == run.failure
+    assert run.failure.reason == fp.FreePiston.failures["outer_limit"]
+    assert run.end_position_m == pytest.approx(5.2 * INCH_M, rel=1e-9) and 0.0 < run.failure.time_s < 1.0
+    assert run.settled_from is None and len(run.figures["idp_m"]) < CYCLES
 
 
 def test_a_stroke_that_turns_before_the_ports_is_no_running():
-    """Without gas exchange the burnt charge is burnt again until the pistons hit the inner limit
-    (or, if they do not, the run says there was no gas exchange)."""
+    """Without gas exchange the run fails at the outer dead point short of the ports (or at the
+    inner limit, if the burnt charge drives the pistons there first)."""
     run = fp.simulate(fp.FreePistonParams(exhaust_port_position_m=5.0 * INCH_M), fp.FreePistonModel(2), cycles=CYCLES)
-    assert run.failure in (fp.NO_GAS_EXCHANGE, fp.FAILURES[fp.INNER_LIMIT]) and run.settled_from is None
+    assert run.failure.event in ("piston.no_gas_exchange", "piston.inner_limit") and run.settled_from is None
 
 
 def test_bad_parameters_are_named_with_what_is_allowed():
@@ -102,3 +105,44 @@ def test_bad_parameters_are_named_with_what_is_allowed():
         fp.FreePistonParams(combustion_exponent_ratio=1.2)
     with pytest.raises(ParameterError, match="did you mean 'piston_mass_kg'"):
         fp.FreePistonParams.from_dict({"piston_mas_kg": 20.0})
+
+
+def test_sixteen_receiver_volumes_run_as_one_batch_of_the_core_and_match_their_single_runs():
+    """The gasifier is a component of the shared core: ``run_batch`` maps its event-located run over
+    the members; each member's cycles are those of its own run."""
+    volumes = np.linspace(1.0, 4.7, 16) * fp.CUBIC_FOOT_M3
+    simulation = fp.simulation(fp.FreePistonModel(2), 8)
+    params = fp.as_arrays(fp.FreePistonParams()).replace(receiver_volume_m3=volumes)
+    batch = simulation.run_batch({"piston": params}, initial_state={"simulation.stops_left_count": 8.0})
+    assert batch["piston.cycles_count"].shape[0] == 16
+    for member in (0, 15):
+        single = fp.simulate(fp.FreePistonParams(receiver_volume_m3=volumes[member]), fp.FreePistonModel(2), cycles=7)
+        records = fp.cycle_records(batch.member(member))
+        figures = fp.cycle_figures(single.params, {name: values[1:] for name, values in records.items()})
+        for name in fp.TABLE_FIGURES:
+            np.testing.assert_allclose(figures[name], single.figures[name], rtol=1e-9, err_msg=name)
+
+
+def test_the_frequency_s_gradient_by_the_bounce_pressure_through_solve_is_the_central_difference():
+    """Forward mode through the core's adaptive solve and its located events (dead points, ports,
+    valves, heat release): d frequency / d P_bref of the third cycle against central differences.
+    (Measured: the differences at steps of 1e-3 and 1e-4 agree with each other to 4e-7 and with
+    the derivative to 3e-6; at 1e-5 and below the event times' resolution is their noise.)"""
+    import jax
+
+    model = fp.FreePistonModel(2, 1e-12, 1e-14)
+    simulation = fp.simulation(model, 4, forward_mode=True)
+    base = fp.as_arrays(fp.FreePistonParams())
+
+    def frequency(pressure_pa):
+        result = simulation.solve({"piston": base.replace(bounce_reference_pressure_pa=pressure_pa)},
+                                  initial_state={"simulation.stops_left_count": 4.0})
+        return 1.0 / result["piston.last_period_s"][-1]
+
+    pressure = float(base.bounce_reference_pressure_pa)
+    gradient = float(jax.jit(jax.jacfwd(frequency))(pressure))
+    value = jax.jit(frequency)
+    step = 1e-4 * pressure
+    central = (float(value(pressure + step)) - float(value(pressure - step))) / (2 * step)
+    assert gradient > 0.0  # a stiffer bounce spring runs faster
+    assert gradient == pytest.approx(central, rel=1e-5)

@@ -125,4 +125,4 @@ def test_a_load_the_pistons_cannot_carry_is_reported_as_such(settling):
     afresh from the air start and reports that run's failure instead of a running."""
     inside, beyond = sweeps.sweep(settling, "fuel_per_cycle_kg", (0.05e-3, 0.1e-3), cycles=150)
     assert inside.stable and beyond.figures is None
-    assert beyond.note == "settling from the air start: " + fp.FAILURES[fp.OUTER_LIMIT]
+    assert beyond.note == "settling from the air start: " + fp.FreePiston.failures["outer_limit"]

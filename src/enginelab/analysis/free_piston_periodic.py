@@ -26,46 +26,42 @@ from ..components import free_piston as fp
 
 #: the states that carry over from one cycle to the next: position, the receiver, the charge trapped
 #: on the way in (blown down on the way out), and the anchors of the burn and the compressor at IDP
-PERIODIC_STATES = ("position_m", "receiver_mass_kg", "receiver_energy_j")
-PERIODIC_MODE = ("diesel_pressure_pa", "diesel_volume_m3", "event_volume_m3", "compressor_pressure_pa",
-                 "compressor_volume_m3", "idp_reference_m", "next_heat_volume_m3", "heat_j", "cylinder_energy_j",
-                 "trapped_kg")
+UNKNOWNS = ("position_m", "receiver_mass_kg", "receiver_energy_j", "anchor_pressure_pa", "anchor_volume_m3",
+            "event_volume_m3", "compressor_anchor_pressure_pa", "compressor_anchor_volume_m3", "idp_reference_m",
+            "next_heat_volume_m3", "heat_j", "cylinder_energy_j", "trapped_kg")
 #: Newton's tolerance on the scaled unknowns (each over its size at the guess)
 SHOOTING_TOLERANCE = 1e-11
 
 
 class Section(NamedTuple):
-    """A state at an IDP: the full (y, mode) of a run, of which :data:`PERIODIC_STATES` and
-    :data:`PERIODIC_MODE` are the unknowns of the periodic running and the rest are kept."""
+    """Every state of the gasifier at an IDP, of which :data:`UNKNOWNS` are the unknowns of the
+    periodic running and the rest are kept."""
 
-    y: jax.Array
-    mode: dict
+    states: dict
 
     def vector(self):
-        return jnp.stack([self.y[fp._Y[name]] for name in PERIODIC_STATES]
-                         + [self.mode[name] for name in PERIODIC_MODE])
+        return jnp.stack([self.states[name] for name in UNKNOWNS])
 
     def with_vector(self, vector):
-        y = self.y.at[fp._Y["speed_m_s"]].set(0.0)
-        for i, name in enumerate(PERIODIC_STATES):
-            y = y.at[fp._Y[name]].set(vector[i])
-        mode = {**self.mode, **{name: vector[len(PERIODIC_STATES) + i] for i, name in enumerate(PERIODIC_MODE)}}
+        states = {**self.states, **dict(zip(UNKNOWNS, vector)), "speed_m_s": jnp.asarray(0.0),
+                  "cycle_start_s": jnp.asarray(0.0), "last_dead_point_s": jnp.asarray(0.0)}
         # just after IDP the burn's anchor is the cycle's peak pressure
-        return Section(y, {**mode, "cycle_start_s": jnp.asarray(0.0), "peak_pressure_pa": mode["diesel_pressure_pa"]})
+        return Section({**states, "cycle_peak_pressure_pa": states["anchor_pressure_pa"]})
 
 
 def section_of(run: fp.FreePistonRun) -> Section:
     """The state at the end of a run (an IDP, the next cycle begun)."""
-    _, y, mode = run.end
-    return Section(y, mode)
+    return Section({name: jnp.asarray(value) for name, value in run.end.items()})
 
 
 def cycle_map(model: fp.FreePistonModel, p: fp.FreePistonParams, section: Section, vector):
-    """One cycle from the section's state with ``vector`` as its unknowns: the next state's
-    unknowns and the cycle's record."""
+    """One cycle from the section's state with ``vector`` as its unknowns, run by the core to the
+    next IDP: the next state's unknowns and the cycle's record."""
     start = section.with_vector(vector)
-    _, y, mode, records = fp.run_cycles(model, p, start.y, start.mode, 1)
-    return Section(y, mode).vector(), {name: values[0] for name, values in records.items()}
+    result = fp.simulation(model, 1, forward_mode=True).solve(
+        {"piston": p}, initial_state={f"piston.{name}": value for name, value in start.states.items()})
+    end = {name: result[f"piston.{name}"][-1] for name in start.states}
+    return Section(end).vector(), {name: end[f"last_{name}"] for name in fp.RECORD}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -126,7 +122,7 @@ def _implicit_pieces(model: fp.FreePistonModel, names: tuple[str, ...]):
 def _scale(section: Section, p: fp.FreePistonParams):
     """The unknowns' sizes: their values at the guess, the heat left at IDP (often none) on the
     scale of the fuel's heat."""
-    heat = len(PERIODIC_STATES) + PERIODIC_MODE.index("heat_j")
+    heat = UNKNOWNS.index("heat_j")
     return jnp.abs(section.vector()).at[heat].set(fp.fuel_heat_j(p))
 
 
@@ -163,14 +159,25 @@ def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None
     with_jacobian = _newton_step(run.model)
     rest = (fp.as_arrays(params), section, scale, target_pa)
 
+    def shot(z):
+        """The residual, its Jacobian and the figures at ``z``; NaN where the cycle from ``z``
+        diverges (a guess the pistons cannot run), which the core's traced run reports by raising."""
+        try:
+            return with_jacobian(jnp.asarray(z), *rest)
+        except ValueError as error:
+            if "diverged" not in str(error):
+                raise
+            return (np.full(len(z), np.nan), np.full((len(z), len(z)), np.nan),
+                    dict.fromkeys(fp.cycle_figures(params, dict.fromkeys(fp.RECORD, 1.0)), np.nan))
+
     def equations(z):
-        value, jacobian, _ = with_jacobian(jnp.asarray(z), *rest)
+        value, jacobian, _ = shot(z)
         return np.asarray(value), np.asarray(jacobian)
 
     guess = np.ones(len(scale) + 1) if near is None else near.solution
     found = optimize.root(equations, guess, jac=True, method="hybr",
                           options={"xtol": SHOOTING_TOLERANCE})
-    value, jacobian, figures = with_jacobian(jnp.asarray(found.x), *rest)
+    value, jacobian, figures = shot(found.x)
     converged = bool(found.success and np.max(np.abs(np.asarray(value))) < 1e-8)
     states = np.asarray(jacobian)[:-1, :-1] + np.eye(len(scale))  # d(next)/d(this), scaled alike
     fuel_kg = float(found.x[-1] * params.fuel_per_cycle_kg)

@@ -85,7 +85,7 @@ def sweep(run: fp.FreePistonRun, name: str, values, target: periodic.DeliveryTar
             if found is None:
                 settling = fp.simulate(point, run.model, cycles)
                 if settling.failure is not None:
-                    points[index] = _missing(values[index], f"settling from the air start: {settling.failure}")
+                    points[index] = _missing(values[index], f"settling from the air start: {settling.failure.reason}")
                 else:
                     base, found = settling, _shot(settling, point, target, None)
             if found is not None:

@@ -91,7 +91,7 @@ def _settled(combustion_model, cycles, config, sets):
 def _raise_failure(run):
     cycle = int((run.figures["idp_m"] == run.figures["idp_m"]).sum()) + 1
     raise SimulationError("position_m", f"t = {run.end_time_s:.4g} s (cycle {cycle} from the start)",
-                          f"= {run.end_position_m:.4g} m ({run.end_position_m / INCH_M:.3f} in): {run.failure}")
+                          f"= {run.end_position_m:.4g} m ({run.end_position_m / INCH_M:.3f} in): {run.failure.reason}")
 
 
 def _cycles_csv(run) -> str:

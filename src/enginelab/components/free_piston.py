@@ -18,11 +18,14 @@ forces (ME-240 Table 1's areas, both pistons together) and friction (eq. 9) move
 - gas receiver: a filling-and-emptying volume (mass and energy), emptied by a turbine nozzle of
   fixed effective area into ambient.
 
-Every switch is a located event of an adaptive diffrax solve: the dead points (ẋ = 0), the ports
-and model II's start of heat release and end of fuel (positions), the compressor's valves
-(pressures) and the mechanical limits. Derivatives are forward-mode (jvp, jacfwd): the run is a
-loop of event-located segments, which reverse mode cannot differentiate. A cycle runs from one
-inner dead point to the next. Everything the report leaves to its predecessor ME-230 (which we do
+The gasifier is one :class:`FreePiston` component run by the core's :class:`Simulation` (Tsit5):
+every switch is a located event of its adaptive solve — the dead points (ẋ = 0), the ports and
+model II's start of heat release and end of fuel (positions), the compressor's valves
+(pressures) — and the mechanical limits, a stall and a stroke that misses the ports are its
+failures, which end the run with a typed :class:`~enginelab.core.results.Failure`. A cycle runs
+from one inner dead point to the next; each is latched there (``last_*``) and :func:`simulate`
+reads the cycles from the recorded points. Derivatives through ``solve`` are tested in forward
+mode (``forward_mode=True``: jvp, jacfwd). Everything the report leaves to its predecessor ME-230 (which we do
 not have) is an assumption, marked as such in :class:`FreePistonParams` and
 ``docs/models/free-piston.md``.
 """
@@ -31,13 +34,17 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 
-import diffrax
 import jax
 import jax.numpy as jnp
 import numpy as np
-import optimistix as optx
 
+from ..core.component import Component
+from ..core.results import Failure, Result
+from ..core.simulation import Simulation
+from ..core.system import System
+from ..errors import ParameterError, Problem, SimulationError
 from ..params import Params, param, problems_where
 from ..physics import flow
 from ..physics import free_piston as fp
@@ -140,38 +147,33 @@ class FreePistonParams(Params):
         return problems
 
 
-#: the continuous states, then the integrals a cycle's figures are made of (reset at each IDP)
+#: the continuous states: the pistons' motion and the receiver's gas, then the integrals a cycle's
+#: figures are made of (reset at each inner dead point)
 STATES = ("position_m", "speed_m_s", "receiver_mass_kg", "receiver_energy_j")
 INTEGRALS = ("diesel_work_j", "open_port_work_j", "compressor_work_j", "bounce_work_j", "negative_bounce_work_j",
              "friction_work_j", "delivered_kg", "turbine_kg", "turbine_temperature_kg_k", "gas_energy_j",
              "receiver_pressure_pa_s")
-_Y = {name: i for i, name in enumerate(STATES + INTEGRALS)}
+#: the discrete states: the stroke's direction; the diesel charge's anchor (the state its polytropic
+#: runs from) and its next located event; the compressor's valves and anchor; what the cycle so far
+#: has gathered; the cycles completed
+MODE = ("direction_ratio", "anchor_pressure_pa", "anchor_volume_m3", "anchor_exponent_ratio", "ports_open_frac",
+        "diesel_event_count", "event_volume_m3", "compressor_valve_count", "compressor_anchor_pressure_pa",
+        "compressor_anchor_volume_m3", "trapped_kg", "heat_start_pressure_pa", "heat_start_volume_m3",
+        "idp_reference_m", "next_heat_volume_m3", "heat_j", "port_out_j", "port_in_j", "cylinder_energy_j",
+        "outer_dead_point_m", "cycle_peak_pressure_pa", "ports_opened_frac", "burning_frac", "cycle_start_s",
+        "last_dead_point_s", "cycles_count")
+#: the record of one cycle (inner dead point to inner dead point), latched at its end as ``last_<name>``
+RECORD = INTEGRALS + ("idp_m", "odp_m", "period_s", "heat_j", "port_out_j", "port_in_j", "cylinder_energy_change_j",
+                      "trapped_kg", "peak_pressure_pa", "ports_opened_frac", "idp_time_s")
+LAST = tuple(f"last_{name}" for name in RECORD)
 
 # the diesel cylinder's next located event
 NONE, TRAP, HEAT_START, FUEL_OUT, PORTS_OPEN = range(5)
 # the compressor's valves
 CLOSED, DELIVERING, INDUCTING = range(3)
-# why a run stopped before its cycles were done
-RUNNING, INNER_LIMIT, OUTER_LIMIT, STALLED = range(4)
-FAILURES = {INNER_LIMIT: "the pistons hit the inner mechanical limit",
-            OUTER_LIMIT: "the pistons hit the outer mechanical limit",
-            STALLED: "the pistons stopped (no dead point within a segment's time limit)"}
+#: a half cycle (dead point to dead point) longer than this has stalled
+STALL_S = 0.2
 NO_GAS_EXCHANGE = "the pistons turned before the exhaust ports (ODP short of x_d4): no gas exchange"
-
-#: a segment (between two events) longer than this has stalled
-SEGMENT_LIMIT_S = 0.2
-#: events a cycle may have at most (it has 7 or 8)
-SEGMENTS_PER_CYCLE = 24
-
-
-@dataclasses.dataclass(frozen=True)
-class FreePistonModel:
-    """What the compiled run is made of: the combustion model (1 or 2, ME-240 §3.1) and the
-    solver's tolerances."""
-
-    combustion_model: int = 2
-    relative_tolerance: float = 1e-8
-    absolute_tolerance: float = 1e-10
 
 
 def _gas(p: FreePistonParams):
@@ -196,23 +198,23 @@ def negative_bounce_pressure_pa(p: FreePistonParams, x):
                                      + p.negative_bounce_area_m2 * x, p.bounce_exponent_ratio)
 
 
-def receiver_volume_m3(p: FreePistonParams, y, mode):
-    """The receiver's volume, and the diesel cylinder's while its ports are open (one volume then)."""
-    return p.receiver_volume_m3 + mode["ports_open"] * p.diesel_area_m2 * y[_Y["position_m"]]
+def receiver_volume_m3(p: FreePistonParams, s):
+    """The receiver's volume, and the diesel cylinder's while its ports are open (one volume then);
+    ``s`` holds the component's states, continuous and discrete."""
+    return p.receiver_volume_m3 + s["ports_open_frac"] * p.diesel_area_m2 * s["position_m"]
 
 
-def receiver_pressure_pa(p: FreePistonParams, y, mode):
-    return (p.heat_capacity_ratio - 1.0) * y[_Y["receiver_energy_j"]] / receiver_volume_m3(p, y, mode)
+def receiver_pressure_pa(p: FreePistonParams, s):
+    return (p.heat_capacity_ratio - 1.0) * s["receiver_energy_j"] / receiver_volume_m3(p, s)
 
 
-def receiver_temperature_k(p: FreePistonParams, y):
+def receiver_temperature_k(p: FreePistonParams, s):
     """T = U/(m c_v): the receiver's gas (with the cylinder's while the ports are open)."""
-    return (p.heat_capacity_ratio - 1.0) * y[_Y["receiver_energy_j"]] / (y[_Y["receiver_mass_kg"]]
-                                                                         * p.gas_constant_j_kgk)
+    return (p.heat_capacity_ratio - 1.0) * s["receiver_energy_j"] / (s["receiver_mass_kg"] * p.gas_constant_j_kgk)
 
 
-def delivery_pressure_pa(p: FreePistonParams, y, mode):
-    return (1.0 + p.delivery_valve_loss_frac) * receiver_pressure_pa(p, y, mode)
+def delivery_pressure_pa(p: FreePistonParams, s):
+    return (1.0 + p.delivery_valve_loss_frac) * receiver_pressure_pa(p, s)
 
 
 def induction_pressure_pa(p: FreePistonParams):
@@ -226,42 +228,48 @@ def delivery_temperature_k(p: FreePistonParams, pressure_pa):
                                        p.compressor_compression_exponent_ratio)
 
 
-def diesel_pressure_pa(p: FreePistonParams, y, mode):
+def diesel_volume_m3(p: FreePistonParams, s):
+    return p.diesel_area_m2 * s["position_m"]
+
+
+def diesel_pressure_pa(p: FreePistonParams, s):
     """The charge's pressure on its anchor's polytropic; after IDP (``burning``) held at the burn's
     pressure until the end of combustion at the anchor's volume V₇, then expanding (ME-240 Figures
     3-4): one closed form, so that a burn however short needs no event of its own."""
-    volume_m3 = p.diesel_area_m2 * y[_Y["position_m"]]
-    volume_m3 = jnp.where(mode["burning"] > 0.5, jnp.maximum(volume_m3, mode["diesel_volume_m3"]), volume_m3)
-    closed = fp.polytropic_pressure_pa(mode["diesel_pressure_pa"], mode["diesel_volume_m3"], volume_m3,
-                                       mode["diesel_exponent_ratio"])
-    return jnp.where(mode["ports_open"] > 0.5, receiver_pressure_pa(p, y, mode), closed)
+    volume_m3 = diesel_volume_m3(p, s)
+    volume_m3 = jnp.where(s["burning_frac"] > 0.5, jnp.maximum(volume_m3, s["anchor_volume_m3"]), volume_m3)
+    closed = fp.polytropic_pressure_pa(s["anchor_pressure_pa"], s["anchor_volume_m3"], volume_m3,
+                                       s["anchor_exponent_ratio"])
+    return jnp.where(s["ports_open_frac"] > 0.5, receiver_pressure_pa(p, s), closed)
 
 
-def compressor_pressure_pa(p: FreePistonParams, y, mode):
-    exponent = jnp.where(mode["direction"] > 0.0, p.compressor_compression_exponent_ratio,
+def compressor_pressure_pa(p: FreePistonParams, s):
+    exponent = jnp.where(s["direction_ratio"] > 0.0, p.compressor_compression_exponent_ratio,
                          p.compressor_expansion_exponent_ratio)
-    closed = fp.polytropic_pressure_pa(mode["compressor_pressure_pa"], mode["compressor_volume_m3"],
-                                       compressor_volume_m3(p, y[_Y["position_m"]]), exponent)
-    return jnp.select([mode["compressor"] == DELIVERING, mode["compressor"] == INDUCTING],
-                      [delivery_pressure_pa(p, y, mode), induction_pressure_pa(p)], closed)
+    closed = fp.polytropic_pressure_pa(s["compressor_anchor_pressure_pa"], s["compressor_anchor_volume_m3"],
+                                       compressor_volume_m3(p, s["position_m"]), exponent)
+    valve = s["compressor_valve_count"]
+    return jnp.select([valve == DELIVERING, valve == INDUCTING], [delivery_pressure_pa(p, s),
+                                                                 induction_pressure_pa(p)], closed)
 
 
-def _rates(p: FreePistonParams, y, mode):
-    x, v = y[_Y["position_m"]], y[_Y["speed_m_s"]]
+def _rates(p: FreePistonParams, s) -> dict:
+    """ME-240's equation of motion and the receiver's filling and emptying, with the integrals."""
+    x, v = s["position_m"], s["speed_m_s"]
     gamma, cp = _gas(p)
-    p_d, p_c = diesel_pressure_pa(p, y, mode), compressor_pressure_pa(p, y, mode)
+    p_d, p_c = diesel_pressure_pa(p, s), compressor_pressure_pa(p, s)
     p_b, p_nb = bounce_pressure_pa(p, x), negative_bounce_pressure_pa(p, x)
     friction = fp.friction_force_n(v, p.coulomb_friction_n, p.viscous_friction_n_s_m, p.friction_speed_m_s)
     force = p_d * p.diesel_area_m2 + p_nb * p.negative_bounce_area_m2 - p_c * p.compressor_area_m2 \
         - p_b * p.bounce_area_m2 + friction
     delivery_k = delivery_temperature_k(p, p_c)
-    delivered = jnp.where(mode["compressor"] == DELIVERING,
+    delivered = jnp.where(s["compressor_valve_count"] == DELIVERING,
                           p_c * p.compressor_area_m2 * jnp.maximum(v, 0.0) / (p.gas_constant_j_kgk * delivery_k), 0.0)
-    p_r, t_r = receiver_pressure_pa(p, y, mode), receiver_temperature_k(p, y)
-    open_work_w = mode["ports_open"] * p_d * p.diesel_area_m2 * v  # the receiver's gas on the diesel pistons
+    p_r, t_r = receiver_pressure_pa(p, s), receiver_temperature_k(p, s)
+    open_work_w = s["ports_open_frac"] * p_d * p.diesel_area_m2 * v  # the receiver's gas on the diesel pistons
     turbine = flow.orifice_mass_flow_kg_s(p.nozzle_area_m2, 1.0, p_r, t_r, p.ambient_pressure_pa,
                                           p.ambient_temperature_k, p.gas_constant_j_kgk, gamma)
-    rates = {
+    return {
         "position_m": v,
         "speed_m_s": force / p.piston_mass_kg,
         "receiver_mass_kg": p.leakage_frac * delivered - turbine,
@@ -278,57 +286,6 @@ def _rates(p: FreePistonParams, y, mode):
         "gas_energy_j": fp.gas_power_w(turbine, t_r, p_r, p.ambient_pressure_pa, gamma, p.gas_constant_j_kgk),
         "receiver_pressure_pa_s": p_r,
     }
-    return jnp.stack([rates[name] for name in STATES + INTEGRALS])
-
-
-def _conditions(p: FreePistonParams):
-    """The event functions, each positive until its event and falling through zero at it (a
-    function whose event is not pending this segment stays at 1)."""
-    def dead_point(t, y, args, **kwargs):
-        mode = args
-        return mode["direction"] * y[_Y["speed_m_s"]]
-
-    def diesel(t, y, args, **kwargs):
-        mode = args
-        gap = mode["direction"] * (mode["event_volume_m3"] - p.diesel_area_m2 * y[_Y["position_m"]])
-        return jnp.where(mode["event"] == NONE, 1.0, gap / p.diesel_area_m2)
-
-    def valve(t, y, args, **kwargs):
-        mode = args
-        closed = mode["compressor"] == CLOSED
-        p_c = compressor_pressure_pa(p, y, mode)
-        gap = jnp.where(mode["direction"] > 0.0, delivery_pressure_pa(p, y, mode) - p_c,
-                        p_c - induction_pressure_pa(p))
-        return jnp.where(closed, gap / p.ambient_pressure_pa, 1.0)
-
-    def inner_limit(t, y, args, **kwargs):
-        return y[_Y["position_m"]]
-
-    def outer_limit(t, y, args, **kwargs):
-        return p.stroke_limit_m - y[_Y["position_m"]]
-
-    return dead_point, diesel, valve, inner_limit, outer_limit
-
-
-def _segment(model: FreePistonModel, p: FreePistonParams, t0, y0, mode, dense: bool = False):
-    """Integrate from t0 to the next event; returns its time, the state there and which event (with
-    ``dense``, (which, the solution) to sample the segment from)."""
-    tolerance = dict(rtol=model.relative_tolerance, atol=model.absolute_tolerance)
-    solution = diffrax.diffeqsolve(
-        diffrax.ODETerm(lambda t, y, mode: _rates(p, y, mode)), diffrax.Tsit5(), t0, t0 + SEGMENT_LIMIT_S, None, y0,
-        args=mode, stepsize_controller=diffrax.PIDController(**tolerance, dtmin=1e-9),
-        event=diffrax.Event(_conditions(p), root_finder=optx.Newton(rtol=1e-12, atol=1e-12), direction=False),
-        saveat=diffrax.SaveAt(t1=True, dense=dense), adjoint=diffrax.ForwardMode(), max_steps=4096, throw=False)
-    mask = jnp.stack([jnp.asarray(m) for m in solution.event_mask])
-    which = jnp.where(jnp.any(mask), jnp.argmax(mask), -1)
-    return solution.ts[-1], solution.ys[-1], (which, solution) if dense else which
-
-
-#: the record of one cycle (inner dead point to inner dead point), as :func:`run_cycles` returns it
-RECORD = INTEGRALS + ("idp_m", "odp_m", "period_s", "heat_j", "port_out_j", "port_in_j", "cylinder_energy_change_j",
-                      "trapped_kg", "peak_pressure_pa", "ports_opened", "failure", "end_s")
-#: ME-240's IDP at its best timing (§3.1.2, about 0.25 in from IML): model II's first x_d5 follows it
-FIRST_IDP_GUESS_M = 0.25 * INCH_M
 
 
 def fuel_heat_j(p: FreePistonParams):
@@ -336,207 +293,225 @@ def fuel_heat_j(p: FreePistonParams):
     return p.fuel_per_cycle_kg * p.lower_heating_value_j_kg * p.diesel_eff
 
 
-def _diesel_volume_m3(p: FreePistonParams, y):
-    return p.diesel_area_m2 * y[_Y["position_m"]]
-
-
-def _cylinder_energy_j(p: FreePistonParams, y, mode):
+def _cylinder_energy_j(p: FreePistonParams, s):
     """The diesel charge's internal energy p V/(γ - 1)."""
-    return diesel_pressure_pa(p, y, mode) * _diesel_volume_m3(p, y) / (p.heat_capacity_ratio - 1.0)
+    return diesel_pressure_pa(p, s) * diesel_volume_m3(p, s) / (p.heat_capacity_ratio - 1.0)
 
 
-def _anchor(mode, pressure_pa, volume_m3, exponent_ratio, event, event_volume_m3, **changes):
-    return {**mode, "diesel_pressure_pa": pressure_pa, "diesel_volume_m3": volume_m3,
-            "diesel_exponent_ratio": exponent_ratio, "event": jnp.asarray(event, float),
-            "event_volume_m3": event_volume_m3, **changes}
+def _anchor(s, pressure_pa, volume_m3, exponent_ratio, event, event_volume_m3, **changes):
+    return {**s, "anchor_pressure_pa": pressure_pa, "anchor_volume_m3": volume_m3,
+            "anchor_exponent_ratio": exponent_ratio, "diesel_event_count": event, "event_volume_m3": event_volume_m3,
+            **changes}
 
 
 def _ports_volume_m3(p: FreePistonParams):
     return p.diesel_area_m2 * p.exhaust_port_position_m
 
 
-def _diesel_events(model: FreePistonModel, p: FreePistonParams):
-    """What each of the diesel cylinder's located events does: (y, mode) -> (y, mode)."""
+def _diesel_events(combustion_model: int, p: FreePistonParams):
+    """What each of the diesel cylinder's located events does to the states."""
     gamma = p.heat_capacity_ratio
     ports_m3 = _ports_volume_m3(p)
 
-    def none(y, mode):
-        return y, mode
+    def floats(event):  # every branch gives the same types
+        return lambda s: {k: jnp.asarray(v, float) for k, v in event(s).items()}
 
-    def trap(y, mode):
+    def none(s):
+        return s
+
+    def trap(s):
         # the ports close: the cylinder holds receiver-pressure air at the delivered air's temperature
         # (scavenged with fresh air, not the receiver's mixture), the receiver the rest
-        p_r = receiver_pressure_pa(p, y, mode)
-        air_k = delivery_temperature_k(p, delivery_pressure_pa(p, y, mode))
+        p_r = receiver_pressure_pa(p, s)
+        air_k = delivery_temperature_k(p, delivery_pressure_pa(p, s))
         trapped_kg = p_r * ports_m3 / (p.gas_constant_j_kgk * air_k)
         charge_j = p_r * ports_m3 / (gamma - 1.0)
-        y = y.at[_Y["receiver_mass_kg"]].add(-trapped_kg).at[_Y["receiver_energy_j"]].add(-charge_j)
-        heat_starts = (model.combustion_model == 2) & (mode["next_heat_volume_m3"] < ports_m3)
-        return y, _anchor(mode, p_r, ports_m3, gamma, jnp.where(heat_starts, HEAT_START, NONE),
-                          mode["next_heat_volume_m3"], ports_open=0.0, trapped_kg=trapped_kg,
-                          port_in_j=mode["port_in_j"] + charge_j)
+        s = {**s, "receiver_mass_kg": s["receiver_mass_kg"] - trapped_kg,
+             "receiver_energy_j": s["receiver_energy_j"] - charge_j}
+        # without advance, heat release would start at the dead point itself (a tangency): all of it
+        # is released there, as model I does
+        heat_starts = (combustion_model == 2) & (p.heat_release_advance_m > 0.0) & (s["next_heat_volume_m3"] < ports_m3)
+        return _anchor(s, p_r, ports_m3, gamma, jnp.where(heat_starts, HEAT_START, NONE), s["next_heat_volume_m3"],
+                       ports_open_frac=0.0, trapped_kg=trapped_kg, port_in_j=s["port_in_j"] + charge_j)
 
-    def heat_start(y, mode):
+    def heat_start(s):
         # model II: from x_d5 the charge follows the combustion exponent until its fuel is burnt
-        p5, v5 = diesel_pressure_pa(p, y, mode), _diesel_volume_m3(p, y)
+        p5, v5 = diesel_pressure_pa(p, s), diesel_volume_m3(p, s)
         fuel_out_m3 = fp.polytropic_heat_volume_m3(p5, v5, fuel_heat_j(p), gamma, p.combustion_exponent_ratio)
-        return y, _anchor(mode, p5, v5, p.combustion_exponent_ratio, FUEL_OUT, fuel_out_m3,
-                          heat_start_pressure_pa=p5, heat_start_volume_m3=v5)
+        return _anchor(s, p5, v5, p.combustion_exponent_ratio, FUEL_OUT, fuel_out_m3, heat_start_pressure_pa=p5,
+                       heat_start_volume_m3=v5)
 
-    def fuel_out(y, mode):
-        return y, _anchor(mode, diesel_pressure_pa(p, y, mode), _diesel_volume_m3(p, y), gamma, NONE, 0.0)
+    def fuel_out(s):
+        return _anchor(s, diesel_pressure_pa(p, s), diesel_volume_m3(p, s), gamma, NONE, 0.0)
 
-    def ports_open(y, mode):
+    def ports_open(s):
         # blow-down: the charge joins the receiver's gas, the cylinder its volume
-        out_j = _cylinder_energy_j(p, y, mode)
-        y = y.at[_Y["receiver_mass_kg"]].add(mode["trapped_kg"]).at[_Y["receiver_energy_j"]].add(out_j)
-        return y, _anchor(mode, mode["diesel_pressure_pa"], mode["diesel_volume_m3"], mode["diesel_exponent_ratio"],
-                          NONE, 0.0, ports_open=1.0, ports_opened=1.0, burning=0.0,
-                          port_out_j=mode["port_out_j"] + out_j)
+        out_j = _cylinder_energy_j(p, s)
+        s = {**s, "receiver_mass_kg": s["receiver_mass_kg"] + s["trapped_kg"],
+             "receiver_energy_j": s["receiver_energy_j"] + out_j}
+        return _anchor(s, s["anchor_pressure_pa"], s["anchor_volume_m3"], s["anchor_exponent_ratio"], NONE, 0.0,
+                       ports_open_frac=1.0, ports_opened_frac=1.0, burning_frac=0.0,
+                       port_out_j=s["port_out_j"] + out_j)
 
-    return none, trap, heat_start, fuel_out, ports_open
+    return tuple(map(floats, (none, trap, heat_start, fuel_out, ports_open)))
 
 
-def _outer_dead_point(p: FreePistonParams, y, mode):
+def _outer_dead_point(p: FreePistonParams, time_s, s):
     """The stroke turns inward: the compressor closes (delivery ends), the ports, if open, close next."""
-    x = y[_Y["position_m"]]
-    compressor = {"compressor": jnp.asarray(CLOSED, float),
-                  "compressor_pressure_pa": compressor_pressure_pa(p, y, mode),
-                  "compressor_volume_m3": compressor_volume_m3(p, x)}
-    opened = mode["ports_open"] > 0.5
-    # ports that never opened leave the burnt charge to be compressed again: a failed cycle, recorded
-    diesel = _anchor(mode, diesel_pressure_pa(p, y, mode), _diesel_volume_m3(p, y), p.heat_capacity_ratio,
-                     NONE, 0.0, burning=0.0)
-    diesel = jax.tree.map(lambda kept, anew: jnp.where(opened, kept, anew), mode, diesel)
-    event = jnp.where(opened, TRAP, diesel["event"])
-    return y, {**diesel, **compressor, "event": event, "event_volume_m3": _ports_volume_m3(p),
-               "direction": jnp.asarray(-1.0), "odp_m": x}
+    x = s["position_m"]
+    compressor = {"compressor_valve_count": CLOSED, "compressor_anchor_pressure_pa": compressor_pressure_pa(p, s),
+                  "compressor_anchor_volume_m3": compressor_volume_m3(p, x)}
+    opened = s["ports_open_frac"] > 0.5
+    # ports that never opened leave the burnt charge to be compressed again (a failure: no gas exchange)
+    diesel = _anchor(s, diesel_pressure_pa(p, s), diesel_volume_m3(p, s), p.heat_capacity_ratio, NONE, 0.0,
+                     burning_frac=0.0)
+    diesel = {name: jnp.where(opened, s[name], value) for name, value in diesel.items()}
+    return {**diesel, **compressor, "diesel_event_count": jnp.where(opened, TRAP, diesel["diesel_event_count"]),
+            "event_volume_m3": _ports_volume_m3(p), "direction_ratio": -1.0, "outer_dead_point_m": x,
+            "last_dead_point_s": time_s}
 
 
-def _valve_opens(p: FreePistonParams, y, mode):
-    return y, {**mode, "compressor": jnp.where(mode["direction"] > 0.0, DELIVERING, INDUCTING).astype(float)}
-
-
-def _failure(code):
-    def stop(y, mode):
-        return y, {**mode, "failure": jnp.asarray(code, float)}
-    return stop
-
-
-def _after_event(model: FreePistonModel, p: FreePistonParams, which, y, mode):
-    """What the event ``which`` (an index of :func:`_conditions`, -1 for none) does to (y, mode).
-    An inner dead point only marks the mode (``at_idp``): :func:`_inner_dead_point` does the rest."""
-    diesel_events = _diesel_events(model, p)
-
-    def dead_point(y, mode):
-        return jax.lax.cond(mode["direction"] > 0.0, _outer_dead_point,
-                            lambda p, y, mode: (y, {**mode, "at_idp": jnp.asarray(1.0)}), p, y, mode)
-
-    def diesel(y, mode):
-        return jax.lax.switch(mode["event"].astype(int), diesel_events, y, mode)
-
-    branches = (dead_point, diesel, functools.partial(_valve_opens, p), _failure(INNER_LIMIT),
-                _failure(OUTER_LIMIT), _failure(STALLED))
-    return jax.lax.switch(jnp.where(which < 0, len(branches) - 1, which), branches, y, mode)
-
-
-def _to_inner_dead_point(model: FreePistonModel, p: FreePistonParams, t, y, mode):
-    """Events from here to the next inner dead point (or to a failure)."""
-
-    def running(carry):
-        t, y, mode, count = carry
-        return (mode["at_idp"] < 0.5) & (mode["failure"] == RUNNING)
-
-    def step(carry):
-        t, y, mode, count = carry
-        t, y, which = _segment(model, p, t, y, mode)
-        y, mode = _after_event(model, p, which, y, mode)
-        mode = {**mode, "failure": jnp.where((count + 1 >= SEGMENTS_PER_CYCLE) & (mode["at_idp"] < 0.5)
-                                             & (mode["failure"] == RUNNING), STALLED, mode["failure"])}
-        return t, y, mode, count + 1
-
-    t, y, mode, _ = jax.lax.while_loop(running, step, (t, y, mode, 0))
-    return t, y, mode
-
-
-def _inner_dead_point(model: FreePistonModel, p: FreePistonParams, t, y, mode):
-    """The cycle ends: its record, then the next begins with the burn at IDP (model I, or the rest
-    of model II's fuel), the compressor closed and the integrals reset."""
+def _inner_dead_point(p: FreePistonParams, time_s, s):
+    """The cycle ends: its record (as ``last_*``), then the next begins with the burn at IDP (model
+    I, or the rest of model II's fuel), the compressor closed and the integrals reset."""
     gamma = p.heat_capacity_ratio
-    x, v6 = y[_Y["position_m"]], _diesel_volume_m3(p, y)
+    x, v6 = s["position_m"], diesel_volume_m3(p, s)
     heat_j = fuel_heat_j(p)
-    started = mode["heat_start_volume_m3"] > 0.0
+    started = s["heat_start_volume_m3"] > 0.0
     before_j = jnp.where(started, jnp.minimum(heat_j, fp.polytropic_heat_j(
-        mode["heat_start_pressure_pa"], jnp.where(started, mode["heat_start_volume_m3"], v6), v6, gamma,
+        s["heat_start_pressure_pa"], jnp.where(started, s["heat_start_volume_m3"], v6), v6, gamma,
         p.combustion_exponent_ratio)), 0.0)
-    energy_j = _cylinder_energy_j(p, y, mode)
-    record = {**{name: y[_Y[name]] for name in INTEGRALS}, "idp_m": x, "odp_m": mode["odp_m"],
-              "period_s": t - mode["cycle_start_s"], "heat_j": mode["heat_j"] + before_j,
-              "port_out_j": mode["port_out_j"], "port_in_j": mode["port_in_j"],
-              "cylinder_energy_change_j": energy_j - mode["cylinder_energy_j"], "trapped_kg": mode["trapped_kg"],
-              "peak_pressure_pa": mode["peak_pressure_pa"], "ports_opened": mode["ports_opened"],
-              "failure": mode["failure"], "end_s": t}
-    burn_pa, end_m3 = fp.constant_volume_then_pressure_burn(diesel_pressure_pa(p, y, mode), v6, heat_j - before_j,
+    energy_j = _cylinder_energy_j(p, s)
+    record = {**{name: s[name] for name in INTEGRALS}, "idp_m": x, "odp_m": s["outer_dead_point_m"],
+              "period_s": time_s - s["cycle_start_s"], "heat_j": s["heat_j"] + before_j,
+              "port_out_j": s["port_out_j"], "port_in_j": s["port_in_j"],
+              "cylinder_energy_change_j": energy_j - s["cylinder_energy_j"], "trapped_kg": s["trapped_kg"],
+              "peak_pressure_pa": s["cycle_peak_pressure_pa"], "ports_opened_frac": s["ports_opened_frac"],
+              "idp_time_s": time_s}
+    burn_pa, end_m3 = fp.constant_volume_then_pressure_burn(diesel_pressure_pa(p, s), v6, heat_j - before_j,
                                                             p.peak_pressure_pa, gamma)
-    moved = jnp.abs(x - mode["idp_reference_m"]) > p.timing_dead_band_m
-    reference_m = jnp.where(moved, x, mode["idp_reference_m"])
-    mode = _anchor(mode, burn_pa, end_m3, gamma, PORTS_OPEN, _ports_volume_m3(p), burning=jnp.asarray(1.0),
-                   compressor=jnp.asarray(CLOSED, float), compressor_pressure_pa=compressor_pressure_pa(p, y, mode),
-                   compressor_volume_m3=compressor_volume_m3(p, x), direction=jnp.asarray(1.0),
-                   at_idp=jnp.asarray(0.0), cycle_start_s=t, heat_j=heat_j - before_j, port_out_j=0.0, port_in_j=0.0,
-                   cylinder_energy_j=energy_j, heat_start_pressure_pa=0.0, heat_start_volume_m3=0.0,
-                   idp_reference_m=reference_m,
-                   next_heat_volume_m3=p.diesel_area_m2 * (reference_m + p.heat_release_advance_m),
-                   peak_pressure_pa=burn_pa, ports_opened=0.0)
-    y = y.at[len(STATES):].set(0.0)
-    return y, mode, record
+    moved = jnp.abs(x - s["idp_reference_m"]) > p.timing_dead_band_m
+    reference_m = jnp.where(moved, x, s["idp_reference_m"])
+    s = _anchor(s, burn_pa, end_m3, gamma, PORTS_OPEN, _ports_volume_m3(p), burning_frac=1.0,
+                compressor_valve_count=CLOSED, compressor_anchor_pressure_pa=compressor_pressure_pa(p, s),
+                compressor_anchor_volume_m3=compressor_volume_m3(p, x), direction_ratio=1.0, cycle_start_s=time_s,
+                heat_j=heat_j - before_j, port_out_j=0.0, port_in_j=0.0, cylinder_energy_j=energy_j,
+                heat_start_pressure_pa=0.0, heat_start_volume_m3=0.0, idp_reference_m=reference_m,
+                next_heat_volume_m3=p.diesel_area_m2 * (reference_m + p.heat_release_advance_m),
+                cycle_peak_pressure_pa=burn_pa, ports_opened_frac=0.0, last_dead_point_s=time_s,
+                cycles_count=s["cycles_count"] + 1.0)
+    return {**s, **{name: 0.0 for name in INTEGRALS}, **{f"last_{name}": value for name, value in record.items()}}
 
 
-def start(p: FreePistonParams, position_m, receiver_pressure_pa, receiver_temperature_k):
-    """At rest at ``position_m`` (outside the ports), bounce charged, the compressor at ambient, the
-    receiver at the given state: the air start of ME-240 §3.4."""
+#: ME-240's IDP at its best timing (§3.1.2, about 0.25 in from IML): model II's first x_d5 follows it
+FIRST_IDP_GUESS_M = 0.25 * INCH_M
+#: where a run starts: at rest at this share of the stroke limit, the receiver at ambient temperature
+#: and the delivery pressure ratio of ME-240 Table 2 (46 psia over 14.70 psia)
+START_POSITION_FRAC = 0.88
+START_PRESSURE_RATIO = 46.0 / 14.70
+
+
+def start_state(p: FreePistonParams, position_m, receiver_pressure_pa, receiver_temperature_k) -> dict:
+    """Every state (continuous and discrete) at rest at ``position_m`` (outside the ports), bounce
+    charged, the compressor at ambient, the receiver at the given state: the air start of ME-240
+    §3.4."""
     gamma = p.heat_capacity_ratio
     volume_m3 = p.receiver_volume_m3 + p.diesel_area_m2 * position_m  # the cylinder's ports are open
-    y = jnp.zeros(len(STATES) + len(INTEGRALS)).at[:len(STATES)].set(jnp.stack([
-        jnp.asarray(position_m, float), 0.0, receiver_pressure_pa * volume_m3 / (p.gas_constant_j_kgk
-                                                                                  * receiver_temperature_k),
-        receiver_pressure_pa * volume_m3 / (gamma - 1.0)]))
-    zero = jnp.asarray(0.0)
-    mode = {"direction": jnp.asarray(-1.0), "diesel_pressure_pa": jnp.asarray(receiver_pressure_pa, float),
-            "diesel_volume_m3": _ports_volume_m3(p), "diesel_exponent_ratio": jnp.asarray(gamma, float),
-            "ports_open": jnp.asarray(1.0), "event": jnp.asarray(float(TRAP)), "event_volume_m3": _ports_volume_m3(p),
-            "compressor": jnp.asarray(float(CLOSED)), "compressor_pressure_pa": jnp.asarray(p.ambient_pressure_pa),
-            "compressor_volume_m3": compressor_volume_m3(p, jnp.asarray(position_m, float)),
-            "trapped_kg": zero, "heat_start_pressure_pa": zero, "heat_start_volume_m3": zero,
-            "idp_reference_m": jnp.asarray(FIRST_IDP_GUESS_M),
-            "next_heat_volume_m3": p.diesel_area_m2 * (FIRST_IDP_GUESS_M + p.heat_release_advance_m),
-            "heat_j": zero, "port_out_j": zero, "port_in_j": zero, "cylinder_energy_j": zero,
-            "odp_m": jnp.asarray(position_m, float), "peak_pressure_pa": zero, "ports_opened": jnp.asarray(1.0),
-            "failure": jnp.asarray(float(RUNNING)), "at_idp": zero, "cycle_start_s": zero, "burning": zero}
-    return y, jax.tree.map(lambda v: jnp.asarray(v, float), mode)
+    s = {name: 0.0 for name in STATES + INTEGRALS + MODE + LAST}
+    s.update(position_m=position_m, receiver_mass_kg=receiver_pressure_pa * volume_m3
+             / (p.gas_constant_j_kgk * receiver_temperature_k), receiver_energy_j=receiver_pressure_pa * volume_m3
+             / (gamma - 1.0), direction_ratio=-1.0, anchor_pressure_pa=receiver_pressure_pa,
+             anchor_volume_m3=_ports_volume_m3(p), anchor_exponent_ratio=gamma, ports_open_frac=1.0,
+             diesel_event_count=TRAP, event_volume_m3=_ports_volume_m3(p), compressor_valve_count=CLOSED,
+             compressor_anchor_pressure_pa=p.ambient_pressure_pa,
+             compressor_anchor_volume_m3=compressor_volume_m3(p, position_m), idp_reference_m=FIRST_IDP_GUESS_M,
+             next_heat_volume_m3=p.diesel_area_m2 * (FIRST_IDP_GUESS_M + p.heat_release_advance_m),
+             outer_dead_point_m=position_m, ports_opened_frac=1.0)
+    return {name: jnp.asarray(value, float) for name, value in s.items()}
 
 
-def run_cycles(model: FreePistonModel, p: FreePistonParams, y, mode, cycles: int, t=0.0):
-    """``cycles`` cycles from (y, mode); returns the final (t, y, mode) and each cycle's record
-    (arrays of length ``cycles``; NaN from a failure on). The first call from :func:`start` ends
-    at the first inner dead point: its record is the start's, not a cycle's."""
-    def cycle(carry, _):
-        def run(carry):
-            t, y, mode = carry
-            t, y, mode = _to_inner_dead_point(model, p, t, y, mode)
-            y, mode_next, record = _inner_dead_point(model, p, t, y, mode)
-            mode_next = {**mode_next, "failure": mode["failure"]}
-            return (t, y, mode_next), record
+class FreePiston(Component):
+    """The ME-240 gasifier as one component (see the module docstring): the pistons' motion and
+    the receiver as continuous states, the chambers' anchors and valves as discrete states that
+    its located events switch, and each cycle's record latched at its inner dead point (``last_*``,
+    with ``cycles_count`` the cycles ended). Built with ``combustion_model`` 1 or 2 (ME-240 §3.1)."""
 
-        def skip(carry):
-            return carry, {name: jnp.asarray(jnp.nan) for name in RECORD}
+    Params = FreePistonParams
+    states = STATES + INTEGRALS
+    discrete_states = MODE + LAST
+    outputs = ("diesel_pressure_pa", "diesel_volume_m3", "compressor_pressure_pa", "compressor_volume_m3",
+               "bounce_pressure_pa", "bounce_volume_m3", "negative_bounce_pressure_pa", "negative_bounce_volume_m3",
+               "receiver_pressure_pa")
+    feedthrough = False
+    events = {"outer_dead_point": "falling", "inner_dead_point": "falling", "diesel_event": "falling",
+              "compressor_valve": "falling", "inner_limit": "falling", "outer_limit": "falling", "stall": "falling",
+              "no_gas_exchange": "falling"}
+    failures = {"inner_limit": "the pistons hit the inner mechanical limit",
+                "outer_limit": "the pistons hit the outer mechanical limit",
+                "stall": f"the pistons stopped (no dead point within {STALL_S:g} s)",
+                "no_gas_exchange": NO_GAS_EXCHANGE}
 
-        carry, record = jax.lax.cond(carry[2]["failure"] == RUNNING, run, skip, carry)
-        failed = record["failure"] != RUNNING
-        return carry, {name: jnp.where(failed & (name != "failure"), jnp.nan, value) for name, value in record.items()}
+    def __init__(self, name: str, combustion_model: int = 2):
+        super().__init__(name)
+        if combustion_model not in (1, 2):
+            raise ParameterError(Problem("combustion_model", combustion_model, "must be 1 or 2 (ME-240 §3.1)"))
+        self.combustion_model = combustion_model
 
-    (t, y, mode), records = jax.lax.scan(cycle, (jnp.asarray(t, float), y, mode), None, length=cycles)
-    return t, y, mode, records
+    def initial_state(self, params):
+        s = _air_start(params)
+        return {name: s[name] for name in self.states}
+
+    def initial_discrete_state(self, params):
+        s = _air_start(params)
+        return {name: s[name] for name in self.discrete_states}
+
+    def rhs(self, time_s, states, inputs, params):
+        return _rates(params, states)
+
+    def output(self, time_s, states, inputs, params):
+        x = states["position_m"]
+        return {"diesel_pressure_pa": diesel_pressure_pa(params, states),
+            "diesel_volume_m3": diesel_volume_m3(params, states),
+            "compressor_pressure_pa": compressor_pressure_pa(params, states),
+            "compressor_volume_m3": compressor_volume_m3(params, x),
+            "bounce_pressure_pa": bounce_pressure_pa(params, x),
+            "bounce_volume_m3": params.bounce_volume_m3 - params.bounce_area_m2 * x,
+            "negative_bounce_pressure_pa": negative_bounce_pressure_pa(params, x),
+            "negative_bounce_volume_m3": params.negative_bounce_volume_m3 + params.negative_bounce_area_m2 * x,
+            "receiver_pressure_pa": receiver_pressure_pa(params, states)}
+
+    def event_conditions(self, time_s, states, inputs, params):
+        """Each falls through zero at its event; one not pending now stays at 1."""
+        p, s = params, states
+        x, v, outward = s["position_m"], s["speed_m_s"], s["direction_ratio"] > 0.0
+        gap = s["direction_ratio"] * (s["event_volume_m3"] - diesel_volume_m3(p, s)) / p.diesel_area_m2
+        p_c = compressor_pressure_pa(p, s)
+        valve_gap = jnp.where(outward, delivery_pressure_pa(p, s) - p_c, p_c - induction_pressure_pa(p))
+        return {"outer_dead_point": jnp.where(outward, v, 1.0), "inner_dead_point": jnp.where(outward, 1.0, -v),
+                "diesel_event": jnp.where(s["diesel_event_count"] == NONE, 1.0, gap),
+                "compressor_valve": jnp.where(s["compressor_valve_count"] == CLOSED,
+                                              valve_gap / p.ambient_pressure_pa, 1.0),
+                "inner_limit": x, "outer_limit": p.stroke_limit_m - x,
+                "stall": s["last_dead_point_s"] + STALL_S - time_s,
+                "no_gas_exchange": jnp.where(outward & (s["ports_opened_frac"] < 0.5), v, 1.0)}
+
+    def on_event(self, name, time_s, states, discrete, inputs, params):
+        s = {**states, **discrete}
+        if name == "outer_dead_point":
+            s = {**s, **_outer_dead_point(params, time_s, s)}
+        elif name == "inner_dead_point":
+            s = _inner_dead_point(params, time_s, s)
+        elif name == "diesel_event":
+            s = jax.lax.switch(s["diesel_event_count"].astype(int), _diesel_events(self.combustion_model, params), s)
+        elif name == "compressor_valve":
+            s = {**s, "compressor_valve_count": jnp.where(s["direction_ratio"] > 0.0, DELIVERING, INDUCTING)}
+        s = {k: jnp.asarray(v, float) for k, v in s.items()}  # failures change nothing: the run ends there
+        return {k: s[k] for k in states}, {k: s[k] for k in discrete}
+
+
+def _air_start(p: FreePistonParams) -> dict:
+    return start_state(p, START_POSITION_FRAC * p.stroke_limit_m, START_PRESSURE_RATIO * p.ambient_pressure_pa,
+                       p.ambient_temperature_k)
 
 
 def cycle_figures(p: FreePistonParams, record) -> dict:
@@ -582,21 +557,11 @@ TABLE_FIGURES = ("idp_m", "odp_m", "gas_power_w", "frequency_per_s", "specific_f
 SETTLING_FIGURES = ("idp_m", "odp_m", "receiver_pressure_pa", "frequency_per_s")
 SETTLED_CHANGE_RATIO = 1e-3
 SETTLING_WINDOW = 5
-#: where a run starts: at rest at this share of the stroke limit, the receiver at ambient temperature
-#: and the delivery pressure ratio of ME-240 Table 2 (46 psia over 14.70 psia)
-START_POSITION_FRAC = 0.88
-START_PRESSURE_RATIO = 46.0 / 14.70
-
 
 def as_arrays(p: FreePistonParams) -> FreePistonParams:
     """``p`` with every value a float64 array: Python floats and NumPy scalars then share one
     compiled program (JAX traces a Python float as weakly typed)."""
     return jax.tree.map(lambda v: np.asarray(v, float), p)
-
-
-@functools.cache
-def _compiled(model: FreePistonModel, cycles: int):
-    return jax.jit(lambda p, y, mode: run_cycles(model, p, y, mode, cycles))
 
 
 def settled_cycle(p: FreePistonParams, figures: dict) -> int | None:
@@ -614,20 +579,75 @@ def settled_cycle(p: FreePistonParams, figures: dict) -> int | None:
     return steady
 
 
+
+@dataclasses.dataclass(frozen=True)
+class FreePistonModel:
+    """How a run is computed: the combustion model (1 or 2, ME-240 §3.1) and the adaptive solver's
+    tolerances."""
+
+    combustion_model: int = 2
+    relative_tolerance: float = 1e-8
+    absolute_tolerance: float = 1e-10
+
+
+#: the adaptive solve's output step (each a Tsit5 solve with its located events); a cycle takes
+#: about 29 ms
+OUTPUT_STEP_S = 5e-3
+#: the output step of a traced cycle
+TRACE_STEP_S = 2.5e-5
+#: events one output step may hold (a cycle has 7-8, two or three of them close about IDP)
+MAX_EVENTS = 6
+#: a cycle takes at most this long (two half cycles, each stopped by the stall limit)
+LONGEST_CYCLE_S = 2.0 * STALL_S
+
+
+@functools.cache
+def simulation(model: FreePistonModel, cycles: int, step_s: float = OUTPUT_STEP_S,
+               forward_mode: bool = False) -> Simulation:
+    """The gasifier (component ``piston``) run in the core until ``cycles`` inner dead points, or a
+    failure: one Simulation (and compiled program) per power of two of cycles. Its states are
+    recorded every ``step_s`` (and its outputs too unless that is :data:`OUTPUT_STEP_S`);
+    ``forward_mode``: ``solve`` differentiable by ``jacfwd`` (see :class:`Simulation`)."""
+    bucket = 2 ** max(0, math.ceil(math.log2(max(cycles, 1))))
+    system = System([FreePiston("piston", model.combustion_model)], name="free-piston")
+    return Simulation(system, step_s, step_s * math.ceil(bucket * LONGEST_CYCLE_S / step_s), method="tsit5",
+                      rtol=model.relative_tolerance, atol=model.absolute_tolerance, max_events=MAX_EVENTS,
+                      record=() if step_s == OUTPUT_STEP_S else None, stop_at="piston.inner_dead_point",
+                      forward_mode=forward_mode)
+
+
+def cycle_records(result) -> dict:
+    """Each completed cycle's record (RECORD names, numpy arrays, the start's partial cycle first)
+    from a run's recorded points: the ``last_*`` values where ``cycles_count`` rose."""
+    count = np.asarray(result["piston.cycles_count"])
+    rises = np.flatnonzero(np.diff(count) > 0) + 1
+    if np.any(np.diff(count) > 1):
+        raise SimulationError("piston.cycles_count", f"t = {result.time_s[np.argmax(np.diff(count) > 1)]:.6g} s",
+                              "rose by more than one between two recorded points (a shorter output step)")
+    return {name: np.asarray(result[f"piston.last_{name}"])[rises] for name in RECORD}
+
+
 @dataclasses.dataclass(frozen=True)
 class FreePistonRun:
-    """A run of ``cycles`` cycles from the air start: each cycle's figures (numpy arrays, SI), the
-    cycle from which it ran steadily (None if it did not settle), and the failure that ended it
-    early (None if none) with its time and position."""
+    """A run of ``cycles`` cycles from the air start: the core's Result, each cycle's figures (numpy
+    arrays, SI), the cycle from which it ran steadily (None if it did not settle), the failure that
+    ended it early (None if none), and its final states (local names: an IDP, the next cycle begun)."""
 
     params: FreePistonParams
     model: FreePistonModel
+    result: Result
     figures: dict
     settled_from: int | None
-    failure: str | None
-    end_time_s: float
-    end_position_m: float
-    end: tuple
+    failure: Failure | None
+    end: dict
+
+    @property
+    def end_time_s(self) -> float:
+        return float(self.result.final()["simulation.stop_time_s"])
+
+    @property
+    def end_position_m(self) -> float:
+        return float(self.end["position_m"])
 
     @property
     def last(self) -> dict:
@@ -641,63 +661,27 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
     """Run the gasifier ``cycles`` cycles (after the start's first inward stroke) from rest at
     :data:`START_POSITION_FRAC` of the stroke, the receiver at ambient temperature and, unless given,
     :data:`START_PRESSURE_RATIO` × ambient pressure (ME-240 §3.4's runs)."""
-    if start_receiver_pressure_pa is None:
-        start_receiver_pressure_pa = START_PRESSURE_RATIO * p.ambient_pressure_pa
-    y, mode = start(p, START_POSITION_FRAC * p.stroke_limit_m, start_receiver_pressure_pa, p.ambient_temperature_k)
-    t, y, mode, records = _compiled(model, cycles + 1)(as_arrays(p), y, mode)
-    figures = {name: np.asarray(values)[1:] for name, values in cycle_figures(p, records).items()}
-    code = int(mode["failure"])
-    failure = FAILURES.get(code)
-    if failure is None and np.asarray(records["ports_opened"])[-1] < 0.5:
-        failure = NO_GAS_EXCHANGE
-    return FreePistonRun(p, model, figures, None if failure else settled_cycle(p, figures), failure, float(t),
-                         float(y[_Y["position_m"]]), (t, y, mode))
-
-
-def chamber_signals(p: FreePistonParams, y, mode) -> dict:
-    """The pistons' motion and each chamber's pressure and volume at state (y, mode)."""
-    x = y[_Y["position_m"]]
-    return {"position_m": x, "speed_m_s": y[_Y["speed_m_s"]],
-            "diesel_pressure_pa": diesel_pressure_pa(p, y, mode), "diesel_volume_m3": p.diesel_area_m2 * x,
-            "compressor_pressure_pa": compressor_pressure_pa(p, y, mode),
-            "compressor_volume_m3": compressor_volume_m3(p, x),
-            "bounce_pressure_pa": bounce_pressure_pa(p, x),
-            "bounce_volume_m3": p.bounce_volume_m3 - p.bounce_area_m2 * x,
-            "negative_bounce_pressure_pa": negative_bounce_pressure_pa(p, x),
-            "negative_bounce_volume_m3": p.negative_bounce_volume_m3 + p.negative_bounce_area_m2 * x,
-            "receiver_pressure_pa": receiver_pressure_pa(p, y, mode)}
-
-
-#: points a traced segment is sampled at
-TRACE_POINTS = 64
-
-
-@functools.cache
-def _tracer(model: FreePistonModel):
-    """Compiled pieces of :func:`trace_cycle`: one segment sampled densely, and an event's effect."""
-    def segment(p, t0, y0, mode):
-        t1, y1, (which, solution) = _segment(model, p, t0, y0, mode, dense=True)
-        times = jnp.linspace(t0, t1, TRACE_POINTS)
-        states = jax.vmap(solution.evaluate)(times)
-        return t1, y1, which, times, jax.vmap(lambda y: chamber_signals(p, y, mode))(states)
-
-    def after(p, which, y, mode):
-        return _after_event(model, p, which, y, mode)
-    return jax.jit(segment), jax.jit(after)
+    initial = {}
+    if start_receiver_pressure_pa is not None:
+        initial = start_state(p, START_POSITION_FRAC * p.stroke_limit_m, start_receiver_pressure_pa,
+                              p.ambient_temperature_k)
+    result = simulation(model, cycles + 1).run({"piston": as_arrays(p)}, initial_state={
+        **{f"piston.{name}": value for name, value in initial.items()}, "simulation.stops_left_count": cycles + 1})
+    records = {name: values[1:] for name, values in cycle_records(result).items()}  # the start's is no cycle
+    figures = {name: np.asarray(values) for name, values in cycle_figures(p, records).items()}
+    failure = result.failure
+    end = {name.removeprefix("piston."): value for name, value in result.final().items() if name.startswith("piston.")}
+    return FreePistonRun(p, model, result, figures, None if failure else settled_cycle(p, figures), failure, end)
 
 
 def trace_cycle(run: FreePistonRun) -> dict:
-    """The cycle after a run's last, sampled along each segment between its events: the time from
-    its inner dead point and :func:`chamber_signals`, as numpy arrays."""
+    """The cycle after a run's last, sampled every :data:`TRACE_STEP_S`: the time from its inner
+    dead point, the pistons' motion and each chamber's pressure and volume, as numpy arrays."""
     if run.failure is not None:
         raise ValueError(f"a run that failed ({run.failure}) has no cycle to trace")
-    segment, after = _tracer(run.model)
-    t, y, mode = run.end
-    start_s, pieces = float(t), []
-    for _ in range(SEGMENTS_PER_CYCLE):
-        t, y, which, times, signals = segment(run.params, t, y, mode)
-        pieces.append({"time_s": np.asarray(times) - start_s, **{k: np.asarray(v) for k, v in signals.items()}})
-        y, mode = after(run.params, which, y, mode)
-        if float(mode["at_idp"]) > 0.5 or float(mode["failure"]) != RUNNING:
-            break
-    return {name: np.concatenate([piece[name] for piece in pieces]) for name in pieces[0]}
+    restarted = ("cycle_start_s", "last_dead_point_s")  # the trace's time starts at its IDP
+    result = simulation(run.model, 1, TRACE_STEP_S).run({"piston": as_arrays(run.params)}, initial_state={
+        f"piston.{name}": value for name, value in run.end.items() if name not in restarted})
+    within = result.time_s <= result.final()["simulation.stop_time_s"]
+    names = ("position_m", "speed_m_s", *FreePiston.outputs)
+    return {"time_s": result.time_s[within], **{name: np.asarray(result[f"piston.{name}"])[within] for name in names}}

@@ -34,6 +34,8 @@ class Component:
     dead point): name -> direction ("rising", "falling" or "either"). ``event_conditions`` gives
     each event's condition, a number whose crossing of zero in that direction is the event, and
     ``on_event`` its effect on the states (a reset, a mode switch) at the located time.
+    ``failures`` names the events that end a run as failed (a mechanical limit hit, a stall) with
+    what each means: the run holds its states from there and its Result reports the failure.
 
     ``shapes`` gives the shape of each array-valued state, discrete state, input or output (one
     value per cylinder: ``{"pressure_pa": (4,)}``); the others are scalars. A component whose shapes
@@ -56,6 +58,7 @@ class Component:
     outputs: ClassVar[tuple[str, ...]] = ()
     feedthrough: ClassVar[bool | Mapping[str, tuple[str, ...]]] = True
     events: ClassVar[Mapping[str, str]] = {}
+    failures: ClassVar[Mapping[str, str]] = {}
     shapes: ClassVar[Mapping[str, tuple[int, ...]]] = {}
     input_bounds: ClassVar[Mapping[str, Mapping[str, float]]] = {}
 
@@ -74,6 +77,9 @@ class Component:
         wrong = {name: way for name, way in cls.events.items() if way not in EVENT_DIRECTIONS}
         if wrong:
             raise WiringError(f"{cls.__name__}.events: {wrong} must be one of {', '.join(EVENT_DIRECTIONS)}")
+        if set(cls.failures) - set(cls.events):
+            raise WiringError(f"{cls.__name__}.failures: {', '.join(sorted(set(cls.failures) - set(cls.events)))} "
+                              "not among its events")
         if isinstance(cls.feedthrough, Mapping):
             wrong = [o for o in cls.feedthrough if o not in cls.outputs]
             wrong += [i for reads in cls.feedthrough.values() for i in reads if i not in cls.inputs]

@@ -19,9 +19,9 @@ the events' conditions (name -> number), and ``effects(t, x, u, d)`` each event'
   is a discrete state that events switch, not a sign taken of a state inside ``rhs``.
 - Adaptive steps (:data:`ADAPTIVE`): diffrax's error-controlled solvers (explicit Runge-Kutta pairs,
   and ESDIRK methods for stiff models) over the step, with diffrax's located events (Newton on the
-  dense output, optimistix): after the effects the solve resumes from just past the event, up to
-  ``max_events`` times within one step. diffrax stops for one event at a time; another crossed in
-  the same internal step of its solver applies with it, at its time.
+  dense output, optimistix) on one condition, the earliest of the events': after the effects the
+  solve resumes from just past the event, up to ``max_events`` times within one step. Events
+  crossed at the same time (within the tolerance) apply together, in the system's order.
 """
 
 from __future__ import annotations
@@ -30,8 +30,6 @@ import functools
 
 import jax
 import jax.numpy as jnp
-
-from .component import EVENT_DIRECTIONS
 
 #: Fixed-step explicit Runge-Kutta methods as Butcher tableaux (nodes c, matrix a, weights b):
 #: Simulink's ode1, ode2 and ode4.
@@ -206,36 +204,58 @@ def adaptive_step(method: str, derivative, conditions, effects, events: dict[str
     adjoint = diffrax.ForwardMode() if forward_mode else diffrax.RecursiveCheckpointAdjoint()
     end_s, inputs_at = time_s + step_s, _inputs_between(inputs, next_inputs, time_s, step_s)
     term = diffrax.ODETerm(lambda t, y, d: derivative(t, y, inputs_at(t), d))
-    event = None
-    if events:
-        def condition(name):
-            return lambda t, y, args, **_: conditions(t, y, inputs_at(t), args)[name]
-        event = diffrax.Event({name: condition(name) for name in events},
-                              root_finder=optx.Newton(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S),
-                              direction={name: EVENT_DIRECTIONS[way] for name, way in events.items()})
 
     def solve(carry):
         start, y0, d = carry
+        event = None
+        if events:  # one condition, the earliest of the events: each oriented to fall through zero at
+            # its crossing, among those armed at the start (on the side they cross from). (diffrax
+            # locates several events crossed in one of its steps together, at a time that is none of
+            # theirs; this locates the first, and the others apply with it only if crossed by then.)
+            before = conditions(start, y0, inputs_at(start), d)
+            signs = {name: {"falling": 1.0, "rising": -1.0}.get(way, jnp.where(before[name] < 0.0, -1.0, 1.0))
+                     for name, way in events.items()}
+            armed = {name: signs[name] * before[name] > 0.0 for name in events}
+
+            def earliest(t, y, args, **_):
+                values = conditions(t, y, inputs_at(t), args)
+                first = functools.reduce(jnp.minimum, [jnp.where(armed[name], signs[name] * values[name], jnp.inf)
+                                                       for name in events])
+                return jnp.where(jnp.isfinite(first), first, 1.0)
+            # bisection within diffrax's step (which brackets the crossing): robust where a crossing is
+            # nearly a tangency (a dead point at an event's position), where Newton stalls; flip: it
+            # falls through zero (no bracket check, whose host callback would keep the compiled run
+            # out of the persistent cache)
+            event = diffrax.Event(earliest, root_finder=optx.Bisection(rtol=0.0, atol=EVENT_TIME_TOLERANCE_S,
+                                                                       flip=True), direction=False)
         # throw=False: a failed solve (too many steps) gives NaN states, which the run reports as a
         # divergence, instead of a host callback that would keep the run out of the persistent cache
         solution = diffrax.diffeqsolve(term, solver, start, end_s, step_s, y0, args=d, event=event,
                                        stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
                                        saveat=diffrax.SaveAt(t1=True), throw=False,
                                        adjoint=adjoint)
-        stop, y = solution.ts[-1], jnp.where(diffrax.is_okay(solution.result), solution.ys[-1], jnp.nan)
-        if events:  # diffrax stops for one event (the first by name of those crossed in its last step):
-            # the others crossed since the solve's start are applied with it, just past the crossing
-            # (an Euler step of twice the tolerance), so that the next solve starts beyond it
-            happened = jnp.any(jnp.stack(list(solution.event_mask.values())))
+        # a failed solve gives NaN states; a bisection that ran out of steps has its interval at the
+        # time's resolution already (its other test, |condition| < atol, fails where the condition
+        # is steep: a speed's at a dead point), so its event stands
+        bisected = solution.result == diffrax.RESULTS.promote(optx.RESULTS.nonlinear_max_steps_reached)
+        okay = diffrax.is_okay(solution.result) | bisected
+        stop, y = solution.ts[-1], jnp.where(okay, solution.ys[-1], jnp.nan)
+        if events:  # the events crossed by then apply, just past the crossing (an Euler step of twice
+            # the tolerance), so that the next solve starts beyond it; with them the one located
+            happened = jnp.asarray(solution.event_mask)
             nudge = jnp.where(happened, jnp.minimum(2.0 * EVENT_TIME_TOLERANCE_S, end_s - stop), 0.0)
             y, stop = y + nudge * derivative(stop, y, inputs_at(stop), d), stop + nudge
-            since = _crossings(conditions(start, y0, inputs_at(start), d), conditions(stop, y, inputs_at(stop), d),
-                               events)
+            after = conditions(stop, y, inputs_at(stop), d)
+            ahead = jnp.stack([jnp.where(armed[name], signs[name] * after[name], jnp.inf) for name in events])
+            located = jnp.argmin(ahead)
             y, d = apply_events(effects, events, stop, y, d, inputs_at(stop),
-                                {name: happened & (solution.event_mask[name] | since[name]) for name in events})
+                                {name: happened & ((ahead[i] <= 0.0) | (located == i))
+                                 for i, name in enumerate(events)})
         return stop, y, d
 
-    carry = (jnp.asarray(time_s, dtype=float), x, discrete)
-    for _ in range(1 + (max_events if events else 0)):
-        carry = jax.lax.cond(carry[0] < end_s, solve, lambda c: c, carry)
+    # one solve in the compiled program, run again after each event (static bounds: reverse-differentiable)
+    carry = jax.lax.fori_loop(0, 1 + (max_events if events else 0),
+                              lambda _, c: jax.lax.cond((c[0] < end_s) & jnp.isfinite(c[1]).all(), solve,
+                                                        lambda c: c, c),  # a diverged state is not solved on
+                              (jnp.asarray(time_s, dtype=float), x, discrete))
     return carry[1], carry[2]

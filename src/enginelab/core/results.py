@@ -13,6 +13,24 @@ from ..errors import unknown_choice
 from ..io import atomic_write
 from ..units import unit_of
 
+#: the discrete states a Simulation with stop events adds: which stop ended the run (0: none yet; k:
+#: the k-th of ``stop_at`` and the system's failures), when, and the occurrences of ``stop_at`` left
+#: before the run ends (1 unless an initial state says more)
+STOP, STOP_TIME, STOPS_LEFT = "simulation.stop_count", "simulation.stop_time_s", "simulation.stops_left_count"
+STOP_STATES = (STOP, STOP_TIME, STOPS_LEFT)
+
+
+@dataclasses.dataclass(frozen=True)
+class Failure:
+    """Why a run ended early: the event (dotted name), what it means and when it happened."""
+
+    event: str
+    reason: str
+    time_s: float
+
+    def __str__(self) -> str:
+        return f"{self.reason} (event {self.event} at t = {self.time_s:.6g} s)"
+
 
 @dataclasses.dataclass(frozen=True)
 class Result:
@@ -33,6 +51,30 @@ class Result:
     @property
     def names(self) -> list[str]:
         return list(self.signals)
+
+    def _stop(self) -> tuple[str, str | None, float] | None:
+        """The stop event that ended a single run (name, its failure's meaning or None, time), or None."""
+        if STOP not in self.signals:
+            return None
+        if self._members() is not None:
+            raise ValueError("a batch's members end each their own way: ask result.member(i)")
+        code = int(np.asarray(self.signals[STOP])[-1])
+        if not code:
+            return None
+        name, reason = self.metadata["stops"][code - 1]
+        return name, reason, float(np.asarray(self.signals[STOP_TIME])[-1])
+
+    @property
+    def failure(self) -> Failure | None:
+        """The failure that ended the run early (a failure event of a component), or None."""
+        stop = self._stop()
+        return Failure(*stop) if stop is not None and stop[1] is not None else None
+
+    @property
+    def stopped(self) -> bool:
+        """Whether the run ended at the Simulation's ``stop_at`` event (not by a failure)."""
+        stop = self._stop()
+        return stop is not None and stop[1] is None
 
     def final(self) -> dict[str, float | np.ndarray]:
         """Every signal's last value: a number, or an array (one per batch member, or an array-valued

@@ -31,7 +31,7 @@ from ..errors import ParameterError, Problem, SimulationError, unknown_choice
 from ..params import bounds_text, violates
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step, switched_by_update
 from .preparation import prepared
-from .results import Result
+from .results import STOP, STOP_STATES, STOP_TIME, STOPS_LEFT, Result
 from .system import System, SystemParams
 from .tangent import run_steps
 
@@ -77,6 +77,9 @@ CHUNK_STEPS = 32
 #: (a call costs about 0.5 ms with the parameters as arguments: 10 000 steps of idle-4 in 3 segments
 #: took 6.1 ms against 4.5 in one)
 SEGMENT_STEPS = 16384
+#: steps of a segment of ``run`` for a system that may end early (stop events): it goes no further
+#: than the segment it ended in
+STOP_SEGMENT_STEPS = 1024
 #: recorded points whose outputs are evaluated together (vectorised) after the run
 OUTPUT_BATCH = 4096
 #: the most states whose fixed-step run is differentiated by its tangent-linear recurrence
@@ -128,6 +131,13 @@ class Simulation:
     is one large expression runs faster so (the crank-angle cylinder: 1.4× faster, and it compiles
     in half the time), a model of many small components slower.
 
+    ``stop_at`` names an event that ends the run (at its first occurrence, or at the n-th with the
+    initial state ``simulation.stops_left_count`` = n: a number of cycles); a component's
+    ``failures`` end it too. An ended run holds its states to the end of the recorded points
+    (``run`` stops after the segment it ended in), and its Result says how it ended
+    (``result.stopped``, ``result.failure``). ``forward_mode``: the adaptive solves of ``solve`` are
+    differentiable by ``jax.jvp`` and ``jacfwd`` (diffrax's ``ForwardMode``) instead of by ``grad``.
+
     A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
     applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
 
@@ -138,8 +148,8 @@ class Simulation:
 
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, prepare: bool = True, *,
-                 _crank_speed: str | None = None):
+                 rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, prepare: bool = True,
+                 stop_at: str | None = None, forward_mode: bool = False, *, _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
         if problems := _positive(step, step_s):
             raise ParameterError(problems)
@@ -159,6 +169,8 @@ class Simulation:
             problems.append(Problem("max_events", max_events, "must be a whole number ≥ 1"))
         if isinstance(record, str):
             problems.append(Problem("record", record, "must be a list of output names, e.g. [" + repr(record) + "]"))
+        if stop_at is not None and stop_at not in system.events:
+            problems.append(unknown_choice("stop_at", stop_at, list(system.events)))
         if problems:
             raise ParameterError(problems)
         self.system, self.step_s, self.method = system, float(step_s), method
@@ -177,6 +189,10 @@ class Simulation:
                                                             self.step_s, "step_s")
                 problems += more
         self._crank_speed = _crank_speed
+        #: the events that end a run: ``stop_at`` (its last occurrence of STOPS_LEFT), then the failures
+        self._stops = ((stop_at,) if stop_at else ()) + tuple(system.failures)
+        self._stop_at = stop_at
+        stop_states = STOP_STATES if self._stops else ()
         if _crank_speed is not None:
             if _crank_speed not in system.states + system.outputs:
                 choices = list(dict.fromkeys(system.states + system.outputs))
@@ -194,7 +210,7 @@ class Simulation:
         if unknown:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
         continuous = system.states + (("time_s",) if _crank_speed else ())  # in crank angle, time is a state
-        self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + outputs))
+        self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + stop_states + outputs))
         size = self.output_time_s.size * sum(math.prod(system.shapes.get(name, ())) for name in self.signal_names) * 8
         if size > MAX_RECORDED_BYTES:
             raise ParameterError(Problem(duration, duration_s, f"would record {self.output_time_s.size:,} points of "
@@ -202,19 +218,24 @@ class Simulation:
                                          f"{MAX_RECORDED_BYTES / 2**30:g} GiB a run may hold: a shorter run or a "
                                          "longer step; in Python also fewer points (output_step_s) or signals "
                                          "(record)"))
-        self._states, self._discrete = _Layout(continuous, system.shapes), _Layout(system.discrete_states,
-                                                                                   system.shapes)
-        self._carried = _Layout(continuous + system.discrete_states, system.shapes)
+        self._states = _Layout(continuous, system.shapes)
+        self._discrete = _Layout(system.discrete_states + stop_states, system.shapes)
+        self._carried = _Layout(continuous + system.discrete_states + stop_states, system.shapes)
         self._recorded = _Layout(self.signal_names, system.shapes)
         self._metadata = {"integrator": self.method, "system": system.name,
                           **({"step_rad": self.step_s, "independent": "crank_angle_rad", "speed": _crank_speed}
-                             if _crank_speed else {"step_s": self.step_s, "independent": "time_s"})}
+                             if _crank_speed else {"step_s": self.step_s, "independent": "time_s"}),
+                          **({"stops": tuple((name, system.failures.get(name)) for name in self._stops)}
+                             if self._stops else {})}
         #: chunks (of recorded points) in a block; the steps of a segment of ``run``
         self._block_chunks = max(1, CHUNK_STEPS // self._decimation) if system.events and method in METHODS else 1
         unit = self._decimation * self._block_chunks
-        self._segment_steps = unit * -(-min(self.steps, SEGMENT_STEPS) // unit)
-        self._compiled = {traced: self._compile(functools.partial(self._integrate, traced=traced))
-                          for traced in (False, True)}
+        # a run that may end early goes in shorter segments, and stops after the one it ended in
+        longest = STOP_SEGMENT_STEPS if self._stops else SEGMENT_STEPS
+        self._segment_steps = unit * -(-min(self.steps, longest) // unit)
+        self._compiled = {False: self._compile(functools.partial(self._integrate, traced=False)),
+                          True: self._compile(functools.partial(self._integrate, traced=True,
+                                                                forward_mode=bool(forward_mode)))}
         self._segment_run = self._compile(lambda p, vector, inputs, offset: self._integrate(p, vector, inputs, False,
                                                                                             offset=offset))
         self._start_vector = self._compile(lambda p, initial_state: self._carried.pack(self._start(p, initial_state),
@@ -241,7 +262,8 @@ class Simulation:
     def _start(self, params, initial_state) -> dict:
         """The states at the start: from the parameters, except those given in ``initial_state``."""
         system = self.system
-        return {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0,
+        stops = {STOP: 0.0, STOP_TIME: 0.0, STOPS_LEFT: 1.0} if self._stops else {}
+        return {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0, **stops,
                 **initial_state}
 
     @classmethod
@@ -314,26 +336,40 @@ class Simulation:
                 values[name] = v.reshape(*shape, *(1,) * len(batch)) if shape else v  # batch axes after its own
             return values
 
+        def running(discrete):  # whether no stop event has ended the run (which then holds its states)
+            return discrete[STOP] == 0.0 if self._stops else True
+
         def step_of(params, given, vector, index, located):  # one step (see step_function for its preparation)
             def derivative(point, x, u, discrete):
                 states = named(x, discrete)
                 t = time_of(point, states)
                 rates = system.rhs(t, states, u, params)
                 if not angle:
-                    return self._states.pack(rates, batch)
-                # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω: the vector of time rates divided at once (a
-                # division of each rate before packing costs a kernel each)
-                speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
-                return self._states.pack({**rates, "time_s": jnp.ones_like(speed)}, batch) / speed
+                    vector = self._states.pack(rates, batch)
+                else:  # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω: the vector of time rates divided at once (a
+                    # division of each rate before packing costs a kernel each)
+                    speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
+                    vector = self._states.pack({**rates, "time_s": jnp.ones_like(speed)}, batch) / speed
+                return jnp.where(running(discrete), vector, 0.0) if self._stops else vector
 
             def conditions(point, x, u, discrete):
                 states = named(x, discrete)
-                return system.event_conditions(time_of(point, states), states, u, params)
+                values = system.event_conditions(time_of(point, states), states, u, params)
+                # a run that has ended holds every condition at 1: none crosses again
+                return {k: jnp.where(running(discrete), v, 1.0) for k, v in values.items()} if self._stops else values
 
             def effects(point, x, u, discrete):
                 states = self._states.unpack(x)
-                return {event: (self._states.pack({**states, **new_x}, batch), new_d) for event, (new_x, new_d)
-                        in system.on_events(time_of(point, states), states, discrete, u, params).items()}
+                t = time_of(point, states)
+                out = system.on_events(t, states, discrete, u, params)
+                for index, name in enumerate(self._stops):  # a stop event ends the run, at its time
+                    new_x, new_d = out[name]
+                    left = discrete[STOPS_LEFT] - (1.0 if name == self._stop_at else 0.0)
+                    ends = running(discrete) & ((left <= 0.0) | (name != self._stop_at))
+                    out[name] = (new_x, {**new_d, STOPS_LEFT: left, STOP: jnp.where(ends, index + 1.0, discrete[STOP]),
+                                         STOP_TIME: jnp.where(ends, t, discrete[STOP_TIME])})
+                return {event: (self._states.pack({**states, **new_x}, batch), new_d)
+                        for event, (new_x, new_d) in out.items()}
 
             def advance(t, x, discrete, u, u_next, located):
                 if self.method in ADAPTIVE:
@@ -356,6 +392,9 @@ class Simulation:
             before = (x, discrete)
             x, discrete = system.update(time_of(t + dt, self._states.unpack(x)), self._states.unpack(x), discrete,
                                         u_next, params, due)
+            if self._stops:  # an ended run holds its states
+                x, discrete = jax.tree.map(functools.partial(jnp.where, running(before[1])), (x, discrete),
+                                           (self._states.unpack(before[0]), before[1]))
             if system.events and self.method in METHODS:
                 (x, discrete), switched = switched_by_update(conditions, effects, system.events, t + dt, before,
                                                              (self._states.pack(x, batch), discrete), u_next, located)
@@ -530,7 +569,7 @@ class Simulation:
         """The initial states given, continuous or discrete (the others come from the parameters), as
         arrays of ``xp``; concrete values are checked (finite, of the state's shape, or (B,) per
         member of a batch). A run continues another from its final states."""
-        known = self.system.states + self.system.discrete_states
+        known = self.system.states + self.system.discrete_states + (STOP_STATES if self._stops else ())
         unknown = [k for k in (initial_state or {}) if k not in known]
         if unknown:
             raise ParameterError([unknown_choice("initial_state", k, list(known)) for k in unknown])
@@ -610,20 +649,24 @@ class Simulation:
             table[first:first + len(rows)] = rows
             if progress is not None:
                 progress(min((offset + length) / self.steps, 1.0))
+            ended = self._stops and float(vector[self._carried.offsets[STOP]]) != 0.0
+            if ended or not np.isfinite(np.asarray(vector[:self._states.size])).all():  # the points to this
+                table = table[:first + len(rows)]  # segment's end: held after a stop, or past a divergence
+                break
         return self._checked(table)
 
     def _checked(self, table) -> Result:
         """The Result of a concrete run's table, once its states are finite throughout and, in crank
         angle, its time advances with the angle (a :class:`SimulationError` says where not)."""
-        signals = self._split(np.asarray(table))
-        _check_finite(signals, self.output_time_s, self.system.states, angle=self._crank_speed is not None)
+        signals, points = self._split(np.asarray(table)), self.output_time_s[:len(table)]
+        _check_finite(signals, points, self.system.states, angle=self._crank_speed is not None)
         if self._crank_speed is not None:  # time must advance with the angle: ω > 0 throughout
             stopped = np.flatnonzero(~(np.diff(signals["time_s"]) > 0.0))
             if stopped.size:
-                point = float(self.output_time_s[stopped[0]])
+                point = float(points[stopped[0]])
                 raise SimulationError(f"speed {self._crank_speed}", f"{math.degrees(point):.6g}° of crank from the "
                                       "run's start", "fell to zero (a run in crank angle needs a turning shaft)", point)
-        return self._result(self.output_time_s, signals)
+        return self._result(points, signals)
 
     def sensitivities(self, params: SystemParams | None = None, inputs: Mapping[str, object] | None = None,
                       wrt: Iterable[str] = (), initial_state: Mapping[str, float] | None = None

@@ -44,6 +44,8 @@ class System(Component):
         self.discrete_states = tuple(f"{c.name}.{s}" for c in self.components.values() for s in c.discrete_states)
         self.outputs = tuple(f"{c.name}.{o}" for c in self.components.values() for o in c.outputs)
         self.events = {f"{c.name}.{e}": way for c in self.components.values() for e, way in c.events.items()}
+        #: the events that end a run as failed (dotted name -> what it means)
+        self.failures = {f"{c.name}.{e}": why for c in self.components.values() for e, why in c.failures.items()}
         #: the shape of every array-valued signal (dotted name); the others are scalars
         self.shapes = {f"{c.name}.{k}": tuple(v) for c in self.components.values() for k, v in c.shapes.items()}
         #: the allowed range of each bounded input (dotted name -> bounds, see Component.input_bounds)
