@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from enginelab.components import cylinder_cycle as cc
 from enginelab.core.integrators import runge_kutta_step
 from enginelab.errors import ParameterError
-from enginelab.physics import gas, ideal_cycles, kinematics, single_zone
+from enginelab.physics import gas, heat_transfer, ideal_cycles, kinematics, single_zone
 
 KAPPA = 1.4
 CLOSED = cc.CylinderParams(intake_max_lift_m=0.0, exhaust_max_lift_m=0.0, heat_transfer_ratio=0.0)
@@ -38,6 +38,31 @@ def test_a_motored_adiabatic_closed_cylinder_follows_its_isentrope_and_returns_t
     np.testing.assert_allclose(pressure * volume ** KAPPA, pressure[0] * volume[0] ** KAPPA, rtol=1e-8)
     assert pressure[-1] == pytest.approx(1e5, rel=1e-10)
     assert pressure.max() == pytest.approx(1e5 * 10.0 ** KAPPA, rel=1e-9)  # at TDC, ε = 10
+
+
+def test_woschnis_motored_pressure_is_the_motored_cylinders_own():
+    """The default cylinder (temperature-dependent gases, valves, residual gas) run unfired and
+    adiabatic: from inlet valve closing to exhaust valve opening its pressure is the motored
+    pressure its wall heat uses (Woschni's p_m, Heywood 1988 eq. 12.19) to 1e-7; a polytropic
+    exponent of 1.32 would put it 13 % low at TDC."""
+    model, p, c = cc.CylinderModel(), cc.CylinderParams(wiebe_share_frac=(0.0,), heat_transfer_ratio=0.0), \
+        cc.CycleConditions()
+    angles, history, latches, _ = cc.run_cycles(model, p, c)
+    closed = (angles > cc.in_cycle_rad(p.intake_closes_rad)) & (angles < cc.in_cycle_rad(p.exhaust_opens_rad))
+    pressure = jax.vmap(lambda a, x: cc.pressure_pa(model, p, a, x))(angles, history)
+    motored, _ = jax.vmap(lambda a, held: cc.motored_state(model, cc.volume_m3(a, p), held))(angles, latches)
+    np.testing.assert_allclose(np.asarray(pressure)[closed], np.asarray(motored)[closed], rtol=1e-7)
+    assert float(pressure.max()) > 20e5  # compressed: about 23 bar at TDC
+    # so the wall heat's gas velocity has no combustion term on this trace: w = C_1 S̄_p from the
+    # start of combustion on (where C_2 applies)
+    walls = p.replace(heat_transfer_ratio=1.0)
+    used = jax.vmap(lambda a, x, held: cc.signals(model, walls, c, a, x, held)["heat_transfer_coefficient_w_m2k"])(
+        angles, history, latches)
+    burning = closed & (angles > latches[:, cc.LATCHED.index("start_of_combustion_rad")])
+    velocity = heat_transfer.WOSCHNI_C1_CLOSED * kinematics.mean_piston_speed_m_s(p.stroke_m, c.speed_rad_s)
+    np.testing.assert_allclose(np.asarray(used)[burning], np.asarray(heat_transfer.woschni_coefficient_w_m2k(
+        p.bore_m, pressure, history[:, cc.STATES.index("temperature_k")], velocity))[burning], rtol=1e-6)
+    assert burning.sum() > 100
 
 
 def _otto_eff(duration_deg):

@@ -5,8 +5,8 @@ import math
 
 import pytest
 
+from enginelab.physics import gas, kinematics
 from enginelab.physics import heat_transfer as h
-from enginelab.physics import kinematics
 
 
 def test_the_chamber_surface_is_head_crown_and_the_wetted_liner():
@@ -20,13 +20,28 @@ def test_the_chamber_surface_is_head_crown_and_the_wetted_liner():
 
 
 def test_the_combustion_term_of_the_gas_velocity_vanishes_on_the_motored_pressure():
-    volume, reference = 1e-4, 5e-4
-    motored = h.motored_pressure_pa(volume, 1e5, reference)
-    assert float(motored) == pytest.approx(1e5 * 5 ** 1.32)
-    args = (8.0, motored, motored, 5e-4, 350.0, 1e5, reference, h.WOSCHNI_C2_CLOSED, h.WOSCHNI_C3_COMBUSTION)
+    args = (8.0, 30e5, 30e5, 5e-4, 350.0, 1e5, 5e-4, h.WOSCHNI_C1_CLOSED, h.WOSCHNI_C2_COMBUSTION)
     assert float(h.woschni_velocity_m_s(*args)) == pytest.approx(2.28 * 8.0)
-    fired = float(h.woschni_velocity_m_s(8.0, motored + 30e5, *args[2:]))
+    fired = float(h.woschni_velocity_m_s(8.0, 60e5, *args[2:]))
     assert fired > 2.28 * 8.0  # combustion stirs the gas
+
+
+def test_the_motored_state_of_a_constant_property_gas_is_its_isentrope():
+    """With constant κ the isentrope is p V^κ = const and T V^(κ-1) = const (Kiencke & Nielsen eq. 2.58)."""
+    kappa = 1.35
+    pressure, temperature = h.motored_state(1e-4, 1e5, 5e-4, 350.0, gas.constant_property_gas(kappa))
+    assert float(pressure) == pytest.approx(1e5 * 5 ** kappa, rel=1e-12)
+    assert float(temperature) == pytest.approx(350.0 * 5 ** (kappa - 1.0), rel=1e-12)
+
+
+def test_the_motored_state_of_air_has_the_entropy_it_started_with():
+    """Air's κ falls as it heats: compressed fivefold from 350 K, its motored pressure lies below
+    the isentrope of its starting κ, and its entropy is the start's (ds = 0, eq. 2.10)."""
+    air = gas.air()
+    pressure, temperature = h.motored_state(1e-4, 1e5, 5e-4, 350.0, air)
+    assert float(gas.entropy_j_kgk(air, temperature, pressure)) == pytest.approx(
+        float(gas.entropy_j_kgk(air, 350.0, 1e5)), abs=1e-9)
+    assert float(pressure) < 1e5 * 5 ** float(gas.heat_capacity_ratio(air, 350.0))
 
 
 def test_heat_flows_from_the_hotter_side_and_not_without_gas_motion():
@@ -43,3 +58,20 @@ def test_the_coefficient_near_firing_tdc_is_of_the_published_order():
     speed = kinematics.mean_piston_speed_m_s(0.086, 2000 * math.pi / 30)
     coefficient = float(h.woschni_coefficient_w_m2k(0.086, 50e5, 2200.0, 2.28 * speed + 10.0))
     assert 500.0 < coefficient < 4000.0
+
+
+def test_the_coefficient_at_unit_state_is_heywoods_constant():
+    """Heywood (1988) eq. 12.19, h = 3.26 B^-0.2 p^0.8 T^-0.55 w^0.8 with p in kPa: at B = 1 m,
+    p = 1 kPa, T = 1 K and w = 1 m/s it is its constant, 3.26 W/(m²·K)."""
+    assert float(h.woschni_coefficient_w_m2k(1.0, 1000.0, 1.0, 1.0)) == pytest.approx(3.26, rel=1e-14)
+
+
+@pytest.mark.parametrize("argument, power", [(0, -0.2), (1, 0.8), (2, -0.55), (3, 0.8)])
+def test_the_coefficient_scales_with_heywoods_powers(argument, power):
+    """Doubling the bore, pressure, temperature or velocity multiplies h by 2 to the power of
+    Heywood's eq. 12.19 (Woschni 1967): -0.2, 0.8, -0.55, 0.8."""
+    state = [0.086, 40e5, 1500.0, 15.0]
+    doubled = list(state)
+    doubled[argument] *= 2.0
+    ratio = float(h.woschni_coefficient_w_m2k(*doubled) / h.woschni_coefficient_w_m2k(*state))
+    assert ratio == pytest.approx(2.0 ** power, rel=1e-12)

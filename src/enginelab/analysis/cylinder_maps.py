@@ -53,7 +53,7 @@ def _points(model, p, conditions, target, cycles, iterations, steps_per_cycle, t
         conditions)
 
 
-def _ignition_for(p, c, latched, ignition, ca50_error, ivc, evo):
+def _ignition_for(model, p, c, latched, ignition, ca50_error, ivc, evo):
     """The ignition angle whose start of combustion is the present one less ``ca50_error`` (CA50
     moves with the start of combustion): the root of SOC(α_ign) = target on the branch where SOC
     rises with α_ign (optimistix's bisection), from the angle of the earliest SOC on. Advancing the
@@ -62,7 +62,7 @@ def _ignition_for(p, c, latched, ignition, ca50_error, ivc, evo):
     import optimistix as optx
 
     def start(angle):
-        return cc.start_of_combustion_rad(p, dataclasses.replace(c, ignition_rad=angle), latched)
+        return cc.start_of_combustion_rad(model, p, dataclasses.replace(c, ignition_rad=angle), latched)
     wanted = start(ignition) - ca50_error
     low, high = ivc + cc.IGNITION_MARGIN_RAD, jnp.minimum(evo - cc.IGNITION_MARGIN_RAD, 0.0)
     candidates = jnp.linspace(low, high, IGNITION_SAMPLES)
@@ -110,7 +110,7 @@ def _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, m
     def iteration(carry, _):
         start, ignition = carry
         end, kpis = run(start, ignition)
-        following = _ignition_for(p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo) if targeted \
+        following = _ignition_for(model, p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo) if targeted \
             else ignition
         return (end, following), kpis
     (end, ignition), figures = jax.lax.scan(iteration, (cc.initial_state(model, p, c), c.ignition_rad), None,

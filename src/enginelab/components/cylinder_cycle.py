@@ -222,13 +222,25 @@ def volume_m3(angle_rad, p: CylinderParams):
                                          p.compression_ratio, g["pin_offset_m"])
 
 
-def start_of_combustion_rad(p: CylinderParams, c: CycleConditions, latched):
-    """The ignition angle plus ω τ_id, τ_id (eq. 3.20) at the motored state of the ignition angle:
-    polytropic (n = 1.32) from the state latched at IVC."""
-    ratio = latched[_L["ivc_volume_m3"]] / volume_m3(c.ignition_rad, p)
-    n = heat_transfer.MOTORED_POLYTROPIC_EXPONENT
-    pressure = latched[_L["ivc_pressure_pa"]] * ratio ** n
-    temperature = latched[_L["ivc_temperature_k"]] * ratio ** (n - 1.0)
+def motored_state(model: CylinderModel, volume_m3, latched):
+    """(p_m, T_m): the charge latched at IVC compressed isentropically to ``volume_m3`` with its
+    temperature-dependent properties (:func:`~enginelab.physics.heat_transfer.motored_state`): the
+    pressure and temperature of the closed, adiabatic cylinder unfired. The charge's burned share
+    is what of the trapped mass m = p V/(R_b T) + m_a (1 - R_a/R_b) (eq. 2.1) is not fresh."""
+    fresh, burned = model.gases()
+    pressure, volume, temperature = (latched[_L[name]] for name in ("ivc_pressure_pa", "ivc_volume_m3",
+                                                                    "ivc_temperature_k"))
+    fresh_kg = latched[_L["trapped_fresh_kg"]]
+    burned_kg = (pressure * volume / temperature - fresh_kg * fresh.gas_constant_j_kgk) / burned.gas_constant_j_kgk
+    share = jnp.clip(burned_kg / (fresh_kg + burned_kg), 0.0, 1.0)
+    return heat_transfer.motored_state(volume_m3, pressure, volume, temperature,
+                                       single_zone.mixture_gas(fresh, burned, share))
+
+
+def start_of_combustion_rad(model: CylinderModel, p: CylinderParams, c: CycleConditions, latched):
+    """The ignition angle plus ω τ_id, τ_id (eq. 3.20) at the motored state of the ignition angle
+    (:func:`motored_state`)."""
+    pressure, temperature = motored_state(model, volume_m3(c.ignition_rad, p), latched)
     delay = p.ignition_delay_ratio * combustion.ignition_delay_s(temperature, pressure,
                                                                  p.ignition_activation_temperature_k)
     return c.ignition_rad + combustion.delay_angle_rad(delay, c.speed_rad_s)
@@ -278,12 +290,12 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
     # closed from IVC to EVO (to within the angles' rounding: a step that ends at IVC closes there)
     closed = ((angle_rad >= in_cycle_rad(p.intake_closes_rad) - ANGLE_TOLERANCE_RAD)
               & (angle_rad < in_cycle_rad(p.exhaust_opens_rad) - ANGLE_TOLERANCE_RAD))
-    motored = heat_transfer.motored_pressure_pa(volume, latched[_L["ivc_pressure_pa"]], latched[_L["ivc_volume_m3"]])
+    motored, _ = motored_state(model, volume, latched)
     velocity = heat_transfer.woschni_velocity_m_s(
         kinematics.mean_piston_speed_m_s(p.stroke_m, speed), pressure, motored, displaced_volume_m3(p),
         latched[_L["ivc_temperature_k"]], latched[_L["ivc_pressure_pa"]], latched[_L["ivc_volume_m3"]],
-        jnp.where(closed, heat_transfer.WOSCHNI_C2_CLOSED, heat_transfer.WOSCHNI_C2_GAS_EXCHANGE),
-        jnp.where(closed & (angle_rad >= start), heat_transfer.WOSCHNI_C3_COMBUSTION, 0.0))
+        jnp.where(closed, heat_transfer.WOSCHNI_C1_CLOSED, heat_transfer.WOSCHNI_C1_GAS_EXCHANGE),
+        jnp.where(closed & (angle_rad >= start), heat_transfer.WOSCHNI_C2_COMBUSTION, 0.0))
     coefficient = p.heat_transfer_ratio * heat_transfer.woschni_coefficient_w_m2k(p.bore_m, pressure, temperature,
                                                                                   velocity)
     travel = kinematics.piston_travel_m(angle_rad, g["crank_radius_m"], g["rod_length_m"], g["pin_offset_m"])
@@ -329,7 +341,7 @@ def _latch(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_ra
     frac = x[_S["burned_kg"]] / mass
     pressure = mass * single_zone.mixture_gas_constant_j_kgk(fresh, burned, frac) * x[_S["temperature_k"]] / volume
     now = jnp.stack(jnp.broadcast_arrays(x[_S["fresh_kg"]], pressure, volume, x[_S["temperature_k"]], 0.0 * pressure))
-    now = now.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(p, c, now))
+    now = now.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, now))
     follows = ((angle_rad > CYCLE_START_RAD + ANGLE_TOLERANCE_RAD)
                & (angle_rad <= in_cycle_rad(p.intake_closes_rad) + ANGLE_TOLERANCE_RAD))
     return jnp.where(follows, now, latched)
@@ -360,7 +372,7 @@ def initial_state(model: CylinderModel, p: CylinderParams, c: CycleConditions):
     x = jnp.zeros(len(STATES)).at[_S["burned_kg"]].set(residual)
     x = x.at[_S["temperature_k"]].set(c.exhaust_temperature_k)
     latched = jnp.stack([0.0, c.intake_pressure_pa, volume_m3(-jnp.pi, p), c.intake_temperature_k, 0.0])
-    return x, latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(p, c, latched))
+    return x, latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, latched))
 
 
 #: the operating point's fields, which are the cylinder's inputs
@@ -496,9 +508,9 @@ def charged_state(model: CylinderModel, p: CylinderParams, c: CycleConditions, p
     fresh, _ = model.gases()
     volume = volume_m3(angle_rad, p)
     x = jnp.zeros(len(STATES)).at[_S["fresh_kg"]].set(gas.mass_kg(fresh, pressure_pa, temperature_k, volume))
-    latched = jnp.stack([0.0, pressure_pa, volume, temperature_k, 0.0])
+    latched = jnp.stack([x[_S["fresh_kg"]], pressure_pa, volume, temperature_k, 0.0])
     return (x.at[_S["temperature_k"]].set(temperature_k),
-            latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(p, c, latched)))
+            latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, latched)))
 
 
 @functools.partial(jax.jit, static_argnames=("model", "cycles", "steps_per_cycle", "method"))
@@ -610,7 +622,7 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
         "first_law_residual_frac": (_internal_energy_j(model, history[-1]) - _internal_energy_j(model, history[0])
                                     - energy_in) / fuel_heat,
         "cycle_change_ratio": change,
-        "start_of_combustion_rad": start_of_combustion_rad(p, c, latches[-1]),
+        "start_of_combustion_rad": start_of_combustion_rad(model, p, c, latches[-1]),
     }
 
 

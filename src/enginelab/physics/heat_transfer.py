@@ -1,53 +1,65 @@
 """Heat transfer from the cylinder gas to its walls: Woschni's correlation.
 
-Woschni (1967, SAE 670931; Heywood 1988 eq. 12.19):
+Woschni (1967, SAE 670931) in the form and units of Heywood (1988) eq. 12.19:
 
-    h = C_1 B^-0.2 p^0.8 T^-0.53 w^0.8      [W/(m²·K); B in m, p in kPa, T in K, w in m/s]
-    w = C_2 S̄_p + C_3 (V_h T_r / (p_r V_r)) (p - p_mot)
+    h = 3.26 B^-0.2 p^0.8 T^-0.55 w^0.8      [W/(m²·K); B in m, p in kPa, T in K, w in m/s]
+    w = C_1 S̄_p + C_2 (V_d T_r / (p_r V_r)) (p - p_m)
 
 with the characteristic gas velocity w from the mean piston speed and, during combustion, the
-pressure rise over the motored pressure p_mot (the same cylinder without combustion, polytropic
-from the reference state r, usually inlet valve closing). The constants are Woschni's:
-C_1 = 3.26; C_2 = 6.18 during gas exchange and 2.28 with the valves closed; C_3 = 0 during
-compression and 3.24e-3 m/(s·K) during combustion and expansion; the motored pressure's
-polytropic exponent 1.32 (the set ``libICEpost`` ships, cited there to Woschni 1967).
+pressure rise over the motored pressure p_m (the same cylinder without combustion, from the
+reference state r, usually inlet valve closing). Heywood's constants: C_1 = 6.18 during gas
+exchange and 2.28 during compression, combustion and expansion; C_2 = 0 during gas exchange and
+compression and 3.24e-3 m/(s·K) during combustion and expansion.
+
+The motored pressure is the model's own motored compression: the charge at the reference state
+compressed isentropically with its temperature-dependent properties (what the closed, adiabatic
+cylinder does unfired; the walls' heat, a few per cent of the pressure at TDC, left out).
 """
 
 from __future__ import annotations
 
 import jax.numpy as jnp
 
-#: Woschni's C_1, W/(m²·K) with B in m, p in kPa, T in K, w in m/s
-WOSCHNI_C1 = 3.26
-#: Woschni's C_2 during gas exchange (valves open)
-WOSCHNI_C2_GAS_EXCHANGE = 6.18
-#: Woschni's C_2 with the valves closed (compression, combustion, expansion)
-WOSCHNI_C2_CLOSED = 2.28
-#: Woschni's C_3 during combustion and expansion, m/(s·K) (0 during compression and gas exchange)
-WOSCHNI_C3_COMBUSTION = 3.24e-3
-#: polytropic exponent of the motored pressure
-MOTORED_POLYTROPIC_EXPONENT = 1.32
+from . import gas
+from .gas import IdealGas
+
+#: the coefficient of Heywood eq. 12.19, W/(m²·K) with B in m, p in kPa, T in K, w in m/s
+WOSCHNI_COEFFICIENT = 3.26
+#: the exponent of the gas temperature in Heywood eq. 12.19
+WOSCHNI_TEMPERATURE_EXPONENT = -0.55
+#: C_1 during gas exchange (valves open)
+WOSCHNI_C1_GAS_EXCHANGE = 6.18
+#: C_1 with the valves closed (compression, combustion, expansion)
+WOSCHNI_C1_CLOSED = 2.28
+#: C_2 during combustion and expansion, m/(s·K) (0 during gas exchange and compression)
+WOSCHNI_C2_COMBUSTION = 3.24e-3
 
 
 def woschni_velocity_m_s(mean_piston_speed_m_s, pressure_pa, motored_pressure_pa, displaced_volume_m3,
-                         reference_temperature_k, reference_pressure_pa, reference_volume_m3, c2, c3):
-    """Woschni's characteristic gas velocity w = C_2 S̄_p + C_3 V_h T_r/(p_r V_r) (p - p_mot), m/s."""
-    combustion = c3 * displaced_volume_m3 * reference_temperature_k / (reference_pressure_pa * reference_volume_m3)
-    return c2 * mean_piston_speed_m_s + combustion * (pressure_pa - motored_pressure_pa)
+                         reference_temperature_k, reference_pressure_pa, reference_volume_m3, c1, c2):
+    """Woschni's characteristic gas velocity w = C_1 S̄_p + C_2 V_d T_r/(p_r V_r) (p - p_m), m/s
+    (Heywood 1988 eq. 12.19)."""
+    combustion = c2 * displaced_volume_m3 * reference_temperature_k / (reference_pressure_pa * reference_volume_m3)
+    return c1 * mean_piston_speed_m_s + combustion * (pressure_pa - motored_pressure_pa)
 
 
 def woschni_coefficient_w_m2k(bore_m, pressure_pa, temperature_k, velocity_m_s):
-    """Woschni's heat-transfer coefficient h = 3.26 B^-0.2 p^0.8 T^-0.53 w^0.8 (p in kPa), W/(m²·K);
-    a negative velocity (a motored pressure above the actual one) counts as none."""
-    return (WOSCHNI_C1 * bore_m ** -0.2 * (pressure_pa / 1000.0) ** 0.8 * temperature_k ** -0.53
-            * jnp.maximum(velocity_m_s, 0.0) ** 0.8)
+    """Woschni's heat-transfer coefficient h = 3.26 B^-0.2 p^0.8 T^-0.55 w^0.8 (p in kPa), W/(m²·K)
+    (Heywood 1988 eq. 12.19); a negative velocity (a motored pressure above the actual one) counts
+    as none."""
+    return (WOSCHNI_COEFFICIENT * bore_m ** -0.2 * (pressure_pa / 1000.0) ** 0.8
+            * temperature_k ** WOSCHNI_TEMPERATURE_EXPONENT * jnp.maximum(velocity_m_s, 0.0) ** 0.8)
 
 
-def motored_pressure_pa(volume_m3, reference_pressure_pa, reference_volume_m3,
-                        exponent=MOTORED_POLYTROPIC_EXPONENT):
-    """p_mot = p_r (V_r/V)^n: the cylinder's pressure without combustion, polytropic from the
-    reference state."""
-    return reference_pressure_pa * (reference_volume_m3 / volume_m3) ** exponent
+def motored_state(volume_m3, reference_pressure_pa, reference_volume_m3, reference_temperature_k, charge: IdealGas):
+    """(p_m, T_m): the pressure and temperature of ``charge`` compressed (or expanded) isentropically
+    from the reference state to ``volume_m3``, ds = 0 with its c_v(T) (Kiencke & Nielsen eq. 2.10,
+    :func:`~enginelab.physics.gas.isentropic_temperature_for_volume_k`) and p = p_r (V_r/V)(T/T_r)
+    (eq. 2.1, the mass held)."""
+    temperature = gas.isentropic_temperature_for_volume_k(charge, reference_temperature_k,
+                                                          volume_m3 / reference_volume_m3)
+    return (reference_pressure_pa * reference_volume_m3 / volume_m3 * temperature / reference_temperature_k,
+            temperature)
 
 
 def chamber_surface_m2(bore_m, travel_m, clearance_volume_m3):

@@ -45,6 +45,24 @@ def mixture_heat_capacity_ratio(fresh: IdealGas, burned: IdealGas, burned_frac, 
     return cp / (cp - mixture_gas_constant_j_kgk(fresh, burned, burned_frac))
 
 
+def mixture_gas(fresh: IdealGas, burned: IdealGas, burned_frac) -> IdealGas:
+    """The mixture at a fixed burned mass fraction b as one gas: R = (1 - b) R_a + b R_b and the
+    polynomials' coefficients mass-weighted, R a = (1 - b) R_a a_a + b R_b a_b, so that its c_p, h
+    and s° are the mixture's (eq. 2.28; the entropy of mixing the two, a constant at fixed b, left out).
+    Both gases must share the temperature that splits their polynomials' ranges."""
+    if fresh.t_mid_k != burned.t_mid_k:
+        raise ValueError(f"the gases split their polynomials at {fresh.t_mid_k:g} K and {burned.t_mid_k:g} K")
+    gas_constant = mixture_gas_constant_j_kgk(fresh, burned, burned_frac)
+
+    def weighted(fresh_coefficients, burned_coefficients):
+        return ((1.0 - burned_frac) * fresh.gas_constant_j_kgk * fresh_coefficients
+                + burned_frac * burned.gas_constant_j_kgk * burned_coefficients) / gas_constant
+    return IdealGas(gas_constant, weighted(fresh.coefficients_low, burned.coefficients_low),
+                    weighted(fresh.coefficients_high, burned.coefficients_high), f"{fresh.name} and {burned.name}",
+                    max(fresh.t_min_k, burned.t_min_k), fresh.t_mid_k, min(fresh.t_max_k, burned.t_max_k),
+                    fresh.constant_cp and burned.constant_cp)
+
+
 def mixture_enthalpy_j_kg(fresh: IdealGas, burned: IdealGas, burned_frac, temperature_k):
     """Sensible enthalpy of the mixture, (1 - b) h_s,a(T) + b h_s,b(T)."""
     return ((1.0 - burned_frac) * gas.sensible_enthalpy_j_kg(fresh, temperature_k)
