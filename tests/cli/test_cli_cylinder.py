@@ -81,7 +81,9 @@ def test_heat_release_analyses_the_cylinders_own_trace_and_refuses_bad_traces(tm
     assert 1.3 < figures["compression_exponent"] < 1.4  # below air's 1.4: the walls take heat
     assert abs(figures["pegging_offset_pa"]) < 0.01e5 and abs(math.degrees(figures["tdc_offset_rad"])) < 0.5
     assert math.degrees(figures["ca10_rad"]) < math.degrees(figures["ca50_rad"]) < math.degrees(figures["ca90_rad"])
-    assert figures["ca50_rad"] == pytest.approx(figures["rassweiler_withers_ca50_rad"], abs=math.radians(0.5))
+    burn = json.loads(made.stdout)["kpis"]  # the trace's own burn: its default κ finds CA50 and CA90 within 1°
+    for name in ("ca50_rad", "ca90_rad"):
+        assert figures[name] == pytest.approx(burn[name], abs=math.radians(1.0))
     for name in ("heat_release.png", "log_p_log_v.png", "heat_release.csv"):
         assert (tmp_path / "cycle-heat-release" / name).stat().st_size > 1000
     table = pd.read_csv(trace)

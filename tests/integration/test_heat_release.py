@@ -112,3 +112,28 @@ def test_the_burning_charges_kappa_finds_the_late_burn_that_airs_kappa_misses():
         return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]) - true
     assert found(None)[2] > 4.0
     np.testing.assert_allclose(found("gasoline"), 0.0, atol=0.7)
+
+
+def test_the_default_kappa_finds_a_known_wiebe_burn_on_the_cylinders_own_trace_within_a_degree():
+    """The default SI cylinder (Woschni wall heat, temperature-dependent gases, valves) burning one
+    Wiebe function from its start of combustion α_s: CA_X = α_s + Δα (-ln(1 - X)/a)^(1/(m+1))
+    (the inverse of Heywood 1988 eq. 9.23). From the trace alone, the default κ (the compression's
+    polytropic exponent going to the late expansion's as the charge burns) finds CA10, CA50 and
+    CA90 within 1°; the compression's exponent held constant puts CA90 more than 10° late, the
+    burned gas's lower κ making the expansion look like more burning."""
+    params, conditions = cc.CylinderParams(), cc.CycleConditions()
+    result = cc.simulate(cc.CylinderModel(), params, conditions)
+    start = result.kpis["start_of_combustion_rad"]
+    duration = params.wiebe_duration_rad[0] * float(cc.duration_scale_ratio(params, conditions))
+    known = np.degrees([float(combustion.wiebe_burn_angle_rad(level, start, duration, params.wiebe_shape_ratio[0]))
+                        for level in (0.1, 0.5, 0.9)])
+
+    def found(kappa=None):
+        figures = hr.analyse(result.angles_rad, result.signals["pressure_pa"], lambda a: cc.volume_m3(a, params),
+                             kappa)["figures"]
+        return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]), figures
+    default, figures = found()
+    np.testing.assert_allclose(default, known, atol=1.0)
+    constant, _ = found(figures["compression_exponent"])
+    assert constant[2] - known[2] > 10.0
+    assert figures["expansion_exponent"] < figures["compression_exponent"]

@@ -4,8 +4,9 @@ From the pressure p(α) of one cycle and the cylinder's volume V(α):
 
 - the apparent (net) heat-release rate of a single zone, dQ/dα = κ/(κ-1) p dV/dα + 1/(κ-1) V dp/dα
   (Heywood 1988 section 9.2.2; the first law with the wall heat and crevices left in), with κ a
-  constant, κ(T) of air at the gas's mean temperature T = pV/(mR), or κ(T, x) of the burning
-  charge, its burned share x following the heat released;
+  constant, κ(T) of air at the gas's mean temperature T = pV/(mR), κ(T, x) of the burning
+  charge, its burned share x following the heat released, or (from the trace alone) κ going from
+  the compression's polytropic exponent to the late expansion's as the charge burns;
 - the mass fraction burned of Rassweiler & Withers (SAE 380139): the pressure rise of each step
   beyond the polytropic one, Δp_c = p_{i+1} - p_i (V_i/V_{i+1})^n, referred to one volume and
   summed;
@@ -138,8 +139,26 @@ ANALYSED_WINDOW_RAD = (-1.0471975511965976, 2.0943951023931953)
 COMPRESSION_WINDOW_RAD = (-1.7453292519943295, -0.6981317007977318)  # -100° to -40° before firing TDC
 
 
-#: passes of the burning charge's κ model: κ from the heat released so far, the heat from κ
-BURNING_KAPPA_PASSES = 3
+#: the window of the late expansion (after the burn, before the exhaust valve opens) whose
+#: polytropic exponent the default κ goes to: 90° to 120° after firing TDC
+EXPANSION_WINDOW_RAD = (1.5707963267948966, 2.0943951023931953)
+#: passes of the κ models that follow the burn: κ from the heat released so far, the heat from κ
+KAPPA_PASSES = 3
+
+
+def blended_heat_capacity_ratio(angles_rad, pressure_pa, volume_m3, compression_exponent, expansion_exponent):
+    """κ = n_c + x (n_e - n_c): the compression's polytropic exponent n_c before the burn, the late
+    expansion's n_e after it, and between them as the share x of the heat released so far (from
+    the κ of the pass before, n_c first). With κ the local polytropic exponent the compression and
+    the late expansion release no heat: what their κ leaves out (κ falling with temperature and
+    with the burned gas, the walls' heat) is lumped into the two exponents, which the trace alone
+    gives (no mass, no gas properties)."""
+    kappa = compression_exponent
+    for _ in range(KAPPA_PASSES):
+        heat = cumulative_j(angles_rad, apparent_heat_release_rate_j_rad(angles_rad, pressure_pa, volume_m3, kappa))
+        share = jnp.clip((heat - heat[0]) / (jnp.max(heat) - heat[0]), 0.0, 1.0)
+        kappa = compression_exponent + share * (expansion_exponent - compression_exponent)
+    return kappa
 
 
 def _burning_kappa(angles_rad, pressure_pa, volume_m3, mass_kg, fuel_name: str):
@@ -151,7 +170,7 @@ def _burning_kappa(angles_rad, pressure_pa, volume_m3, mass_kg, fuel_name: str):
     burning = fuels.fuel(fuel_name)
     fresh, burned = gas.air(), fuels.burned_gas(fuel_name)
     kappa = temperature_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, fresh)
-    for _ in range(BURNING_KAPPA_PASSES):
+    for _ in range(KAPPA_PASSES):
         heat = cumulative_j(angles_rad, apparent_heat_release_rate_j_rad(angles_rad, pressure_pa, volume_m3, kappa))
         share = (1.0 + burning.stoichiometric_afr_ratio) * (heat - heat[0]) / burning.lower_heating_value_j_kg / mass_kg
         kappa = burning_heat_capacity_ratio(pressure_pa, volume_m3, mass_kg, share, fresh, burned)
@@ -160,7 +179,7 @@ def _burning_kappa(angles_rad, pressure_pa, volume_m3, mass_kg, fuel_name: str):
 
 def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, trapped_mass_kg=None,
             window_rad=ANALYSED_WINDOW_RAD, compression_rad=COMPRESSION_WINDOW_RAD,
-            peg: bool = False, fuel: str | None = None) -> dict:
+            peg: bool = False, fuel: str | None = None, expansion_rad=EXPANSION_WINDOW_RAD) -> dict:
     """The analysis of one cycle's trace (increasing crank angles from firing TDC, pressures) of a
     cylinder whose volume is ``volume_of_angle(α)``, over ``window_rad`` (default -60° to 120°):
 
@@ -168,14 +187,16 @@ def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, 
       ``compression_rad``; with ``peg`` the offset is added to the trace before the rest;
     - the apparent heat-release rate and its integral with κ given, or, with ``trapped_mass_kg``,
       κ(T) of air at the mean temperature, or with ``fuel`` too, κ(T, x) of the burning charge
-      (:func:`burning_heat_capacity_ratio`; default: κ = the compression's exponent);
+      (:func:`burning_heat_capacity_ratio`); by default κ going from the compression's exponent to
+      that of the expansion in ``expansion_rad`` (default 90° to 120°, which must follow the burn's
+      end) as the charge burns (:func:`blended_heat_capacity_ratio`);
     - the Rassweiler-Withers mass fraction burned with the compression's exponent;
     - the burn points of both (:data:`~enginelab.physics.combustion.BURN_POINT_FRACS`), the peak
       pressure and its angle.
 
-    Gives a dict of figures and of the arrays over the window (``angles_rad``, ``pressure_pa``,
-    ``volume_m3``, ``heat_release_rate_j_rad``, ``heat_released_j``, ``burned_frac``,
-    ``rassweiler_withers_frac``)."""
+    Gives a dict of figures (``expansion_exponent`` too: NaN with no samples there) and of the arrays
+    over the window (``angles_rad``, ``pressure_pa``, ``volume_m3``, ``heat_release_rate_j_rad``,
+    ``heat_released_j``, ``burned_frac``, ``rassweiler_withers_frac``)."""
     angles, pressure = np.asarray(angles_rad, float), np.asarray(pressure_pa, float)
     volume = np.asarray(volume_of_angle(angles))
     compression = (angles >= compression_rad[0]) & (angles <= compression_rad[1])
@@ -185,7 +206,8 @@ def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, 
         pressure = pressure + offset
         exponent = float(polytropic_exponent(pressure, volume, compression))
     inside = (angles >= window_rad[0]) & (angles <= window_rad[1])
-    used = inside | compression
+    expansion = (angles >= expansion_rad[0]) & (angles <= expansion_rad[1])
+    used = inside | compression | expansion
     if not (pressure[used] > 0.0).all():
         from ..errors import ParameterError, Problem
 
@@ -193,17 +215,27 @@ def analyse(angles_rad, pressure_pa, volume_of_angle, heat_capacity_ratio=None, 
         raise ParameterError(Problem(f"pressure at {np.degrees(angles[first]):g}°", float(pressure[first]),
                                      "must be above 0 (absolute; a relative trace needs its pegging offset: --peg)"))
     a, p, v = angles[inside], pressure[inside], volume[inside]
+    expansion_exponent = float(polytropic_exponent(pressure, volume, expansion)) if expansion.sum() > 1 else np.nan
     if trapped_mass_kg is not None and fuel is not None:
         kappa = _burning_kappa(a, p, v, trapped_mass_kg, fuel)
     elif trapped_mass_kg is not None:
         kappa = temperature_heat_capacity_ratio(p, v, trapped_mass_kg)
+    elif heat_capacity_ratio is None:
+        if not np.isfinite(expansion_exponent):
+            from ..errors import ParameterError, Problem
+
+            raise ParameterError(Problem("expansion window", f"{np.degrees(expansion_rad[0]):g}° to "
+                                         f"{np.degrees(expansion_rad[1]):g}°", "must hold samples of the trace "
+                                         "(the default κ needs the late expansion's polytropic exponent)"))
+        kappa = blended_heat_capacity_ratio(a, p, v, exponent, expansion_exponent)
     else:
-        kappa = exponent if heat_capacity_ratio is None else heat_capacity_ratio
+        kappa = heat_capacity_ratio
     rate = apparent_heat_release_rate_j_rad(a, p, v, kappa)
     heat = cumulative_j(a, rate)
     burned = (heat - heat[0]) / (jnp.max(heat) - heat[0])
     weighed = rassweiler_withers_burned_frac(p, v, exponent, float(v.min()))
-    figures = {"compression_exponent": exponent, "pegging_offset_pa": offset,
+    figures = {"compression_exponent": exponent, "expansion_exponent": expansion_exponent,
+               "pegging_offset_pa": offset,
                "tdc_offset_rad": tdc_offset_rad(angles, pressure, volume_of_angle, exponent, compression_rad),
                "heat_released_j": float(jnp.max(heat) - heat[0]),
                "peak_pressure_pa": float(p.max()), "peak_pressure_angle_rad": float(a[np.argmax(p)])}

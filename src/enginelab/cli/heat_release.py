@@ -46,7 +46,9 @@ def heat_release(trace: Annotated[Path, typer.Argument(help="CSV with a crank-an
                                                                           "volume; `enginelab presets --cylinders` "
                                                                           "lists them.")] = "si-2l",
                  kappa: Annotated[Optional[float], typer.Option(help="Constant κ of the first law (default: the "
-                                                                     "compression's polytropic exponent).")] = None,
+                                                                     "compression's polytropic exponent going to "
+                                                                     "the late expansion's, 90° to 120°, as the "
+                                                                     "charge burns).")] = None,
                  trapped_mass: Annotated[Optional[str], typer.Option(help="The trapped mass, e.g. '330mg': κ(T, x) "
                                                                           "of the charge at its mean temperature, "
                                                                           "as the preset's fuel burns, instead.")]
@@ -111,6 +113,7 @@ def _report(figures: dict, fmt_: OutputFormat, files: list[Path]):
             ["peak pressure", figures["peak_pressure_pa"] / 1e5, "bar"],
             ["angle of peak pressure", math.degrees(figures["peak_pressure_angle_rad"]), "°"],
             ["compression's polytropic exponent", figures["compression_exponent"], "-"],
+            ["late expansion's polytropic exponent", figures["expansion_exponent"], "-"],
             ["pegging offset (added: --peg)", figures["pegging_offset_pa"] / 1e5, "bar"],
             ["TDC offset of the angle scale", math.degrees(figures["tdc_offset_rad"]), "°"]]
     for key in figures:

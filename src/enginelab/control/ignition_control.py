@@ -60,7 +60,8 @@ class IgnitionControl:
 
 def _ca50(model, p, angles, history):
     """CA50 of a cycle from its pressure trace: the apparent heat release with the compression's
-    polytropic exponent (as :func:`enginelab.analysis.heat_release.analyse`), over the closed cycle."""
+    polytropic exponent as κ (:func:`enginelab.analysis.heat_release.analyse` with that κ; CA50
+    within about 0.3° of the burn's on the default SI cycle), over the closed cycle."""
     traces = jax.vmap(lambda a, x: cc.pressure_pa(model, p, a, x))(angles, history)
     volume = jax.vmap(lambda a: cc.volume_m3(a, p))(angles)
     first, last = heat_release.COMPRESSION_WINDOW_RAD
