@@ -9,8 +9,12 @@ of them open; they are read as follows:
 
 - N is in rpm where it multiplies a flow with the 120 (2 revolutions per cycle × 60 s per minute)
   and in rad/s in the law of motion (eq. 128), as the nomenclature gives it;
-- K_th = dA/dθ and K_γ = Ψ(p_m/p_0), the flow function of eq. 113, at the point; the third factor
-  of the throttle term (K_f in eq. 139, K_v in eq. 137) is defined nowhere and is taken as 1;
+- K_th = dA/dθ and K_γ = Ψ(p_m/p_0), the flow function of eq. 113, at the point: the factors
+  κ_θ(θ) and κ_γ of the throttle flow the term linearises (eq. 119). Eq. 139 prints a third factor
+  K_f beside them (not the friction coefficient K_f of eq. 131; eq. 137 has K_v alone in place of
+  both it and K_γ); the paper defines it nowhere and gives no value, and eq. 119 has no factor it
+  could stand for, so it is 1 (the value that keeps eq. 139 the linearised eq. 119), an
+  assumption of this reading, not a figure of the paper;
 - c_v ΔT is set so that eq. 130 gives the engine's indicated torque at the point;
 - K_f is the slope of the friction torque with speed; K_l = 1, the paper's "loading coefficient";
 - ζ_f is eq. 52 at the point, and φ̇ = 0, since the backflow share φ is a constant;
@@ -79,7 +83,7 @@ def arifin_model(system: System, params: SystemParams, op: OperatingPoint) -> Ar
                                                                   throttle.closed_angle_rad)),
         "K_gamma": float(flow.flow_function(pressure / throttle.ambient_pressure_pa, throttle.heat_capacity_ratio,
                                             throttle.laminar_pressure_ratio)),
-        "K_v": 1.0,
+        "K_f_throttle": 1.0,  # eq. 139's undefined third factor of the throttle term (module docstring)
         "c_v_delta_t_j_kg": 240.0 * math.pi * gas_constant * temperature * indicated_nm / (eta_v * displacement
                                                                                          * pressure),
         "K_f_nm_s": float(jax.grad(friction_nm)(speed)) + params["crankshaft"].friction_nm_s,
@@ -98,7 +102,8 @@ def arifin_model(system: System, params: SystemParams, op: OperatingPoint) -> Ar
         [density * (richness + 1.0), 0.0, -c["phi_dot_per_s"] * c["zeta_f"]],  # eq. 141
     ])
     b = np.array([
-        [c["C_D"] * c["P_0_pa"] / (c["R_j_kgk"] * c["T_0_k"]) ** 2 * c["K_v"] * c["K_gamma"] * c["K_th_m2_rad"], 0.0],
+        [c["C_D"] * c["P_0_pa"] / (c["R_j_kgk"] * c["T_0_k"]) ** 2 * c["K_f_throttle"] * c["K_gamma"]
+         * c["K_th_m2_rad"], 0.0],
         [0.0, c["K_l"] / c["I_c_kg_m2"]],  # eq. 140
         [0.0, 0.0],
     ])
