@@ -1,4 +1,5 @@
-"""Torque converter with a lock-up clutch (:mod:`enginelab.physics.driveline`)."""
+"""Torque converters with a lock-up clutch: steady characteristics (Eriksson & Nielsen 2014 section 14.8),
+and with the circulation flow's dynamics of Luo et al. eq. 3-4 (:mod:`enginelab.physics.driveline`)."""
 
 from __future__ import annotations
 
@@ -65,11 +66,14 @@ class FluidTorqueConverterParams(TorqueConverterParams):
 
 
 class FluidTorqueConverter(TorqueConverter):
-    """A torque converter whose fluid takes time (Luo et al. eq. 3-4, :mod:`enginelab.physics.driveline`):
-    the circulation flow Q (``circulation_flow_m3_s``, a state) follows its steady value with the
-    time constant τ_Q and carries the hydraulic torques, M_HP = ρ R² ω Q on the pump and μ M_HP on
-    the turbine; accelerating the flow takes ρ F_Py dQ/dt more from the pump and gives the turbine
-    ρ F_Ty dQ/dt less. Settled, it is the steady converter."""
+    """A torque converter whose fluid takes time: the flow terms of Luo et al. eq. 3-4 (accelerating
+    the circulation takes ρ F_Py dQ/dt more from the pump and gives the turbine ρ F_Ty dQ/dt less),
+    their inertia terms left to the shafts (the engine's and the gearbox input's inertias are to include
+    the pump's, the turbine's and their fluid's). Luo gives no law for the hydraulic torques and the
+    flow; here (assumed, :mod:`enginelab.physics.driveline`) the circulation flow Q
+    (``circulation_flow_m3_s``, a state) follows its steady value with the time constant τ_Q and
+    carries M_HP = ρ R² ω Q on the pump (Euler's equation) and μ(ν) M_HP on the turbine. Settled,
+    it is the steady converter."""
 
     Params = FluidTorqueConverterParams
     states = (*TorqueConverter.states, "circulation_flow_m3_s")

@@ -5,17 +5,28 @@ losses as an efficiency η on the power that flows through it (T_o = η i_g (T_i
 engine drives, T_o = i_g (T_i - J dN_i/dt) / η when the wheels drive the engine). A final drive is
 the same with its own ratio.
 
-Torque converter, steady characteristics (Luo et al. eq. 3-4 without their fluid-acceleration
-terms): the pump absorbs T_P = C(ν) ω_P², C the capacity factor over the speed ratio ν = ω_T/ω_P,
-and the turbine gives T_T = μ(ν) T_P, μ the torque ratio (Eriksson & Nielsen, Modeling and Control
-of Engines and Drivelines, 2014, section 14.8).
-Torque converter, dynamic (Luo et al. eq. 3-4): M_DP = M_HP + ρ F_Py dQ/dt + (J_P + J_Py) dω_P/dt
-and M_DT = M_HT - ρ F_Ty dQ/dt - (J_T + J_Ty) dω_T/dt. The fluid inertias J_Py, J_Ty act as the
-shafts' own (they multiply the same accelerations), so they are part of the engine's and the
-gearbox input's inertias. The seed gives no law for the circulation flow Q; here it follows its
-steady value with a time constant τ_Q, the steady value being that of Euler's turbomachine
-equation for the pump with the swirl at its inlet neglected, M_HP = ρ Q R² ω_P (R the pump's
-outlet radius), so that M_HP = ρ R² ω_P Q is the steady C(ν) ω_P² once Q has settled.
+Torque converter, steady characteristics (not Luo's: Eriksson & Nielsen, Modeling and Control of
+Engines and Drivelines, 2014, section 14.8): the pump absorbs T_P = C(ν) ω_P², C the capacity factor
+over the speed ratio ν = ω_T/ω_P, and the turbine gives T_T = μ(ν) T_P, μ the torque ratio.
+
+Torque converter, dynamic. Luo et al. eq. 3-4 are the laws of motion of the pump and the turbine
+with their fluid:
+
+    M_DP = M_HP + ρ F_Py dQ/dt + (J_P + J_Py) dω_P/dt                          (3)
+    M_DT = M_HT - ρ F_Ty dQ/dt - (J_T + J_Ty) dω_T/dt                          (4)
+
+M_D the dynamic torques on the pump and turbine shafts, M_H the hydraulic torques, Q the
+circulation flow, F_Py and F_Ty shape factors of the flow channels, J_P, J_T the wheels' and J_Py,
+J_Ty their fluid's inertias (the seed's text loses the sign before eq. 4's inertia term; minus, a
+turbine's torque on its shaft less what accelerates it, is the reading here). What is implemented:
+
+- the flow terms ±ρ F dQ/dt as printed;
+- not the inertia terms: they multiply the shafts' own accelerations, so J_P + J_Py belongs to the
+  engine's inertia and J_T + J_Ty to the gearbox input's, which carry them;
+- M_HP, M_HT and Q, for which Luo gives no law, by assumption: M_HP = ρ R² ω_P Q (Euler's
+  turbomachine equation for the pump, the swirl at its inlet neglected; R its outlet radius),
+  M_HT = μ(ν) M_HP (the steady torque ratio), and Q following its steady value
+  Q_ss = C(ν) ω_P/(ρ R²) with a time constant τ_Q, so that M_HP settles to the steady C(ν) ω_P².
 
 Shifts of an automatic gearbox, clutch to clutch: in the torque phase the input stays locked to
 one gear while the torque passes from the off-going gear's clutch to the on-coming one's; in the
