@@ -5,8 +5,9 @@ chemistry engine for context.
 The cycle: si-2l's cylinder at 2000 rpm and 0.6 bar, one cycle from its settled state at -360°.
 Errors are the largest deviation of the pressure over the cycle from a tight reference (DOP853 at
 rtol 1e-12 on the numba right-hand side, split where the right-hand side jumps: inlet valve
-closing, where the IVC values are latched and Woschni's C_2 changes, the start of combustion,
-where C_3 does, and exhaust valve opening), relative to the peak pressure. enginelab's error is
+closing, where the IVC values are latched and Woschni's C_1 changes, the ignition angle, where the
+start of combustion is latched from the motored state, the start of combustion, where C_2 applies,
+and exhaust valve opening), relative to the peak pressure. enginelab's error is
 that of RK4 at 1 °CA across those jumps.
 """
 
@@ -37,7 +38,8 @@ def _cycle_problem():
     chosen = cylinder_preset("si-2l")
     model, p, c = chosen.model, chosen.params, chosen.conditions
     _, history, latches, _ = cc.run_cycles(model, p, c, 4, STEPS)
-    start = (history[-1].at[3:].set(0.0), latches[-1])  # the settled state, its integrals from zero
+    integrals = jnp.asarray([cc.STATES.index(name) for name in cc.INTEGRALS])
+    start = (history[-1].at[integrals].set(0.0), latches[-1])  # the settled state, its integrals from zero
     angles = cc.CYCLE_START_RAD + cc.CYCLE_ANGLE_RAD / STEPS * jnp.arange(STEPS + 1)
     return chosen, start, angles
 
@@ -53,7 +55,7 @@ def _scipy_cycle(v, fresh, burned, x0, latched0, angles, method, rtol):
         return hc.rhs(a, x, latched, v, fresh, burned)
     scale = np.maximum(np.abs(np.asarray(x0)), 1e-9)
     scale[:3] = [1e-4, 1e-4, 300.0]
-    out = np.empty((len(angles), 13))
+    out = np.empty((len(angles), len(cc.STATES)))
 
     def run(first, last, x, latched):
         solution = solve_ivp(rates, (first, last), x, method=method, rtol=rtol, atol=rtol * scale,
@@ -63,17 +65,13 @@ def _scipy_cycle(v, fresh, burned, x0, latched0, angles, method, rtol):
         return solution.y[:, -1]
     latched = np.asarray(latched0, float)
     x = run(angles[0], v[hc.IVC], np.asarray(x0, float), latched)
-    latched = hc.latch(v[hc.IVC], x, latched, v)
-    start = float(v[hc.IGNITION] + v[hc.SPEED] * _delay(v, latched))
-    for first, last in ((v[hc.IVC], start), (start, v[hc.EVO]), (v[hc.EVO], angles[-1])):
+    x, latched = hc.latch(v[hc.IVC], x, latched, v, fresh, burned)
+    x = run(v[hc.IVC], v[hc.IGNITION], x, latched)
+    # the delay at the motored state of the ignition angle, reached exactly
+    latched[4] = hc.start_of_combustion(x[13], hc._geometry(v[hc.IGNITION], v)[0], latched, v, fresh, burned)
+    for first, last in ((v[hc.IGNITION], latched[4]), (latched[4], v[hc.EVO]), (v[hc.EVO], angles[-1])):
         x = run(first, last, x, latched)
     return out
-
-
-def _delay(v, latched):
-    ratio = latched[2] / hc._geometry(v[hc.IGNITION], v)[0]
-    p_ign, t_ign = latched[1] * ratio ** 1.32, latched[3] * ratio ** 0.32
-    return v[hc.DELAY_RATIO] * 0.44e-3 * math.exp(v[hc.T_ACT] / t_ign) * (p_ign / 1e5) ** -1.19
 
 
 def _cycles(chosen, start, angles) -> list[Measurement]:
@@ -108,8 +106,9 @@ def _cycles(chosen, start, angles) -> list[Measurement]:
         candidate_s, baseline_s = _alternate(lambda: one(start).block_until_ready(),
                                              lambda m=method, r=rtol: _scipy_cycle(v, fresh, burned, x0, latched0,
                                                                                    grid, m, r), repeats=5)
-        rows.append(Measurement(f"si-2l cylinder, one cycle at 1 °CA (RK4, 13 states), vs solve_ivp {method} at "
-                                "equal error", f"{candidate_s * 1e3:.2f} ms ({1 / candidate_s:.0f} cycles/s), "
+        rows.append(Measurement(f"si-2l cylinder, one cycle at 1 °CA (RK4, {len(cc.STATES)} states), vs solve_ivp "
+                                f"{method} at equal error",
+                                f"{candidate_s * 1e3:.2f} ms ({1 / candidate_s:.0f} cycles/s), "
                                 f"error {ours_error:.1e}, first-law residual {residual:.1e}",
                                 f"solve_ivp {method} rtol {rtol:.0e} (numba rhs), {baseline_s * 1e3:.1f} ms, error "
                                 f"{baseline_error:.1e}", baseline_s / candidate_s))

@@ -1,8 +1,9 @@
 """The crank-angle single-zone cylinder of :mod:`enginelab.components.cylinder_cycle`, transcribed to numba: the
 baselines' best form of its right-hand side (per radian of crank angle), and a hand-written fixed
 RK4 loop, the limit row. Only a premixed (SI) cylinder with a single Wiebe function and no pin
-offset. The limit row's error against the reference equals enginelab's at the same steps (5.2e-5 at
-1 °CA): the two are one model."""
+offset. The limit row's error against the reference equals enginelab's at the same steps (3.3e-5 at
+1 °CA): the two are one model (Woschni as Heywood eq. 12.19 with the motored temperature carried as
+the 14th state, the start of combustion latched from it at the ignition angle)."""
 
 from __future__ import annotations
 
@@ -135,7 +136,7 @@ def _stream(area, v, p_port, t_port, b_port, p, t, b, fresh, burned):
 
 @numba.njit(cache=True)
 def rhs(angle, x, latched, v, fresh, burned):
-    """The 13 rates of :data:`enginelab.components.cylinder_cycle.STATES` per radian."""
+    """The 14 rates of :data:`enginelab.components.cylinder_cycle.STATES` per radian."""
     m_a, m_b, t = x[0], x[1], x[2]
     mass = m_a + m_b
     b = m_b / mass
@@ -146,10 +147,7 @@ def rhs(angle, x, latched, v, fresh, burned):
     ex_area = v[EX_N] * math.pi * v[EX_D] * _lift(angle, v[EX_OPEN], v[EX_CLOSE], v[EX_LIFT])
     ia, ib, ih = _stream(in_area, v, v[P_IN], v[T_IN], 0.0, pressure, t, b, fresh, burned)
     ea, eb, eh = _stream(ex_area, v, v[P_EX], v[T_EX], 1.0, pressure, t, b, fresh, burned)
-    ratio = latched[2] / _geometry(v[IGNITION], v)[0]
-    p_ign, t_ign = latched[1] * ratio ** 1.32, latched[3] * ratio ** 0.32
-    delay = v[DELAY_RATIO] * 0.44e-3 * math.exp(v[T_ACT] / t_ign) * (p_ign / 1e5) ** -1.19
-    start = v[IGNITION] + speed * delay
+    start = latched[4]
     duration = v[DURATION] * v[DURATION_SCALE]
     u = max(angle - (start + v[START]), 0.0) / duration
     power = u ** v[SHAPE] if u > 0.0 else 0.0
@@ -157,13 +155,14 @@ def rhs(angle, x, latched, v, fresh, burned):
     fuel = latched[0] / (1.0 + v[LAMBDA] * v[AFR]) * min(1.0, v[LAMBDA]) * burn
     burned_rate = (1.0 + v[AFR]) * fuel
     closed = v[IVC] <= angle < v[EVO]
-    motored = latched[1] * (latched[2] / volume) ** 1.32
+    t_m = x[13]
+    motored = latched[1] * latched[2] / volume * t_m / latched[3]
     mean_speed = 2.0 * v[RADIUS] * speed / math.pi
     c2 = C2_CLOSED if closed else C2_OPEN
     c3 = C3 if (closed and angle >= start) else 0.0
     displaced = area * 2.0 * v[RADIUS]
     w = c2 * mean_speed + c3 * displaced * latched[3] / (latched[1] * latched[2]) * (pressure - motored)
-    h = v[HEAT] * 3.26 * v[BORE] ** -0.2 * (pressure / 1000.0) ** 0.8 * t ** -0.53 * max(w, 0.0) ** 0.8
+    h = v[HEAT] * 3.26 * v[BORE] ** -0.2 * (pressure / 1000.0) ** 0.8 * t ** -0.55 * max(w, 0.0) ** 0.8
     liner = math.pi * v[BORE] * (clearance / area + travel)
     wall = h * (area * (t - v[T_HEAD]) + area * (t - v[T_PISTON]) + liner * (t - v[T_LINER])) / speed
     heat = v[LHV] * fuel
@@ -171,36 +170,67 @@ def rhs(angle, x, latched, v, fresh, burned):
     fresh_rate, burned_total = ia + ea - burned_rate, ib + eb + burned_rate
     _, cva, _, ua = _sensible(fresh, v[T_MID_FRESH], v[R_FRESH], t)
     _, cvb, _, ub = _sensible(burned, v[T_MID_BURNED], v[R_BURNED], t)
-    out = np.empty(13)
+    out = np.empty(14)
     out[0], out[1] = fresh_rate, burned_total
     out[2] = (energy - ua * fresh_rate - ub * burned_total) / (m_a * cva + m_b * cvb)
     outflow = max(-(ea + eb), 0.0)
     out[3], out[4], out[5], out[6], out[7] = pressure * dvolume, wall, heat, ih, eh
     out[8], out[9], out[10], out[11], out[12] = ia + ib, ea + eb, fuel, outflow * t, outflow
+    out[13] = -(_charge_kappa(t_m, latched, v, fresh, burned) - 1.0) * t_m * dvolume / volume
     return out
 
 
 @numba.njit(cache=True)
-def latch(angle, x, latched, v):
-    """The IVC values: followed until IVC, held after (as enginelab's ``_latch``)."""
-    if angle > v[IVC]:
-        return latched
-    mass = x[0] + x[1]
-    b = x[1] / mass
+def _charge_kappa(t, latched, v, fresh, burned):
+    """κ(T) of the charge latched at IVC (its burned share from m = p V/(R_b T) + m_a (1 - R_a/R_b))."""
+    burned_kg = (latched[1] * latched[2] / latched[3] - latched[0] * v[R_FRESH]) / v[R_BURNED]
+    b = min(max(burned_kg / (latched[0] + burned_kg), 0.0), 1.0)
+    cpa, _, _, _ = _sensible(fresh, v[T_MID_FRESH], v[R_FRESH], t)
+    cpb, _, _, _ = _sensible(burned, v[T_MID_BURNED], v[R_BURNED], t)
+    cp = (1.0 - b) * cpa + b * cpb
+    return cp / (cp - ((1.0 - b) * v[R_FRESH] + b * v[R_BURNED]))
+
+
+@numba.njit(cache=True)
+def start_of_combustion(t_m, volume, latched, v, fresh, burned):
+    """The ignition angle plus ω τ_id at the motored state of the ignition angle, T_m carried on
+    from ``volume`` by one trapezoidal step along the isentrope (as enginelab's)."""
+    target = _geometry(v[IGNITION], v)[0]
+    log_ratio = math.log(target / volume)
+    first = 1.0 - _charge_kappa(t_m, latched, v, fresh, burned)
+    guess = t_m * math.exp(first * log_ratio)
+    t_ign = t_m * math.exp(0.5 * (first + 1.0 - _charge_kappa(guess, latched, v, fresh, burned)) * log_ratio)
+    p_ign = latched[1] * latched[2] / target * t_ign / latched[3]
+    delay = v[DELAY_RATIO] * 0.44e-3 * math.exp(v[T_ACT] / t_ign) * (p_ign / 1e5) ** -1.19
+    return v[IGNITION] + v[SPEED] * delay
+
+
+@numba.njit(cache=True)
+def latch(angle, x, latched, v, fresh, burned):
+    """(states, latched values) after a step (as enginelab's ``_latch``): the IVC values and the
+    motored temperature followed until IVC, held (and integrated) after; the start of combustion
+    foreseen from the motored temperature until the ignition angle, held after."""
     volume = _geometry(angle, v)[0]
-    out = np.empty(4)
-    out[0] = x[0]
-    out[1] = mass * ((1.0 - b) * v[R_FRESH] + b * v[R_BURNED]) * x[2] / volume
-    out[2], out[3] = volume, x[2]
-    return out
+    out = latched.copy()
+    if angle <= v[IVC]:
+        mass = x[0] + x[1]
+        b = x[1] / mass
+        out[0] = x[0]
+        out[1] = mass * ((1.0 - b) * v[R_FRESH] + b * v[R_BURNED]) * x[2] / volume
+        out[2], out[3] = volume, x[2]
+        x = x.copy()
+        x[13] = x[2]
+    if angle <= v[IGNITION]:
+        out[4] = start_of_combustion(x[13], volume, out, v, fresh, burned)
+    return x, out
 
 
 @numba.njit(cache=True)
 def rk4_cycle(x, latched, start, steps, v, fresh, burned):
     """One cycle of ``steps`` fixed RK4 steps from ``start``, the latch updated after each step:
-    the states at every step's end [steps + 1, 13] and the latched values at the end."""
+    the states at every step's end [steps + 1, 14] and the latched values at the end."""
     h = FOUR_PI / steps
-    history = np.empty((steps + 1, 13))
+    history = np.empty((steps + 1, 14))
     history[0] = x
     for i in range(steps):
         a = start + i * h
@@ -209,6 +239,6 @@ def rk4_cycle(x, latched, start, steps, v, fresh, burned):
         k3 = rhs(a + h / 2, x + h / 2 * k2, latched, v, fresh, burned)
         k4 = rhs(a + h, x + h * k3, latched, v, fresh, burned)
         x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        latched = latch(a + h, x, latched, v)
+        x, latched = latch(a + h, x, latched, v, fresh, burned)
         history[i + 1] = x
     return history, latched

@@ -43,15 +43,23 @@ def test_a_motored_adiabatic_closed_cylinder_follows_its_isentrope_and_returns_t
 def test_woschnis_motored_pressure_is_the_motored_cylinders_own():
     """The default cylinder (temperature-dependent gases, valves, residual gas) run unfired and
     adiabatic: from inlet valve closing to exhaust valve opening its pressure is the motored
-    pressure its wall heat uses (Woschni's p_m, Heywood 1988 eq. 12.19) to 1e-7; a polytropic
-    exponent of 1.32 would put it 13 % low at TDC."""
+    pressure its wall heat uses (Woschni's p_m, Heywood 1988 eq. 12.19), which it carries as the
+    motored temperature T_m, a state integrated along the charge's isentrope from IVC. Unfired and
+    adiabatic the cylinder's temperature obeys the same equation, c_v dT = -R T dV/V (Kiencke &
+    Nielsen eq. 2.10), integrated by the same RK4 steps: they agree to round-off (1e-12). Both lie
+    within RK4's error at 1 °CA (about 1e-9) of the isentrope in closed form (ds = 0 solved by
+    Newton's method, :func:`~enginelab.components.cylinder_cycle.motored_state`): 1e-8 asserted. A
+    polytropic exponent of 1.32 would put p_m 13 % low at TDC."""
     model, p, c = cc.CylinderModel(), cc.CylinderParams(wiebe_share_frac=(0.0,), heat_transfer_ratio=0.0), \
         cc.CycleConditions()
     angles, history, latches, _ = cc.run_cycles(model, p, c)
     closed = (angles > cc.in_cycle_rad(p.intake_closes_rad)) & (angles < cc.in_cycle_rad(p.exhaust_opens_rad))
     pressure = jax.vmap(lambda a, x: cc.pressure_pa(model, p, a, x))(angles, history)
+    carried = jax.vmap(lambda a, x, held: cc.motored_pressure_pa(cc.volume_m3(a, p), x, held))(angles, history,
+                                                                                              latches)
     motored, _ = jax.vmap(lambda a, held: cc.motored_state(model, cc.volume_m3(a, p), held))(angles, latches)
-    np.testing.assert_allclose(np.asarray(pressure)[closed], np.asarray(motored)[closed], rtol=1e-7)
+    np.testing.assert_allclose(np.asarray(pressure)[closed], np.asarray(carried)[closed], rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(carried)[closed], np.asarray(motored)[closed], rtol=1e-8)
     assert float(pressure.max()) > 20e5  # compressed: about 23 bar at TDC
     # so the wall heat's gas velocity has no combustion term on this trace: w = C_1 S̄_p from the
     # start of combustion on (where C_2 applies)
@@ -63,6 +71,37 @@ def test_woschnis_motored_pressure_is_the_motored_cylinders_own():
     np.testing.assert_allclose(np.asarray(used)[burning], np.asarray(heat_transfer.woschni_coefficient_w_m2k(
         p.bore_m, pressure, history[:, cc.STATES.index("temperature_k")], velocity))[burning], rtol=1e-6)
     assert burning.sum() > 100
+
+
+def test_the_motored_pressure_of_a_fired_cylinder_with_walls_is_still_the_charges_isentrope():
+    """Fired and with walls, the p_m the cylinder carries is still the IVC charge's isentrope (to
+    RK4's error at 1 °CA, 1e-8 asserted): the walls' heat and the burn do not reach it."""
+    model, p, c = cc.CylinderModel(), cc.CylinderParams(), cc.CycleConditions()
+    angles, history, latches, _ = cc.run_cycles(model, p, c)
+    closed = (angles > cc.in_cycle_rad(p.intake_closes_rad)) & (angles < cc.in_cycle_rad(p.exhaust_opens_rad))
+    carried = np.asarray(jax.vmap(lambda a, x, held: cc.motored_pressure_pa(cc.volume_m3(a, p), x, held))(
+        angles, history, latches))
+    motored = np.asarray(jax.vmap(lambda a, held: cc.motored_state(model, cc.volume_m3(a, p), held)[0])(
+        angles, latches))
+    np.testing.assert_allclose(carried[closed], motored[closed], rtol=1e-8)
+    pressure = np.asarray(jax.vmap(lambda a, x: cc.pressure_pa(model, p, a, x))(angles, history))
+    assert pressure.max() > 2.5 * carried[closed].max()  # fired: well above the motored trace
+
+
+@pytest.mark.parametrize("ignition_deg, steps", [(-25.0, 720), (-24.63, 720), (-40.7, 720), (-24.63, 360)])
+def test_the_start_of_combustion_is_the_delay_at_the_ignition_angles_motored_state(ignition_deg, steps):
+    """The run latches its start of combustion from the motored temperature it carries, carried on
+    from the step before the spark to the ignition angle's volume (a trapezoidal step along the
+    isentrope, no iteration): the ignition delay (Kiencke & Nielsen eq. 3.20) at the motored state of
+    the ignition angle in closed form, on or between the steps, to 1e-7° at 1 °CA (measured: 3e-8°)
+    and 1e-5° at 2 °CA (RK4's error in T_m, 16 times larger)."""
+    model, p = cc.CylinderModel(), cc.CylinderParams()
+    c = cc.CycleConditions(ignition_rad=math.radians(ignition_deg))
+    _, _, latches, _ = cc.run_cycles(model, p, c, 3, steps)
+    run = float(latches[-1, cc.LATCHED.index("start_of_combustion_rad")])
+    closed_form = float(cc.start_of_combustion_rad(model, p, c, latches[-1]))
+    assert math.degrees(run) == pytest.approx(math.degrees(closed_form), abs=1e-7 if steps == 720 else 1e-5)
+    assert run > c.ignition_rad + math.radians(1.0)  # a delay of some degrees
 
 
 def _otto_eff(duration_deg):

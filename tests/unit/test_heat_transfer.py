@@ -4,6 +4,7 @@ direction of the heat flow and the size of the coefficient."""
 import math
 
 import pytest
+from scipy.integrate import solve_ivp
 
 from enginelab.physics import gas, kinematics
 from enginelab.physics import heat_transfer as h
@@ -42,6 +43,42 @@ def test_the_motored_state_of_air_has_the_entropy_it_started_with():
     assert float(gas.entropy_j_kgk(air, temperature, pressure)) == pytest.approx(
         float(gas.entropy_j_kgk(air, 350.0, 1e5)), abs=1e-9)
     assert float(pressure) < 1e5 * 5 ** float(gas.heat_capacity_ratio(air, 350.0))
+
+
+def test_the_motored_temperature_rate_integrated_is_the_closed_form_isentrope():
+    """dT_m/dα = -(κ(T_m) - 1) T_m V'/V (eq. 2.10 as a rate), integrated in ln V by solve_ivp at
+    rtol 1e-12 over a fivefold compression of air from 350 K, ends at the closed form's temperature
+    (Newton on ds = 0)."""
+    air = gas.air()
+    _, expected = h.motored_state(1e-4, 1e5, 5e-4, 350.0, air)
+
+    def rate(log_volume, temperature):  # V'/V per unit of ln V is 1
+        return [float(h.motored_temperature_rate_k_rad(temperature[0], 1.0, 1.0,
+                                                       gas.heat_capacity_ratio(air, temperature[0])))]
+    solution = solve_ivp(rate, (math.log(5e-4), math.log(1e-4)), [350.0], method="DOP853", rtol=1e-12, atol=1e-12)
+    assert solution.y[0, -1] == pytest.approx(float(expected), rel=1e-10)
+
+
+def test_the_motored_temperature_carried_to_a_near_volume_is_the_isentropes():
+    """The trapezoidal step along the isentrope: exact for a constant κ (T V^(κ-1) = const, eq.
+    2.58), and for air within 1e-7 of the closed form over a step of about 1 °CA before TDC (a 3 %
+    change of volume; measured 3.4e-8, the step's error of order (Δ ln V)³), but only within 1 %
+    over the whole fivefold compression (measured 0.56 %): a step, not a solve."""
+    kappa = 1.35
+    carried = h.motored_temperature_at_volume_k(600.0, 1e-4, 0.5e-4, lambda t: kappa)
+    assert float(carried) == pytest.approx(600.0 * 2.0 ** (kappa - 1.0), rel=1e-14)
+    air = gas.air()
+    _, start = h.motored_state(1.03e-4, 1e5, 5e-4, 350.0, air)
+    _, end = h.motored_state(1e-4, 1e5, 5e-4, 350.0, air)
+    step = h.motored_temperature_at_volume_k(start, 1.03e-4, 1e-4, lambda t: gas.heat_capacity_ratio(air, t))
+    assert float(step) == pytest.approx(float(end), rel=1e-7)
+    whole = h.motored_temperature_at_volume_k(350.0, 5e-4, 1e-4, lambda t: gas.heat_capacity_ratio(air, t))
+    assert float(whole) == pytest.approx(float(end), rel=1e-2)
+
+
+def test_the_motored_pressure_is_the_reference_mass_at_the_motored_temperature():
+    """p_m = p_r (V_r/V)(T_m/T_r) (eq. 2.1 at the reference state's mass)."""
+    assert float(h.motored_pressure_pa(700.0, 1e-4, 1e5, 5e-4, 350.0)) == pytest.approx(1e5 * 5.0 * 2.0, rel=1e-14)
 
 
 def test_heat_flows_from_the_hotter_side_and_not_without_gas_motion():

@@ -183,9 +183,12 @@ def _gases(model: CylinderModel) -> tuple[gas.IdealGas, gas.IdealGas]:
 #: the integrated states, in the order of the state vector
 STATES = ("fresh_kg", "burned_kg", "temperature_k", "work_j", "wall_heat_j", "fuel_heat_j", "intake_enthalpy_j",
           "exhaust_enthalpy_j", "intake_mass_kg", "exhaust_mass_kg", "fuel_burned_kg", "outflow_temperature_kg_k",
-          "outflow_kg")
-#: values latched at inlet valve closing: the fresh charge trapped, Woschni's reference state, and the
-#: start of combustion that follows from it (:func:`start_of_combustion_rad`)
+          "outflow_kg", "motored_temperature_k")
+#: the states that are integrals over the run (work, heats, flows), not the gas's state
+INTEGRALS = STATES[3:-1]
+#: values latched at inlet valve closing: the fresh charge trapped and Woschni's reference state;
+#: and, latched at the ignition angle, the start of combustion that follows from the motored state
+#: there (:func:`start_of_combustion_rad`)
 LATCHED = ("trapped_fresh_kg", "ivc_pressure_pa", "ivc_volume_m3", "ivc_temperature_k", "start_of_combustion_rad")
 _S = {name: i for i, name in enumerate(STATES)}
 _L = {name: i for i, name in enumerate(LATCHED)}
@@ -222,28 +225,64 @@ def volume_m3(angle_rad, p: CylinderParams):
                                          p.compression_ratio, g["pin_offset_m"])
 
 
-def motored_state(model: CylinderModel, volume_m3, latched):
-    """(p_m, T_m): the charge latched at IVC compressed isentropically to ``volume_m3`` with its
-    temperature-dependent properties (:func:`~enginelab.physics.heat_transfer.motored_state`): the
-    pressure and temperature of the closed, adiabatic cylinder unfired. The charge's burned share
-    is what of the trapped mass m = p V/(R_b T) + m_a (1 - R_a/R_b) (eq. 2.1) is not fresh."""
+def motored_charge(model: CylinderModel, latched):
+    """(fresh, burned, burned share) of the charge latched at IVC: its burned share is what of the
+    trapped mass m = p V/(R_b T) + m_a (1 - R_a/R_b) (eq. 2.1) is not fresh."""
     fresh, burned = model.gases()
     pressure, volume, temperature = (latched[_L[name]] for name in ("ivc_pressure_pa", "ivc_volume_m3",
                                                                     "ivc_temperature_k"))
     fresh_kg = latched[_L["trapped_fresh_kg"]]
     burned_kg = (pressure * volume / temperature - fresh_kg * fresh.gas_constant_j_kgk) / burned.gas_constant_j_kgk
-    share = jnp.clip(burned_kg / (fresh_kg + burned_kg), 0.0, 1.0)
-    return heat_transfer.motored_state(volume_m3, pressure, volume, temperature,
-                                       single_zone.mixture_gas(fresh, burned, share))
+    return fresh, burned, jnp.clip(burned_kg / (fresh_kg + burned_kg), 0.0, 1.0)
+
+
+def motored_state(model: CylinderModel, volume_m3, latched):
+    """(p_m, T_m) in closed form: the charge latched at IVC (:func:`motored_charge`) compressed
+    isentropically to ``volume_m3`` with its temperature-dependent properties (a Newton solve,
+    :func:`~enginelab.physics.heat_transfer.motored_state`): the pressure and temperature of the
+    closed, adiabatic cylinder unfired. The cylinder itself carries T_m as its state
+    ``motored_temperature_k`` (:func:`motored_pressure_pa`), which agrees with this to its
+    integration's error; this form serves what looks ahead from IVC (the ignition solve of
+    :mod:`~enginelab.analysis.cylinder_maps`)."""
+    return heat_transfer.motored_state(volume_m3, latched[_L["ivc_pressure_pa"]], latched[_L["ivc_volume_m3"]],
+                                       latched[_L["ivc_temperature_k"]],
+                                       single_zone.mixture_gas(*motored_charge(model, latched)))
+
+
+def motored_pressure_pa(volume_m3, x, latched):
+    """Woschni's p_m from the cylinder's state: the charge latched at IVC at the motored
+    temperature T_m it carries (state ``motored_temperature_k``, integrated along the isentrope
+    from IVC, :func:`~enginelab.physics.heat_transfer.motored_temperature_rate_k_rad`), p_m = m R T_m/V."""
+    return heat_transfer.motored_pressure_pa(x[_S["motored_temperature_k"]], volume_m3, latched[_L["ivc_pressure_pa"]],
+                                             latched[_L["ivc_volume_m3"]], latched[_L["ivc_temperature_k"]])
+
+
+def _start_after_delay_rad(p: CylinderParams, c: CycleConditions, pressure_pa, temperature_k):
+    delay = p.ignition_delay_ratio * combustion.ignition_delay_s(temperature_k, pressure_pa,
+                                                                 p.ignition_activation_temperature_k)
+    return c.ignition_rad + combustion.delay_angle_rad(delay, c.speed_rad_s)
 
 
 def start_of_combustion_rad(model: CylinderModel, p: CylinderParams, c: CycleConditions, latched):
-    """The ignition angle plus ω τ_id, τ_id (eq. 3.20) at the motored state of the ignition angle
-    (:func:`motored_state`)."""
+    """The ignition angle plus ω τ_id, τ_id (eq. 3.20) at the motored state of the ignition angle,
+    foreseen from the state latched at IVC in closed form (:func:`motored_state`). A run latches the
+    same from its own motored state as it reaches the ignition angle (:func:`_latch`)."""
     pressure, temperature = motored_state(model, volume_m3(c.ignition_rad, p), latched)
-    delay = p.ignition_delay_ratio * combustion.ignition_delay_s(temperature, pressure,
-                                                                 p.ignition_activation_temperature_k)
-    return c.ignition_rad + combustion.delay_angle_rad(delay, c.speed_rad_s)
+    return _start_after_delay_rad(p, c, pressure, temperature)
+
+
+def _start_from_motored_rad(model: CylinderModel, p: CylinderParams, c: CycleConditions, volume, x, latched):
+    """:func:`start_of_combustion_rad` from the motored temperature T_m the cylinder carries at
+    ``volume`` (the ignition angle's, or a step before it), carried on to the ignition angle's
+    volume without iteration (:func:`~enginelab.physics.heat_transfer.motored_temperature_at_volume_k`)."""
+    ignition_volume = volume_m3(c.ignition_rad, p)
+    fresh, burned, share = motored_charge(model, latched)
+    temperature = heat_transfer.motored_temperature_at_volume_k(
+        x[_S["motored_temperature_k"]], volume, ignition_volume,
+        lambda t: single_zone.mixture_heat_capacity_ratio(fresh, burned, share, t))
+    pressure = heat_transfer.motored_pressure_pa(temperature, ignition_volume, latched[_L["ivc_pressure_pa"]],
+                                                 latched[_L["ivc_volume_m3"]], latched[_L["ivc_temperature_k"]])
+    return _start_after_delay_rad(p, c, pressure, temperature)
 
 
 def duration_scale_ratio(p: CylinderParams, c: CycleConditions):
@@ -290,7 +329,7 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
     # closed from IVC to EVO (to within the angles' rounding: a step that ends at IVC closes there)
     closed = ((angle_rad >= in_cycle_rad(p.intake_closes_rad) - ANGLE_TOLERANCE_RAD)
               & (angle_rad < in_cycle_rad(p.exhaust_opens_rad) - ANGLE_TOLERANCE_RAD))
-    motored, _ = motored_state(model, volume, latched)
+    motored = motored_pressure_pa(volume, x, latched)
     velocity = heat_transfer.woschni_velocity_m_s(
         kinematics.mean_piston_speed_m_s(p.stroke_m, speed), pressure, motored, displaced_volume_m3(p),
         latched[_L["ivc_temperature_k"]], latched[_L["ivc_pressure_pa"]], latched[_L["ivc_volume_m3"]],
@@ -318,7 +357,12 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
         "intake_enthalpy_j": intake.energy_j_rad, "exhaust_enthalpy_j": exhaust.energy_j_rad,
         "intake_mass_kg": intake.fresh_kg_rad + intake.burned_kg_rad, "exhaust_mass_kg": exhaust_flow,
         "fuel_burned_kg": fuel_kg * burn_rate, "outflow_temperature_kg_k": outflow * temperature,
-        "outflow_kg": outflow}
+        "outflow_kg": outflow,
+        # along the charge's isentrope from IVC (reset to the gas's temperature at every step up to
+        # IVC, :func:`_latch`), so that p_m needs no iteration
+        "motored_temperature_k": heat_transfer.motored_temperature_rate_k_rad(
+            x[_S["motored_temperature_k"]], volume, volume_slope,
+            single_zone.mixture_heat_capacity_ratio(*motored_charge(model, latched), x[_S["motored_temperature_k"]]))}
     return {"pressure_pa": pressure, "volume_m3": volume, "temperature_k": temperature, "mass_kg": mass,
             "burned_mass_frac": burned_frac, "burn_rate_per_rad": burn_rate, "start_of_combustion_rad": start,
             "fuel_heat_rate_j_rad": burn.energy_j_rad, "wall_heat_rate_j_rad": wall_heat,
@@ -332,19 +376,28 @@ def _rate_vector(rates: dict):
 
 
 def _latch(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_rad, x, latched):
-    """After the cycle's start and until IVC the latched values follow the cylinder; from IVC on
-    they hold, to the cycle's end (α in the cycle's window: its end, 360°, is the next one's start,
-    where they still hold)."""
+    """(states, latched values) after a step to α. After the cycle's start and until IVC the IVC
+    values follow the cylinder, and so does its motored temperature T_m (which from IVC on follows
+    the charge's isentrope); from IVC on they hold, to the cycle's end (α in the cycle's window: its
+    end, 360°, is the next one's start, where they still hold). The start of combustion follows the
+    motored state foreseen at the ignition angle until the step that reaches it (so that the step
+    across it has it from a step before at most), and holds from there."""
     fresh, burned = model.gases()
     mass = x[_S["fresh_kg"]] + x[_S["burned_kg"]]
     volume = volume_m3(angle_rad, p)
     frac = x[_S["burned_kg"]] / mass
     pressure = mass * single_zone.mixture_gas_constant_j_kgk(fresh, burned, frac) * x[_S["temperature_k"]] / volume
-    now = jnp.stack(jnp.broadcast_arrays(x[_S["fresh_kg"]], pressure, volume, x[_S["temperature_k"]], 0.0 * pressure))
-    now = now.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, now))
-    follows = ((angle_rad > CYCLE_START_RAD + ANGLE_TOLERANCE_RAD)
-               & (angle_rad <= in_cycle_rad(p.intake_closes_rad) + ANGLE_TOLERANCE_RAD))
-    return jnp.where(follows, now, latched)
+    now = jnp.stack(jnp.broadcast_arrays(x[_S["fresh_kg"]], pressure, volume, x[_S["temperature_k"]],
+                                         latched[_L["start_of_combustion_rad"]]))
+    begun = angle_rad > CYCLE_START_RAD + ANGLE_TOLERANCE_RAD
+    follows = begun & (angle_rad <= in_cycle_rad(p.intake_closes_rad) + ANGLE_TOLERANCE_RAD)
+    latched = jnp.where(follows, now, latched)
+    x = x.at[_S["motored_temperature_k"]].set(jnp.where(follows, x[_S["temperature_k"]],
+                                                        x[_S["motored_temperature_k"]]))
+    foresees = begun & (angle_rad <= c.ignition_rad + ANGLE_TOLERANCE_RAD)
+    start = _start_from_motored_rad(model, p, c, volume, x, latched)
+    return x, latched.at[_L["start_of_combustion_rad"]].set(
+        jnp.where(foresees, start, latched[_L["start_of_combustion_rad"]]))
 
 
 def trapped_fuel_kg(model: CylinderModel, c: CycleConditions, fresh_kg):
@@ -370,7 +423,8 @@ def initial_state(model: CylinderModel, p: CylinderParams, c: CycleConditions):
     clearance = kinematics.clearance_volume_m3(displaced_volume_m3(p), p.compression_ratio)
     residual = gas.mass_kg(burned, c.exhaust_pressure_pa, c.exhaust_temperature_k, clearance)
     x = jnp.zeros(len(STATES)).at[_S["burned_kg"]].set(residual)
-    x = x.at[_S["temperature_k"]].set(c.exhaust_temperature_k)
+    x = x.at[_S["temperature_k"]].set(c.exhaust_temperature_k).at[_S["motored_temperature_k"]].set(
+        c.exhaust_temperature_k)
     latched = jnp.stack([0.0, c.intake_pressure_pa, volume_m3(-jnp.pi, p), c.intake_temperature_k, 0.0])
     return x, latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, latched))
 
@@ -468,10 +522,10 @@ class Cylinder(Component):
         c = _conditions(u)
 
         def one(offset, x, d):
-            latched = _latch(self.model, p, c, in_cycle_rad(u["crank_angle_rad"] - offset),
-                             jnp.stack([x[name] for name in STATES]), jnp.stack([d[name] for name in LATCHED]))
-            return dict(zip(LATCHED, latched))
-        return x, self._each(one, x, d)
+            states, latched = _latch(self.model, p, c, in_cycle_rad(u["crank_angle_rad"] - offset),
+                                     jnp.stack([x[name] for name in STATES]), jnp.stack([d[name] for name in LATCHED]))
+            return dict(zip(STATES, states)), dict(zip(LATCHED, latched))
+        return self._each(one, x, d)
 
 
 @functools.cache
@@ -509,7 +563,7 @@ def charged_state(model: CylinderModel, p: CylinderParams, c: CycleConditions, p
     volume = volume_m3(angle_rad, p)
     x = jnp.zeros(len(STATES)).at[_S["fresh_kg"]].set(gas.mass_kg(fresh, pressure_pa, temperature_k, volume))
     latched = jnp.stack([x[_S["fresh_kg"]], pressure_pa, volume, temperature_k, 0.0])
-    return (x.at[_S["temperature_k"]].set(temperature_k),
+    return (x.at[_S["temperature_k"]].set(temperature_k).at[_S["motored_temperature_k"]].set(temperature_k),
             latched.at[_L["start_of_combustion_rad"]].set(start_of_combustion_rad(model, p, c, latched)))
 
 
@@ -622,7 +676,7 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
         "first_law_residual_frac": (_internal_energy_j(model, history[-1]) - _internal_energy_j(model, history[0])
                                     - energy_in) / fuel_heat,
         "cycle_change_ratio": change,
-        "start_of_combustion_rad": start_of_combustion_rad(model, p, c, latches[-1]),
+        "start_of_combustion_rad": latches[-1, _L["start_of_combustion_rad"]],
     }
 
 

@@ -13,7 +13,10 @@ compression and 3.24e-3 m/(s·K) during combustion and expansion.
 
 The motored pressure is the model's own motored compression: the charge at the reference state
 compressed isentropically with its temperature-dependent properties (what the closed, adiabatic
-cylinder does unfired; the walls' heat, a few per cent of the pressure at TDC, left out).
+cylinder does unfired; the walls' heat, a few per cent of the pressure at TDC, left out). In
+closed form (:func:`motored_state`, a Newton solve of ds = 0), or as a rate
+(:func:`motored_temperature_rate_k_rad`) whose temperature a model integrates with its other
+states, p_m then following from the gas law (:func:`motored_pressure_pa`).
 """
 
 from __future__ import annotations
@@ -60,6 +63,32 @@ def motored_state(volume_m3, reference_pressure_pa, reference_volume_m3, referen
                                                           volume_m3 / reference_volume_m3)
     return (reference_pressure_pa * reference_volume_m3 / volume_m3 * temperature / reference_temperature_k,
             temperature)
+
+
+def motored_temperature_rate_k_rad(temperature_k, volume_m3, volume_slope_m3_rad, heat_capacity_ratio):
+    """dT_m/dα = -(κ(T_m) - 1) T_m (dV/dα)/V: the isentrope ds = 0 (Kiencke & Nielsen eq. 2.10,
+    c_v dT/T = -R dV/V, with R/c_v = κ - 1) as a rate, so that the motored temperature T_m can be
+    carried as a state and integrated with the cylinder: one κ(T_m) per evaluation, where
+    :func:`motored_state` solves for it by Newton's method."""
+    return -(heat_capacity_ratio - 1.0) * temperature_k * volume_slope_m3_rad / volume_m3
+
+
+def motored_temperature_at_volume_k(temperature_k, volume_m3, target_volume_m3, heat_capacity_ratio_of):
+    """The motored temperature T_m carried on from ``volume_m3`` to the near ``target_volume_m3``
+    along the isentrope, d ln T/d ln V = 1 - κ(T) (eq. 2.10), by one trapezoidal (Heun) step in ln V
+    without iteration (``heat_capacity_ratio_of``: T -> κ(T)): exact for a constant κ, and with
+    κ(T) in error by a term of order (Δ ln V)³ (air, a 3 % change of volume as over 1° before TDC:
+    3e-8 relative)."""
+    log_ratio = jnp.log(target_volume_m3 / volume_m3)
+    first = 1.0 - heat_capacity_ratio_of(temperature_k)
+    guess = temperature_k * jnp.exp(first * log_ratio)
+    return temperature_k * jnp.exp(0.5 * (first + 1.0 - heat_capacity_ratio_of(guess)) * log_ratio)
+
+
+def motored_pressure_pa(temperature_k, volume_m3, reference_pressure_pa, reference_volume_m3,
+                        reference_temperature_k):
+    """p_m = p_r (V_r/V)(T_m/T_r): the reference state's mass at the motored temperature T_m (eq. 2.1)."""
+    return reference_pressure_pa * reference_volume_m3 / volume_m3 * temperature_k / reference_temperature_k
 
 
 def chamber_surface_m2(bore_m, travel_m, clearance_volume_m3):
