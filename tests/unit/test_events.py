@@ -347,3 +347,30 @@ def test_reverse_mode_gradient_through_a_located_clutch_lock():
     lock_s = base.initial_speed_a_rad_s / (30.0 * (1 / base.inertia_a_kg_m2 + 1 / base.inertia_b_kg_m2))
     assert gradient == pytest.approx(-lock_s ** 2 / (2 * base.inertia_a_kg_m2), rel=1e-6)
     assert gradient == pytest.approx(central, rel=1e-6)
+
+
+class FragileBall(BouncingBall):
+    failures = {"impact": "the ball broke"}
+
+
+@pytest.mark.parametrize("method", ["rk4", "tsit5"])
+def test_a_stop_event_ends_the_run_at_its_nth_occurrence_and_a_failure_at_its_first(method):
+    """``stop_at`` with ``simulation.stops_left_count`` = 3 ends the run at the third impact; a
+    failure event ends it at the first, typed, at the analytic time; the states hold from there."""
+    times = impact_times_s()
+    stopped = Simulation(System([BouncingBall("ball")]), 1e-2, 2.5, method=method, stop_at="ball.impact").run(
+        initial_state={"simulation.stops_left_count": 3})
+    assert stopped.stopped and stopped.failure is None
+    assert stopped.final()["simulation.stop_time_s"] == pytest.approx(times[2], abs=1e-9)
+    assert stopped.final()["ball.bounces_count"] == 3
+    after = stopped.time_s > times[2] + 1e-2
+    assert np.ptp(stopped["ball.height_m"][after]) == 0.0  # held
+    broken = Simulation(System([FragileBall("ball")]), 1e-2, 2.5, method=method).run()
+    assert not broken.stopped and broken.failure.event == "ball.impact"
+    assert broken.failure.reason == "the ball broke" and broken.failure.time_s == pytest.approx(times[0], abs=1e-9)
+    assert broken.final()["ball.bounces_count"] == 1
+
+
+def test_stop_at_names_an_event_of_the_system():
+    with pytest.raises(ParameterError, match="stop_at.*did you mean 'ball.impact'"):
+        Simulation(System([BouncingBall("ball")]), 1e-2, 2.5, stop_at="ball.impakt")
