@@ -100,11 +100,14 @@ def by_automatic_differentiation(run: fp.FreePistonRun, standard: periodic.Perio
 def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, report=None,
                     rows: tuple[str, ...] | None = None) -> SmallChanges:
     """Table 2 by central ±1 % perturbations of the periodic running, each found by Newton shooting
-    from the standard one; ``report(share done)`` after each parameter. With ``rows``, only those
-    of Table 2's parameters are perturbed (the others' rows are NaN)."""
+    from the standard one (or, failing that, from the run's end); ``report(share done)`` after each
+    parameter. With ``rows``, only those of Table 2's parameters are perturbed (the others' rows
+    are NaN)."""
     def figures(changes):
-        found = periodic.periodic_running(run, params=periodic.with_changes(run.params, WITH_RESPECT_TO, changes),
-                                          near=standard)
+        params = periodic.with_changes(run.params, WITH_RESPECT_TO, changes)
+        found = periodic.periodic_running(run, params=params, near=standard)
+        if not found.converged:  # Newton from the run's own end, where the standard one led it astray
+            found = periodic.periodic_running(run, params=params)
         if not found.converged:
             raise ArithmeticError(f"the shooting did not converge with the changes {changes}")
         return _table_order(found.figures)
