@@ -297,22 +297,58 @@ def test_no_plot_writes_the_data_without_plots(tmp_path):
     assert "wrote the data to" in done.stdout
 
 
-@pytest.mark.parametrize("delay_s", [0.5, 2.5])
-def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, delay_s):
-    """While importing JAX, compiling or running: the process ends with 130 (stopped, not finished)
-    and without the unfinished run folder."""
-    import signal
+#: a guard against a process that never ends, not a measure of "at once": a Ctrl-C that works
+#: ends the process within a second whatever the machine; one that fails leaves it running its 600 s
+HANG_GUARD_S = 300.0
+
+
+def _wait_for_jax_import(process):
+    """Read ``python -X importtime``'s lines on stderr until one reports a module of JAX imported:
+    JAX's import is then under way (or, on a fast machine, just done)."""
+    for line in process.stderr:
+        if re.search(r"\|\s+jax(\.|$)", line.rstrip()):
+            return
+    raise AssertionError("the process ended before it imported JAX")
+
+
+def _wait_for_run_folder(process, parent):
+    """Poll until the run has opened its staging folder in ``parent`` (after its input is checked,
+    before it compiles and runs): from there on a Ctrl-C meets the compilation or the run."""
     import time
 
-    process = subprocess.Popen([sys.executable, "-m", "enginelab", "engine", "--scenario", "tip-in", "--duration-s",
-                                "600", "--out", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    deadline = time.monotonic() + HANG_GUARD_S
+    while not list(parent.glob(".*.partial")):
+        assert process.poll() is None, "the process ended before it opened its run folder"
+        assert time.monotonic() < deadline, "no run folder was opened"
+        time.sleep(0.01)
+
+
+@pytest.mark.parametrize("phase", ["importing JAX", "compiling or running"])
+def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, phase):
+    """While importing JAX, compiling or running: the process ends with 130 (stopped, not finished)
+    and without the unfinished run folder. The signal is sent once the process has reached a known
+    point (a JAX module imported, seen on ``-X importtime``'s stderr; the run's staging folder
+    made), so the test does not depend on the machine's speed; the run would take minutes."""
+    import signal
+
+    process = subprocess.Popen([sys.executable, *(["-X", "importtime"] if phase == "importing JAX" else []),
+                                "-m", "enginelab", "engine", "--scenario", "tip-in", "--duration-s", "600",
+                                "--out", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, env={**ENV, "ENGINELAB_CACHE_DIR": "off"})
-    time.sleep(delay_s)
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=30)
-    # 130, or death by the signal itself when it comes before Python can take it (on a loaded
-    # machine, while the interpreter starts): a shell reports 130 for both
-    assert process.returncode in (130, -signal.SIGINT), stderr
+    try:
+        if phase == "importing JAX":
+            _wait_for_jax_import(process)
+        else:
+            _wait_for_run_folder(process, tmp_path)
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=HANG_GUARD_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    # the handler is in place before JAX is imported (the command line loads without it): 130
+    assert process.returncode == 130, stderr[-2000:]
+    assert "interrupted" in stderr.splitlines(), stderr[-2000:]
     assert not list(tmp_path.rglob("*")), "the unfinished run left files"
 
 
