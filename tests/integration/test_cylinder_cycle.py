@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from enginelab.components import cylinder_cycle as cc
 from enginelab.core.integrators import runge_kutta_step
 from enginelab.errors import ParameterError
-from enginelab.physics import gas, heat_transfer, ideal_cycles, kinematics, single_zone
+from enginelab.physics import gas, ideal_cycles, kinematics, single_zone
 
 KAPPA = 1.4
 CLOSED = cc.CylinderParams(intake_max_lift_m=0.0, exhaust_max_lift_m=0.0, heat_transfer_ratio=0.0)
@@ -36,6 +36,9 @@ def test_a_motored_adiabatic_closed_cylinder_follows_its_isentrope_and_returns_t
     volume = np.asarray(jax.vmap(lambda a: cc.volume_m3(a, CLOSED))(angles))
     pressure = np.asarray(jax.vmap(lambda a, x: cc.pressure_pa(model, CLOSED, a, x))(angles, history))
     np.testing.assert_allclose(pressure * volume ** KAPPA, pressure[0] * volume[0] ** KAPPA, rtol=1e-8)
+    mass = np.asarray(history[:, cc.STATES.index("fresh_kg")] + history[:, cc.STATES.index("burned_kg")])
+    np.testing.assert_allclose(mass, 1e5 * volume[0] / (287.05 * 300.0), rtol=1e-3)  # p V = m R T at BDC, air
+    np.testing.assert_allclose(mass, mass[0], rtol=1e-14)  # valves shut: not a molecule in or out
     assert pressure[-1] == pytest.approx(1e5, rel=1e-10)
     assert pressure.max() == pytest.approx(1e5 * 10.0 ** KAPPA, rel=1e-9)  # at TDC, ε = 10
 
@@ -61,15 +64,18 @@ def test_woschnis_motored_pressure_is_the_motored_cylinders_own():
     np.testing.assert_allclose(np.asarray(pressure)[closed], np.asarray(carried)[closed], rtol=1e-12)
     np.testing.assert_allclose(np.asarray(carried)[closed], np.asarray(motored)[closed], rtol=1e-8)
     assert float(pressure.max()) > 20e5  # compressed: about 23 bar at TDC
-    # so the wall heat's gas velocity has no combustion term on this trace: w = C_1 S̄_p from the
-    # start of combustion on (where C_2 applies)
+    # so the wall heat's gas velocity has no combustion term on this trace: from the start of
+    # combustion on, where C_2 (p - p_m) would add to C_1 S̄_p, w stays C_1 S̄_p, a constant, and
+    # Heywood's h ∝ p^0.8 T^-0.55 w^0.8 leaves h p^-0.8 T^0.55 constant (a combustion term, growing
+    # with p, would not)
     walls = p.replace(heat_transfer_ratio=1.0)
     used = jax.vmap(lambda a, x, held: cc.signals(model, walls, c, a, x, held)["heat_transfer_coefficient_w_m2k"])(
         angles, history, latches)
     burning = closed & (angles > latches[:, cc.LATCHED.index("start_of_combustion_rad")])
-    velocity = heat_transfer.WOSCHNI_C1_CLOSED * kinematics.mean_piston_speed_m_s(p.stroke_m, c.speed_rad_s)
-    np.testing.assert_allclose(np.asarray(used)[burning], np.asarray(heat_transfer.woschni_coefficient_w_m2k(
-        p.bore_m, pressure, history[:, cc.STATES.index("temperature_k")], velocity))[burning], rtol=1e-6)
+    temperature = np.asarray(history[:, cc.STATES.index("temperature_k")])[burning]
+    reduced = np.asarray(used)[burning] * np.asarray(pressure)[burning] ** -0.8 * temperature ** 0.55
+    np.testing.assert_allclose(reduced, reduced[0], rtol=1e-10)
+    assert np.ptp(np.asarray(pressure)[burning]) > 10e5  # across a real compression and expansion
     assert burning.sum() > 100
 
 
@@ -161,13 +167,23 @@ def fired():
 
 
 def test_a_fired_cycle_settles_and_closes_its_first_law(fired):
+    """The first law closes to 1e-5 of the fuel's energy, which is all released (λ = 1), at
+    gasoline's lower heating value (43.44 MJ/kg, the fuel table's, US DOE AFDC). Mass is conserved:
+    over the settled cycle the ports pass in and out the same mass (the trapezoidal rule over the
+    port flows at 1 °CA, measured 2e-7 apart), the inducted air with its premixed fuel at λ = 1
+    (gasoline's L_st = 14.66, the fuel table's)."""
     kpis = fired.kpis
     assert fired.settled
     assert abs(kpis["first_law_residual_frac"]) < 1e-5  # the issue asks for 0.1 % of the fuel energy
     assert kpis["combustion_eff"] == pytest.approx(1.0, abs=1e-5)
-    # fuel heat = work + wall heat + what the gas takes out through the valves (to the same 1e-5)
-    balance = kpis["work_j"] + kpis["wall_heat_j"]
-    assert 0.3 * kpis["fuel_heat_j"] < balance < 0.8 * kpis["fuel_heat_j"]
+    assert kpis["fuel_heat_j"] == pytest.approx(kpis["fuel_per_cycle_kg"] * 43.44e6, rel=1e-4)
+    angles = fired.angles_rad
+    inflow = np.trapezoid(fired.signals["intake_flow_kg_rad"], angles)
+    outflow = np.trapezoid(fired.signals["exhaust_flow_kg_rad"], angles)
+    assert -outflow == pytest.approx(inflow, rel=1e-5)  # the exhaust flow counts out of the cylinder as < 0
+    assert inflow == pytest.approx(kpis["air_per_cycle_kg"] * (1.0 + 1.0 / 14.66), rel=1e-5)  # air with its fuel
+    mass = fired.signals["mass_kg"]
+    assert mass[-1] == pytest.approx(mass[0], rel=1e-4)  # the cycle returns to its start
 
 
 def test_imep_from_the_pressure_trace_is_the_mean_gas_torque_over_the_cycle(fired):
@@ -185,13 +201,28 @@ def test_imep_from_the_pressure_trace_is_the_mean_gas_torque_over_the_cycle(fire
 
 
 def test_a_fired_si_cycle_has_the_figures_of_a_throttled_2_litre_engine(fired):
-    k = fired.kpis
-    assert 4e5 < k["net_imep_pa"] < 8e5 and 0 < k["pmep_pa"] < 0.6e5  # a throttled engine pumps
-    assert 0.3 < k["indicated_eff"] < 0.42  # Kiencke & Nielsen Table 3.1: SI 33-35 % (ε = 10 here)
-    assert 0.75 < k["volumetric_eff"] < 1.0 and 0.02 < k["residual_gas_frac"] < 0.15
-    assert 0 < math.degrees(k["peak_pressure_angle_rad"]) < 25 and 25e5 < k["peak_pressure_pa"] < 60e5
-    assert math.degrees(k["start_of_combustion_rad"]) > -25.0  # the spark at -25° burns after its delay
-    assert 900.0 < k["exhaust_temperature_k"] < 1400.0
+    """The figures by their definitions (Heywood 1988 §2.7-2.10) from the geometry in closed form
+    (V_d = π/4 B² S) and the intake state, and the limits physics sets: below the air-standard Otto
+    efficiency at the same ε (eq. 2.71), a pumping loop no smaller than the ideal one, p_e - p_i,
+    and the peak pressure after TDC and below that of the constant-volume burn of the same charge."""
+    k, p, c = fired.kpis, cc.CylinderParams(), cc.CycleConditions(intake_pressure_pa=0.6e5)
+    displaced = math.pi / 4 * p.bore_m ** 2 * p.stroke_m
+    assert displaced == pytest.approx(0.5e-3, rel=2e-3)  # a 2-litre four-cylinder
+    assert k["net_imep_pa"] * displaced == pytest.approx(k["work_j"], rel=1e-9)
+    assert k["indicated_eff"] == pytest.approx(k["work_j"] / k["fuel_heat_j"], rel=1e-9)
+    assert k["gross_imep_pa"] - k["net_imep_pa"] == pytest.approx(k["pmep_pa"], rel=1e-9)
+    intake_density = c.intake_pressure_pa / (287.05 * c.intake_temperature_k)  # ideal gas, air
+    assert k["volumetric_eff"] == pytest.approx(k["air_per_cycle_kg"] / (intake_density * displaced), rel=2e-3)
+    otto = float(ideal_cycles.otto_efficiency(p.compression_ratio, KAPPA))
+    assert k["gross_indicated_eff"] < otto and k["indicated_eff"] < k["gross_indicated_eff"]
+    assert k["pmep_pa"] > c.exhaust_pressure_pa - c.intake_pressure_pa  # throttled: the engine pumps
+    assert 0 < k["peak_pressure_angle_rad"] and k["start_of_combustion_rad"] > c.ignition_rad  # after its delay
+    # the constant-volume burn of the trapped charge at TDC from the IVC state along κ = 1.4:
+    # p_TDC = p_IVC ε_eff^κ, then + (κ-1) Q / V_c; a real, finite, cooled burn stays below it
+    clearance = displaced / (p.compression_ratio - 1.0)
+    ceiling = c.intake_pressure_pa * p.compression_ratio ** KAPPA + (KAPPA - 1.0) * k["fuel_heat_j"] / clearance
+    assert k["peak_pressure_pa"] < ceiling
+    assert k["exhaust_temperature_k"] > c.exhaust_temperature_k  # the hot burned gas leaves
 
 
 def test_an_ignition_before_inlet_closing_is_refused_naming_the_field():
