@@ -42,18 +42,45 @@ def test_turbo_and_manifolds_balance_at_steady_state(engine, rated):
     final = rated.final()
     cooler = engine.params["intercooler"]
     compressed = final["compressor.outlet_temperature_k"]
-    charge_air = compressed - cooler.effectiveness_eff * (compressed - cooler.coolant_temperature_k)
-    assert final["intake.temperature_k"] == pytest.approx(charge_air, rel=1e-4)  # the adiabatic intake settles there
+    # the cooler's effectiveness by its definition, (ϑ_in - ϑ_out)/(ϑ_in - ϑ_coolant), at the intake's
+    # settled temperature (its energy balance through a transient: the test after this one)
+    effectiveness = (compressed - final["intake.temperature_k"]) / (compressed - cooler.coolant_temperature_k)
+    assert effectiveness == pytest.approx(cooler.effectiveness_eff, rel=1e-3)
     assert final["turbine.power_w"] == pytest.approx(final["compressor.power_w"], rel=1e-3)  # shaft steady
     assert final["compressor.mass_flow_kg_s"] == pytest.approx(final["air.air_flow_kg_s"], rel=1e-4)
     exhaust_in = final["air.air_flow_kg_s"] + final["fueling.fuel_flow_kg_s"]
     assert final["turbine.mass_flow_kg_s"] == pytest.approx(exhaust_in, rel=1e-3)
 
 
-def test_exhaust_manifold_mass_integral_matches_in_minus_out(engine):
+@pytest.fixture(scope="module")
+def pedal_step(engine):
+    """A pedal step from 0.3 to 1 at 0.5 s, at 1800 rpm, 3 s."""
+    return _bench_run(engine, 1800 * np.pi / 30, lambda t: np.interp(t, [0.5, 0.6], [0.3, 1.0]), 3.0)
+
+
+def test_the_adiabatic_intake_conserves_mass_and_energy_through_a_transient(engine, pedal_step):
+    """The charge-air manifold, adiabatic, through the pedal step: its mass pV/(Rϑ) changes by the
+    integral of the compressor's flow in minus the cylinders' flow out, and its internal energy
+    U = pV/(κ-1) by the enthalpy c_p ϑ carried in (at the intercooler's outlet temperature) minus
+    that carried out (at its own): Δ(pV) = κR ∫(ṁ_in ϑ_in - ṁ_out ϑ) dt (Kiencke & Nielsen eq.
+    3.42-3.46), by the trapezoidal rule at 1 ms. A steady state cannot show this: any manifold
+    whose temperature relaxes towards its inflow's settles at the inflow's temperature."""
+    result, intake = pedal_step, engine.params["intake"]
+    pressure, temperature = result["intake.pressure_pa"], result["intake.temperature_k"]
+    inflow, outflow = result["compressor.mass_flow_kg_s"], result["air.air_flow_kg_s"]
+    assert inflow.min() > 0.0  # no back flow through the compressor: the inflow's temperature is the cooler's
+    assert pressure[-1] > 1.1 * pressure[0] and np.ptp(temperature) > 5.0  # a real transient
+    mass = pressure * intake.volume_m3 / (intake.gas_constant_j_kgk * temperature)
+    assert mass[-1] - mass[0] == pytest.approx(np.trapezoid(inflow - outflow, result.time_s), rel=1e-3)
+    enthalpy_flow = inflow * result["intercooler.outlet_temperature_k"] - outflow * temperature
+    gained = intake.heat_capacity_ratio * intake.gas_constant_j_kgk * np.trapezoid(enthalpy_flow, result.time_s)
+    assert (pressure[-1] - pressure[0]) * intake.volume_m3 == pytest.approx(gained, rel=1e-3)
+
+
+def test_exhaust_manifold_mass_integral_matches_in_minus_out(engine, pedal_step):
     """A pedal step at 1800 rpm, the exhaust temperature rising with it: the exhaust manifold's mass
     pV/(Rϑ) changes by the integral of air + fuel in minus the turbine's flow out."""
-    result = _bench_run(engine, 1800 * np.pi / 30, lambda t: np.interp(t, [0.5, 0.6], [0.3, 1.0]), 3.0)
+    result = pedal_step
     exhaust = engine.params["exhaust"]
     mass = result["exhaust.pressure_pa"] * exhaust.volume_m3 / (exhaust.gas_constant_j_kgk *
                                                                result["exhaust.temperature_k"])
