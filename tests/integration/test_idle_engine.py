@@ -26,7 +26,12 @@ def load_step(engine):
 
 
 def test_four_states(engine):
-    assert len(engine.system.states) == 4
+    """Guzzella & Onder's four states and no other (the idle integral, the manifold pressure of an
+    isothermal manifold, the wall film's mass, the speed): a model with another state in place of
+    one of these (an adiabatic manifold's temperature, a λ sensor's lag) is a different model."""
+    assert set(engine.system.states) == {"idle.speed_error_integral_rad", "manifold.pressure_pa",
+                                         "film.film_mass_kg", "crankshaft.speed_rad_s"}
+    assert len(engine.system.states) == 4 and not engine.system.discrete_states
 
 
 def test_the_air_path_gives_the_parameter_sets_values_worked_by_hand(engine):
