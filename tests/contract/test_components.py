@@ -142,12 +142,24 @@ def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
 
 @pytest.mark.parametrize("cls", [c for c in COMPONENTS if c.events], ids=lambda c: c.__name__)
 def test_events_have_finite_conditions_and_effects_on_the_declared_states(cls):
+    """Each event's condition is a finite number, and its effect returns every declared state (no
+    other), finite and of its declared shape. The effect is applied at a generic state (the
+    defaults moved off their round values, as a run meets them), not at the initial state, where a
+    reset to zero would already hold: an event that is not a failure must change some state there
+    (an effect that does nothing, or that a typo in its name sends to the default, is caught)."""
     component, params = cls("part"), cls.Params()
     states, inputs = _states(component, params), _typical(cls.inputs)
     conditions = component.event_conditions(0.0, states, inputs, params)
     assert set(conditions) == set(cls.events) and all(np.isfinite(float(v)) for v in conditions.values())
+
+    def generic(values):
+        return {k: jnp.asarray(v, dtype=float) * 1.02 + 0.01 for k, v in values.items()}
+    x0, d0 = generic(component.initial_state(params)), generic(component.initial_discrete_state(params))
     for name in cls.events:
-        x, d = component.on_event(name, 0.0, component.initial_state(params), component.initial_discrete_state(params),
-                                  inputs, params)
-        assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states)
-        assert all(np.isfinite(float(v)) for v in (*x.values(), *d.values()))
+        x, d = component.on_event(name, 0.0, x0, d0, inputs, params)
+        assert set(x) == set(cls.states) and set(d) == set(cls.discrete_states), name
+        for key, value in (*x.items(), *d.items()):
+            assert np.shape(value) == tuple(component.shapes.get(key, ())), (name, key)
+            assert np.all(np.isfinite(np.asarray(value))), (name, key)
+        changed = [k for old, new in ((x0, x), (d0, d)) for k in old if not np.array_equal(new[k], old[k])]
+        assert changed or name in cls.failures, f"{cls.__name__}: event {name!r} changes no state"
