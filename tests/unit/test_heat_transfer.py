@@ -74,6 +74,14 @@ def test_the_motored_temperature_carried_to_a_near_volume_is_the_isentropes():
     assert float(step) == pytest.approx(float(end), rel=1e-7)
     whole = h.motored_temperature_at_volume_k(350.0, 5e-4, 1e-4, lambda t: gas.heat_capacity_ratio(air, t))
     assert float(whole) == pytest.approx(float(end), rel=1e-2)
+    # a step, not a solve: its error is there, of third order, eight times larger for a step
+    # twice as long (a solve would leave round-off; a one-sided step, second order, four times)
+    def error(start_volume):
+        _, begin = h.motored_state(start_volume, 1e5, 5e-4, 350.0, air)
+        step = h.motored_temperature_at_volume_k(begin, start_volume, 1e-4, lambda t: gas.heat_capacity_ratio(air, t))
+        return abs(float(step) / float(end) - 1.0)
+    assert error(1.03 ** 2 * 1e-4) / error(1.03e-4) == pytest.approx(8.0, rel=0.1)
+    assert error(1.03e-4) > 1e-9
 
 
 def test_the_motored_pressure_is_the_reference_mass_at_the_motored_temperature():
