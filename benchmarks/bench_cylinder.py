@@ -130,15 +130,15 @@ def _timed(action) -> float:
 def _map(chosen) -> list[Measurement]:
     speeds = np.linspace(1000.0, 6000.0, 20) * math.pi / 30
     loads = np.linspace(0.3e5, 1.0e5, 20)
-    small = cylinder_maps.cylinder_map(chosen, speeds[:2], loads, cycles=4)  # compiles the 20-wide batch
+    small = cylinder_maps.cylinder_map(chosen, speeds[:2], loads)  # compiles the 20-wide batch
     del small
-    seconds = min(_timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads, cycles=4)) for _ in range(2))
-    cylinder_maps.cylinder_map(chosen, speeds[:2], loads, math.radians(8.0), cycles=2, iterations=3)
-    targeted = _timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads, math.radians(8.0), cycles=2,
+    seconds = min(_timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads)) for _ in range(2))
+    cylinder_maps.cylinder_map(chosen, speeds[:2], loads, math.radians(8.0), iterations=3)
+    targeted = _timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads, math.radians(8.0),
                                                          iterations=3))
-    return [Measurement("si-2l 20 × 20 map (speed × intake pressure), 4 cycles a point, at 1 °CA",
+    return [Measurement("si-2l 20 × 20 map (speed × intake pressure), its periodic cycle a point (shooting), at 1 °CA",
                         f"{seconds:.2f} s", "the issue's goal of 10 s", 10.0 / seconds),
-            Measurement("si-2l 20 × 20 map at CA50 = 8°, 3 iterations of 2 cycles a point",
+            Measurement("si-2l 20 × 20 map at CA50 = 8°, 3 iterations of its periodic cycle",
                         f"{targeted:.2f} s", "the issue's goal of 10 s", 10.0 / targeted)]
 
 

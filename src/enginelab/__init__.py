@@ -2,8 +2,8 @@
 
 ``import enginelab as el`` gives the names a user needs (:data:`__all__`): ``el.Simulation``,
 ``el.System``, ``el.Component``, ``el.Result``, ``el.Params``, ``el.presets.load``,
-``el.drive_cycles.load``, ``el.trim``, ``el.linearize``, ``el.cycles``, ``el.cylinder_cycle``,
-``el.units`` and the errors. Each is imported when it is first used, so that importing enginelab
+``el.drive_cycles.load``, ``el.trim``, ``el.linearize``, ``el.periodic_steady_state``, ``el.cycles``,
+``el.cylinder_cycle``, ``el.units`` and the errors. Each is imported when it is first used, so that importing enginelab
 stays fast (the command line's help and listings load no JAX).
 
 Importing enginelab switches JAX to float64 (``jax_enable_x64``): every model computes in
@@ -31,6 +31,7 @@ _PUBLIC = {
     "param": ("params", "param"),
     "trim": ("analysis.operating_point", "trim"),
     "linearize": ("analysis.operating_point", "linearize"),
+    "periodic_steady_state": ("core.periodic", "periodic_steady_state"),
     "presets": ("presets", None),
     "drive_cycles": ("scenarios.drive_cycles", None),
     "cycles": ("analysis.cycles", None),

@@ -26,7 +26,7 @@ def preset():
 
 @pytest.fixture(scope="module")
 def table(preset):
-    return cylinder_maps.cylinder_map(preset, SPEEDS, LOADS, TARGET, cycles=3, iterations=3)
+    return cylinder_maps.cylinder_map(preset, SPEEDS, LOADS, TARGET, iterations=3)
 
 
 def test_every_point_settles_on_its_ca50_target_or_on_the_earliest_burn_its_spark_can_give(table, preset):
@@ -85,7 +85,7 @@ def test_the_map_becomes_the_fuel_map_of_a_mapped_engine_and_survives_netcdf(pre
 def test_mbt_is_the_ignition_of_the_largest_brake_torque(preset):
     """Against single runs a degree either side; MBT's CA50 where Heywood puts it (about 8°, later
     with a slow burn)."""
-    table = cylinder_maps.cylinder_map(preset, SPEEDS[:2], LOADS[1:], cycles=3, mbt=True)
+    table = cylinder_maps.cylinder_map(preset, SPEEDS[:2], LOADS[1:], mbt=True)
     assert table.attrs["ignition"] == "MBT"
     assert np.all((np.degrees(table["ca50_rad"]) > 4.0) & (np.degrees(table["ca50_rad"]) < 16.0))
     for (speed, load), mbt in np.ndenumerate(np.asarray(table["ignition_rad"])):

@@ -8,7 +8,8 @@ The load is the intake pressure of a premixed (SI) cylinder and the fuel per cyc
 Every speed's loads run as one ``vmap`` batch of one compiled function; with a CA50 target each
 point's ignition is corrected ``iterations`` times: its start of combustion is moved by its CA50
 error (the burn's own CA50, which moves with it) by solving for the ignition angle that gives it
-(:func:`_ignition_for`), each iteration going on from the cycles before. MBT starts there, at
+(:func:`_ignition_for`); each point's cycle is its periodic one, found by shooting from the
+cycle before's end. MBT starts there, at
 CA50 = 8°, and finds where the brake torque's slope over the ignition angle (forward-mode AD
 through a cycle) is zero (:func:`_mbt_ignition`).
 """
@@ -46,11 +47,10 @@ def load_field(chosen: CylinderPreset) -> str:
     return "intake_pressure_pa" if chosen.model.premixed else "fuel_per_cycle_kg"
 
 
-@functools.partial(jax.jit, static_argnames=("model", "cycles", "iterations", "steps_per_cycle", "targeted", "mbt"))
-def _points(model, p, conditions, target, cycles, iterations, steps_per_cycle, targeted, mbt=False):
+@functools.partial(jax.jit, static_argnames=("model", "iterations", "steps_per_cycle", "targeted", "mbt"))
+def _points(model, p, conditions, target, iterations, steps_per_cycle, targeted, mbt=False):
     """The figures of a batch of points (``conditions`` with one value per point in each leaf)."""
-    return jax.vmap(lambda c: _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, mbt))(
-        conditions)
+    return jax.vmap(lambda c: _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt))(conditions)
 
 
 def _ignition_for(model, p, c, latched, ignition, ca50_error, ivc, evo):
@@ -96,14 +96,17 @@ def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
     return jnp.clip(found.value, lower, upper)
 
 
-def _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, mbt):
-    """One point: the figures after ``iterations`` runs of ``cycles`` cycles, the ignition moved by
-    the CA50 error after each when ``targeted``; with ``mbt``, then moved to MBT and run again."""
+def _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt):
+    """One point: the figures of its periodic cycle (:func:`~enginelab.components.cylinder_cycle.
+    periodic_start`, each shooting from the cycle before's end) ``iterations`` times, the ignition
+    moved by the CA50 error after each when ``targeted``; with ``mbt``, then moved to MBT and run
+    again."""
     ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)
 
     def run(start, ignition):
         conditions = dataclasses.replace(c, ignition_rad=ignition)
-        angles, history, latches, starts = cc.run_cycles(model, p, conditions, cycles, steps_per_cycle, start=start)
+        start, _ = cc.periodic_start(model, p, conditions, steps_per_cycle, guess=start)
+        angles, history, latches, starts = cc.run_cycles(model, p, conditions, 1, steps_per_cycle, start=start)
         kpis = cc.cycle_kpis(model, p, conditions, angles, history, latches, starts)
         return (history[-1], latches[-1]), {**kpis, "ignition_rad": ignition}
 
@@ -121,7 +124,7 @@ def _point(model, p, c, target, cycles, iterations, steps_per_cycle, targeted, m
 
 
 def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: float | None = None,
-                 cycles: int = 4, iterations: int = 3, steps_per_cycle: int = 720, report=None, mbt: bool = False):
+                 iterations: int = 3, steps_per_cycle: int = 720, report=None, mbt: bool = False):
     """The map of ``chosen`` over ``speeds_rad_s`` (rows) × ``loads`` (columns, see :func:`load_field`)
     as an ``xarray.Dataset`` of :data:`FIGURES` (engine figures for all its cylinders), at the
     preset's ignition, with ``ca50_target_rad`` at the ignition that puts each point's CA50 there,
@@ -150,7 +153,7 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
     for index, speed in enumerate(speeds):
         conditions = jax.tree.map(lambda v: jnp.full(loads.shape, v), dataclasses.replace(base, speed_rad_s=speed))
         conditions = dataclasses.replace(conditions, **{field: jnp.asarray(loads)})
-        figures = _points(chosen.model, chosen.params, conditions, target, cycles,
+        figures = _points(chosen.model, chosen.params, conditions, target,
                           iterations if ca50_target_rad is not None else 1, steps_per_cycle,
                           ca50_target_rad is not None, mbt)
         figures = {k: np.asarray(v) for k, v in figures.items()}
@@ -166,7 +169,7 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
                              "load": field, "ignition": "MBT" if mbt else "preset" if ca50_target_rad is None
                              else "CA50 target",
                              "ca50_target_rad": "none" if ca50_target_rad is None or mbt else ca50_target_rad,
-                             "cycles": cycles, "steps_per_cycle": steps_per_cycle,
+                             "steps_per_cycle": steps_per_cycle,
                              "source": f"computed by enginelab from the crank-angle cylinder preset {chosen.name}"
                                        + (" (illustrative)" if chosen.metadata.get("illustrative") else "")})
 
@@ -191,7 +194,7 @@ def unsettled_points(table) -> list[str]:
             for i, j in zip(*np.nonzero(~(change < cc.SETTLED_CHANGE_RATIO)))]
 
 
-def motoring_torque_nm(chosen: CylinderPreset, speeds_rad_s, cycles: int = 3, steps_per_cycle: int = 720):
+def motoring_torque_nm(chosen: CylinderPreset, speeds_rad_s, steps_per_cycle: int = 720):
     """The engine's brake torque with no fuel at each speed, at the preset's lowest load (a
     premixed engine's throttle closed as far as its conditions' intake pressure, no fuel): the
     motoring curve of a mapped engine (friction and pumping, negative)."""
@@ -201,7 +204,7 @@ def motoring_torque_nm(chosen: CylinderPreset, speeds_rad_s, cycles: int = 3, st
         fuel_per_cycle_kg=jnp.zeros(speeds.shape))
     conditions = jax.tree.map(lambda v: jnp.full(speeds.shape, v), base)
     conditions = dataclasses.replace(conditions, speed_rad_s=jnp.asarray(speeds), **unfuelled)
-    figures = _points(chosen.model, chosen.params, conditions, 0.0, cycles, 1, steps_per_cycle, False)
+    figures = _points(chosen.model, chosen.params, conditions, 0.0, 1, steps_per_cycle, False)
     displaced = float(cc.displaced_volume_m3(chosen.params)) * chosen.cylinder_count
     return np.asarray(figures["bmep_pa"]) * displaced / CYCLE_ANGLE_RAD
 

@@ -99,7 +99,9 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
                                                                   "from firing TDC, e.g. '-25deg'.")] = None,
              firing_order: Annotated[Optional[str], typer.Option(help="Firing order of the engine, e.g. '1-3-4-2' "
                                                                       "(default: the preset's).")] = None,
-             cycles: Annotated[int, typer.Option(help="Cycles run; the last one is shown.")] = 4,
+             cycles: Annotated[Optional[int], typer.Option(
+                 help="Run this many cycles from residual gas at the exhaust's state and show the last (the "
+                      "engine's first cycles); default: the periodic cycle, found by shooting.")] = None,
              steps_per_cycle: Annotated[int, typer.Option(help="Steps per 720 °CA (720: 1 °CA).")] = 720,
              config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
              overwrite: OverwriteOption = False, plot: PlotOption = True,
@@ -115,7 +117,7 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
         chosen = cylinder_preset(preset_name)
         premixed = chosen.model.premixed
         problems = []
-        if cycles < 2:
+        if cycles is not None and cycles < 2:
             problems.append(Problem("--cycles", cycles, "must be at least 2 (settling is judged between two)"))
         if steps_per_cycle < 72 or steps_per_cycle % 4:
             problems.append(Problem("--steps-per-cycle", steps_per_cycle, "must be a multiple of 4, at least 72"))
@@ -209,6 +211,6 @@ def _report(chosen, result, engine: dict, conditions, fmt_: OutputFormat, files:
                       f"air burns {100 * result.kpis['combustion_eff']:.0f} % of the fuel")
     if not result.settled:
         console.print(f"[yellow]warning:[/] the cycle has not settled: its start state still changes by "
-                      f"{result.kpis['cycle_change_ratio']:.2g} from one cycle to the next (run more --cycles)")
+                      f"{result.kpis['cycle_change_ratio']:.2g} from one cycle to the next")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")

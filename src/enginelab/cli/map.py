@@ -60,7 +60,6 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
                                                                 "ignition.")] = None,
                mbt: Annotated[bool, typer.Option("--mbt", help="Set each point's ignition for maximum brake "
                                                                "torque (MBT).")] = False,
-               cycles: Annotated[int, typer.Option(help="Cycles per run (per CA50 iteration).")] = 4,
                vehicle: Annotated[Optional[str], typer.Option(help="Also write a vehicle file: this vehicle preset "
                                                                    "with the map as its engine (`enginelab drive "
                                                                    "--vehicle FILE`).")] = None,
@@ -82,12 +81,10 @@ def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A cran
         target = None if ca50 is None else quantity_option(ca50, "rad", "--ca50", "8deg")
         if mbt and target is not None:
             raise ParameterError(Problem("--ca50", ca50, "must be left out with --mbt (MBT sets its own CA50)"))
-        if cycles < 2:
-            raise ParameterError(Problem("--cycles", cycles, "must be at least 2"))
         if vehicle is not None:
             describe(vehicle, "vehicle")  # an unknown vehicle is refused before the map is made
         with progress_bar(f"mapping {chosen.name}", format is not OutputFormat.json) as report:
-            table = cylinder_maps.cylinder_map(chosen, speed_values, load_values, target, cycles, report=report,
+            table = cylinder_maps.cylinder_map(chosen, speed_values, load_values, target, report=report,
                                                mbt=mbt)
             motoring = cylinder_maps.motoring_torque_nm(chosen, speed_values) if vehicle else None
         unsettled, missed = cylinder_maps.unsettled_points(table), cylinder_maps.missed_points(table)
@@ -147,7 +144,7 @@ def _report(table, unsettled: list[str], missed: list[str], fmt_: OutputFormat, 
         else:
             console.print(rich_table(f"{table.attrs['preset']}: {title} [{unit}]", header, rows))
     for point in unsettled:
-        console.print(f"[yellow]warning:[/] not settled at {point} (run more --cycles)")
+        console.print(f"[yellow]warning:[/] its periodic cycle not found at {point}")
     for point in missed:
         console.print(f"[yellow]note:[/] CA50 target not reached at {point}: an earlier spark would burn later "
                       "(the ignition delay grows faster than the advance); the earliest burn is shown")

@@ -37,6 +37,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..core.component import Component
+from ..core.periodic import periodic_steady_state
 from ..core.simulation import Simulation
 from ..core.system import System
 from ..params import Params, param, problems_where
@@ -186,6 +187,9 @@ STATES = ("fresh_kg", "burned_kg", "temperature_k", "work_j", "wall_heat_j", "fu
           "outflow_kg", "motored_temperature_k")
 #: the states that are integrals over the run (work, heats, flows), not the gas's state
 INTEGRALS = STATES[3:-1]
+#: the states that carry over from one cycle to the next: the gas's (the integrals restart; the
+#: motored temperature and the latched values follow the cylinder until IVC)
+CARRIED = ("fresh_kg", "burned_kg", "temperature_k")
 #: values latched at inlet valve closing: the fresh charge trapped and Woschni's reference state;
 #: and, latched at the ignition angle, the start of combustion that follows from the motored state
 #: there (:func:`start_of_combustion_rad`)
@@ -529,10 +533,12 @@ class Cylinder(Component):
 
 
 @functools.cache
-def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: str = "rk4") -> Simulation:
+def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: str = "rk4",
+          every_step: bool = True) -> Simulation:
     """The cylinder on a dynamometer (``shaft``, which holds the speed and turns the crank), run
     in crank angle for ``steps`` steps of 720°/``steps_per_cycle``, recording its states at every
-    step; one compiled program for each (model, steps, step, method)."""
+    step (``every_step=False``: at the start and the end only); one compiled program for each
+    (model, steps, step, method, recording)."""
     system = System([Dynamometer("shaft", angle=True), Cylinder("cylinder", model)],
                     connections={"cylinder.crank_angle_rad": "shaft.crank_angle_rad",
                                  "cylinder.speed_rad_s": "shaft.speed_rad_s"},
@@ -540,7 +546,7 @@ def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: 
     step = CYCLE_ANGLE_RAD / steps_per_cycle
     # one large expression a step: XLA runs it faster with the parameters' arithmetic left in place
     return Simulation.in_crank_angle(system, step, steps * step, speed="shaft.speed_rad_s", method=method, record=[],
-                                     prepare=False)
+                                     prepare=False, output_step_s=None if every_step else steps * step)
 
 
 def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state, latched, start_rad, steps: int,
@@ -580,6 +586,26 @@ def run_cycles(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycl
     _, history, latches = integrate(model, p, c, *start, CYCLE_START_RAD, cycles * steps_per_cycle, steps_per_cycle,
                                     method)
     return _last_cycle(history, latches, steps_per_cycle)
+
+
+@functools.partial(jax.jit, static_argnames=("model", "steps_per_cycle", "method"))
+def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, steps_per_cycle: int = 720,
+                   method: str = "rk4", guess=None):
+    """(states, latched values) at -360° of the periodic cycle at the operating point, and whether
+    the shooting found it (:func:`~enginelab.core.periodic.periodic_steady_state` on the states of
+    :data:`CARRIED`, from ``guess`` or :func:`initial_state`); the integrals start at zero.
+    Traceable (``jit``, ``vmap``, ``jacfwd``)."""
+    x, latched = initial_state(model, p, c) if guess is None else guess
+    x = x.at[jnp.asarray([_S[name] for name in INTEGRALS])].set(0.0)
+    inputs, start = _inputs_and_start(c, x, latched, CYCLE_START_RAD)
+    mass = x[_S["fresh_kg"]] + x[_S["burned_kg"]]
+    scale = {"cylinder.fresh_kg": mass, "cylinder.burned_kg": mass, "cylinder.temperature_k": x[_S["temperature_k"]]}
+    found = periodic_steady_state(bench(model, steps_per_cycle, steps_per_cycle, method, every_step=False),
+                                  [f"cylinder.{name}" for name in CARRIED],
+                                  {"shaft": DynamometerParams(), "cylinder": p}, start, inputs, scale)
+    x = x.at[jnp.asarray([_S[name] for name in CARRIED])].set(jnp.stack([found.start[f"cylinder.{name}"]
+                                                                          for name in CARRIED]))
+    return (x.at[_S["motored_temperature_k"]].set(x[_S["temperature_k"]]), latched), found.converged
 
 
 def _last_cycle(history, latches, steps_per_cycle: int):
@@ -728,18 +754,27 @@ def condition_problems(p: CylinderParams, c: CycleConditions) -> list:
                           f"({math.degrees(evo):g}°), in radians from firing TDC")
 
 
-def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles: int = 4,
+def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles: int | None = None,
              steps_per_cycle: int = 720) -> CycleResult:
-    """Run ``cycles`` cycles at ``steps_per_cycle`` steps each (720: 1 °CA) and give the last one.
-    Raises ParameterError for an operating point that does not fit (:func:`condition_problems`),
-    SimulationError for a run that diverges."""
+    """The periodic cycle at the operating point (found by shooting, :func:`periodic_start`), at
+    ``steps_per_cycle`` steps a cycle (720: 1 °CA); with ``cycles``, instead the last of that many
+    cycles run from :func:`initial_state` (the engine's first cycles). Raises ParameterError for an
+    operating point that does not fit (:func:`condition_problems`), SimulationError for a run that
+    diverges."""
     from ..errors import ParameterError, SimulationError
 
     if problems := condition_problems(p, c):
         raise ParameterError(problems)
-    inputs, start = _inputs_and_start(c, *initial_state(model, p, c), CYCLE_START_RAD)
+    start = initial_state(model, p, c)
+    if not cycles:
+        try:
+            start = periodic_start(model, p, c, steps_per_cycle)[0]
+        except ValueError as error:  # a cycle of the shooting diverged: the run of one from its guess says where
+            if "diverged" not in str(error):
+                raise
+    inputs, start = _inputs_and_start(c, *start, CYCLE_START_RAD)
     try:
-        result = bench(model, cycles * steps_per_cycle, steps_per_cycle).run(
+        result = bench(model, (cycles or 1) * steps_per_cycle, steps_per_cycle).run(
             {"shaft": DynamometerParams(), "cylinder": p}, inputs, start)
     except SimulationError as error:  # where in its cycles the run diverged
         cycle, angle = divmod(error.point, CYCLE_ANGLE_RAD)

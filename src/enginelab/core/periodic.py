@@ -1,0 +1,93 @@
+"""Periodic steady state of any model with a cycle, by shooting on its cycle-to-cycle map.
+
+A model with a cycle (a crank-angle cylinder over 720°, a free piston from one inner dead point
+to the next) has a cycle-to-cycle map Φ: the states that carry over (the ``unknowns``) at the
+start of a cycle go to those at the start of the next, by one run of its
+:class:`~enginelab.core.simulation.Simulation` (``solve``, a run of one cycle: a fixed duration, or
+``stop_at`` the cycle's event). The periodic steady state is the fixed point Φ(z) = z, found by
+optimistix's chord method (Newton's with the Jacobian from forward-mode AD through the cycle, taken
+once at the guess; the maps of these engines contract, so it converges in a few cycles), on the
+unknowns each scaled by its size. The map's Jacobian at the fixed point gives the Floquet
+multipliers (how fast a disturbance dies from cycle to cycle) and, by the implicit-function theorem,
+the derivatives of the periodic state by the parameters (Aprille & Trick, Proc. IEEE 60, 1972:
+shooting for periodic steady states).
+
+:func:`periodic_steady_state` is traceable (``jit``, ``vmap``, ``jacfwd`` through it by optimistix's
+implicit derivative); :func:`floquet_multipliers` is its concrete companion.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from collections.abc import Mapping, Sequence
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optimistix as optx
+
+from .simulation import Simulation
+from .system import SystemParams
+
+#: the chord iteration's tolerance on the scaled unknowns (relative and absolute)
+TOLERANCE = 1e-10
+#: the most chord steps a shooting takes
+MAX_STEPS = 32
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class PeriodicSteadyState:
+    """The start of the periodic cycle (every state the run starts from, the ``unknowns`` at their
+    fixed point), whether the shooting converged, and the chord steps it took."""
+
+    start: dict
+    converged: jax.Array
+    steps: jax.Array
+
+
+def cycle_map(simulation: Simulation, unknowns: Sequence[str], params: SystemParams, start: Mapping[str, object],
+              inputs: Mapping[str, object] | None = None):
+    """Φ: the unknowns at a cycle's start (a vector in the order of ``unknowns``) -> those at its
+    end, by one run of ``simulation`` from ``start`` with them (traceable)."""
+    def mapped(vector):
+        result = simulation.solve(params, inputs, {**start, **dict(zip(unknowns, vector))})
+        return jnp.stack([result[name][-1] for name in unknowns])
+    return mapped
+
+
+def periodic_steady_state(simulation: Simulation, unknowns: Sequence[str], params: SystemParams,
+                          start: Mapping[str, object], inputs: Mapping[str, object] | None = None,
+                          scale: Mapping[str, object] | None = None) -> PeriodicSteadyState:
+    """The periodic steady state of the cycle ``simulation`` runs, from ``start`` (its states at a
+    cycle's start; ``unknowns`` there are the guess), each unknown scaled by its ``scale`` (default:
+    its size at the guess). Traceable; a shooting that did not converge says so in ``converged``."""
+    guess = jnp.stack([jnp.asarray(start[name], dtype=float) for name in unknowns])
+    sizes = jnp.abs(guess) if scale is None else jnp.stack([jnp.asarray(scale[name], dtype=float) for name in unknowns])
+    mapped = cycle_map(simulation, unknowns, params, start, inputs)
+
+    def residual(scaled, _):
+        return mapped(scaled * sizes) / sizes - scaled
+    found = optx.root_find(residual, optx.Chord(rtol=TOLERANCE, atol=TOLERANCE), guess / sizes, max_steps=MAX_STEPS,
+                           throw=False)
+    fixed = found.value * sizes
+    return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed))}, found.result == optx.RESULTS.successful,
+                               found.stats["num_steps"])
+
+
+def floquet_multipliers(simulation: Simulation, unknowns: Sequence[str], params: SystemParams,
+                        periodic: PeriodicSteadyState, inputs: Mapping[str, object] | None = None) -> np.ndarray:
+    """The eigenvalues of the cycle map's Jacobian dΦ/dz at the periodic state (forward-mode AD
+    through one cycle): all inside the unit circle where the periodic running is stable, the
+    largest saying how much of a disturbance a cycle leaves."""
+    vector = jnp.stack([jnp.asarray(periodic.start[name], dtype=float) for name in unknowns])
+    jacobian = _map_jacobian(simulation, tuple(unknowns))(params, periodic.start, inputs, vector)
+    return np.linalg.eigvals(np.asarray(jacobian))
+
+
+@functools.cache
+def _map_jacobian(simulation: Simulation, unknowns: tuple[str, ...]):
+    """dΦ/dz as a function of (params, start, inputs, z), compiled once per simulation."""
+    return jax.jit(lambda params, start, inputs, vector: jax.jacfwd(
+        cycle_map(simulation, unknowns, params, start, inputs))(vector))

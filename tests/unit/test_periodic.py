@@ -1,0 +1,75 @@
+"""The core's periodic steady state by shooting: a forced first-order lag, whose periodic response,
+Floquet multiplier and their derivatives are closed forms."""
+
+import math
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from enginelab.core.component import Component
+from enginelab.core.periodic import floquet_multipliers, periodic_steady_state
+from enginelab.core.simulation import Simulation
+from enginelab.core.system import System
+from enginelab.params import Params, param
+
+#: the forcing's angular frequency, rad/s, and so its period
+FREQUENCY_RAD_S = 2.0 * math.pi
+PERIOD_S = 1.0
+
+
+class LagParams(Params):
+    rate_per_s: float = param(3.0, doc="the lag's rate a = 1/τ", gt=0.0)
+    gain_per_s: float = param(2.0, doc="the forcing's amplitude b")
+
+
+class ForcedLag(Component):
+    """ẋ = -a x + b cos ωt."""
+
+    Params = LagParams
+    states = ("value_ratio",)
+    outputs = ("value_ratio",)
+    feedthrough = False
+
+    def initial_state(self, p):
+        return {"value_ratio": 0.0}
+
+    def rhs(self, t, x, u, p):
+        return {"value_ratio": -p.rate_per_s * x["value_ratio"] + p.gain_per_s * jnp.cos(FREQUENCY_RAD_S * t)}
+
+    def output(self, t, x, u, p):
+        return {"value_ratio": x["value_ratio"]}
+
+
+def periodic_start(a, b):
+    """x_p(0) = a b / (a² + ω²), of x_p(t) = b (a cos ωt + ω sin ωt) / (a² + ω²)."""
+    return a * b / (a ** 2 + FREQUENCY_RAD_S ** 2)
+
+
+@pytest.fixture(scope="module")
+def period():
+    """One period in 400 RK4 steps (its error about 1e-11 of the response)."""
+    return Simulation(System([ForcedLag("lag")]), PERIOD_S / 400, PERIOD_S, output_step_s=PERIOD_S)
+
+
+def test_the_shooting_finds_the_periodic_response_and_its_multiplier(period):
+    p = {"lag": LagParams()}
+    found = periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0})
+    assert bool(found.converged)
+    assert float(found.start["lag.value_ratio"]) == pytest.approx(periodic_start(3.0, 2.0), rel=1e-9)
+    multipliers = floquet_multipliers(period, ["lag.value_ratio"], p, found)
+    np.testing.assert_allclose(multipliers, [math.exp(-3.0 * PERIOD_S)], rtol=1e-9)  # e^(-aT)
+
+
+def test_the_periodic_start_is_differentiated_through_the_shooting(period):
+    """jacfwd through periodic_steady_state (the implicit-function theorem inside optimistix) is
+    the closed form's derivative by a and by b."""
+
+    def start(values):
+        p = {"lag": LagParams().replace(rate_per_s=values[0], gain_per_s=values[1])}
+        return periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}).start["lag.value_ratio"]
+    a, b = 3.0, 2.0
+    derivatives = jax.jacfwd(start)(jnp.array([a, b]))
+    w2 = FREQUENCY_RAD_S ** 2
+    np.testing.assert_allclose(derivatives, [b * (w2 - a ** 2) / (a ** 2 + w2) ** 2, a / (a ** 2 + w2)], rtol=1e-8)
