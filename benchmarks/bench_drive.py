@@ -7,7 +7,7 @@ and FASTSim's contend, and the forward run's small kernels lose more to the thre
   the same cycle (built and run, as a user runs it, keeping no history), the two timed in turn;
   each row states both fuels.
 - Batch: 1000 variants of the vehicle (mass, drag and rolling-resistance coefficients spread) through
-  WLTC 3b in one ``vmap``-ed quasi-static run, against a loop of FASTSim runs of variants (50 timed,
+  WLTC 3b in one quasi-static ``Simulation.run_batch``, against a loop of FASTSim runs of variants (50 timed,
   scaled to 1000).
 - Forward: WLTC 3b (1800 s) at 10 ms steps, compiled, against real time, with the parameters
   compiled in (``enginelab drive``) and as arguments (a sweep); its error is stated against the same
@@ -25,7 +25,7 @@ import numpy as np
 
 from enginelab import presets
 from enginelab.analysis import drives
-from enginelab.assemblies import quasi_static
+from enginelab.assemblies.quasi_static import backward_params
 from enginelab.scenarios import drive_cycles
 
 from harness import Measurement, best_seconds
@@ -48,13 +48,18 @@ def _fastsim_fuel_j(fsim, vehicle, cycle):
     return drive.to_dict()["veh"]["pt_type"]["Conv"]["fc"]["state"]["energy_fuel_joules"]
 
 
-def _fuel_j(car):
+def _fuel_j(car, cycle):
+    """The quasi-static run's fuel energy as a function of the vehicle's parameters (its Simulation's
+    ``solve``), and its Simulation, backward System and inputs."""
     lower_heating_value = car.params["engine"].lower_heating_value_j_kg
+    intervals = len(cycle.time_s) - 1
+    backward, simulation = drives.quasi_static_simulation(car.system, 1.0, drives.quasi_static_steps(intervals))
+    inputs = drives.quasi_static_inputs(cycle, simulation.steps)
 
-    def fuel(params, cycle):
-        table = quasi_static.run(car.system, params, cycle.time_s, cycle.speed_m_s, cycle.grade_frac)
-        return jnp.sum(table["fuel_flow_kg_s"] * table["duration_s"]) * lower_heating_value
-    return fuel
+    def fuel(params):
+        flow = simulation.solve(backward_params(backward, params), inputs)["engine.fuel_flow_kg_s"]
+        return jnp.sum(flow[:intervals] * np.diff(cycle.time_s)) * lower_heating_value
+    return fuel, (backward, simulation, inputs, intervals)
 
 
 def _fastsim_vehicle(fsim, data=None):
@@ -69,7 +74,7 @@ def _per_cycle(fsim, car) -> list[Measurement]:
     rows = []
     for name in CYCLES:
         cycle, theirs = drive_cycles.load(name), _fastsim_cycle(fsim, name)
-        run = jax.jit(lambda p, cycle=cycle: _fuel_j(car)(p, cycle))
+        run = jax.jit(_fuel_j(car, cycle)[0])
         ours_j = float(run(car.params))
         fastsim_j = _fastsim_fuel_j(fsim, vehicle, theirs)
         ours_s = fastsim_s = np.inf
@@ -94,15 +99,22 @@ def _batch(fsim, car) -> Measurement:
     mass, drag, rolling = _variants(np.random.default_rng(0))
     body = car.params["body"]
 
+    (backward, simulation, inputs, intervals), duration_s = _fuel_j(car, cycle)[1], np.diff(cycle.time_s)
+    params = backward_params(backward, car.params)
+    heating = car.params["engine"].lower_heating_value_j_kg
+
     def varied(m, c, r):
-        return {**car.params, "body": dataclasses.replace(body, mass_kg=body.mass_kg * m,
-                                                          drag_coefficient_ratio=body.drag_coefficient_ratio * c,
-                                                          rolling_resistance_ratio=body.rolling_resistance_ratio * r)}
-    fuel = _fuel_j(car)
-    batch = jax.jit(jax.vmap(lambda m, c, r: fuel(varied(m, c, r), cycle)))
-    arguments = tuple(jnp.asarray(a) for a in (mass, drag, rolling))
-    batched = np.asarray(batch(*arguments))
-    single = float(jax.jit(lambda m, c, r: fuel(varied(m, c, r), cycle))(mass[0], drag[0], rolling[0]))
+        return dataclasses.replace(body, mass_kg=body.mass_kg * m,
+                                   drag_coefficient_ratio=body.drag_coefficient_ratio * c,
+                                   rolling_resistance_ratio=body.rolling_resistance_ratio * r)
+
+    def batch():
+        flow = simulation.run_batch({**params, "body": varied(mass, drag, rolling)}, inputs)["engine.fuel_flow_kg_s"]
+        flow = flow[:, :intervals]
+        return (flow * duration_s).sum(axis=1) * heating
+    batched = batch()
+    single = drives.run_quasi_static(car, cycle, {**car.params, "body": varied(mass[0], drag[0], rolling[0])})
+    single = single.kpis["fuel_kg"] * heating
     assert abs(batched[0] / single - 1) < 1e-12
     base = fsim.Vehicle.from_resource("2012_Ford_Fusion.yaml").to_dict()
 
@@ -115,11 +127,11 @@ def _batch(fsim, car) -> Measurement:
     spread = 100 * np.abs(batched[:LOOPED] / theirs_j - 1)
     batch_s = loop_s = np.inf
     for _ in range(3):
-        batch_s = min(batch_s, best_seconds(lambda: jax.block_until_ready(batch(*arguments)), repeats=1))
+        batch_s = min(batch_s, best_seconds(batch, repeats=1))
         loop_s = min(loop_s, best_seconds(lambda: [_fastsim_fuel_j(fsim, fastsim_vehicle(i), theirs)
                                                    for i in range(LOOPED)], repeats=1))
     loop_s *= VARIANTS / LOOPED
-    return Measurement(f"wltc_class3b, {VARIANTS} variants (mass, C_D, C_r ±15 %), quasi-static, one vmap batch",
+    return Measurement(f"wltc_class3b, {VARIANTS} variants (mass, C_D, C_r ±15 %), quasi-static, one run_batch",
                        f"{batch_s:.3f} s ({batch_s / VARIANTS * 1e3:.3f} ms a variant); fuel within "
                        f"{spread.max():.2f} % of FASTSim's on the first {LOOPED}",
                        f"a loop of FASTSim runs of the variants, {loop_s:.1f} s", loop_s / batch_s)

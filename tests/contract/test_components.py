@@ -34,7 +34,7 @@ COMPONENTS = _all_components()
 
 # a plausible value for a signal, by its unit (pressures, temperatures, speeds, flows ...)
 TYPICAL = {"Pa": 0.8e5, "K": 320.0, "rad/s": 200.0, "kg/s": 0.02, "rad": 0.3, "N·m": 50.0, "1": 0.9, "V": 14.0,
-           "s": 2e-3, "kg": 1e-4, "W": 1e4, "m/s": 12.0, "m/s²": 0.5, "N": 600.0, "kg·m²": 0.2, "m": 0.3}
+           "s": 2e-3, "kg": 1e-4, "W": 1e4, "m/s": 12.0, "m/s²": 0.5, "rad/s²": 2.0, "N": 600.0, "kg·m²": 0.2, "m": 0.3}
 
 
 def _typical(names):

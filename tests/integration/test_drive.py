@@ -9,7 +9,7 @@ import pytest
 
 from enginelab import presets
 from enginelab.analysis import drives
-from enginelab.assemblies import quasi_static
+from enginelab.assemblies.quasi_static import backward_params
 from enginelab.scenarios import drive_cycles
 
 
@@ -61,8 +61,7 @@ QUASI_STATIC_CLOSURE_FRAC = 1e-9
 
 def _udds_table(car):
     cycle = drive_cycles.load("udds")
-    table = quasi_static.run(car.system, car.params, cycle.time_s, cycle.speed_m_s, cycle.grade_frac)
-    return cycle, {k: np.asarray(v) for k, v in table.items()}
+    return cycle, drives.quasi_static_table(car, cycle)
 
 
 def test_the_quasi_static_audit_gives_each_energy_its_own_term_on_udds(car):
@@ -121,18 +120,47 @@ def test_a_car_at_rest_is_held_by_its_brakes(forward_runs):
     assert c["fuel_flow_kg_s"][idle].min() > 0.0  # the engine idles against the converter
 
 
-def test_quasi_static_batches_over_vehicles_as_single_runs(car):
-    cycle = drive_cycles.load("udds")
+def _quasi_static_run(car, cycle):
+    """The backward System's Simulation for the cycle, its inputs and a function of the fuel (kg) of
+    a run's Result: what drives.run_quasi_static runs."""
+    backward, simulation = drives.quasi_static_simulation(car.system, 1.0, drives.QUASI_STATIC_STEPS)
+    inputs = drives.quasi_static_inputs(cycle, drives.QUASI_STATIC_STEPS)
+    intervals = len(cycle.time_s) - 1
 
-    def fuel_kg(mass_kg):
-        params = {**car.params, "body": dataclasses.replace(car.params["body"], mass_kg=mass_kg)}
-        table = quasi_static.run(car.system, params, cycle.time_s, cycle.speed_m_s, cycle.grade_frac)
-        return (table["fuel_flow_kg_s"] * table["duration_s"]).sum()
+    def fuel_kg(result):
+        return (result["engine.fuel_flow_kg_s"][..., :intervals] * np.diff(cycle.time_s)).sum(axis=-1)
+    return backward, simulation, inputs, fuel_kg
+
+
+def test_quasi_static_batches_over_vehicles_as_single_runs(car):
+    """The core's run_batch over three masses gives each its single run's fuel."""
+    cycle = drive_cycles.load("udds")
+    backward, simulation, inputs, fuel_kg = _quasi_static_run(car, cycle)
     masses = np.array([1200.0, 1500.0, 1800.0])
-    batch = np.asarray(jax.jit(jax.vmap(fuel_kg))(masses))
-    assert batch == pytest.approx([float(fuel_kg(m)) for m in masses], rel=1e-12)
+    params = backward_params(backward, car.params)
+    batch = fuel_kg(simulation.run_batch({**params, "body": params["body"].replace(mass_kg=masses)}, inputs))
+    singles = [drives.run_quasi_static(car, cycle, {**car.params, "body": car.params["body"].replace(mass_kg=m)})
+               for m in masses]
+    assert batch == pytest.approx([run.kpis["fuel_kg"] for run in singles], rel=1e-12)
     assert batch[0] < batch[1] < batch[2]  # a heavier car burns more
-    assert float(batch[1]) == pytest.approx(drives.run_quasi_static(car, cycle).kpis["fuel_kg"], rel=1e-12)
+
+
+def test_the_gradient_of_the_quasi_static_fuel_by_the_mass_matches_central_differences(car):
+    """jax.grad through Simulation.solve (the converter's steady point differentiated implicitly
+    through its bisection) against central differences of the fuel over the start of WLTC 3b."""
+    full = drive_cycles.load("wltc_class3b")
+    cycle = dataclasses.replace(full, time_s=full.time_s[:301], speed_m_s=full.speed_m_s[:301],
+                                grade_frac=full.grade_frac[:301])
+    backward, simulation, inputs, fuel_kg = _quasi_static_run(car, cycle)
+    params = backward_params(backward, car.params)
+
+    def fuel(mass_kg):
+        return fuel_kg(simulation.solve({**params, "body": params["body"].replace(mass_kg=mass_kg)}, inputs))
+    mass, step = params["body"].mass_kg, 0.1
+    gradient = float(jax.jit(jax.grad(fuel))(mass))
+    central = (float(fuel(mass + step)) - float(fuel(mass - step))) / (2 * step)
+    assert gradient > 0.0  # a heavier car burns more
+    assert gradient == pytest.approx(central, rel=1e-6)
 
 
 def test_a_climb_on_the_route_costs_the_potential_energy_of_its_height(car):

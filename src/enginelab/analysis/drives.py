@@ -210,12 +210,99 @@ def _forward_audit(result, params, coupling: str) -> dict[str, float]:
                   change("body.kinetic_energy_j", same) - vehicle_j + free_input_j - handed_j, 0.0)
 
 
+#: a quasi-static run takes a whole multiple of this many steps, those past the cycle's end at rest
+#: and cut off: every bundled cycle (1800 intervals at most) runs in one compiled program
+QUASI_STATIC_STEPS = 2048
+#: the shortest step a non-uniform trace is resampled onto
+RESAMPLED_STEP_S = 0.01
+#: the quasi-static run's signals (of :mod:`enginelab.assemblies.quasi_static`) behind its table's
+#: columns (``coupling``: the converter or the clutch)
+QUASI_STATIC_SIGNALS = {
+    "engine_speed_rad_s": "coupling.engine_speed_rad_s", "engine_torque_nm": "engine.torque_nm",
+    "fuel_flow_kg_s": "engine.fuel_flow_kg_s", "gear_count": "pcm.gear_count", "locked_frac": "coupling.locked_frac",
+    "slip_speed_rad_s": "coupling.slip_speed_rad_s", "brake_force_n": "body.brake_force_n",
+    "missed_frac": "engine.missed_frac", "road_load_force_n": "body.road_load_force_n",
+    "rotating_inertia_kg_m2": "body.rotating_inertia_kg_m2", "accessory_power_w": "engine.accessory_power_w",
+    "coupling_input_power_w": "engine.shaft_power_w", "coupling_output_power_w": "coupling.output_power_w",
+    "wheel_power_w": "gearbox.output_power_w"}
+
+
+def uniform_cycle(cycle: DriveCycle) -> DriveCycle:
+    """The cycle on a uniform time grid: as it is if its times are evenly spaced, otherwise resampled
+    onto the common step of its times (exact: the trace is linear between its points). Times that
+    have no common step of at least :data:`RESAMPLED_STEP_S` are refused."""
+    steps = np.diff(cycle.time_s)
+    if np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):
+        return cycle
+    ticks = (cycle.time_s - cycle.time_s[0]) / RESAMPLED_STEP_S
+    off = np.flatnonzero(np.abs(ticks - np.round(ticks)) > 1e-6)
+    if off.size:
+        raise ParameterError(Problem(f"cycle.time_s[{off[0]}]", float(cycle.time_s[off[0]]), "a quasi-static run "
+                                     "needs evenly spaced times, or times on a common step of at least "
+                                     f"{RESAMPLED_STEP_S:g} s from the first (whole multiples of it), onto which the "
+                                     "trace is resampled"))
+    ticks = np.round(ticks).astype(np.int64)
+    common = int(np.gcd.reduce(np.diff(ticks)))
+    time_s = cycle.time_s[0] + np.arange(ticks[-1] // common + 1) * common * RESAMPLED_STEP_S
+    return dataclasses.replace(cycle, time_s=time_s, speed_m_s=np.interp(time_s, cycle.time_s, cycle.speed_m_s),
+                               grade_frac=np.interp(time_s, cycle.time_s, cycle.grade_frac))
+
+
+def quasi_static_inputs(cycle: DriveCycle, steps: int) -> dict[str, np.ndarray]:
+    """The backward vehicle's inputs on each interval of a uniform cycle: its mean speed, its
+    acceleration, the cycle's mean grade and the distance at its middle, where the route's grade is
+    read (:data:`enginelab.assemblies.quasi_static.INPUTS`); ``steps`` values, those after the
+    cycle's last interval at rest."""
+    duration = np.diff(cycle.time_s)
+    speed = 0.5 * (cycle.speed_m_s[1:] + cycle.speed_m_s[:-1])
+    driven = speed * duration
+    values = {"body.speed_m_s": speed, "body.acceleration_m_s2": np.diff(cycle.speed_m_s) / duration,
+              "body.grade_frac": 0.5 * (cycle.grade_frac[1:] + cycle.grade_frac[:-1]),
+              "body.distance_m": np.cumsum(driven) - 0.5 * driven}
+    return {name: np.concatenate([value, np.zeros(steps - len(value))]) for name, value in values.items()}
+
+
+def quasi_static_steps(intervals: int) -> int:
+    """The steps of a quasi-static run of a cycle of so many intervals (see :data:`QUASI_STATIC_STEPS`)."""
+    return QUASI_STATIC_STEPS * -(-intervals // QUASI_STATIC_STEPS)
+
+
+@functools.lru_cache(maxsize=8)
+def quasi_static_simulation(system, step_s: float, steps: int):
+    """The backward System of a vehicle and its Simulation for a step and a number of steps, kept
+    for the next run: a second run compiles nothing."""
+    from ..assemblies.quasi_static import backward_vehicle
+    from ..core.simulation import Simulation
+
+    backward = backward_vehicle(system, step_s)
+    coupling = vehicle_coupling(system)
+    record = [signal.replace("coupling", coupling) for signal in QUASI_STATIC_SIGNALS.values()]
+    return backward, Simulation(backward, step_s, steps * step_s, method="euler", record=record)
+
+
+def quasi_static_table(vehicle: Preset, cycle: DriveCycle, params=None) -> dict[str, np.ndarray]:
+    """The quasi-static run's table: one value per interval of the cycle (on a uniform grid,
+    :func:`uniform_cycle`) of :data:`QUASI_STATIC_SIGNALS`, with its mean ``speed_m_s``, ``time_s``
+    (its end) and ``duration_s``."""
+    from ..assemblies.quasi_static import backward_params
+
+    params = vehicle.params if params is None else params
+    cycle = uniform_cycle(cycle)
+    intervals = len(cycle.time_s) - 1
+    steps = quasi_static_steps(intervals)
+    step_s = float(cycle.time_s[1] - cycle.time_s[0])
+    backward, simulation = quasi_static_simulation(vehicle.system, step_s, steps)
+    inputs = quasi_static_inputs(cycle, steps)
+    result = simulation.run(backward_params(backward, params), inputs)
+    coupling = vehicle_coupling(vehicle.system)
+    return {**{name: np.asarray(result[signal.replace("coupling", coupling)])[:intervals]
+               for name, signal in QUASI_STATIC_SIGNALS.items()},
+            "speed_m_s": inputs["body.speed_m_s"][:intervals], "time_s": cycle.time_s[1:],
+            "duration_s": np.diff(cycle.time_s)}
+
+
 def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
     """The powertrain worked back from the cycle (:mod:`enginelab.assemblies.quasi_static`)."""
-    import jax
-
-    from ..assemblies import quasi_static
-
     if cycle.name == WOT_NAME:
         raise ParameterError(Problem("mode", "quasi-static", "a wide-open-throttle pull runs forward only: the "
                                      "quasi-static mode follows a trace, and a pull has none"))
@@ -223,14 +310,12 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
         raise ParameterError(Problem("mode", "quasi-static", "a mean-value engine runs forward only: the "
                                      "quasi-static mode reads fuel from a mapped engine's map at each point"))
     params = vehicle.params if params is None else params
-    table = jax.jit(quasi_static.run, static_argnums=0)(vehicle.system, params, cycle.time_s, cycle.speed_m_s,
-                                                        cycle.grade_frac)
-    table = {k: np.asarray(v) for k, v in table.items()}
+    table = quasi_static_table(vehicle, cycle, params)
     columns = {"time_s": table["time_s"], "duration_s": table["duration_s"], "target_speed_m_s": table["speed_m_s"],
                **{name: table[name] for name in COLUMNS}}
     distance = float(np.sum(table["speed_m_s"] * table["duration_s"]))
     fuel_kg = float(np.sum(table["fuel_flow_kg_s"] * table["duration_s"]))
-    audit = quasi_static_audit(table, cycle.speed_m_s, params)
+    audit = quasi_static_audit(table, uniform_cycle(cycle).speed_m_s, params)
     warnings = []
     if np.any(missed := table["missed_frac"] > 0.5):
         times = table["time_s"][missed]
@@ -241,7 +326,7 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
 
 def quasi_static_audit(table: dict[str, np.ndarray], speed_m_s, params) -> dict[str, float]:
     """The energy audit (:func:`_audit`) of a quasi-static run's ``table``
-    (:func:`enginelab.assemblies.quasi_static.run`) over a cycle of speeds ``speed_m_s`` at its
+    (:func:`quasi_static_table`) over a cycle of speeds ``speed_m_s`` at its
     points. The works are the powers of each interval times its duration; the kinetic energies are
     those at the cycle's points: the vehicle's ½ m (v_end² - v_start²), the rotating parts'
     ½ J ω² at the wheels' speed ω = v/r with J the inertia reflected to the wheels in the first and

@@ -39,9 +39,13 @@ upshift under drive hands the torque over first, a downshift under drive changes
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 
-from .interpolation import curve
+from .interpolation import curve, curve_of, linear_pieces
+
+#: highest pump speed the converter's steady point is looked for below, rad/s above the turbine's
+PUMP_SEARCH_RAD_S = 2000.0
 
 
 def gearbox_input_speed_rad_s(output_speed_rad_s, ratio):
@@ -53,6 +57,16 @@ def gearbox_output_torque_nm(input_torque_nm, input_acceleration_rad_s2, ratio, 
     """T_o = i_g (T_i - J dN_i/dt) (Luo eq. 5) times η when power flows to the output, divided by η
     when it flows back (a coasting vehicle turning the engine)."""
     return with_efficiency_nm(ratio * (input_torque_nm - inertia_kg_m2 * input_acceleration_rad_s2), efficiency_frac)
+
+
+def gearbox_input_torque_nm(output_torque_nm, output_acceleration_rad_s2, ratio, efficiency_frac,
+                            inertia_kg_m2):
+    """Luo eq. 5 worked back: the input torque for an output torque T_o at the output's
+    acceleration, with the input side's inertia J reflected to the output (J i², as the forward
+    vehicle carries it in its inertial mass) and the efficiency on the power's way:
+    T_i = T/(i η) when power flows to the output, T η/i when back, T = T_o + J i² dN_o/dt."""
+    through = output_torque_nm + inertia_kg_m2 * ratio ** 2 * output_acceleration_rad_s2
+    return jnp.where(through >= 0.0, through / (ratio * efficiency_frac), through * efficiency_frac / ratio)
 
 
 def with_efficiency_nm(through_torque_nm, efficiency_frac):
@@ -78,13 +92,49 @@ def converter_torques_nm(pump_speed_rad_s, turbine_speed_rad_s, ratio_nodes, cap
     (Eriksson & Nielsen section 14.8). When the turbine turns faster (ν > 1, the wheels driving the
     engine) the turbine works as the pump: T_P = T_T = -C(1/ν) ω_T², the coupling's torque ratio
     being 1. The curves are held at their ends; the converter carries nothing at rest."""
+    return _converter_torques_nm(pump_speed_rad_s, turbine_speed_rad_s,
+                                 linear_pieces(ratio_nodes, capacity_nodes_nm_s2),
+                                 linear_pieces(ratio_nodes, torque_ratio_nodes))
+
+
+def _converter_torques_nm(pump_speed_rad_s, turbine_speed_rad_s, capacity_pieces, torque_ratio_pieces):
+    """:func:`converter_torques_nm` with its curves as :func:`~enginelab.physics.interpolation.linear_pieces`."""
     pump, turbine = jnp.maximum(pump_speed_rad_s, 0.0), jnp.maximum(turbine_speed_rad_s, 0.0)
     driving = pump >= turbine
     faster, slower = jnp.maximum(pump, turbine), jnp.minimum(pump, turbine)
     nu = slower / jnp.maximum(faster, 1e-9)
-    magnitude = curve(nu, ratio_nodes, capacity_nodes_nm_s2) * faster ** 2
+    magnitude = curve_of(nu, capacity_pieces) * faster ** 2
     pump_torque = jnp.where(driving, magnitude, -magnitude)
-    return pump_torque, jnp.where(driving, curve(nu, ratio_nodes, torque_ratio_nodes), 1.0) * pump_torque
+    return pump_torque, jnp.where(driving, curve_of(nu, torque_ratio_pieces), 1.0) * pump_torque
+
+
+def steady_pump_speed_rad_s(turbine_speed_rad_s, turbine_torque_nm, lowest_rad_s, ratio_nodes,
+                            capacity_nodes_nm_s2, torque_ratio_nodes, searched=True):
+    """The pump speed at which a converter's steady characteristics (:func:`converter_torques_nm`,
+    Eriksson & Nielsen section 14.8) give ``turbine_torque_nm`` at this turbine speed: μ(ν) C(ν) ω_P²
+    = T_T with ν = ω_T/ω_P when the pump drives (T_T > 0), the reversed flow's -C(ω_P/ω_T) ω_T² when
+    the wheels drive the engine (T_T < 0). T_T rises with ω_P throughout, so the root is found by
+    bisection (optimistix) between ``lowest_rad_s`` and ω_T + :data:`PUMP_SEARCH_RAD_S`, to 1e-9
+    rad/s; a torque outside that bracket gives its end. Where ``searched`` is false the search is
+    skipped and ``lowest_rad_s`` returned (a single run then pays for the searches it needs only).
+    Element-wise over arrays."""
+    import optimistix as optx  # only here: importing it costs a command-line run that needs no converter
+
+    pieces = linear_pieces(ratio_nodes, capacity_nodes_nm_s2), linear_pieces(ratio_nodes, torque_ratio_nodes)
+    leaves, structure = jax.tree.flatten(pieces)
+
+    def search(turbine, torque, lowest, *leaves):
+        def residual(pump, _):
+            return _converter_torques_nm(pump, turbine, *jax.tree.unflatten(structure, leaves))[1] - torque
+        # the residual rises through zero (flip=False): no bracket check, whose host callback would
+        # keep the compiled run out of the persistent cache
+        solver = optx.Bisection(rtol=0.0, atol=1e-9, flip=False)
+        return optx.root_find(residual, solver, turbine, throw=False,
+                              options={"lower": lowest, "upper": turbine + PUMP_SEARCH_RAD_S}).value
+
+    def one(turbine, torque, lowest, wanted, *leaves):  # one point, its curves too (a batch may vary them)
+        return jax.lax.cond(wanted, search, lambda *_: lowest + 0.0 * turbine, turbine, torque, lowest, *leaves)
+    return jnp.vectorize(one)(turbine_speed_rad_s, turbine_torque_nm, lowest_rad_s, searched, *leaves)
 
 
 def handover_ratio(from_ratio, to_ratio, handed_over_frac):

@@ -25,7 +25,21 @@ def piecewise_linear(value_ramps, nodes, values):
 
 def curve(value, nodes, values):
     """The piecewise-linear curve through (nodes, values) at ``value``, held at the end values outside."""
-    return piecewise_linear(ramps(value, nodes), nodes, values)
+    return curve_of(value, linear_pieces(nodes, values))
+
+
+def linear_pieces(nodes, values) -> tuple:
+    """What :func:`curve` computes from its table alone: (the first value, and each interval's start,
+    width and slope). A curve evaluated many times inside a loop (a root's search) takes them from
+    outside it, where XLA does not move table arithmetic out of the loop itself."""
+    return values[0], [(low, high - low, (b - a) / (high - low))
+                       for a, b, low, high in zip(values[:-1], values[1:], nodes[:-1], nodes[1:])]
+
+
+def curve_of(value, pieces):
+    """The curve of :func:`linear_pieces` at ``value``: f_0 + Σ slope_i clip(x - x_i, 0, width_i)."""
+    first, intervals = pieces
+    return first + sum(slope * jnp.clip(value - low, 0.0, width) for low, width, slope in intervals)
 
 
 def bilinear(row_value, column_value, row_nodes, column_nodes, table):

@@ -44,3 +44,11 @@ def road_load_power_w(speed_m_s, mass_kg, rolling_resistance_ratio, drag_coeffic
     """P_r = F_road S_v (Arifin eq. 93, with the grade)."""
     return speed_m_s * road_load_force_n(speed_m_s, mass_kg, rolling_resistance_ratio, drag_coefficient_ratio,
                                          frontal_area_m2, air_density_kg_m3, grade_frac, gravity_m_s2)
+
+
+def trace_wheel_torque_nm(acceleration_m_s2, road_load_force_n, mass_kg, rotating_inertia_kg_m2, wheel_radius_m):
+    """The wheels' torque that gives a vehicle an acceleration against its road load, worked back
+    from a speed trace (FASTSim's method, Brooker et al., NREL/CP-5400-63623, 2015; the road load of
+    Arifin eq. 93): T_w = ((M_v + J/r²) a + F_road) r, J the rotating parts' inertia at the wheels."""
+    return ((mass_kg + rotating_inertia_kg_m2 / wheel_radius_m ** 2) * acceleration_m_s2
+            + road_load_force_n) * wheel_radius_m
