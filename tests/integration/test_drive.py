@@ -10,6 +10,7 @@ import pytest
 from enginelab import presets
 from enginelab.analysis import drives
 from enginelab.assemblies.quasi_static import backward_params
+from enginelab.errors import ParameterError
 from enginelab.scenarios import drive_cycles
 
 
@@ -187,3 +188,26 @@ def test_a_car_too_heavy_for_its_engine_misses_the_trace_and_says_where(car, for
     assert len(missed) == 1 and "(gear " in missed[0] and " rpm)" in missed[0]
     assert run.kpis["trace_max_error_m_s"] > drives.MISSED_SPEED_M_S
     assert run.kpis["fuel_kg"] > forward_runs("wltc_class3b").kpis["fuel_kg"]
+
+
+def test_a_trace_at_uneven_times_runs_as_the_same_trace_on_its_common_grid(car):
+    """The trace is linear between its points, so UDDS's first 300 s given at every second point
+    (and every point near the start) is the same trace as on its 1 s grid where those points lie
+    on the lines between; resampled onto the common step, it runs as that."""
+    full = drive_cycles.load("udds")
+    keep = np.r_[0:40, 40:301:2]
+    linear = np.interp(full.time_s[:301], full.time_s[keep], full.speed_m_s[keep])
+    uneven = dataclasses.replace(full, time_s=full.time_s[keep], speed_m_s=full.speed_m_s[keep],
+                                 grade_frac=full.grade_frac[keep])
+    even = dataclasses.replace(full, time_s=full.time_s[:301], speed_m_s=linear, grade_frac=full.grade_frac[:301])
+    resampled, reference = drives.run_quasi_static(car, uneven), drives.run_quasi_static(car, even)
+    assert len(resampled.columns["time_s"]) == 300
+    assert resampled.kpis["fuel_kg"] == pytest.approx(reference.kpis["fuel_kg"], rel=1e-12)
+    assert resampled.kpis["distance_m"] == pytest.approx(uneven.distance_m, rel=1e-12)
+
+
+def test_a_trace_whose_times_have_no_common_step_is_refused_by_name(car):
+    cycle = drive_cycles.load("udds")
+    odd = dataclasses.replace(cycle, time_s=np.r_[cycle.time_s[:5], cycle.time_s[5:] + 0.003])
+    with pytest.raises(ParameterError, match=r"cycle\.time_s\[5\] = 5\.003: a quasi-static run needs evenly spaced"):
+        drives.run_quasi_static(car, odd)
