@@ -53,7 +53,8 @@ def _fuel_j(car, cycle):
     ``solve``), and its Simulation, backward System and inputs."""
     lower_heating_value = car.params["engine"].lower_heating_value_j_kg
     intervals = len(cycle.time_s) - 1
-    backward, simulation = drives.quasi_static_simulation(car.system, 1.0, drives.quasi_static_steps(intervals))
+    backward, simulation = drives.quasi_static_simulation(car.system, 1.0, drives.quasi_static_steps(intervals),
+                                                          ("engine.fuel_flow_kg_s",))  # the fuel alone, as FASTSim
     inputs = drives.quasi_static_inputs(cycle, simulation.steps)
 
     def fuel(params):

@@ -268,15 +268,17 @@ def quasi_static_steps(intervals: int) -> int:
 
 
 @functools.lru_cache(maxsize=8)
-def quasi_static_simulation(system, step_s: float, steps: int):
-    """The backward System of a vehicle and its Simulation for a step and a number of steps, kept
+def quasi_static_simulation(system, step_s: float, steps: int, record: tuple[str, ...] | None = None):
+    """The backward System of a vehicle and its Simulation for a step and a number of steps,
+    recording the outputs named in ``record`` (default: those of :data:`QUASI_STATIC_SIGNALS`), kept
     for the next run: a second run compiles nothing."""
     from ..assemblies.quasi_static import backward_vehicle
     from ..core.simulation import Simulation
 
     backward = backward_vehicle(system, step_s)
     coupling = vehicle_coupling(system)
-    record = [signal.replace("coupling", coupling) for signal in QUASI_STATIC_SIGNALS.values()]
+    if record is None:
+        record = tuple(signal.replace("coupling", coupling) for signal in QUASI_STATIC_SIGNALS.values())
     return backward, Simulation(backward, step_s, steps * step_s, method="euler", record=record)
 
 
