@@ -1,5 +1,5 @@
 """The README's Python examples run and print what their comments say (its commands:
-tests/cli/test_cli.py)."""
+tests/cli/test_readme_commands.py)."""
 
 import ast
 import re

@@ -1,37 +1,15 @@
-"""The enginelab command run for real, as a user types it; the README's commands as printed (here,
-so that they share this process's compiled programs with the tests of the same commands)."""
+"""The enginelab command run for real, as a user types it (the README's commands as printed:
+test_readme_commands.py)."""
 
 import json
 import re
-import shlex
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run, run_fresh
-
-README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
-# the commands of each console block, run in turn in one folder as a user types them (a later one
-# may read what an earlier one wrote); those a CLI test runs as printed and checks further are left
-# to it (none of them writes what a later command reads)
-README_BLOCKS = [[line for line in block.splitlines() if line.startswith("enginelab ")
-                  and line not in README_COMMANDS_CHECKED_HERE]
-                 for block in re.findall(r"```console\n(.*?)```", README, re.S)]
-README_BLOCKS = [block for block in README_BLOCKS if block]
-NOT_A_NUMBER = re.compile(r"\b(nan|inf)\b", re.I)
-
-
-@pytest.mark.parametrize("commands", README_BLOCKS, ids=[block[0] for block in README_BLOCKS])
-def test_readme_commands_run_as_printed(commands, tmp_path):
-    """Each block's commands in turn, in one folder: each succeeds and prints no figure that is not
-    a number."""
-    for command in commands:
-        done = run(*shlex.split(command)[1:], cwd=tmp_path)
-        assert done.returncode == 0, (command, done.stderr)
-        assert done.stdout.strip() and not NOT_A_NUMBER.search(done.stdout), (command, done.stdout)
 
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
@@ -352,10 +330,8 @@ def test_ctrl_c_ends_a_run_at_once_with_exit_code_130(tmp_path, phase):
     assert not list(tmp_path.rglob("*")), "the unfinished run left files"
 
 
-def test_drive_quasi_static_prints_fuel_and_writes_its_files(tmp_path):
-    done = run("drive", "--cycle", "hwfet", "--mode", "quasi-static", "--out", str(tmp_path), "--format", "json")
-    assert done.returncode == 0, done.stderr
-    record = json.loads(done.stdout)
+def test_drive_quasi_static_prints_fuel_and_writes_its_files(hwfet_at_preset_mass):
+    tmp_path, record = hwfet_at_preset_mass
     assert record["kpis"]["distance_m"] == pytest.approx(16.5e3, rel=0.01) and 3 < record["kpis"]["fuel_l_100km"] < 8
     folder = tmp_path / "midsize-6at-hwfet-quasi-static"
     for name in ("midsize-6at-hwfet-quasi-static.csv", "midsize-6at-hwfet-quasi-static-kpis.json",
