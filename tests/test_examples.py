@@ -32,10 +32,18 @@ def test_otto_air_standard_vs_real_air(tmp_path):
 
 
 def test_idle_speed_control_by_spark(tmp_path):
-    """A spark reserve catches the load step with about half the speed dip of the throttle alone, and
-    costs fuel at idle (the retarded spark burns less efficiently)."""
+    """A spark reserve catches the load step with about half the speed dip of the throttle alone
+    (both dips short of a stall), and costs fuel at idle: the retarded spark burns less
+    efficiently, by the spark efficiency η_σ(20°) of Guzzella & Onder, so the same torque takes
+    more fuel, but less than 1/η_σ as much (the wider throttle pumps less)."""
+    import enginelab as el
+    from enginelab.physics.torque import parabolic_eff
+
     lines = _run("idle_speed_control_by_spark.py", tmp_path)
-    (_, throttle_dip, throttle_fuel), (_, reserve_dip, reserve_fuel) = (
-        line.rsplit(maxsplit=2) for line in lines[1:3])
-    assert float(reserve_dip) < 0.6 * float(throttle_dip)  # about half (47 against 91 rpm)
-    assert float(reserve_fuel) > float(throttle_fuel)
+    (throttle_dip, throttle_fuel), (reserve_dip, reserve_fuel) = (
+        [float(v) for v in line.rsplit(maxsplit=2)[1:]] for line in lines[1:3])
+    idle = el.presets.load("idle-4").params
+    idle_rpm = idle["idle"].idle_speed_rad_s * 30 / np.pi
+    assert 0 < reserve_dip < 0.6 * throttle_dip < throttle_dip < idle_rpm  # about half (47 against 91 rpm)
+    spark_eff = float(parabolic_eff(np.radians(20.0), idle["combustion"].spark_width_rad))
+    assert 1 < reserve_fuel / throttle_fuel < 1 / spark_eff
