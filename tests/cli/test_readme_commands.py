@@ -478,7 +478,7 @@ def _(done, folder, runs, request):
 
 
 # ---- the tests ----------------------------------------------------------------------------------
-@pytest.mark.parametrize("command", list(PLACE))
+@pytest.mark.parametrize("command", list(PLACE), ids=list(PLACE))
 def test_readme_command_prints_what_its_physics_says(command, readme_runs, request):
     assert command in CHECKS, f"the README's {command!r} has no check: add one to CHECKS"
     done = readme_runs(command)
