@@ -41,7 +41,7 @@ def run_fresh(*args, cwd=None, env=None):
 #: further; the README's own test leaves them to it, so that each runs once
 README_COMMANDS_CHECKED_HERE = (
     'enginelab control speed --preset cng-4hf1 --at "speed=1500rpm,load=150Nm" --controller hinf',
-    "enginelab map --speeds 1500rpm:4500rpm:3 --loads 0.4bar,0.7bar,1bar --ca50 8deg --cycles 3 --vehicle midsize-6at",
+    "enginelab map --speeds 1500rpm:4500rpm:3 --loads 0.4bar,0.7bar,1bar --ca50 8deg --vehicle midsize-6at",
     "enginelab free-piston run --set bounce_reference_pressure_pa=58psi",
 )
 

@@ -3,7 +3,7 @@
 ``evaluate("otto", OttoParams(compression_ratio=11))`` builds the cycle from
 :mod:`enginelab.physics.ideal_cycles` with constant properties (the book's air standard,
 κ = 1.4) or with ``properties="temperature-dependent"`` (air with NASA cp(T)), and returns a
-:class:`CycleResult` with the state points, the process energies, the efficiency from the sum
+:class:`IdealCycle` with the state points, the process energies, the efficiency from the sum
 of the processes and from the closed form, and the mean effective pressure.
 
 ``cycle_function(kind, properties)`` gives the pure, jit-compiled ``params -> (Cycle, η_closed)``
@@ -110,8 +110,9 @@ def cycle_function(name: str, properties: str = "constant") -> Callable:
 
 
 @dataclasses.dataclass(frozen=True)
-class CycleResult:
-    """One evaluated cycle with its inputs; the arrays are numpy."""
+class IdealCycle:
+    """One evaluated ideal cycle with its inputs (its state points and processes, not a run over
+    time: the thermodynamic cycle in closed form); the arrays are numpy."""
 
     kind: CycleKind
     params: CycleParams
@@ -190,7 +191,7 @@ class CycleResult:
                 "summary": self.summary()}
 
 
-def evaluate(name: str, params: CycleParams | None = None, properties: str = "constant") -> CycleResult:
+def evaluate(name: str, params: CycleParams | None = None, properties: str = "constant") -> IdealCycle:
     """Evaluate one ideal cycle and check the result.
 
     Raises ParameterError for bad inputs or a cycle that leaves the range of the gas
@@ -220,7 +221,7 @@ def evaluate(name: str, params: CycleParams | None = None, properties: str = "co
             finite = np.isfinite(getattr(cycle, field))
             if not finite.all():
                 raise SimulationError(field, f"{where} {names[int(np.argmin(finite))]}", "is not finite")
-    return CycleResult(spec, params, properties, cycle, float(closed))
+    return IdealCycle(spec, params, properties, cycle, float(closed))
 
 
 def efficiency_curves(compression_ratio: np.ndarray, heat_capacity_ratio: float = 1.4,

@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from ..components.crankshaft import Crankshaft
+from ..core import settling
 from ..core.results import Result
 from ..core.simulation import Simulation
 from ..errors import SimulationError
@@ -114,21 +115,18 @@ def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation,
 
 def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
     """How fast speed, torque and manifold pressure still change at the end of a run: the change of
-    their mean from the window before the last ``window_s`` to the last, as a share of their value
-    per second (of at least 1 % of its largest value in the run, for a signal near zero). Means of
-    windows, so that a ripple faster than the window does not count."""
+    their mean from the window before the last ``window_s`` to the last (the core's rule,
+    :func:`~enginelab.core.settling.change_ratio`, over the two means), as a share of their value
+    per second (of at least 1 % of its largest value in the run, for a signal near zero)."""
     time_s = np.asarray(result.time_s)
     last = time_s > time_s[-1] - window_s
     before = (time_s > time_s[-1] - 2.0 * window_s) & ~last
     if not before.any():
         return {key: math.inf for key in DRIFTING}
-    drift = {}
-    for key in DRIFTING:
-        values = np.asarray(result[signals[key]])
-        now, then = values[last].mean(), values[before].mean()
-        scale = max(abs(now), 0.01 * np.max(np.abs(values)), 1e-300)
-        drift[key] = float(abs(now - then) / (window_s * scale))
-    return drift
+    values = {key: np.asarray(result[signals[key]]) for key in DRIFTING}
+    means = {key: np.array([v[before].mean(), v[last].mean()]) for key, v in values.items()}
+    scale = {key: max(abs(means[key][-1]), 0.01 * np.max(np.abs(values[key])), 1e-300) for key in DRIFTING}
+    return {key: float(ratio) / window_s for key, ratio in settling.change_ratio(means, scale).items()}
 
 
 def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None,

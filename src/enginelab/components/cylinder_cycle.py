@@ -36,6 +36,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core import settling
 from ..core.component import Component
 from ..core.periodic import periodic_steady_state
 from ..core.simulation import Simulation
@@ -673,10 +674,10 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     residual = jnp.interp(ivc, angles, history[:, _S["burned_kg"]]) / trapped
     energy_in = (total[_S["fuel_heat_j"]] - total[_S["wall_heat_j"]] - total[_S["work_j"]]
                  + total[_S["intake_enthalpy_j"]] + total[_S["exhaust_enthalpy_j"]])
-    def start_state(x):  # the cylinder's mass, burned mass and temperature at a cycle's start
-        return jnp.stack([x[_S["fresh_kg"]] + x[_S["burned_kg"]], x[_S["burned_kg"]], x[_S["temperature_k"]]])
-    last, before = start_state(starts[-1]), start_state(starts[-2])
-    change = jnp.max(jnp.abs(last - before) / jnp.abs(last))
+    starts = starts[-2:]  # the cylinder's mass, burned mass and temperature at the last two cycles' starts
+    change = jnp.max(jnp.stack(list(settling.change_ratio({
+        "mass_kg": starts[:, _S["fresh_kg"]] + starts[:, _S["burned_kg"]], "burned_kg": starts[:, _S["burned_kg"]],
+        "temperature_k": starts[:, _S["temperature_k"]]}).values())))
     friction = (torque.friction_mep_pa(c.speed_rad_s, p.friction_constant_pa, p.friction_linear_pa,
                                        p.friction_quadratic_pa) + p.friction_peak_pressure_ratio * pressure[peak])
     brake = total[_S["work_j"]] / displaced - friction
@@ -717,6 +718,8 @@ class CycleResult:
 
     @property
     def settled(self) -> bool:
+        """Whether the cycle's start state is its own end's (the core's rule,
+        :mod:`enginelab.core.settling`, to :data:`SETTLED_CHANGE_RATIO`)."""
         return self.kpis["cycle_change_ratio"] < SETTLED_CHANGE_RATIO
 
 

@@ -42,6 +42,7 @@ import numpy as np
 
 from ..core.component import Component
 from ..core.results import Failure, Result
+from ..core.settling import settled_from
 from ..core.simulation import Simulation
 from ..core.system import System
 from ..errors import ParameterError, Problem, SimulationError
@@ -565,19 +566,10 @@ def as_arrays(p: FreePistonParams) -> FreePistonParams:
 
 
 def settled_cycle(p: FreePistonParams, figures: dict) -> int | None:
-    """The first cycle (0-based) from which running is steady to the end, or None."""
-    scale = {"idp_m": p.stroke_limit_m, "odp_m": p.stroke_limit_m}
-    steady = None
-    count = len(figures["idp_m"])
-    for k in range(count - 1, SETTLING_WINDOW - 1, -1):
-        window = slice(k - SETTLING_WINDOW, k + 1)
-        change = [np.ptp(figures[name][window]) / scale.get(name, abs(figures[name][k]))
-                  for name in SETTLING_FIGURES]
-        if not np.all(np.isfinite(change)) or max(change) >= SETTLED_CHANGE_RATIO:
-            break
-        steady = k - SETTLING_WINDOW
-    return steady
-
+    """The first cycle (0-based) from which running is steady to the end, or None (the core's rule,
+    :func:`~enginelab.core.settling.settled_from`, over windows of :data:`SETTLING_WINDOW` + 1 cycles)."""
+    return settled_from({name: figures[name] for name in SETTLING_FIGURES}, SETTLED_CHANGE_RATIO, SETTLING_WINDOW + 1,
+                        {"idp_m": p.stroke_limit_m, "odp_m": p.stroke_limit_m})
 
 
 @dataclasses.dataclass(frozen=True)

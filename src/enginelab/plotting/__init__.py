@@ -31,7 +31,7 @@ def _save(fig, path: Path) -> Path:
 
 
 def cycle_diagrams(results, out_dir: str | Path, stem: str = "cycle") -> list[Path]:
-    """p-V and T-s diagrams of one or several evaluated cycles (``CycleResult``), overlaid."""
+    """p-V and T-s diagrams of one or several evaluated cycles (``IdealCycle``), overlaid."""
     plt = _pyplot()
     out_dir = Path(out_dir)
     fig_pv, ax_pv = plt.subplots(figsize=(7, 5))
