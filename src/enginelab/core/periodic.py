@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import jax
 import jax.numpy as jnp
@@ -36,13 +36,25 @@ TOLERANCE = 1e-10
 MAX_STEPS = 32
 
 
+@dataclasses.dataclass(frozen=True)
+class Trim:
+    """A parameter trimmed so that the periodic cycle meets one more condition (a delivery pressure
+    held by the fuel): ``apply(params, factor)`` gives the parameters at ``factor`` (1: as given),
+    ``residual(params, result)`` the condition on the cycle's Result, zero where it is met."""
+
+    apply: Callable
+    residual: Callable
+
+
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
 class PeriodicSteadyState:
     """The start of the periodic cycle (every state the run starts from, the ``unknowns`` at their
-    fixed point), whether the shooting converged, and the chord steps it took."""
+    fixed point), the trim's factor (1 without one), whether the shooting converged, and the chord
+    steps it took."""
 
     start: dict
+    factor: jax.Array
     converged: jax.Array
     steps: jax.Array
 
@@ -50,30 +62,34 @@ class PeriodicSteadyState:
 def cycle_map(simulation: Simulation, unknowns: Sequence[str], params: SystemParams, start: Mapping[str, object],
               inputs: Mapping[str, object] | None = None):
     """Φ: the unknowns at a cycle's start (a vector in the order of ``unknowns``) -> those at its
-    end, by one run of ``simulation`` from ``start`` with them (traceable)."""
+    end, by one run of ``simulation`` from ``start`` with them (traceable); with the run's Result."""
     def mapped(vector):
         result = simulation.solve(params, inputs, {**start, **dict(zip(unknowns, vector))})
-        return jnp.stack([result[name][-1] for name in unknowns])
+        return jnp.stack([result[name][-1] for name in unknowns]), result
     return mapped
 
 
 def periodic_steady_state(simulation: Simulation, unknowns: Sequence[str], params: SystemParams,
                           start: Mapping[str, object], inputs: Mapping[str, object] | None = None,
-                          scale: Mapping[str, object] | None = None) -> PeriodicSteadyState:
+                          scale: Mapping[str, object] | None = None, trim: Trim | None = None) -> PeriodicSteadyState:
     """The periodic steady state of the cycle ``simulation`` runs, from ``start`` (its states at a
     cycle's start; ``unknowns`` there are the guess), each unknown scaled by its ``scale`` (default:
-    its size at the guess). Traceable; a shooting that did not converge says so in ``converged``."""
+    its size at the guess); with ``trim``, at the factor of its parameter that meets its condition
+    too. Traceable; a shooting that did not converge says so in ``converged``."""
     guess = jnp.stack([jnp.asarray(start[name], dtype=float) for name in unknowns])
     sizes = jnp.abs(guess) if scale is None else jnp.stack([jnp.asarray(scale[name], dtype=float) for name in unknowns])
-    mapped = cycle_map(simulation, unknowns, params, start, inputs)
 
-    def residual(scaled, _):
-        return mapped(scaled * sizes) / sizes - scaled
-    found = optx.root_find(residual, optx.Chord(rtol=TOLERANCE, atol=TOLERANCE), guess / sizes, max_steps=MAX_STEPS,
-                           throw=False)
-    fixed = found.value * sizes
-    return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed))}, found.result == optx.RESULTS.successful,
-                               found.stats["num_steps"])
+    def residual(z, _):
+        trimmed = params if trim is None else trim.apply(params, z[-1])
+        end, result = cycle_map(simulation, unknowns, trimmed, start, inputs)(z[:len(unknowns)] * sizes)
+        change = end / sizes - z[:len(unknowns)]
+        return change if trim is None else jnp.append(change, trim.residual(trimmed, result))
+    z = guess / sizes if trim is None else jnp.append(guess / sizes, 1.0)
+    found = optx.root_find(residual, optx.Chord(rtol=TOLERANCE, atol=TOLERANCE), z, max_steps=MAX_STEPS, throw=False)
+    fixed = found.value[:len(unknowns)] * sizes
+    return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed))},
+                               jnp.asarray(1.0) if trim is None else found.value[-1],
+                               found.result == optx.RESULTS.successful, found.stats["num_steps"])
 
 
 def floquet_multipliers(simulation: Simulation, unknowns: Sequence[str], params: SystemParams,
@@ -90,4 +106,4 @@ def floquet_multipliers(simulation: Simulation, unknowns: Sequence[str], params:
 def _map_jacobian(simulation: Simulation, unknowns: tuple[str, ...]):
     """dΦ/dz as a function of (params, start, inputs, z), compiled once per simulation."""
     return jax.jit(lambda params, start, inputs, vector: jax.jacfwd(
-        cycle_map(simulation, unknowns, params, start, inputs))(vector))
+        lambda v: cycle_map(simulation, unknowns, params, start, inputs)(v)[0])(vector))
