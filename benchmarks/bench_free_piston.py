@@ -1,5 +1,5 @@
 """The NRC ME-240 free-piston gasifier: 100 cycles from the air start once compiled, against the
-issue's goal of 1 s; the periodic running by Newton shooting against settling by cycles to the same
+issue's goal of 1 s; the periodic running by the core's shooting against settling by cycles to the same
 accuracy; ME-240 Table 2 by AD through the periodic running against ±1 % perturbations, and against
 the issue's goal of 30 s.
 
@@ -51,8 +51,8 @@ def _periodic(p: fp.FreePistonParams) -> tuple[list[Measurement], fp.FreePistonR
     longer = fp.simulate(p, fp.FreePistonModel(2), CYCLES + SETTLING_CYCLES)  # compiles
     settling_s = best_seconds(lambda: fp.simulate(p, fp.FreePistonModel(2), CYCLES + SETTLING_CYCLES), repeats=2)
     settled_error = _error(longer.last, standard.figures)
-    row = Measurement("ME-240 gasifier, model II: the periodic running from a 100-cycle run's end, Newton shooting "
-                      "(13 unknowns, forward-mode Jacobian)", f"{shooting_s:.2f} s to a residual of 1e-11",
+    row = Measurement("ME-240 gasifier, model II: the periodic running from a 100-cycle run's end, the core's chord "
+                      "shooting (14 unknowns, forward-mode Jacobian)", f"{shooting_s:.2f} s to a residual of 1e-10",
                       f"{CYCLES + SETTLING_CYCLES} cycles of settling from the air start, {settling_s:.2f} s, still "
                       f"{settled_error:.1e} from it", settling_s / shooting_s)
     return [row], run, standard

@@ -30,7 +30,7 @@ def _unmeasured_signals_read(system: System, name: str = "ecu") -> list[str]:
     return read
 
 
-@pytest.mark.parametrize("name", ["si-2l", "si-2l-egr", "cng-4hf1"])
+@pytest.mark.parametrize("name", ["si-2l", "si-2l-egr", "cng-4hf1", "idle-4"])
 def test_the_ecu_reads_only_what_its_sensors_measure(name):
     system = presets.load(name).system
     assert _unmeasured_signals_read(system) == []
@@ -38,7 +38,7 @@ def test_the_ecu_reads_only_what_its_sensors_measure(name):
     assert _unmeasured_signals_read(bench) == []
 
 
-@pytest.mark.parametrize(("name", "true_flow"), [("cng-4hf1", "air.air_flow_kg_s"),
+@pytest.mark.parametrize(("name", "true_flow"), [("cng-4hf1", "air.air_flow_kg_s"), ("idle-4", "air.air_flow_kg_s"),
                                                  ("si-2l-egr", "dilution.fresh_air_flow_kg_s")])
 def test_an_ecu_wired_to_the_true_air_flow_is_found(name, true_flow):
     engine = presets.load(name).system

@@ -134,17 +134,21 @@ def cng_engine() -> System:
 def idle_engine() -> System:
     """Four-state mean-value SI engine for idle-speed work, after Guzzella & Onder: idle-speed
     control (throttle PI and spark), a throttle of linear open area, isothermal manifold, cylinder
-    air from a speed map with the residual-gas factor, feed-forward injection, x–τ wall film,
-    combustion torque and the crankshaft. States: idle integral, manifold pressure, film mass,
-    speed. Inputs ``idle.pedal_angle_rad``, ``crankshaft.load_torque_nm``,
-    ``injectors.battery_voltage_v``."""
+    air from a speed map with the residual-gas factor, feed-forward injection for the ECU's own
+    speed-density estimate of that air (``air_estimate``, from the manifold pressure and temperature
+    and the speed it measures), x–τ wall film, combustion torque and the crankshaft. States: idle
+    integral, manifold pressure, film mass, speed. Inputs ``idle.pedal_angle_rad``,
+    ``crankshaft.load_torque_nm``, ``injectors.battery_voltage_v``."""
     speed = SPEED
     connections = {
         **_throttled_engine(speed, trapped_air="air.air_flow_kg_s", fuel="film.cylinder_fuel_flow_kg_s"),
-        **_port_injection(speed, air="air.air_flow_kg_s"),
+        **_port_injection(speed, air="air_estimate.air_flow_kg_s"),
+        "air_estimate.speed_rad_s": speed,
+        "air_estimate.manifold_pressure_pa": "manifold.pressure_pa",
+        "air_estimate.manifold_temperature_k": "manifold.temperature_k",
     }
     del connections["lambda_sensor.lambda_ratio"]  # no λ sensor: feed-forward injection
     parts = [IdleSpeedControl("idle"), LinearThrottle("throttle"), IsothermalManifold("manifold"),
-             MappedCylinderAir("air"), FeedforwardFuelControl("ecu"), Injectors("injectors"), FuelFilm("film"),
-             SparkCombustion("combustion")]
+             MappedCylinderAir("air"), MappedCylinderAir("air_estimate"), FeedforwardFuelControl("ecu"),
+             Injectors("injectors"), FuelFilm("film"), SparkCombustion("combustion")]
     return on_shaft(parts, connections, ["idle.pedal_angle_rad", "injectors.battery_voltage_v"], "idle-engine")

@@ -45,7 +45,7 @@ parameters:
     gas_constant_j_kgk: 287.0
     initial_pressure_pa: 0.25 bar          # near the idle point
     initial_temperature_k: 298.0
-  air:
+  air: &cylinder_air
     displacement_m3: 2.48 L
     map_speed_rad_s: [0.0, 400.0]          # λ_lω = 0.6 + 0.002 ω, exact between the points
     map_pressure_pa: [0.1 bar, 1.0 bar]    # the same at every pressure: λ_lp carries it
@@ -54,6 +54,7 @@ parameters:
     exhaust_pressure_pa: 1.0 bar
     heat_capacity_ratio: 1.35
     gas_constant_j_kgk: 287.0
+  air_estimate: *cylinder_air             # the ECU's own map: the engine's, as calibrated on it
   ecu:
     stoichiometric_afr_ratio: 14.7         # Guzzella & Onder's σ0 (the fuel table's gasoline: 14.66)
   film:
