@@ -32,9 +32,10 @@ UNKNOWNS = tuple(f"piston.{name}" for name in (
 def section_of(run: fp.FreePistonRun) -> dict:
     """Every state at the end of a run (an IDP, the next cycle begun), by dotted name: the pistons
     at rest there, the cycle's clocks at zero."""
-    states = {f"piston.{name}": jnp.asarray(value) for name, value in run.end.items()}
-    return {**states, **{f"piston.{name}": jnp.asarray(0.0) for name in ("speed_m_s", "cycle_start_s",
-                                                                          "last_dead_point_s")}}
+    states = {f"piston.{name}": np.asarray(value, float) for name, value in run.end.items()}
+    # float64 throughout (not weakly typed), as the shooting's own states are: one compiled program
+    return {**states, **{f"piston.{name}": np.zeros(()) for name in ("speed_m_s", "cycle_start_s",
+                                                                     "last_dead_point_s")}}
 
 
 @dataclasses.dataclass(frozen=True)
