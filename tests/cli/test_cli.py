@@ -168,13 +168,37 @@ def test_engine_idle_scenario_holds_the_idle_speed(tmp_path):
     assert refused.returncode == 2 and "no idle-speed control" in refused.stderr
 
 
-def test_presets_lists_sources_and_licences():
+def test_presets_lists_every_kind_with_sources_and_licences():
     done = run("presets", "--format", "json")
     assert done.returncode == 0, done.stderr
-    listed = {row["preset"]: row for row in json.loads(done.stdout)}
-    assert set(listed) == {"crossley-cook", "si-2l", "cng-4hf1", "turbo-diesel-bf6m1015", "idle-4", "si-2l-egr"}
-    assert listed["si-2l"]["illustrative"] is True and listed["crossley-cook"]["illustrative"] is False
-    assert all(row["source"] and row["licence"] for row in listed.values())
+    listed = {(row["kind"], row["preset"]): row for row in json.loads(done.stdout)}
+    assert {name for kind, name in listed if kind == "engine"} == {
+        "crossley-cook", "si-2l", "cng-4hf1", "turbo-diesel-bf6m1015", "idle-4", "si-2l-egr"}
+    assert {kind for kind, _ in listed} == {"engine", "vehicle", "cylinder", "free-piston"}
+    assert listed["engine", "si-2l"]["illustrative"] is True
+    assert listed["engine", "crossley-cook"]["illustrative"] is False
+    assert listed["engine", "si-2l"]["builds"] == "si_engine" and "idle" in listed["engine", "si-2l"]["scenario"]
+    assert listed["vehicle", "midsize-6at"]["scenario"] == "wltc_class3b"  # enginelab drive's default cycle
+    assert all(row["source"] and row["licence"] and row["description"] for row in listed.values())
+    table = run("presets")
+    assert table.returncode == 0 and "free-piston" in table.stdout and "Licence" in table.stdout
+
+
+def test_presets_of_one_kind_and_a_mistyped_kind():
+    done = run("presets", "--kind", "free-piston", "--format", "json")
+    assert done.returncode == 0, done.stderr
+    [gasifier] = json.loads(done.stdout)
+    assert (gasifier["preset"], gasifier["kind"], gasifier["builds"]) == ("me-240-gasifier", "free-piston",
+                                                                          "FreePistonModel")
+    assert gasifier["file"] == "data/free_pistons/me-240-gasifier.yaml" and "ME-240" in gasifier["source"]
+    vehicles = run("presets", "--kind", "vehicle", "--format", "csv")
+    assert vehicles.returncode == 0 and vehicles.stdout.splitlines()[0].startswith("preset,kind,builds,file,")
+    assert {line.split(",")[1] for line in vehicles.stdout.splitlines()[1:]} == {"vehicle"}
+    mistyped = run("presets", "--kind", "vehicles")
+    assert mistyped.returncode == 2 and "--kind = 'vehicles'" in mistyped.stderr
+    assert "did you mean 'vehicle'" in mistyped.stderr and "free-piston" in mistyped.stderr
+    refused = run("presets", "--preset", "si-2l", "--kind", "cylinder")
+    assert refused.returncode == 2 and "--kind = 'cylinder'" in refused.stderr
 
 
 def test_a_presets_parameters_are_listed_with_units_bounds_and_origin():

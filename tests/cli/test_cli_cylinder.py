@@ -128,12 +128,12 @@ def test_map_writes_tables_a_bsfc_plot_and_a_vehicle_that_drives_on_it(tmp_path)
 
 
 def test_the_cylinder_presets_are_listed_with_their_geometry_and_source():
-    done = run("presets", "--cylinders", "--format", "json")
+    done = run("presets", "--kind", "cylinder", "--format", "json")
     assert done.returncode == 0, done.stderr
     listed = {row["preset"]: row for row in json.loads(done.stdout)}
     diesel = listed["turbo-diesel-bf6m1015"]  # Luo et al. Table 1: six cylinders, 132 × 145 mm, ε 17.5
     assert (diesel["cylinders"], diesel["bore [mm]"], diesel["stroke [mm]"], diesel["ε"]) == (6, 132, 145, 17.5)
     assert diesel["charge"] == "CI diesel" and "Luo" in diesel["source"] and diesel["illustrative"] is True
     assert listed["si-2l"]["displacement [L]"] == pytest.approx(1.998, abs=1e-3)
-    table = run("presets", "--cylinders")
+    table = run("presets", "--kind", "cylinder")
     assert table.returncode == 0 and "Licence" in table.stdout and "cng-4hf1" in table.stdout

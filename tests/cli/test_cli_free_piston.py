@@ -36,6 +36,14 @@ def test_free_piston_run_refuses_bad_input_at_once_and_reports_a_limit_hit(tmp_p
     assert not (tmp_path / "free-piston-model-2").exists()
 
 
+def test_free_piston_run_takes_a_free_piston_preset_by_name(tmp_path):
+    refused = run("free-piston", "run", "--preset", "me-240-gasifer", "--out", str(tmp_path))
+    assert refused.returncode == 2 and "preset = 'me-240-gasifer'" in refused.stderr
+    assert "did you mean 'me-240-gasifier'" in refused.stderr
+    engine = run("free-piston", "run", "--preset", "si-2l", "--out", str(tmp_path))
+    assert engine.returncode == 2 and "kind 'engine' and 'cylinder'" in engine.stderr
+
+
 def test_free_piston_sweep_tabulates_and_plots_the_running_along_a_parameter(tmp_path):
     """ME-240 Figure 8: the running against the viscous friction coefficient; more friction, less
     gas horsepower. A load the pistons cannot carry is a row with no figures and the reason."""

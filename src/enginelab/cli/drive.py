@@ -12,6 +12,7 @@ from rich.markup import escape
 
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
+from ..scenarios.drive_cycles import DEFAULT_CYCLE
 from .common import (
     ConfigOption,
     DataFormat,
@@ -81,7 +82,7 @@ def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginela
                                                   "wltc_class3b), wot (a wide-open-throttle pull from rest, 60 s: "
                                                   "0-32, 0-100 and 80-120 km/h times) or a CSV file (time and speed "
                                                   "with their units in the header, e.g. time [s], speed [km/h]).")]
-          = "wltc_class3b",
+          = DEFAULT_CYCLE,
           mode: Annotated[Mode, typer.Option(help="forward: the driver follows the trace (dynamic, fixed steps); "
                                                   "quasi-static: the powertrain worked back from the trace.")]
           = Mode.forward,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -11,6 +12,7 @@ import typer
 from ..errors import ParameterError, Problem, SimulationError, unknown_choice
 from ..io import atomic_write
 from ..params import load_mapping, parse_overrides
+from ..presets.free_pistons import DEFAULT as DEFAULT_PRESET
 from ..units import HORSEPOWER_W, INCH_M, POUND_MASS_KG, PSI_PA
 from .common import (
     ConfigOption,
@@ -55,9 +57,11 @@ SHOWN = (("idp_m", "inner dead point (IDP)", 1 / INCH_M, "in", "m"),
          ("mechanical_energy_residual_frac", "energy residual, pistons", 100.0, "% of diesel work", "1"))
 
 
-def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Optional[list[str]]):
-    """(the model, the parameters with the config file's and the ``--set`` values), every problem
-    with them reported at once."""
+def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Optional[list[str]],
+            preset: str = DEFAULT_PRESET):
+    """(the preset's model with the combustion model asked, its parameters with the config file's and
+    the ``--set`` values), every problem with them reported at once."""
+    from .. import presets
     from ..components import free_piston as fp
 
     problems = []
@@ -68,20 +72,21 @@ def _inputs(combustion_model: int, cycles: int, config: Optional[Path], sets: Op
         problems.append(Problem("--cycles", cycles, f"must be at least 10 (steadiness is judged over the last "
                                 f"{fp.SETTLING_WINDOW})"))
     try:
-        params = fp.FreePistonParams.from_dict({**(load_mapping(config) if config else {}),
+        chosen = presets.load(preset, kind="free-piston")
+        params = fp.FreePistonParams.from_dict({**chosen.params.to_dict(), **(load_mapping(config) if config else {}),
                                                 **parse_overrides(sets or [])})
     except ParameterError as error:
         problems += error.problems
     if problems:
         raise ParameterError(problems)
-    return fp.FreePistonModel(combustion_model), params
+    return dataclasses.replace(chosen.model, combustion_model=combustion_model), params
 
 
-def _settled(combustion_model, cycles, config, sets):
+def _settled(combustion_model, cycles, config, sets, preset: str = DEFAULT_PRESET):
     """The inputs checked, and a run from the air start that did not fail."""
     from ..components import free_piston as fp
 
-    model, params = _inputs(combustion_model, cycles, config, sets)
+    model, params = _inputs(combustion_model, cycles, config, sets, preset)
     run = fp.simulate(params, model, cycles)
     if run.failure is not None:
         _raise_failure(run)
@@ -106,16 +111,19 @@ def run_command(combustion_model: Annotated[int, typer.Option(help="1: constant 
                                                                    "before IDP (ME-240 §3.1).")] = 2,
                 cycles: Annotated[int, typer.Option(help="Cycles run from the air start (ME-240 §3.4 used "
                                                          "100).")] = 150,
+                preset: Annotated[str, typer.Option(help="A free piston; `enginelab presets --kind free-piston` "
+                                                         "lists them.")] = DEFAULT_PRESET,
                 config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
                 overwrite: OverwriteOption = False, plot: PlotOption = True,
                 format: FormatOption = OutputFormat.table):
-    """Run the gasifier from its air start until it settles: ME-240 Table 2's figures of the last
-    cycle, and plots of the motion, each chamber's p–V loop and the settling."""
+    """Run the gasifier (a free-piston preset, with the config file's and ``--set`` values on its
+    parameters) from its air start until it settles: ME-240 Table 2's figures of the last cycle,
+    and plots of the motion, each chamber's p–V loop and the settling."""
     def act():
         from .. import plotting
         from ..components import free_piston as fp
 
-        run = _settled(combustion_model, cycles, config, set_)
+        run = _settled(combustion_model, cycles, config, set_, preset)
         stem = f"free-piston-model-{combustion_model}"
         with results_folder(out, stem, overwrite) as folder:
             files = []

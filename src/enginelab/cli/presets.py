@@ -1,7 +1,8 @@
-"""``enginelab presets``: the bundled engines, and the parameters of one."""
+"""``enginelab presets``: the bundled presets of every kind, and the parameters of an engine preset."""
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from typing import Annotated, Optional
 
@@ -10,7 +11,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from ..errors import ParameterError, Problem
+from ..errors import ParameterError, Problem, unknown_choice
 from ..params import bounds_text
 from ..units import unit_of
 from .common import FormatOption, OutputFormat, app, console, csv_text, print_json, rich_table, run_guarded
@@ -18,52 +19,62 @@ from .common import FormatOption, OutputFormat, app, console, csv_text, print_js
 
 @app.command("presets")
 def list_presets(preset_name: Annotated[Optional[str], typer.Option(
-                     "--preset", help="List this preset's parameters (units, defaults, bounds, origin), its inputs "
-                                      "and the scenarios it supports.")] = None,
-                 vehicles: Annotated[bool, typer.Option("--vehicles", help="List the vehicle presets instead.")]
-                 = False,
-                 cylinders: Annotated[bool, typer.Option("--cylinders", help="List the crank-angle cylinder presets "
-                                                                           "(enginelab cylinder) instead.")] = False,
+                     "--preset", help="List this engine preset's parameters (units, defaults, bounds, origin), its "
+                                      "inputs and the scenarios it supports.")] = None,
+                 kind: Annotated[Optional[str], typer.Option(
+                     help="List only the presets of this kind: engine, vehicle, cylinder (with its geometry) or "
+                          "free-piston.")] = None,
                  format: FormatOption = OutputFormat.table):
-    """The bundled engine (or vehicle) presets with their source, licence and whether the numbers are illustrative."""
+    """The bundled presets of every kind: what each builds, its file, its default scenario, whether its
+    numbers are illustrative, its description, source and licence."""
     from .. import presets
 
     def act():
+        if kind is not None and kind not in presets.FOLDERS:
+            raise ParameterError(unknown_choice("--kind", kind, list(presets.FOLDERS)))
         if preset_name is not None:
+            if kind not in (None, "engine"):
+                raise ParameterError(Problem("--kind", kind, "--preset lists an engine preset's parameters: "
+                                             "leave --kind out or give engine"))
             return _describe(preset_name, format)
-        rows = []
-        if vehicles and cylinders:
-            raise ParameterError(Problem("--cylinders", True, "lists other presets than --vehicles: give one"))
-        kind = "vehicle" if vehicles else "cylinder" if cylinders else "engine"
-        for name in presets.names(kind):
-            metadata = presets.describe(name, kind)
-            rows.append([name, *(_cylinder_cells(name) if cylinders else ()),
-                         "yes" if metadata.get("illustrative") else "no", metadata.get("source", ""),
-                         metadata.get("licence", "")])
-        header = ["preset", *(CYLINDER_COLUMNS if cylinders else ()), "illustrative", "source", "licence"]
-        if format is OutputFormat.json:  # whether illustrative as a JSON boolean
-            print_json([{**dict(zip(header, row)), "illustrative": row[header.index("illustrative")] == "yes"}
-                        for row in rows])
-        elif format is OutputFormat.csv:
+        geometry = kind == "cylinder"
+        header = [*(FIELD_NAMES.get(f.name, f.name) for f in dataclasses.fields(presets.Entry)),
+                  *(CYLINDER_COLUMNS if geometry else ())]
+        entries = presets.registry(kind)
+        rows = [[*dataclasses.astuple(entry), *(_cylinder_cells(entry.name) if geometry else ())] for entry in entries]
+        if format is OutputFormat.json:
+            print_json([dict(zip(header, row)) for row in rows])
+            return
+        flag = header.index("illustrative")
+        rows = [[*row[:flag], "yes" if row[flag] else "no", *row[flag + 1:]] for row in rows]
+        if format is OutputFormat.csv:
             sys.stdout.write(csv_text(header, rows))
-        else:
-            shown = len(header) - 2 if cylinders else len(header)  # a cylinder's source and licence below it
-            table = Table(title=f"{kind} presets", title_justify="left")
-            table.add_column("preset", no_wrap=True)  # the name to type is never cut
-            for column in (("preset", *_CYLINDER_HEADINGS, "illustrative") if cylinders else header)[1:shown]:
-                table.add_column(column)
-            for row in rows:
-                table.add_row(*(escape(f"{cell:g}" if isinstance(cell, float) else str(cell)) for cell in row[:shown]))
-            console.print(table)
-            for row in rows if cylinders else ():
-                console.print(f"[bold]{row[0]}[/]: {escape(row[-2])} Licence: {escape(row[-1])}\n")
+            return
+        # the table: what tells the presets apart (a cylinder's geometry for what every cylinder builds)
+        shown = ["preset", *(["kind"] if kind is None else []), *(CYLINDER_COLUMNS if geometry else ["builds"]),
+                 "illustrative"]
+        table = Table(title=f"{kind or 'all'} presets (each described below)", title_justify="left")
+        for column in shown:  # the names to type are never cut
+            heading = _HEADINGS.get(column, column)
+            table.add_column(heading, no_wrap=column in ("preset", "kind"), overflow="fold" if column == "builds"
+                             else "ellipsis", min_width=None if geometry else len(heading))
+        for row in rows:
+            table.add_row(*(escape(f"{row[i]:g}" if isinstance(row[i], float) else str(row[i]))
+                            for i in map(header.index, shown)))
+        console.print(table)
+        for entry in entries:
+            console.print(f"[bold]{entry.name}[/] ({entry.kind}, {entry.file}; default scenario: "
+                          f"{escape(entry.scenario)}): {escape(entry.description)}\nSource: {escape(entry.source)} "
+                          f"Licence: {escape(entry.licence)}\n")
     run_guarded(act)
 
 
+#: the listing's names of the registry's fields where they differ
+FIELD_NAMES = {"name": "preset"}
 #: what the cylinder presets' listing shows of each
 CYLINDER_COLUMNS = ("cylinders", "bore [mm]", "stroke [mm]", "displacement [L]", "ε", "charge")
-#: their short headings in a table
-_CYLINDER_HEADINGS = ("Z", "bore mm", "stroke mm", "V_d L", "ε", "charge")
+#: the short headings of a table's columns
+_HEADINGS = dict(zip(CYLINDER_COLUMNS, ("Z", "bore mm", "stroke mm", "V_d L", "ε", "charge")))
 
 
 def _cylinder_cells(name: str) -> list:
@@ -94,11 +105,11 @@ def _allowed(bounds) -> str:
 
 def _describe(name: str, fmt: OutputFormat) -> None:
     """One preset: provenance, external inputs at the operating point, scenarios, parameters."""
-    from .. import presets, scenarios
+    from .. import presets
 
     rows = presets.parameters(name)
     chosen = presets.load(name)
-    supported = [s for s in scenarios.BUILT_IN if s != "idle" or chosen.idle_point is not None]
+    supported = presets.engine_scenarios(name)
     header = ["parameter", "value", "unit", "default", "allowed", "origin", "meaning"]
     if fmt is OutputFormat.json:
         print_json({"preset": name, "metadata": chosen.metadata, "inputs": chosen.operating_point,

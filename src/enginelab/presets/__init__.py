@@ -1,11 +1,16 @@
-"""The shipped presets: an assembly of :mod:`enginelab.assemblies` with its parameter set.
+"""The shipped presets: one registry of every bundled parameter set with the model it builds.
 
-``load("si-2l")`` returns a :class:`Preset`: the System, its parameters (from the bundled YAML
-file, which states source, licence and whether the numbers are illustrative) and that metadata.
-:func:`names` and :func:`describe` list the presets without building them (nor importing JAX).
-Engines are in ``data/presets``; vehicles (``kind="vehicle"``) in ``data/vehicles``, the same way;
-crank-angle cylinders (``load("si-2l", kind="cylinder")``, a
-:class:`~enginelab.presets.cylinders.CylinderPreset`) in ``data/cylinders``.
+:func:`registry` lists every preset of every kind (:data:`FOLDERS`: engines in ``data/presets``,
+vehicles in ``data/vehicles``, crank-angle cylinders in ``data/cylinders``, free pistons in
+``data/free_pistons``) from its file alone, without building it (nor importing JAX): its name and
+kind, what it builds, its file, its default scenario, its description and whether its numbers are
+illustrative; each file states its source and licence (:func:`describe`). A name is unique within
+its kind, and :func:`load` resolves it in the kind asked, an engine unless told: a mean-value
+engine and its crank-angle cylinder share a name (``load("si-2l")``, ``load("si-2l",
+kind="cylinder")``). ``load`` returns an engine or a vehicle as a :class:`Preset` (the System,
+its parameters and that metadata), a cylinder as a
+:class:`~enginelab.presets.cylinders.CylinderPreset`, a free piston as a
+:class:`~enginelab.presets.free_pistons.FreePistonPreset`.
 """
 
 from __future__ import annotations
@@ -47,7 +52,12 @@ _KEYS = ("assembly", "options", "fuel", "signals", "inputs", "operating_point", 
 
 
 #: kind of preset -> its folder in the package
-FOLDERS = {"engine": "data/presets", "vehicle": "data/vehicles", "cylinder": "data/cylinders"}
+FOLDERS = {"engine": "data/presets", "vehicle": "data/vehicles", "cylinder": "data/cylinders",
+           "free-piston": "data/free_pistons"}
+#: what a preset of a kind whose files name no assembly builds (the type of its ``model``)
+MODELS = {"cylinder": "CylinderModel", "free-piston": "FreePistonModel"}
+#: the free piston's default scenario: the run from the air start (``enginelab free-piston run``)
+FREE_PISTON_SCENARIO = "from the air start to ME-240's standard running (§3.4)"
 
 
 @cache
@@ -70,8 +80,15 @@ def names(kind: str = "engine") -> list[str]:
 
 
 def _data(name: str, kind: str = "engine") -> dict:
+    """The file of ``name`` among the presets of ``kind``; an unknown name raises ParameterError
+    with the names there are, and the kinds that have a preset of that name."""
     if name not in _files(kind):
-        raise ParameterError(unknown_choice("preset" if kind in ("engine", "cylinder") else kind, name, names(kind)))
+        problem = unknown_choice("vehicle" if kind == "vehicle" else "preset", name, names(kind))
+        elsewhere = [other for other in FOLDERS if other != kind and name in _files(other)]
+        if elsewhere:
+            problem = Problem(problem.path, name, f"{problem.allowed}; {name} is a preset of kind "
+                              f"{' and '.join(map(repr, elsewhere))} (load it with kind={elsewhere[0]!r})")
+        raise ParameterError(problem)
     return _preset_file(_files(kind)[name], kind)
 
 
@@ -87,6 +104,66 @@ def describe(name: str, kind: str = "engine") -> dict:
 
 def _provenance(data: dict) -> dict:
     return {k: v for k, v in data.items() if k not in _KEYS}
+
+
+def engine_scenarios(name: str) -> list[str]:
+    """The built-in scenarios the named engine preset runs: ``idle`` only with an idle point."""
+    from ..scenarios import BUILT_IN
+
+    return [s for s in BUILT_IN if s != "idle" or _data(name).get("idle_point") is not None]
+
+
+@dataclasses.dataclass(frozen=True)
+class Entry:
+    """One bundled preset as the registry lists it, read from its file without building it."""
+
+    name: str
+    kind: str  # a key of FOLDERS
+    builds: str  # the assembly of enginelab.assemblies, or the model (MODELS), it builds
+    file: str  # its parameter file in the package
+    scenario: str  # what it runs by default
+    description: str
+    illustrative: bool
+    source: str
+    licence: str
+
+
+def registry(kind: str | None = None) -> list[Entry]:
+    """Every bundled preset (of ``kind``, one of :data:`FOLDERS`, if given), kind by kind, each
+    from its file; an unknown kind raises ParameterError."""
+    entries = []
+    for each in FOLDERS if kind is None else [kind]:
+        for name, file in _files(each).items():
+            data = _preset_file(file, each)
+            entries.append(Entry(name, each, data.get("assembly", MODELS.get(each)), f"{FOLDERS[each]}/{file}",
+                                 _default_scenario(name, each, data), data["description"],
+                                 bool(data["illustrative"]), data["source"], data["licence"]))
+    return entries
+
+
+def _default_scenario(name: str, kind: str, data: dict) -> str:
+    """What a preset runs by default: an engine's built-in scenarios, the drive cycle of
+    ``enginelab drive``, a cylinder's operating point, the free piston's run from its air start."""
+    if kind == "engine":
+        return ", ".join(engine_scenarios(name))
+    if kind == "vehicle":
+        from ..scenarios.drive_cycles import DEFAULT_CYCLE
+
+        return DEFAULT_CYCLE
+    if kind == "cylinder":
+        return _conditions_text(data["conditions"])
+    return FREE_PISTON_SCENARIO
+
+
+def _conditions_text(conditions: dict) -> str:
+    """A cylinder's operating point (its periodic cycle's) in a few words: its speed and intake
+    pressure as its file gives them."""
+    from ..units import unit_of
+
+    def shown(key: str) -> str:
+        value = conditions[key]
+        return value if isinstance(value, str) else f"{value:g} {unit_of(key)}"
+    return f"{shown('speed_rad_s')}, {shown('intake_pressure_pa')} intake"
 
 
 def _inputs(values: dict) -> dict[str, float]:
@@ -134,12 +211,17 @@ def _parameters_in_file(data: dict, kind: str = "engine") -> dict:
 def load(name: str, kind: str = "engine"):
     """The named preset of a kind of :data:`FOLDERS` with its shipped parameters: an engine or a
     vehicle as a :class:`Preset`, a cylinder as a
-    :class:`~enginelab.presets.cylinders.CylinderPreset`. An unknown kind or name raises
+    :class:`~enginelab.presets.cylinders.CylinderPreset`, a free piston as a
+    :class:`~enginelab.presets.free_pistons.FreePistonPreset`. An unknown kind or name raises
     ParameterError with the names there are."""
     if kind == "cylinder":
         from .cylinders import cylinder_preset
 
         return cylinder_preset(name)
+    if kind == "free-piston":
+        from .free_pistons import free_piston_preset
+
+        return free_piston_preset(name)
     return _built(name, _data(name, kind), kind)
 
 

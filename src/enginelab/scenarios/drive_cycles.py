@@ -67,6 +67,8 @@ class DriveCycle:
 
 
 BUNDLED = ("udds", "ftp75", "hwfet", "nedc", "wltc_class1", "wltc_class2", "wltc_class3a", "wltc_class3b")
+#: the cycle a vehicle drives unless told (``enginelab drive``; a vehicle preset's default scenario)
+DEFAULT_CYCLE = "wltc_class3b"
 #: the NEDC runs the ECE-15 this many times, then the EUDC (UN ECE R83 Annex 4a)
 NEDC_URBAN_COUNT = 4
 
