@@ -87,7 +87,7 @@ def _firing_order(text: str, count: int) -> tuple[int, ...]:
 
 @app.command("cylinder")
 def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-angle cylinder; `enginelab presets "
-                                                                      "--cylinders` lists them.")] = "si-2l",
+                                                                      "--kind cylinder` lists them.")] = "si-2l",
              speed: Annotated[Optional[str], typer.Option(help="Engine speed, e.g. '2000rpm' (default: the "
                                                                "preset's).")] = None,
              load: Annotated[Optional[str], typer.Option(help="The load: the intake pressure of a premixed (SI) "

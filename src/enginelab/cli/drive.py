@@ -75,7 +75,7 @@ def _cycle(name: str):
 
 
 @app.command("drive")
-def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginelab presets --vehicles` lists "
+def drive(vehicle: Annotated[str, typer.Option(help="A vehicle preset (`enginelab presets --kind vehicle` lists "
                                                       "them), or a YAML or TOML file of one (see the README).")]
           = "midsize-6at",
           cycle: Annotated[str, typer.Option(help="A bundled cycle (udds, ftp75, hwfet, nedc, wltc_class1 … "

@@ -43,7 +43,7 @@ def _window(text: str, option: str) -> tuple[float, float]:
 def heat_release(trace: Annotated[Path, typer.Argument(help="CSV with a crank-angle column and a pressure column, "
                                                             "units in the header: crank_angle_deg, pressure_bar.")],
                  preset_name: Annotated[str, typer.Option("--preset", help="The cylinder whose geometry gives the "
-                                                                          "volume; `enginelab presets --cylinders` "
+                                                                          "volume; `enginelab presets --kind cylinder` "
                                                                           "lists them.")] = "si-2l",
                  kappa: Annotated[Optional[float], typer.Option(help="Constant κ of the first law (default: the "
                                                                      "compression's polytropic exponent going to "

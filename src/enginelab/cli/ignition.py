@@ -30,7 +30,7 @@ from .common import (
 
 @app.command("ignition-control")
 def ignition_control(preset_name: Annotated[str, typer.Option("--preset", help="A premixed (SI) cylinder; "
-                                                                              "`enginelab presets --cylinders`.")]
+                                                                              "`enginelab presets --kind cylinder`.")]
                      = "si-2l",
                      target: Annotated[str, typer.Option(help="CA50 to hold, after firing TDC.")] = "8deg",
                      gain: Annotated[float, typer.Option(help="Degrees of ignition per degree of CA50 error and "

@@ -48,7 +48,7 @@ def values(text: str, unit: str, option: str, example: str) -> np.ndarray:
 
 @app.command("map")
 def engine_map(preset_name: Annotated[str, typer.Option("--preset", help="A crank-angle cylinder; `enginelab "
-                                                                        "presets --cylinders` lists them.")]
+                                                                        "presets --kind cylinder` lists them.")]
                = "si-2l",
                speeds: Annotated[str, typer.Option(help="Speeds: 'first:last:count' or a list.")]
                = "1000rpm:6000rpm:6",

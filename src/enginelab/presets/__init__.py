@@ -57,7 +57,7 @@ FOLDERS = {"engine": "data/presets", "vehicle": "data/vehicles", "cylinder": "da
 #: what a preset of a kind whose files name no assembly builds (the type of its ``model``)
 MODELS = {"cylinder": "CylinderModel", "free-piston": "FreePistonModel"}
 #: the free piston's default scenario: the run from the air start (``enginelab free-piston run``)
-FREE_PISTON_SCENARIO = "from the air start to ME-240's standard running (§3.4)"
+FREE_PISTON_SCENARIO = "from the air start until it settles: its standard running (ME-240 §3.4)"
 
 
 @cache
