@@ -186,16 +186,16 @@ def test_a_fired_cycle_settles_and_closes_its_first_law(fired):
     assert mass[-1] == pytest.approx(mass[0], rel=1e-4)  # the cycle returns to its start
 
 
-def test_the_shooting_finds_the_cycle_that_repeated_cycles_approach(fired):
-    """The periodic cycle (shooting) gives its own start back to 1e-12, where four cycles from the
-    exhaust's state still change by more: the repeated cycles approach it, their last within
-    1e-6 in IMEP and 1e-5 in residual gas (the cycle map's largest multiplier is about 0.03)."""
+def test_the_periodic_cycle_is_found_to_its_tolerance(fired):
+    """The periodic cycle gives its own start back within the tolerance it was found to, and is
+    the cycle that eight cycles from the exhaust's state come to (0.025⁸: settled to round-off),
+    within 1e-7 in IMEP and residual gas."""
     c = cc.CycleConditions(intake_pressure_pa=0.6e5)
-    four = cc.simulate(cc.CylinderModel(), cc.CylinderParams(), c, cycles=4)
-    assert fired.kpis["cycle_change_ratio"] < 1e-12 < four.kpis["cycle_change_ratio"] < 1e-5
-    for name, tolerance in (("net_imep_pa", 1e-6), ("residual_gas_frac", 1e-5)):
-        assert four.kpis[name] == pytest.approx(fired.kpis[name], rel=tolerance)
-        assert four.kpis[name] != fired.kpis[name]
+    assert fired.kpis["cycle_change_ratio"] < cc.PERIODIC_TOLERANCE
+    eight = cc.simulate(cc.CylinderModel(), cc.CylinderParams(), c, cycles=8)
+    assert eight.kpis["cycle_change_ratio"] < 1e-11
+    for name in ("net_imep_pa", "residual_gas_frac"):
+        assert fired.kpis[name] == pytest.approx(eight.kpis[name], rel=1e-7)
 
 
 def test_imep_from_the_pressure_trace_is_the_mean_gas_torque_over_the_cycle(fired):

@@ -12,6 +12,7 @@ from enginelab.core.component import Component
 from enginelab.core.periodic import floquet_multipliers, periodic_steady_state
 from enginelab.core.simulation import Simulation
 from enginelab.core.system import System
+from enginelab.errors import ParameterError
 from enginelab.params import Params, param
 
 #: the forcing's angular frequency, rad/s, and so its period
@@ -60,6 +61,17 @@ def test_the_shooting_finds_the_periodic_response_and_its_multiplier(period):
     assert float(found.start["lag.value_ratio"]) == pytest.approx(periodic_start(3.0, 2.0), rel=1e-9)
     multipliers = floquet_multipliers(period, ["lag.value_ratio"], p, found)
     np.testing.assert_allclose(multipliers, [math.exp(-3.0 * PERIOD_S)], rtol=1e-9)  # e^(-aT)
+
+
+def test_repeating_the_period_finds_the_same_response_and_a_wrong_method_is_named(period):
+    """The fixed-point method (the period repeated until it repeats itself) converges at the rate
+    e^(-aT) = 0.05 a period to the same response."""
+    p = {"lag": LagParams()}
+    found = periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="fixed-point")
+    assert bool(found.converged)
+    assert float(found.start["lag.value_ratio"]) == pytest.approx(periodic_start(3.0, 2.0), rel=1e-9)
+    with pytest.raises(ParameterError, match="'chrod'.*did you mean 'chord'"):
+        periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="chrod")
 
 
 def test_the_periodic_start_is_differentiated_through_the_shooting(period):

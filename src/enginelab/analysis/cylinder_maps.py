@@ -8,7 +8,7 @@ The load is the intake pressure of a premixed (SI) cylinder and the fuel per cyc
 Every speed's loads run as one ``vmap`` batch of one compiled function; with a CA50 target each
 point's ignition is corrected ``iterations`` times: its start of combustion is moved by its CA50
 error (the burn's own CA50, which moves with it) by solving for the ignition angle that gives it
-(:func:`_ignition_for`); each point's cycle is its periodic one, found by shooting from the
+(:func:`_ignition_for`); each point's cycle is its periodic one, found from the
 cycle before's end. MBT starts there, at
 CA50 = 8°, and finds where the brake torque's slope over the ignition angle (forward-mode AD
 through a cycle) is zero (:func:`_mbt_ignition`).
@@ -98,7 +98,7 @@ def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
 
 def _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt):
     """One point: the figures of its periodic cycle (:func:`~enginelab.components.cylinder_cycle.
-    periodic_start`, each shooting from the cycle before's end) ``iterations`` times, the ignition
+    periodic_start`, each found from the cycle before's end) ``iterations`` times, the ignition
     moved by the CA50 error after each when ``targeted``; with ``mbt``, then moved to MBT and run
     again."""
     ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)

@@ -101,7 +101,7 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
                                                                       "(default: the preset's).")] = None,
              cycles: Annotated[Optional[int], typer.Option(
                  help="Run this many cycles from residual gas at the exhaust's state and show the last (the "
-                      "engine's first cycles); default: the periodic cycle, found by shooting.")] = None,
+                      "engine's first cycles); default: the periodic cycle, repeated until it repeats itself.")] = None,
              steps_per_cycle: Annotated[int, typer.Option(help="Steps per 720 °CA (720: 1 °CA).")] = 720,
              config: ConfigOption = None, set_: SetOption = None, out: OutOption = Path("out"),
              overwrite: OverwriteOption = False, plot: PlotOption = True,

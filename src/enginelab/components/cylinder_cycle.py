@@ -53,6 +53,8 @@ CYCLE_START_RAD = -CYCLE_ANGLE_RAD / 2.0
 #: a run has settled when the mass and temperature at its last cycle's start differ from the cycle
 #: before's by less than this, relative
 SETTLED_CHANGE_RATIO = 1e-3
+#: the periodic cycle is found to this change of its scaled start state from one cycle to the next
+PERIODIC_TOLERANCE = 1e-6
 #: how far inside the closed part of the cycle (after IVC, before EVO) an ignition is kept when it
 #: is found or controlled, rad (about 3°)
 IGNITION_MARGIN_RAD = 0.05
@@ -593,9 +595,15 @@ def run_cycles(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycl
 def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, steps_per_cycle: int = 720,
                    method: str = "rk4", guess=None):
     """(states, latched values) at -360° of the periodic cycle at the operating point, and whether
-    the shooting found it (:func:`~enginelab.core.periodic.periodic_steady_state` on the states of
-    :data:`CARRIED`, from ``guess`` or :func:`initial_state`); the integrals start at zero.
-    Traceable (``jit``, ``vmap``, ``jacfwd``)."""
+    it was found (:func:`~enginelab.core.periodic.periodic_steady_state` on the states of
+    :data:`CARRIED`, from ``guess`` or :func:`initial_state`, to :data:`PERIODIC_TOLERANCE`); the
+    integrals start at zero. Traceable (``jit``, ``vmap``, ``jacfwd``).
+
+    Found by repeating the cycle until it repeats itself: the cycle map contracts by about 40× a
+    cycle (its largest Floquet multiplier is 0.025 on the default SI point), so a repeated cycle
+    removes more of the error than its cost buys in a chord step, whose Jacobian takes three
+    tangent cycles (20 points in one batch: 0.12 s to 1e-6 this way, 0.42 s by the chord method
+    to 1e-10, 0.11 s for the fixed four cycles this replaced)."""
     x, latched = initial_state(model, p, c) if guess is None else guess
     x = x.at[jnp.asarray([_S[name] for name in INTEGRALS])].set(0.0)
     inputs, start = _inputs_and_start(c, x, latched, CYCLE_START_RAD)
@@ -603,7 +611,8 @@ def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, 
     scale = {"cylinder.fresh_kg": mass, "cylinder.burned_kg": mass, "cylinder.temperature_k": x[_S["temperature_k"]]}
     found = periodic_steady_state(bench(model, steps_per_cycle, steps_per_cycle, method, every_step=False),
                                   [f"cylinder.{name}" for name in CARRIED],
-                                  {"shaft": DynamometerParams(), "cylinder": p}, start, inputs, scale)
+                                  {"shaft": DynamometerParams(), "cylinder": p}, start, inputs, scale,
+                                  method="fixed-point", tolerance=PERIODIC_TOLERANCE)
     x = x.at[jnp.asarray([_S[name] for name in CARRIED])].set(jnp.stack([found.start[f"cylinder.{name}"]
                                                                           for name in CARRIED]))
     return (x.at[_S["motored_temperature_k"]].set(x[_S["temperature_k"]]), latched), found.converged
@@ -759,7 +768,7 @@ def condition_problems(p: CylinderParams, c: CycleConditions) -> list:
 
 def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles: int | None = None,
              steps_per_cycle: int = 720) -> CycleResult:
-    """The periodic cycle at the operating point (found by shooting, :func:`periodic_start`), at
+    """The periodic cycle at the operating point (:func:`periodic_start`), at
     ``steps_per_cycle`` steps a cycle (720: 1 °CA); with ``cycles``, instead the last of that many
     cycles run from :func:`initial_state` (the engine's first cycles). Raises ParameterError for an
     operating point that does not fit (:func:`condition_problems`), SimulationError for a run that

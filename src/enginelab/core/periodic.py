@@ -27,13 +27,16 @@ import jax.numpy as jnp
 import numpy as np
 import optimistix as optx
 
+from ..errors import ParameterError, Problem, unknown_choice
 from .simulation import Simulation
 from .system import SystemParams
 
 #: the chord iteration's tolerance on the scaled unknowns (relative and absolute)
 TOLERANCE = 1e-10
-#: the most chord steps a shooting takes
+#: the most steps a solve takes
 MAX_STEPS = 32
+#: the ways a periodic steady state is found (see :func:`periodic_steady_state`)
+METHODS = ("chord", "fixed-point")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,13 +74,29 @@ def cycle_map(simulation: Simulation, unknowns: Sequence[str], params: SystemPar
 
 def periodic_steady_state(simulation: Simulation, unknowns: Sequence[str], params: SystemParams,
                           start: Mapping[str, object], inputs: Mapping[str, object] | None = None,
-                          scale: Mapping[str, object] | None = None, trim: Trim | None = None) -> PeriodicSteadyState:
+                          scale: Mapping[str, object] | None = None, trim: Trim | None = None,
+                          method: str = "chord", tolerance: float = TOLERANCE) -> PeriodicSteadyState:
     """The periodic steady state of the cycle ``simulation`` runs, from ``start`` (its states at a
     cycle's start; ``unknowns`` there are the guess), each unknown scaled by its ``scale`` (default:
-    its size at the guess); with ``trim``, at the factor of its parameter that meets its condition
-    too. Traceable; a shooting that did not converge says so in ``converged``."""
+    its size at the guess), to ``tolerance`` of each scaled unknown; with ``trim``, at the factor
+    of its parameter that meets its condition too. ``method``: "chord" (shooting), or
+    "fixed-point" (the cycles repeated until they repeat themselves to the tolerance: cheaper where
+    the map contracts strongly, its largest multiplier far below 1, since a chord step's Jacobian
+    costs a cycle a state; no trim). Traceable; a solve that did not converge says so in
+    ``converged``."""
+    if method not in METHODS:
+        raise ParameterError(unknown_choice("method", method, list(METHODS)))
+    if trim is not None and method != "chord":
+        raise ParameterError(Problem("method", method, "a trim needs the chord method (\"chord\")"))
     guess = jnp.stack([jnp.asarray(start[name], dtype=float) for name in unknowns])
     sizes = jnp.abs(guess) if scale is None else jnp.stack([jnp.asarray(scale[name], dtype=float) for name in unknowns])
+    if method == "fixed-point":
+        def repeated(z, _):
+            return cycle_map(simulation, unknowns, params, start, inputs)(z * sizes)[0] / sizes
+        found = optx.fixed_point(repeated, optx.FixedPointIteration(rtol=tolerance, atol=tolerance), guess / sizes,
+                                 max_steps=MAX_STEPS, throw=False)
+        return PeriodicSteadyState({**start, **dict(zip(unknowns, found.value * sizes))}, jnp.asarray(1.0),
+                                   found.result == optx.RESULTS.successful, found.stats["num_steps"])
 
     def residual(z, _):
         trimmed = params if trim is None else trim.apply(params, z[-1])
@@ -85,7 +104,7 @@ def periodic_steady_state(simulation: Simulation, unknowns: Sequence[str], param
         change = end / sizes - z[:len(unknowns)]
         return change if trim is None else jnp.append(change, trim.residual(trimmed, result))
     z = guess / sizes if trim is None else jnp.append(guess / sizes, 1.0)
-    found = optx.root_find(residual, optx.Chord(rtol=TOLERANCE, atol=TOLERANCE), z, max_steps=MAX_STEPS, throw=False)
+    found = optx.root_find(residual, optx.Chord(rtol=tolerance, atol=tolerance), z, max_steps=MAX_STEPS, throw=False)
     fixed = found.value[:len(unknowns)] * sizes
     return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed))},
                                jnp.asarray(1.0) if trim is None else found.value[-1],
