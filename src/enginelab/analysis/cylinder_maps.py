@@ -6,10 +6,10 @@ feeding a dynamic model).
 
 The load is the intake pressure of a premixed (SI) cylinder and the fuel per cycle of a CI one.
 Every speed's loads run as one ``vmap`` batch of one compiled function; with a CA50 target each
-point's ignition is corrected ``iterations`` times: its start of combustion is moved by its CA50
+point's ignition is corrected ``iterations`` - 1 times: its start of combustion is moved by its CA50
 error (the burn's own CA50, which moves with it) by solving for the ignition angle that gives it
-(:func:`_ignition_for`); each point's cycle is its periodic one, found from the
-cycle before's end. MBT starts there, at
+(:func:`_ignition_for`), after a cycle at each ignition going on from the one before; the
+figures are those of the periodic cycle at the last ignition. MBT starts there, at
 CA50 = 8°, and finds where the brake torque's slope over the ignition angle (forward-mode AD
 through a cycle) is zero (:func:`_mbt_ignition`).
 """
@@ -98,28 +98,29 @@ def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
 
 def _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt):
     """One point: the figures of its periodic cycle (:func:`~enginelab.components.cylinder_cycle.
-    periodic_start`, each found from the cycle before's end) ``iterations`` times, the ignition
-    moved by the CA50 error after each when ``targeted``; with ``mbt``, then moved to MBT and run
-    again."""
+    periodic_start`); when ``targeted``, at the ignition that ``iterations`` - 1 corrections by the
+    CA50 error set, each after a cycle going on from the one before; with ``mbt``, then moved to MBT
+    and run again."""
     ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)
 
-    def run(start, ignition):
+    def run(start, ignition, periodic=True):
         conditions = dataclasses.replace(c, ignition_rad=ignition)
-        start, _ = cc.periodic_start(model, p, conditions, steps_per_cycle, guess=start)
+        if periodic:
+            start, _ = cc.periodic_start(model, p, conditions, steps_per_cycle, guess=start)
         angles, history, latches, starts = cc.run_cycles(model, p, conditions, 1, steps_per_cycle, start=start)
         kpis = cc.cycle_kpis(model, p, conditions, angles, history, latches, starts)
         return (history[-1], latches[-1]), {**kpis, "ignition_rad": ignition}
 
-    def iteration(carry, _):
+    def correction(carry, _):
         start, ignition = carry
-        end, kpis = run(start, ignition)
-        following = _ignition_for(model, p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo) if targeted \
-            else ignition
-        return (end, following), kpis
-    (end, ignition), figures = jax.lax.scan(iteration, (cc.initial_state(model, p, c), c.ignition_rad), None,
-                                            length=iterations)
+        end, kpis = run(start, ignition, periodic=False)
+        return (end, _ignition_for(model, p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo)), None
+    start, ignition = cc.initial_state(model, p, c), c.ignition_rad
+    if targeted:
+        (start, ignition), _ = jax.lax.scan(correction, (start, ignition), None, length=iterations - 1)
+    end, figures = run(start, ignition)
     if not mbt:
-        return jax.tree.map(lambda v: v[-1], figures)
+        return figures
     return run(end, _mbt_ignition(model, p, c, end, ignition, steps_per_cycle, ivc, evo))[1]
 
 
