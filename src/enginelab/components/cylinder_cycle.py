@@ -54,7 +54,7 @@ CYCLE_START_RAD = -CYCLE_ANGLE_RAD / 2.0
 #: before's by less than this, relative
 SETTLED_CHANGE_RATIO = 1e-3
 #: the periodic cycle is found to this change of its scaled start state from one cycle to the next
-PERIODIC_TOLERANCE = 1e-6
+PERIODIC_TOLERANCE = 1e-5
 #: how far inside the closed part of the cycle (after IVC, before EVO) an ignition is kept when it
 #: is found or controlled, rad (about 3°)
 IGNITION_MARGIN_RAD = 0.05
