@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from enginelab.core.component import Component
-from enginelab.core.periodic import floquet_multipliers, periodic_steady_state
+from enginelab.core.periodic import Trim, floquet_multipliers, periodic_steady_state
 from enginelab.core.simulation import Simulation
 from enginelab.core.system import System
 from enginelab.errors import ParameterError
@@ -72,6 +72,9 @@ def test_repeating_the_period_finds_the_same_response_and_a_wrong_method_is_name
     assert float(found.start["lag.value_ratio"]) == pytest.approx(periodic_start(3.0, 2.0), rel=1e-9)
     with pytest.raises(ParameterError, match="'chrod'.*did you mean 'chord'"):
         periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="chrod")
+    with pytest.raises(ParameterError, match="a trim needs the chord method"):
+        periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="fixed-point",
+                              trim=Trim(lambda params, factor: params, lambda params, result: 0.0))
 
 
 def test_the_periodic_start_is_differentiated_through_the_shooting(period):

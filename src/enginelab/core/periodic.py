@@ -1,16 +1,18 @@
-"""Periodic steady state of any model with a cycle, by shooting on its cycle-to-cycle map.
+"""Periodic steady state of any model with a cycle: the fixed point of its cycle-to-cycle map.
 
 A model with a cycle (a crank-angle cylinder over 720°, a free piston from one inner dead point
 to the next) has a cycle-to-cycle map Φ: the states that carry over (the ``unknowns``) at the
 start of a cycle go to those at the start of the next, by one run of its
 :class:`~enginelab.core.simulation.Simulation` (``solve``, a run of one cycle: a fixed duration, or
-``stop_at`` the cycle's event). The periodic steady state is the fixed point Φ(z) = z, found by
-optimistix's chord method (Newton's with the Jacobian from forward-mode AD through the cycle, taken
-once at the guess; the maps of these engines contract, so it converges in a few cycles), on the
-unknowns each scaled by its size. The map's Jacobian at the fixed point gives the Floquet
-multipliers (how fast a disturbance dies from cycle to cycle) and, by the implicit-function theorem,
-the derivatives of the periodic state by the parameters (Aprille & Trick, Proc. IEEE 60, 1972:
-shooting for periodic steady states).
+``stop_at`` the cycle's event). The periodic steady state is the fixed point Φ(z) = z, on the
+unknowns each scaled by its size, found by shooting with optimistix's chord method (Newton's with
+the Jacobian from forward-mode AD through the cycle, taken once at the guess), or by fixed-point
+iteration (the cycle repeated until it repeats itself: cheaper where the map contracts strongly).
+A :class:`Trim` adds a parameter and a condition on the cycle to the shooting (a fuel that holds a
+delivery pressure). The map's Jacobian at the fixed point gives the Floquet multipliers (how fast
+a disturbance dies from cycle to cycle) and, by the implicit-function theorem, the derivatives of
+the periodic state by the parameters (Aprille & Trick, Proc. IEEE 60, 1972: shooting for periodic
+steady states).
 
 :func:`periodic_steady_state` is traceable (``jit``, ``vmap``, ``jacfwd`` through it by optimistix's
 implicit derivative); :func:`floquet_multipliers` is its concrete companion.
@@ -31,7 +33,7 @@ from ..errors import ParameterError, Problem, unknown_choice
 from .simulation import Simulation
 from .system import SystemParams
 
-#: the chord iteration's tolerance on the scaled unknowns (relative and absolute)
+#: the default tolerance on the scaled unknowns (relative and absolute)
 TOLERANCE = 1e-10
 #: the most steps a solve takes
 MAX_STEPS = 32
