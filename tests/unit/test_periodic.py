@@ -88,3 +88,16 @@ def test_the_periodic_start_is_differentiated_through_the_shooting(period):
     derivatives = jax.jacfwd(start)(jnp.array([a, b]))
     w2 = FREQUENCY_RAD_S ** 2
     np.testing.assert_allclose(derivatives, [b * (w2 - a ** 2) / (a ** 2 + w2) ** 2, a / (a ** 2 + w2)], rtol=1e-8)
+
+
+def test_a_trim_sets_the_forcing_that_gives_the_asked_for_periodic_start(period):
+    """The gain b trimmed (by a factor) until x_p(0) = 0.1: b = 0.1 (a² + ω²)/a, the closed form's."""
+    p = {"lag": LagParams()}
+
+    def with_gain(params, factor):
+        return {"lag": params["lag"].replace(gain_per_s=factor * params["lag"].gain_per_s)}
+    found = periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0},
+                                  trim=Trim(with_gain, lambda params, result: result["lag.value_ratio"][-1] - 0.1))
+    assert bool(found.converged)
+    assert float(found.factor) * 2.0 == pytest.approx(0.1 * (3.0 ** 2 + FREQUENCY_RAD_S ** 2) / 3.0, rel=1e-9)
+    assert float(found.start["lag.value_ratio"]) == pytest.approx(0.1, rel=1e-9)
