@@ -20,6 +20,7 @@ import numpy as np
 
 from ..components import free_piston as fp
 from ..core.periodic import Trim, cycle_map, periodic_steady_state
+from ..core.simulation import diverged
 
 #: the states that carry over from one cycle to the next: position, the receiver, the charge trapped
 #: on the way in (blown down on the way out), and the anchors of the burn and the compressor at IDP
@@ -145,8 +146,8 @@ def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None
     try:
         found, figures, jacobian = _solver(run.model, target is not None)(
             fp.as_arrays(params), start, _scale(section, run.params), target_pa)
-    except ValueError as error:  # the core's traced run raises where a cycle from the guess diverges
-        if "diverged" not in str(error):
+    except (ValueError, RuntimeError) as error:  # the core's traced run raises where a cycle from the guess diverges
+        if not diverged(error):
             raise
         return PeriodicRunning(dict.fromkeys(fp.cycle_figures(params, dict.fromkeys(fp.RECORD, 1.0)), np.nan),
                                np.nan, np.array([np.nan]), False, start)

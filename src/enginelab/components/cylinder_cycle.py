@@ -39,7 +39,7 @@ import numpy as np
 from ..core import settling
 from ..core.component import Component
 from ..core.periodic import periodic_steady_state
-from ..core.simulation import Simulation
+from ..core.simulation import Simulation, diverged
 from ..core.system import System
 from ..params import Params, param, problems_where
 from ..physics import combustion, gas, heat_transfer, kinematics, single_zone, torque
@@ -781,8 +781,8 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
     if not cycles:
         try:
             start = periodic_start(model, p, c, steps_per_cycle)[0]
-        except ValueError as error:  # a cycle of the shooting diverged: the run of one from its guess says where
-            if "diverged" not in str(error):
+        except (ValueError, RuntimeError) as error:  # the run of one cycle from the guess says where
+            if not diverged(error):
                 raise
     inputs, start = _inputs_and_start(c, *start, CYCLE_START_RAD)
     try:

@@ -90,6 +90,18 @@ OUTPUT_BATCH = 4096
 TANGENT_MAX_STATES = 12
 
 
+#: what a traced run's error says of a state that stopped being finite (see :func:`diverged`)
+DIVERGED = "diverged (not finite)"
+
+
+def diverged(error: Exception) -> bool:
+    """Whether an error a traced run (``solve``, under ``jit``) raised is its divergence: a state
+    that stopped being finite, which a solver calling the run may take as a guess that fails. JAX
+    raises it as a ValueError, or, from a program loaded from the compilation cache, as a runtime
+    error wrapping the same message."""
+    return isinstance(error, (ValueError, RuntimeError)) and DIVERGED in str(error)
+
+
 #: the most steps one run may take, and the most memory its recorded signals may fill: a run
 #: beyond either is refused before it allocates anything
 MAX_STEPS = 100_000_000
@@ -503,7 +515,7 @@ class Simulation:
 
             finite = jnp.isfinite(table[:, :count]).all(axis=tuple(i for i in range(table.ndim) if i != 1))
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
-                                          [f"state {name} diverged (not finite)" for name in self._states.names
+                                          [f"state {name} {DIVERGED}" for name in self._states.names
                                            for _ in range(self._states.sizes[name])])
         return (table, history[-1]) if segment else table
 
