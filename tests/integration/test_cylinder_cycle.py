@@ -173,11 +173,11 @@ def test_a_fired_cycle_settles_and_closes_its_first_law(fired):
     port flows at 1 °CA, measured 2e-7 apart), the inducted air with its premixed fuel at λ = 1
     (gasoline's L_st = 14.66, the fuel table's)."""
     kpis = fired.kpis
-    assert fired.settled
+    assert fired.settling.settled and not fired.warnings
     assert abs(kpis["first_law_residual_frac"]) < 1e-5  # the issue asks for 0.1 % of the fuel energy
     assert kpis["combustion_eff"] == pytest.approx(1.0, abs=1e-5)
     assert kpis["fuel_heat_j"] == pytest.approx(kpis["fuel_per_cycle_kg"] * 43.44e6, rel=1e-4)
-    angles = fired.angles_rad
+    angles = fired["crank_angle_rad"]
     inflow = np.trapezoid(fired.signals["intake_flow_kg_rad"], angles)
     outflow = np.trapezoid(fired.signals["exhaust_flow_kg_rad"], angles)
     assert -outflow == pytest.approx(inflow, rel=1e-5)  # the exhaust flow counts out of the cylinder as < 0
@@ -201,7 +201,7 @@ def test_the_periodic_cycle_is_found_to_its_tolerance(fired):
 def test_imep_from_the_pressure_trace_is_the_mean_gas_torque_over_the_cycle(fired):
     """∮p dV / V_h (eq. 3.1) = 4π T̄_gas / V_h (eq. 3.7-3.10): the run's integrated work, and the
     trace's mean gas torque and ∮p dV by the trapezoidal rule."""
-    p, angles = cc.CylinderParams(), fired.angles_rad
+    p, angles = cc.CylinderParams(), fired["crank_angle_rad"]
     pressure, volume = fired.signals["pressure_pa"], fired.signals["volume_m3"]
     displaced = float(cc.displaced_volume_m3(p))
     imep = np.trapezoid(pressure, volume) / displaced
@@ -249,7 +249,7 @@ def test_an_ignition_before_inlet_closing_is_refused_naming_the_field():
 def test_four_cylinders_phased_by_their_firing_order_leave_only_the_orders_of_their_firing(fired):
     """Eq. 3.9: four cylinders 180° apart sum to a torque with orders 2, 4, … only (the firing
     frequency and its harmonics); one cylinder has every half order. The inertia torque averages zero."""
-    p, angles = cc.CylinderParams(), fired.angles_rad
+    p, angles = cc.CylinderParams(), fired["crank_angle_rad"]
     offsets = kinematics.firing_offsets_rad((1, 3, 4, 2), 4 * math.pi)
     gas, inertia = cc.engine_torques_nm(angles, fired.signals["pressure_pa"], p, 1e5, offsets,
                                         cc.CycleConditions().speed_rad_s)

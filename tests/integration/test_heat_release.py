@@ -79,8 +79,8 @@ def test_a_fired_cycles_trace_gives_its_burn_within_a_degree():
     to 5 % of the fuel heat (κ of the burned gas is lower than air's), and its CA50 within 1.5° of the burn's."""
     result = cc.simulate(cc.CylinderModel(), cc.CylinderParams(), cc.CycleConditions())
     s, kpis = result.signals, result.kpis
-    closed = (result.angles_rad > math.radians(-120.0)) & (result.angles_rad < math.radians(120.0))
-    angles, pressure, volume = (jnp.asarray(v[closed]) for v in (result.angles_rad, s["pressure_pa"], s["volume_m3"]))
+    closed = (result["crank_angle_rad"] > math.radians(-120.0)) & (result["crank_angle_rad"] < math.radians(120.0))
+    angles, pressure, volume = (jnp.asarray(v[closed]) for v in (result["crank_angle_rad"], s["pressure_pa"], s["volume_m3"]))
     kappa = hr.temperature_heat_capacity_ratio(pressure, volume, kpis["trapped_mass_kg"])
     heat = hr.cumulative_j(angles, hr.apparent_heat_release_rate_j_rad(angles, pressure, volume, kappa))
     released = float(heat.max() - heat[0])
@@ -102,12 +102,12 @@ def test_the_burning_charges_kappa_finds_the_late_burn_that_airs_kappa_misses():
     CA10, CA50 and CA90 within 0.7°."""
     params = cc.CylinderParams().replace(heat_transfer_ratio=0.0)
     result = cc.simulate(cc.CylinderModel(), params, cc.CycleConditions())
-    angles, s = jnp.asarray(result.angles_rad), result.signals
+    angles, s = jnp.asarray(result["crank_angle_rad"]), result.signals
     burned = jnp.cumsum(jnp.asarray(s["burn_rate_per_rad"]))
     true = np.degrees([float(combustion.burn_angle_rad(angles, burned, level)) for level in (0.1, 0.5, 0.9)])
 
     def found(fuel):
-        figures = hr.analyse(result.angles_rad, s["pressure_pa"], lambda a: cc.volume_m3(a, params), None,
+        figures = hr.analyse(result["crank_angle_rad"], s["pressure_pa"], lambda a: cc.volume_m3(a, params), None,
                              result.kpis["trapped_mass_kg"], fuel=fuel)["figures"]
         return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]) - true
     assert found(None)[2] > 4.0
@@ -129,7 +129,7 @@ def test_the_default_kappa_finds_a_known_wiebe_burn_on_the_cylinders_own_trace_w
                         for level in (0.1, 0.5, 0.9)])
 
     def found(kappa=None):
-        figures = hr.analyse(result.angles_rad, result.signals["pressure_pa"], lambda a: cc.volume_m3(a, params),
+        figures = hr.analyse(result["crank_angle_rad"], result.signals["pressure_pa"], lambda a: cc.volume_m3(a, params),
                              kappa)["figures"]
         return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]), figures
     default, figures = found()

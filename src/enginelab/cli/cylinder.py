@@ -10,6 +10,7 @@ from typing import Annotated, Optional
 
 import numpy as np
 import typer
+from rich.markup import escape
 
 from .. import units
 from ..errors import ParameterError, Problem, unknown_key
@@ -145,7 +146,7 @@ def cylinder(preset_name: Annotated[str, typer.Option("--preset", help="A crank-
         offsets = kinematics.firing_offsets_rad(order, 4 * math.pi)
         result = cc.simulate(chosen.model, params, conditions, cycles, steps_per_cycle)
         gas, inertia = (np.asarray(t) for t in cc.engine_torques_nm(
-            result.angles_rad, result.signals["pressure_pa"], params, conditions.ambient_pressure_pa, offsets,
+            result["crank_angle_rad"], result["pressure_pa"], params, conditions.ambient_pressure_pa, offsets,
             conditions.speed_rad_s))
         stem = f"{chosen.name}-cylinder"
         with results_folder(out, stem, overwrite) as folder:
@@ -167,9 +168,10 @@ def _engine_figures(result, gas, inertia, params, conditions, cylinder_count: in
     displaced = float(displaced_volume_m3(params)) * cylinder_count
     brake_torque = result.kpis["bmep_pa"] * displaced / CYCLE_ANGLE_RAD
     speed = conditions.speed_rad_s
-    orders, amplitudes = torque_orders(result.angles_rad, (gas + inertia).sum(axis=0))
+    angles = result["crank_angle_rad"]
+    orders, amplitudes = torque_orders(angles, (gas + inertia).sum(axis=0))
     return {"cylinders": cylinder_count, "displacement_m3": displaced,
-            "mean_gas_torque_nm": float(np.trapezoid(gas.sum(axis=0), result.angles_rad) / CYCLE_ANGLE_RAD),
+            "mean_gas_torque_nm": float(np.trapezoid(gas.sum(axis=0), angles) / CYCLE_ANGLE_RAD),
             "brake_torque_nm": brake_torque, "brake_power_w": brake_torque * speed,
             "fuel_flow_kg_s": result.kpis["fuel_per_cycle_kg"] * cylinder_count * speed / CYCLE_ANGLE_RAD,
             "torque_orders": [{"order": float(o), "amplitude_nm": float(a)} for o, a in zip(orders, amplitudes)]}
@@ -180,15 +182,16 @@ def _trace_csv(result) -> str:
     names = ["pressure_pa", "temperature_k", "volume_m3", "mass_kg", "burned_mass_frac", "burn_rate_per_rad",
              "fuel_heat_rate_j_rad", "wall_heat_rate_j_rad", "intake_flow_kg_rad", "exhaust_flow_kg_rad"]
     header = ["crank_angle_deg", *names]
-    rows = [[math.degrees(a), *(float(result.signals[n][i]) for n in names)]
-            for i, a in enumerate(result.angles_rad)]
+    rows = [[math.degrees(a), *(float(result[n][i]) for n in names)]
+            for i, a in enumerate(result["crank_angle_rad"])]
     return csv_text(header, rows)
 
 
 def _report(chosen, result, engine: dict, conditions, fmt_: OutputFormat, files: list[Path]):
-    kpis = {k: (None if not math.isfinite(v) else v) for k, v in result.kpis.items()}  # no BSFC without work
+    kpis = result.kpis
     if fmt_ is OutputFormat.json:
-        print_json({"preset": chosen.name, "kpis": kpis, "settled": result.settled, "engine": engine,
+        print_json({"preset": chosen.name, "kpis": kpis, "absent": result.absent, "settled": result.settling.settled,
+                    "warnings": list(result.warnings), "engine": engine,
                     "conditions": dataclasses.asdict(conditions), "files": [str(f) for f in files]})
         return
     rows = [[label, "—" if kpis[key] is None else kpis[key] * factor, unit] for key, label, factor, unit in SHOWN]
@@ -206,11 +209,7 @@ def _report(chosen, result, engine: dict, conditions, fmt_: OutputFormat, files:
             else f"{conditions.fuel_per_cycle_kg * 1e6:.4g} mg fuel per cycle")
     console.print(rich_table(f"{chosen.name}: cylinder cycle at {units.rad_s_to_rpm(conditions.speed_rad_s):.0f} rpm, "
                              f"{load}", ["figure", "value", "unit"], rows))
-    if result.kpis["trapped_lambda_ratio"] < 1.0:
-        console.print(f"[yellow]warning:[/] the charge is rich (λ = {result.kpis['trapped_lambda_ratio']:.2f}): its "
-                      f"air burns {100 * result.kpis['combustion_eff']:.0f} % of the fuel")
-    if not result.settled:
-        console.print(f"[yellow]warning:[/] the cycle has not settled: its start state still changes by "
-                      f"{result.kpis['cycle_change_ratio']:.2g} from one cycle to the next")
+    for warning in result.warnings:
+        console.print(f"[yellow]warning:[/] {escape(warning)}")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")

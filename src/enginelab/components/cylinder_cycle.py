@@ -39,6 +39,7 @@ import numpy as np
 from ..core import settling
 from ..core.component import Component
 from ..core.periodic import periodic_steady_state
+from ..core.results import Result
 from ..core.simulation import Simulation, diverged
 from ..core.system import System
 from ..params import Params, param, problems_where
@@ -716,22 +717,6 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     }
 
 
-@dataclasses.dataclass(frozen=True)
-class CycleResult:
-    """The last cycle of a run: crank angles, every signal of :func:`signals` there (numpy arrays),
-    and the figures of :func:`cycle_kpis` (floats)."""
-
-    angles_rad: np.ndarray
-    signals: dict
-    kpis: dict
-
-    @property
-    def settled(self) -> bool:
-        """Whether the cycle's start state is its own end's (the core's rule,
-        :mod:`enginelab.core.settling`, to :data:`SETTLED_CHANGE_RATIO`)."""
-        return self.kpis["cycle_change_ratio"] < SETTLED_CHANGE_RATIO
-
-
 def _inputs_and_start(c: CycleConditions, state, latched, start_rad) -> tuple[dict, dict]:
     """The external inputs of :func:`bench`'s system at the operating point, and its states at the
     start: the cylinder's, and the crank angle."""
@@ -767,12 +752,15 @@ def condition_problems(p: CylinderParams, c: CycleConditions) -> list:
 
 
 def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles: int | None = None,
-             steps_per_cycle: int = 720) -> CycleResult:
+             steps_per_cycle: int = 720) -> Result:
     """The periodic cycle at the operating point (:func:`periodic_start`), at
     ``steps_per_cycle`` steps a cycle (720: 1 °CA); with ``cycles``, instead the last of that many
-    cycles run from :func:`initial_state` (the engine's first cycles). Raises ParameterError for an
-    operating point that does not fit (:func:`condition_problems`), SimulationError for a run that
-    diverges."""
+    cycles run from :func:`initial_state` (the engine's first cycles). Its Result holds the cycle's
+    traces (:func:`signals`, over ``crank_angle_rad`` and the time from the cycle's start), its
+    figures (:func:`cycle_kpis`; one that the cycle does not define, BSFC without brake work, absent), whether its start state repeats
+    itself to :data:`SETTLED_CHANGE_RATIO`, and warnings (a rich charge, a cycle that has not
+    settled). Raises ParameterError for an operating point that does not fit
+    (:func:`condition_problems`), SimulationError for a run that diverges."""
     from ..errors import ParameterError, SimulationError
 
     if problems := condition_problems(p, c):
@@ -800,7 +788,23 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
         if bad.any():
             where = f"α = {math.degrees(float(angles[np.argmax(bad)])):g}° of the last cycle"
             raise SimulationError(f"the cylinder's {name}", where, "diverged (not finite or not positive)")
-    return CycleResult(np.asarray(angles), traces, {k: float(v) for k, v in kpis.items()})
+    kpis = {k: float(v) for k, v in kpis.items()}
+    absent = {k: "the cycle gives no brake work" if k == "bsfc_kg_j" else "not defined for this cycle (no fuel burnt)"
+              for k, v in kpis.items() if not math.isfinite(v)}
+    change = kpis["cycle_change_ratio"]
+    warnings = []
+    if kpis["trapped_lambda_ratio"] < 1.0:
+        warnings.append(f"the charge is rich (λ = {kpis['trapped_lambda_ratio']:.2f}): its air burns "
+                        f"{100 * kpis['combustion_eff']:.0f} % of the fuel")
+    if not change < SETTLED_CHANGE_RATIO:
+        warnings.append(f"the cycle has not settled: its start state still changes by {change:.2g} from one cycle "
+                        "to the next")
+    angles = np.asarray(angles)
+    return Result((angles - angles[0]) / c.speed_rad_s, {"crank_angle_rad": angles, **traces},
+                  {"steps_per_cycle": steps_per_cycle, "cycles": cycles or "periodic"},
+                  kpis={k: None if k in absent else v for k, v in kpis.items()}, absent=absent,
+                  warnings=tuple(warnings),
+                  settling=settling.Settling(change < SETTLED_CHANGE_RATIO, change={"cycle_change_ratio": change}))
 
 
 def engine_torques_nm(angles_rad, cylinder_pressure_pa, p: CylinderParams, ambient_pressure_pa, offsets_rad,

@@ -1,10 +1,13 @@
-"""Results of a simulation: named signals over time, and the key figures of an engine run."""
+"""The one result of every run: named signals over time, a table with a row per cycle, the key
+figures, what could not be given and why, warnings, an energy audit, how the run settled, and what
+made it."""
 
 from __future__ import annotations
 
 import csv
 import dataclasses
 import io
+import json
 
 import jax
 import numpy as np
@@ -12,6 +15,7 @@ import numpy as np
 from ..errors import unknown_choice
 from ..io import atomic_write
 from ..units import unit_of
+from .settling import Settling
 
 #: the discrete states a Simulation with stop events adds: which stop ended the run (0: none yet; k:
 #: the k-th of ``stop_at`` and the system's failures), when, and the occurrences of ``stop_at`` left
@@ -34,14 +38,36 @@ class Failure:
 
 @dataclasses.dataclass(frozen=True)
 class Result:
-    """Signals of one run by dotted name (numpy arrays over ``time_s``) and what produced them.
+    """One run of any model family (or a batch of runs).
 
-    A Result is a JAX pytree (the time and the signals are its leaves), so a traced run returns one
-    of JAX arrays through ``jit``, ``grad`` and ``vmap``."""
+    - ``time_s`` and ``signals``: each signal by dotted name, over the points' times (a crank-angle
+      run has its angle as the signal ``crank_angle_rad``);
+    - ``metadata``: how the Simulation computed it (integrator, step, the stop events);
+    - ``cycles``: one row per cycle (a free piston's dead points, a cylinder's IMEP …), by column;
+    - ``kpis``: the key figures (SI; None where a figure has no meaning), and ``absent``: a figure
+      that cannot be given, with why;
+    - ``warnings``: what went wrong in words (a missed trace, a cycle that did not repeat itself);
+    - ``audit``: where the energy went, by term (J), ``unaccounted_j`` its residual;
+    - ``settling``: how the run settled before its figures were taken, None if it was not asked to;
+    - ``provenance``: what made it (preset, overrides, scenario, versions).
+
+    A Result is a JAX pytree (the time, the signals, the cycles, the key figures and the audit are
+    its leaves), so a traced run returns one of JAX arrays through ``jit``, ``grad`` and ``vmap``."""
 
     time_s: np.ndarray
     signals: dict[str, np.ndarray]
     metadata: dict
+    cycles: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    kpis: dict[str, float | None] = dataclasses.field(default_factory=dict)
+    absent: dict[str, str] = dataclasses.field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+    audit: dict[str, float] = dataclasses.field(default_factory=dict)
+    settling: Settling | None = None
+    provenance: dict = dataclasses.field(default_factory=dict)
+
+    def replace(self, **changes) -> Result:
+        """This Result with the fields named changed (its figures added to a Simulation's run)."""
+        return dataclasses.replace(self, **changes)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.signals:
@@ -99,7 +125,7 @@ class Result:
         time_s = np.asarray(self.time_s)
         return Result(time_s[index] if time_s.ndim == 2 else time_s,
                       {k: np.asarray(v)[index] for k, v in self.signals.items()},
-                      {k: v for k, v in self.metadata.items() if k != "batch_size"})
+                      {k: v for k, v in self.metadata.items() if k != "batch_size"}, provenance=self.provenance)
 
     def _members(self) -> int | None:
         """The number of batch members, None for a single run. A Result of ``run_batch`` says it in
@@ -143,11 +169,18 @@ class Result:
                 out[f"{name}[{','.join(map(str, index))}]"] = entries[(slice(None), *index)]
         return out
 
-    def to_pandas(self):
+    def to_pandas(self, table: str = "signals"):
         """A ``pandas.DataFrame`` of :meth:`columns` (SI, named with their suffix), indexed by
-        ``time_s``; a batch's frame is indexed by (``member``, ``time_s``)."""
+        ``time_s`` (a batch's by (``member``, ``time_s``)); with ``table="cycles"``, the per-cycle
+        table, indexed by ``cycle`` (from 1)."""
         import pandas as pd
 
+        if table not in ("signals", "cycles"):
+            raise ValueError(unknown_choice("table", table, ["signals", "cycles"]).message)
+        if table == "cycles":
+            rows = len(next(iter(self.cycles.values()), ()))
+            return pd.DataFrame({k: np.asarray(v) for k, v in self.cycles.items()},
+                                index=pd.RangeIndex(1, rows + 1, name="cycle"))
         if not self._member_axis():
             return pd.DataFrame(self.columns(), index=pd.Index(np.asarray(self.time_s), name="time_s"))
         return pd.DataFrame(self.columns(), index=pd.MultiIndex.from_arrays(list(self._index().values()),
@@ -188,10 +221,61 @@ class Result:
         atomic_write(path, buffer.getvalue())
 
 
+    def plot(self, names, path, title: str = "") -> None:
+        """The signals ``names`` over time, one panel each labelled with its unit, written to ``path``
+        (PNG, atomically)."""
+        from ..plotting import time_series
+
+        names = [names] if isinstance(names, str) else list(names)
+        for name in names:
+            self[name]  # an unknown name is refused with the names there are
+        time_series(self, [(f"{name} [{unit_of(name)}]", name, 1.0) for name in names], path, title)
+
+    def save(self, path) -> None:
+        """The whole Result in one NumPy ``.npz`` file (arrays as they are, the rest as JSON),
+        written atomically; :meth:`load` reads it back equal."""
+        arrays = {"time_s": np.asarray(self.time_s), **{f"signals/{k}": np.asarray(v) for k, v in self.signals.items()},
+                  **{f"cycles/{k}": np.asarray(v) for k, v in self.cycles.items()}}
+        rest = {"metadata": self.metadata, "kpis": _plain(self.kpis), "absent": self.absent,
+                "warnings": list(self.warnings), "audit": _plain(self.audit), "provenance": self.provenance,
+                "settling": None if self.settling is None else dataclasses.asdict(self.settling)}
+        buffer = io.BytesIO()
+        np.savez(buffer, **arrays, rest=np.array(json.dumps(rest, allow_nan=False)))
+        atomic_write(path, buffer.getvalue())
+
+    @classmethod
+    def load(cls, path) -> Result:
+        """A Result from a file :meth:`save` wrote."""
+        with np.load(path, allow_pickle=False) as data:
+            rest = json.loads(str(data["rest"]))
+            part = {prefix: {k.removeprefix(f"{prefix}/"): data[k] for k in data.files if k.startswith(f"{prefix}/")}
+                    for prefix in ("signals", "cycles")}
+            settling = rest.pop("settling")
+            return cls(data["time_s"], part["signals"], rest.pop("metadata"), part["cycles"],
+                       warnings=tuple(rest.pop("warnings")), settling=None if settling is None else Settling(**settling),
+                       **rest)
+
+
 def _number(value: np.ndarray) -> float | np.ndarray:
     return float(value) if np.ndim(value) == 0 else value
 
 
+def _plain(figures: dict) -> dict:
+    """Figures as JSON can hold them: numbers as floats, None (and a figure that is not finite,
+    which no figure of a run may be) as null."""
+    return {k: None if v is None or not np.isfinite(v) else float(v) for k, v in figures.items()}
+
+
+_LEAVES = ("time_s", "signals", "cycles", "kpis", "audit")
+_AUX = ("metadata", "absent", "warnings", "settling", "provenance")
 jax.tree_util.register_pytree_node(
-    Result, lambda r: ((r.time_s, r.signals), tuple(r.metadata.items())),
-    lambda metadata, leaves: Result(*leaves, dict(metadata)))
+    Result, lambda r: (tuple(getattr(r, k) for k in _LEAVES), tuple(_frozen(getattr(r, k)) for k in _AUX)),
+    lambda aux, leaves: Result(**dict(zip(_LEAVES, leaves)), **{k: _thawed(k, v) for k, v in zip(_AUX, aux)}))
+
+
+def _frozen(value):
+    return tuple(value.items()) if isinstance(value, dict) else value
+
+
+def _thawed(name: str, value):
+    return dict(value) if name in ("metadata", "absent", "provenance") else value

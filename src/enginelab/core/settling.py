@@ -10,6 +10,7 @@ the first sample after which every such window, to the end, has settled in every
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 import jax.numpy as jnp
@@ -43,3 +44,15 @@ def settled_from(samples: Mapping[str, object], tolerance: float, window: int,
             break
         first = start
     return first
+
+
+@dataclasses.dataclass(frozen=True)
+class Settling:
+    """How a run settled before its figures were taken: whether it did, after how long (simulated
+    time, ``after_s``) or how many cycles (``after_cycles``), and each key figure's change at the
+    end (its :func:`change_ratio`; per second for a settling over time)."""
+
+    settled: bool
+    after_s: float | None = None
+    after_cycles: int | None = None
+    change: dict[str, float] = dataclasses.field(default_factory=dict)

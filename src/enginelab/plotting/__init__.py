@@ -339,7 +339,8 @@ def _plain_ticks():
 
 
 def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: Path) -> list[Path]:
-    """The plots of a crank-angle cylinder cycle (:class:`~enginelab.components.cylinder_cycle.CycleResult`):
+    """The plots of a crank-angle cylinder cycle (the Result of
+    :func:`~enginelab.components.cylinder_cycle.simulate`):
     pressure over crank angle and log p over log V (``pressure.png``), the heat-release rate and the
     mass fraction burned (``burn.png``), and the gas torque of each cylinder and of the engine with
     its oscillating masses' inertia torque over crank angle, with the engine torque's orders
@@ -347,7 +348,8 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
     from ..components.cylinder_cycle import torque_orders
 
     plt = _pyplot()
-    angle_deg = np.degrees(result.angles_rad)
+    angles = result["crank_angle_rad"]
+    angle_deg = np.degrees(angles)
     s = result.signals
     fig, (ax_p, ax_log) = plt.subplots(1, 2, figsize=(12, 4.5))
     ax_p.plot(angle_deg, pa_to_bar(s["pressure_pa"]))
@@ -365,7 +367,7 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
     ax_rate.plot(angle_deg, s["wall_heat_rate_j_rad"] * np.pi / 180, label="heat to the walls")
     ax_rate.set(ylabel="heat rate [J/°CA]")
     ax_rate.legend()
-    step = np.diff(result.angles_rad, prepend=result.angles_rad[0])
+    step = np.diff(angles, prepend=angles[0])
     burned = np.cumsum(s["burn_rate_per_rad"] * step)
     ax_frac.plot(angle_deg, burned / burned[-1] if burned[-1] > 0 else burned)
     ax_frac.set(xlabel="crank angle from firing TDC [°]", ylabel="mass fraction burned [-]", xlim=window)
@@ -378,13 +380,13 @@ def cylinder_cycle(result, gas_nm: np.ndarray, inertia_nm: np.ndarray, folder: P
     total = gas_nm.sum(axis=0)
     ax.plot(angle_deg, total, color="k", lw=1.6, label="engine, gas")
     ax.plot(angle_deg, total + inertia_nm.sum(axis=0), color="C3", lw=1.2, label="engine, gas and inertia")
-    ax.axhline(float(np.trapezoid(total, result.angles_rad) / np.ptp(result.angles_rad)), color="k", ls="--",
+    ax.axhline(float(np.trapezoid(total, angles) / np.ptp(angles)), color="k", ls="--",
                lw=1.0, label="engine, mean")
     ax.set(xlabel="crank angle of cylinder 1 from its firing TDC [°]", ylabel="torque [N·m]", xlim=(-360, 360))
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    orders, gas_orders = torque_orders(result.angles_rad, total, 16)
-    _, all_orders = torque_orders(result.angles_rad, total + inertia_nm.sum(axis=0), 16)
+    orders, gas_orders = torque_orders(angles, total, 16)
+    _, all_orders = torque_orders(angles, total + inertia_nm.sum(axis=0), 16)
     ax_orders.bar(orders - 0.1, gas_orders, width=0.2, label="gas")
     ax_orders.bar(orders + 0.1, all_orders, width=0.2, color="C3", label="gas and inertia")
     ax_orders.set(xlabel="order of engine speed", ylabel="amplitude [N·m]", title="the engine's torque orders",
