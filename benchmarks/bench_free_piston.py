@@ -16,6 +16,7 @@ import numpy as np
 from enginelab.analysis import free_piston_periodic as periodic
 from enginelab.analysis import free_piston_sensitivity as sens
 from enginelab.components import free_piston as fp
+from enginelab.core.results import Result
 
 from harness import Measurement, best_seconds
 
@@ -32,7 +33,7 @@ def _error(figures: dict, reference: dict) -> float:
 
 def _hundred_cycles(p: fp.FreePistonParams) -> list[Measurement]:
     rows = []
-    reference = fp.simulate(p, fp.FreePistonModel(2, 1e-12, 1e-14), CYCLES).last
+    reference = fp.simulate(p, fp.FreePistonModel(2, 1e-12, 1e-14), CYCLES).kpis
     for rtol in (1e-8, 1e-6):
         model = fp.FreePistonModel(2, rtol, rtol * 1e-2)
         run = fp.simulate(p, model, CYCLES)  # compiles
@@ -40,17 +41,17 @@ def _hundred_cycles(p: fp.FreePistonParams) -> list[Measurement]:
         rows.append(Measurement(
             f"ME-240 gasifier, model II, {CYCLES} cycles from the air start (Tsit5 rtol {rtol:.0e}, 7-8 located "
             "events a cycle), one core", f"{seconds:.2f} s ({CYCLES / seconds:.0f} cycles/s), error "
-            f"{_error(run.last, reference):.1e}", "the issue's goal of 1 s", 1.0 / seconds))
+            f"{_error(run.kpis, reference):.1e}", "the issue's goal of 1 s", 1.0 / seconds))
     return rows
 
 
-def _periodic(p: fp.FreePistonParams) -> tuple[list[Measurement], fp.FreePistonRun, periodic.PeriodicRunning]:
+def _periodic(p: fp.FreePistonParams) -> tuple[list[Measurement], Result, periodic.PeriodicRunning]:
     run = fp.simulate(p, fp.FreePistonModel(2), CYCLES)
     standard = periodic.periodic_running(run)  # compiles
     shooting_s = best_seconds(lambda: periodic.periodic_running(run), repeats=3)
     longer = fp.simulate(p, fp.FreePistonModel(2), CYCLES + SETTLING_CYCLES)  # compiles
     settling_s = best_seconds(lambda: fp.simulate(p, fp.FreePistonModel(2), CYCLES + SETTLING_CYCLES), repeats=2)
-    settled_error = _error(longer.last, standard.figures)
+    settled_error = _error(longer.kpis, standard.figures)
     row = Measurement("ME-240 gasifier, model II: the periodic running from a 100-cycle run's end, the core's chord "
                       "shooting (14 unknowns, forward-mode Jacobian)", f"{shooting_s:.2f} s to a residual of 1e-10",
                       f"{CYCLES + SETTLING_CYCLES} cycles of settling from the air start, {settling_s:.2f} s, still "
@@ -58,7 +59,7 @@ def _periodic(p: fp.FreePistonParams) -> tuple[list[Measurement], fp.FreePistonR
     return [row], run, standard
 
 
-def _table_two(run: fp.FreePistonRun, standard: periodic.PeriodicRunning) -> list[Measurement]:
+def _table_two(run: Result, standard: periodic.PeriodicRunning) -> list[Measurement]:
     by_ad = sens.by_automatic_differentiation(run, standard)  # compiles
     ad_s = best_seconds(lambda: sens.by_automatic_differentiation(run, standard), repeats=3)
     start = time.perf_counter()
@@ -66,7 +67,7 @@ def _table_two(run: fp.FreePistonRun, standard: periodic.PeriodicRunning) -> lis
     steps_s = time.perf_counter() - start
     difference = float(np.max(np.abs(by_ad.elasticities - by_steps.elasticities)))
     start = time.perf_counter()
-    periodic.periodic_running(fp.simulate(run.params, run.model, CYCLES))
+    periodic.periodic_running(fp.simulate(run.provenance["params"], run.provenance["model"], CYCLES))
     whole_s = time.perf_counter() - start + ad_s + steps_s
     rows = len(sens.ROWS)
     return [Measurement(f"ME-240 Table 2 ({rows} parameters × 8 outputs), model II, by forward-mode AD through the "

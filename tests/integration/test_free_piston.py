@@ -27,38 +27,38 @@ def test_every_cycle_closes_the_charges_first_law_and_the_pistons_energy(standar
     report's closed forms (eq. 2-7), the work integrated along the motion; the chambers' work on
     the pistons is friction's (their kinetic energy is zero at both inner dead points)."""
     assert standard.failure is None
-    np.testing.assert_allclose(standard.figures["diesel_energy_residual_frac"], 0.0, atol=1e-6)
-    np.testing.assert_allclose(standard.figures["mechanical_energy_residual_frac"], 0.0, atol=1e-6)
+    np.testing.assert_allclose(standard.cycles["diesel_energy_residual_frac"], 0.0, atol=1e-6)
+    np.testing.assert_allclose(standard.cycles["mechanical_energy_residual_frac"], 0.0, atol=1e-6)
 
 
 @pytest.mark.parametrize("peak_psi", [1000.0, 1e5], ids=["all at constant pressure", "all at constant volume"])
 def test_model_one_closes_the_first_law_in_each_of_its_cases(peak_psi):
     run = fp.simulate(fp.FreePistonParams(peak_pressure_pa=peak_psi * PSI_PA), fp.FreePistonModel(1), cycles=CYCLES)
     assert run.failure is None  # the end of a constant-pressure burn is a kink the steps take with less accuracy
-    np.testing.assert_allclose(run.figures["diesel_energy_residual_frac"], 0.0, atol=1e-5)
+    np.testing.assert_allclose(run.cycles["diesel_energy_residual_frac"], 0.0, atol=1e-5)
     if peak_psi == 1000.0:  # eq. 4: it burns at its compression pressure, above the preset peak
-        assert run.last["peak_pressure_pa"] > 1500 * PSI_PA
+        assert run.kpis["peak_pressure_pa"] > 1500 * PSI_PA
 
 
 def test_running_settles_to_a_periodic_motion_inside_the_limits_in_the_report_s_range(standard):
     """Steady within 150 cycles of the air start; the dead points repeat, the pistons stay clear of
     both limits; frequency and SFC in the range of gasifiers of this size (1700-2400 /min, 0.3-0.5
     lbm/ghph: the free-piston brief's published figures)."""
-    assert standard.settled_from is not None and standard.settled_from < CYCLES - 20
-    last = {name: values[-10:] for name, values in standard.figures.items()}
+    assert standard.settling.settled and standard.settling.after_cycles < CYCLES - 20
+    last = {name: values[-10:] for name, values in standard.cycles.items()}
     for name in ("idp_m", "odp_m", "receiver_pressure_pa", "frequency_per_s"):
         np.testing.assert_allclose(last[name], last[name][-1], rtol=1e-3)
-    assert 0.0 < standard.last["idp_m"] < standard.last["odp_m"] < standard.params.stroke_limit_m
-    assert 1700.0 < 60.0 * standard.last["frequency_per_s"] < 2400.0
-    sfc_lbm_ghph = standard.last["specific_fuel_consumption_kg_j"] * HORSEPOWER_W * 3600.0 / POUND_MASS_KG
+    assert 0.0 < standard.kpis["idp_m"] < standard.kpis["odp_m"] < standard.provenance["params"].stroke_limit_m
+    assert 1700.0 < 60.0 * standard.kpis["frequency_per_s"] < 2400.0
+    sfc_lbm_ghph = standard.kpis["specific_fuel_consumption_kg_j"] * HORSEPOWER_W * 3600.0 / POUND_MASS_KG
     assert 0.3 < sfc_lbm_ghph < 0.5
 
 
 def test_model_two_without_advance_is_model_one():
     """ME-240 §3.1.2: model I is model II's Δx₅ = 0 end (Figure 5)."""
     params = fp.FreePistonParams(heat_release_advance_m=0.0, timing_dead_band_m=0.0)
-    one = fp.simulate(params, fp.FreePistonModel(1), cycles=CYCLES).last
-    two = fp.simulate(params, fp.FreePistonModel(2), cycles=CYCLES).last
+    one = fp.simulate(params, fp.FreePistonModel(1), cycles=CYCLES).kpis
+    two = fp.simulate(params, fp.FreePistonModel(2), cycles=CYCLES).kpis
     for name in fp.TABLE_FIGURES:
         assert two[name] == pytest.approx(one[name], rel=1e-5), name
 
@@ -70,10 +70,10 @@ def test_a_larger_receiver_settles_later_towards_the_same_equilibrium(runs):
     small = runs[2]
     large = fp.simulate(fp.FreePistonParams(receiver_volume_m3=4.70 * fp.CUBIC_FOOT_M3), fp.FreePistonModel(2),
                         cycles=CYCLES)
-    assert small.settled_from is not None and large.settled_from is None
-    equilibrium = small.last
+    assert small.settling.settled and not large.settling.settled
+    equilibrium = small.kpis
     for name in ("receiver_pressure_pa", "delivery_temperature_k", "idp_m"):
-        gap = np.abs(large.figures[name] / equilibrium[name] - 1.0)
+        gap = np.abs(large.cycles[name] / equilibrium[name] - 1.0)
         assert gap[-1] < 0.06 and gap[-1] < gap[110] < gap[80] < gap[40], name
 
 
@@ -81,17 +81,17 @@ def test_a_run_that_hits_a_limit_ends_there_with_a_typed_failure_and_no_figures_
     """The limit is a located failure event of the core: the run holds from it, its Result says
     which, when; the cycles completed before it are the run's figures."""
     run = fp.simulate(fp.FreePistonParams(fuel_per_cycle_kg=0.1e-3), fp.FreePistonModel(2), cycles=CYCLES)
-    assert run.failure.event == "piston.outer_limit" and run.result.failure == run.failure
+    assert run.failure.event == "piston.outer_limit"
     assert run.failure.reason == fp.FreePiston.failures["outer_limit"]
-    assert run.end_position_m == pytest.approx(5.2 * INCH_M, rel=1e-9) and 0.0 < run.failure.time_s < 1.0
-    assert run.settled_from is None and len(run.figures["idp_m"]) < CYCLES
+    assert run.final()["piston.position_m"] == pytest.approx(5.2 * INCH_M, rel=1e-9) and 0.0 < run.failure.time_s < 1.0
+    assert not run.settling.settled and len(run.cycles["idp_m"]) < CYCLES
 
 
 def test_a_stroke_that_turns_before_the_ports_is_no_running():
     """Without gas exchange the run fails at the outer dead point short of the ports (or at the
     inner limit, if the burnt charge drives the pistons there first)."""
     run = fp.simulate(fp.FreePistonParams(exhaust_port_position_m=5.0 * INCH_M), fp.FreePistonModel(2), cycles=CYCLES)
-    assert run.failure.event in ("piston.no_gas_exchange", "piston.inner_limit") and run.settled_from is None
+    assert run.failure.event in ("piston.no_gas_exchange", "piston.inner_limit") and not run.settling.settled
 
 
 def test_bad_parameters_are_named_with_what_is_allowed():
@@ -118,9 +118,9 @@ def test_sixteen_receiver_volumes_run_as_one_batch_of_the_core_and_match_their_s
     for member in (0, 15):
         single = fp.simulate(fp.FreePistonParams(receiver_volume_m3=volumes[member]), fp.FreePistonModel(2), cycles=7)
         records = fp.cycle_records(batch.member(member))
-        figures = fp.cycle_figures(single.params, {name: values[1:] for name, values in records.items()})
+        figures = fp.cycle_figures(single.provenance["params"], {name: values[1:] for name, values in records.items()})
         for name in fp.TABLE_FIGURES:
-            np.testing.assert_allclose(figures[name], single.figures[name], rtol=1e-9, err_msg=name)
+            np.testing.assert_allclose(figures[name], single.cycles[name], rtol=1e-9, err_msg=name)
 
 
 def test_the_frequency_s_gradient_by_the_bounce_pressure_through_solve_is_the_central_difference():

@@ -30,7 +30,7 @@ def test_the_shooting_finds_the_running_the_settling_approaches_at_the_rate_of_i
     largest = np.max(np.abs(standard.multipliers))
     assert 0.8 < largest < 1.0 and standard.converged
     for name in ("receiver_pressure_pa", "delivery_temperature_k"):
-        gap = np.abs(settling.figures[name] - standard.figures[name])
+        gap = np.abs(settling.cycles[name] - standard.figures[name])
         rate = np.exp(np.polyfit(np.arange(90, 140), np.log(gap[90:140]), 1)[0])
         assert rate == pytest.approx(largest, abs=0.01), name
         assert gap[-1] < 2e-3 * standard.figures[name]
@@ -80,9 +80,9 @@ def test_idp_rises_with_load_alike_in_both_combustion_models(settling):
     IDP the slope against load of model I (Δx₅ = 0, which is model I), within a quarter: it does
     not cure the report's discrepancy with the engine, whose IDP rises steeply with load."""
     slopes = []
-    for advance_m in (0.0, settling.params.heat_release_advance_m):
+    for advance_m in (0.0, settling.provenance["params"].heat_release_advance_m):
         points = sweeps.sweep(settling, "fuel_per_cycle_kg", (0.035e-3, 0.05e-3, 0.065e-3),
-                              params=settling.params.replace(heat_release_advance_m=advance_m))
+                              params=settling.provenance["params"].replace(heat_release_advance_m=advance_m))
         assert all(point.stable for point in points)
         idp_in = np.array([point.figures["idp_m"] for point in points]) / INCH_M
         power_hp = np.array([point.figures["gas_power_w"] for point in points]) / HORSEPOWER_W
@@ -108,7 +108,7 @@ def test_viscous_friction_acts_as_coulomb_friction_of_its_mean_force(settling, s
     """ME-240 §3.2 and Figures 7 and 20 (Q4): the viscous term, about a sixth of all friction at the
     mean piston speed, replaced by Coulomb friction of its mean force c·v̄ gives the same running
     to within 1 %, where leaving it out raises the gas horsepower by more than 3 %."""
-    figures, p = standard.figures, settling.params
+    figures, p = standard.figures, settling.provenance["params"]
     mean_speed_m_s = 2.0 * (figures["odp_m"] - figures["idp_m"]) * figures["frequency_per_s"]
     viscous_n = p.viscous_friction_n_s_m * mean_speed_m_s
     assert viscous_n / (viscous_n + p.coulomb_friction_n) == pytest.approx(1 / 6, abs=0.02)

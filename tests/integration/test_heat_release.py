@@ -80,7 +80,8 @@ def test_a_fired_cycles_trace_gives_its_burn_within_a_degree():
     result = cc.simulate(cc.CylinderModel(), cc.CylinderParams(), cc.CycleConditions())
     s, kpis = result.signals, result.kpis
     closed = (result["crank_angle_rad"] > math.radians(-120.0)) & (result["crank_angle_rad"] < math.radians(120.0))
-    angles, pressure, volume = (jnp.asarray(v[closed]) for v in (result["crank_angle_rad"], s["pressure_pa"], s["volume_m3"]))
+    angles, pressure, volume = (jnp.asarray(v[closed])
+                                for v in (result["crank_angle_rad"], s["pressure_pa"], s["volume_m3"]))
     kappa = hr.temperature_heat_capacity_ratio(pressure, volume, kpis["trapped_mass_kg"])
     heat = hr.cumulative_j(angles, hr.apparent_heat_release_rate_j_rad(angles, pressure, volume, kappa))
     released = float(heat.max() - heat[0])
@@ -129,7 +130,7 @@ def test_the_default_kappa_finds_a_known_wiebe_burn_on_the_cylinders_own_trace_w
                         for level in (0.1, 0.5, 0.9)])
 
     def found(kappa=None):
-        figures = hr.analyse(result["crank_angle_rad"], result.signals["pressure_pa"], lambda a: cc.volume_m3(a, params),
+        figures = hr.analyse(result["crank_angle_rad"], result["pressure_pa"], lambda a: cc.volume_m3(a, params),
                              kappa)["figures"]
         return np.degrees([figures[name] for name in ("ca10_rad", "ca50_rad", "ca90_rad")]), figures
     default, figures = found()

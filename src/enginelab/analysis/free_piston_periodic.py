@@ -20,6 +20,7 @@ import numpy as np
 
 from ..components import free_piston as fp
 from ..core.periodic import Trim, cycle_map, periodic_steady_state
+from ..core.results import Result
 from ..core.simulation import diverged
 
 #: the states that carry over from one cycle to the next: position, the receiver, the charge trapped
@@ -30,10 +31,10 @@ UNKNOWNS = tuple(f"piston.{name}" for name in (
     "heat_j", "cylinder_energy_j", "trapped_kg", "cycle_peak_pressure_pa"))
 
 
-def section_of(run: fp.FreePistonRun) -> dict:
+def section_of(run: Result) -> dict:
     """Every state at the end of a run (an IDP, the next cycle begun), by dotted name: the pistons
     at rest there, the cycle's clocks at zero."""
-    states = {f"piston.{name}": np.asarray(value, float) for name, value in run.end.items()}
+    states = {f"piston.{name}": np.asarray(value, float) for name, value in fp.end_state(run).items()}
     # float64 throughout (not weakly typed), as the shooting's own states are: one compiled program
     return {**states, **{f"piston.{name}": np.zeros(()) for name in ("speed_m_s", "cycle_start_s",
                                                                      "last_dead_point_s")}}
@@ -132,20 +133,21 @@ class PeriodicRunning:
         return float(np.log(1e-3) / np.log(largest)) if largest < 1.0 else float("inf")
 
 
-def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None,
+def periodic_running(run: Result, target: DeliveryTarget | None = None,
                      params: fp.FreePistonParams | None = None, near: PeriodicRunning | None = None) -> PeriodicRunning:
     """The periodic running near the end of ``run`` (its guess, or ``near``'s running), by the
     core's shooting; with ``target``, at the fuel per cycle that meets it; with ``params``, of those
     parameters instead of the run's. A guess whose cycle diverges is reported as not converged."""
-    params = run.params if params is None else params
+    model, run_params = run.provenance["model"], run.provenance["params"]
+    params = run_params if params is None else params
     section = section_of(run)
     start = section if near is None else near.start
     if target is not None and near is not None:  # the neighbour's fuel is the trim's guess
         params = params.replace(fuel_per_cycle_kg=near.fuel_per_cycle_kg)
     target_pa = 0.0 if target is None else target.pressure_pa(params)
     try:
-        found, figures, jacobian = _solver(run.model, target is not None)(
-            fp.as_arrays(params), start, _scale(section, run.params), target_pa)
+        found, figures, jacobian = _solver(model, target is not None)(
+            fp.as_arrays(params), start, _scale(section, run_params), target_pa)
     except (ValueError, RuntimeError) as error:  # the core's traced run raises where a cycle from the guess diverges
         if not diverged(error):
             raise
@@ -156,10 +158,11 @@ def periodic_running(run: fp.FreePistonRun, target: DeliveryTarget | None = None
                            np.linalg.eigvals(np.asarray(jacobian)), bool(found.converged), found.start)
 
 
-def figure_derivatives(run: fp.FreePistonRun, running: PeriodicRunning, names: tuple[str, ...]) -> dict:
+def figure_derivatives(run: Result, running: PeriodicRunning, names: tuple[str, ...]) -> dict:
     """d figure / d change of each of ``names`` (relative changes) along the periodic running at
     constant fuel per cycle (found without a target): forward-mode AD through the shooting, whose
     derivative optimistix takes by the implicit-function theorem."""
-    derivatives = _figure_derivatives(run.model, tuple(names))(
-        jnp.zeros(len(names)), fp.as_arrays(run.params), running.start, _scale(section_of(run), run.params))
+    model, params = run.provenance["model"], run.provenance["params"]
+    derivatives = _figure_derivatives(model, tuple(names))(
+        jnp.zeros(len(names)), fp.as_arrays(params), running.start, _scale(section_of(run), params))
     return {name: np.asarray(value) for name, value in derivatives.items()}

@@ -17,6 +17,7 @@ import dataclasses
 import numpy as np
 
 from ..components import free_piston as fp
+from ..core.results import Result
 from ..units import INCH_M, POUND_FORCE_N, PSI_PA
 from . import free_piston_periodic as periodic
 
@@ -80,7 +81,7 @@ def _table_order(figures: dict) -> np.ndarray:
     return np.array([figures[name] for name in (*OUTPUTS, _HELD)])
 
 
-def standard_running(run: fp.FreePistonRun) -> periodic.PeriodicRunning:
+def standard_running(run: Result) -> periodic.PeriodicRunning:
     """The periodic running near the end of a settled ``run``, which the table's derivatives are taken at."""
     found = periodic.periodic_running(run)
     if not found.converged:
@@ -88,7 +89,7 @@ def standard_running(run: fp.FreePistonRun) -> periodic.PeriodicRunning:
     return found
 
 
-def by_automatic_differentiation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning) -> SmallChanges:
+def by_automatic_differentiation(run: Result, standard: periodic.PeriodicRunning) -> SmallChanges:
     """Table 2 by forward-mode AD through the periodic running's cycle (the implicit-function theorem)."""
     derivatives = periodic.figure_derivatives(run, standard, WITH_RESPECT_TO)
     values = _table_order(standard.figures)
@@ -97,14 +98,14 @@ def by_automatic_differentiation(run: fp.FreePistonRun, standard: periodic.Perio
                         "forward-mode AD through the periodic running (implicit-function theorem)")
 
 
-def by_perturbation(run: fp.FreePistonRun, standard: periodic.PeriodicRunning, report=None,
+def by_perturbation(run: Result, standard: periodic.PeriodicRunning, report=None,
                     rows: tuple[str, ...] | None = None) -> SmallChanges:
     """Table 2 by central ±1 % perturbations of the periodic running, each found by Newton shooting
     from the standard one (or, failing that, from the run's end); ``report(share done)`` after each
     parameter. With ``rows``, only those of Table 2's parameters are perturbed (the others' rows
     are NaN)."""
     def figures(changes):
-        params = periodic.with_changes(run.params, WITH_RESPECT_TO, changes)
+        params = periodic.with_changes(run.provenance["params"], WITH_RESPECT_TO, changes)
         found = periodic.periodic_running(run, params=params, near=standard)
         if not found.converged:  # Newton from the run's own end, where the standard one led it astray
             found = periodic.periodic_running(run, params=params)

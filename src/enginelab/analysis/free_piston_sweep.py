@@ -18,6 +18,7 @@ import dataclasses
 import numpy as np
 
 from ..components import free_piston as fp
+from ..core.results import Result
 from . import free_piston_periodic as periodic
 
 
@@ -54,12 +55,12 @@ def _missing(value, why: str) -> SweepPoint:
     return SweepPoint(value, None, float("nan"), float("nan"), why)
 
 
-def _shot(base: fp.FreePistonRun, params, target, near) -> periodic.PeriodicRunning | None:
+def _shot(base: Result, params, target, near) -> periodic.PeriodicRunning | None:
     found = periodic.periodic_running(base, target, params=params, near=near)
     return found if found.converged and _exchanges_gas(params, found.figures) else None
 
 
-def sweep(run: fp.FreePistonRun, name: str, values, target: periodic.DeliveryTarget | None = None,
+def sweep(run: Result, name: str, values, target: periodic.DeliveryTarget | None = None,
           params: fp.FreePistonParams | None = None, cycles: int = 100, report=None) -> list[SweepPoint]:
     """The periodic running at each of ``values`` of the parameter ``name`` (SI; the others as in
     ``params``, by default the run's), in the order given, the end of ``run`` the first guess; with
@@ -70,7 +71,7 @@ def sweep(run: fp.FreePistonRun, name: str, values, target: periodic.DeliveryTar
     if run.failure is not None:
         raise ValueError(f"a sweep starts from a run that did not fail; this one failed: {run.failure}")
     values = [float(v) for v in values]
-    params = run.params if params is None else params
+    params = run.provenance["params"] if params is None else params
     standard = periodic.periodic_running(run, target, params=params)
     order = np.argsort(values, kind="stable")
     split = int(np.searchsorted(np.asarray(values)[order], getattr(params, name)))
@@ -83,7 +84,7 @@ def sweep(run: fp.FreePistonRun, name: str, values, target: periodic.DeliveryTar
             if found is None:  # Newton from the base run's own end, where the neighbour's led it astray
                 found = _shot(base, point, target, None)
             if found is None:
-                settling = fp.simulate(point, run.model, cycles)
+                settling = fp.simulate(point, run.provenance["model"], cycles)
                 if settling.failure is not None:
                     points[index] = _missing(values[index], f"settling from the air start: {settling.failure.reason}")
                 else:

@@ -94,14 +94,15 @@ def _settled(combustion_model, cycles, config, sets, preset: str = DEFAULT_PRESE
 
 
 def _raise_failure(run):
-    cycle = int((run.figures["idp_m"] == run.figures["idp_m"]).sum()) + 1
-    raise SimulationError("position_m", f"t = {run.end_time_s:.4g} s (cycle {cycle} from the start)",
-                          f"= {run.end_position_m:.4g} m ({run.end_position_m / INCH_M:.3f} in): {run.failure.reason}")
+    cycle = int((run.cycles["idp_m"] == run.cycles["idp_m"]).sum()) + 1
+    position_m = run.final()["piston.position_m"]
+    raise SimulationError("position_m", f"t = {run.failure.time_s:.4g} s (cycle {cycle} from the start)",
+                          f"= {position_m:.4g} m ({position_m / INCH_M:.3f} in): {run.failure.reason}")
 
 
 def _cycles_csv(run) -> str:
-    names = list(run.figures)
-    rows = [[k + 1, *(float(run.figures[n][k]) for n in names)] for k in range(len(run.figures["idp_m"]))]
+    names = list(run.cycles)
+    rows = [[k + 1, *(float(run.cycles[n][k]) for n in names)] for k in range(len(run.cycles["idp_m"]))]
     return csv_text(["cycle", *names], rows)
 
 
@@ -137,11 +138,11 @@ def run_command(combustion_model: Annotated[int, typer.Option(help="1: constant 
 
 
 def _report(run, fmt_: OutputFormat, files: list[Path]):
-    last = run.last
+    last, steady, model = run.kpis, run.settling.after_cycles, run.provenance["model"]
     if fmt_ is OutputFormat.json:
-        print_json({"combustion_model": run.model.combustion_model, "figures": last,
-                    "settled_from_cycle": None if run.settled_from is None else run.settled_from + 1,
-                    "cycles": len(run.figures["idp_m"]), "files": [str(f) for f in files]})
+        print_json({"combustion_model": model.combustion_model, "figures": last,
+                    "settled_from_cycle": None if steady is None else steady + 1,
+                    "cycles": len(run.cycles["idp_m"]), "files": [str(f) for f in files]})
         return
     if fmt_ is OutputFormat.csv:
         print_csv(["figure", "value", "unit", "SI value", "SI unit"],
@@ -149,14 +150,14 @@ def _report(run, fmt_: OutputFormat, files: list[Path]):
         return
     header = ["figure", "value", "unit", "SI"]
     rows = [[label, last[key] * factor, unit, f"{last[key]:.6g} {si}"] for key, label, factor, unit, si in SHOWN]
-    count = len(run.figures["idp_m"])
-    console.print(rich_table(f"free-piston gasifier, combustion model {run.model.combustion_model}: cycle {count} "
+    count = len(run.cycles["idp_m"])
+    console.print(rich_table(f"free-piston gasifier, combustion model {model.combustion_model}: cycle {count} "
                              "from the air start", header, rows))
-    if run.settled_from is None:
+    if steady is None:
         console.print("[yellow]warning:[/] running has not settled: the dead points, receiver pressure or "
                       "frequency still change (run more --cycles)")
     else:
-        console.print(f"steady from cycle {run.settled_from + 1}")
+        console.print(f"steady from cycle {steady + 1}")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")
 
@@ -195,7 +196,8 @@ def sensitivity_command(combustion_model: Annotated[int, typer.Option(help="1 or
                         [row[1] for row in sens.ROWS], list(OUTPUT_LABELS), by_ad.elasticities,
                         f"effects of small changes, combustion model {combustion_model} (NRC ME-240 Table 2)",
                         folder / "sensitivity.png"))
-                atomic_write(folder / "sensitivity.csv", _sensitivity_csv(sens, run.params, by_ad, by_steps).encode())
+                table = _sensitivity_csv(sens, run.provenance["params"], by_ad, by_steps)
+                atomic_write(folder / "sensitivity.csv", table.encode())
                 files.append(folder / "sensitivity.csv")
         _report_sensitivity(sens, run, standard, by_ad, difference, format, [out / stem / f.name for f in files])
     run_guarded(act)
@@ -215,9 +217,9 @@ def _sensitivity_csv(sens, params, by_ad, by_steps) -> str:
 
 def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: OutputFormat, files: list[Path]):
     header = ["parameter", "standard", "unit", *OUTPUT_LABELS, "Fig.", "held"]
-    rows = _sensitivity_rows(sens, run.params, by_ad)
+    rows = _sensitivity_rows(sens, run.provenance["params"], by_ad)
     if fmt_ is OutputFormat.json:
-        print_json({"combustion_model": run.model.combustion_model, "method": by_ad.method,
+        print_json({"combustion_model": run.provenance["model"].combustion_model, "method": by_ad.method,
                     "outputs": list(OUTPUT_LABELS), "standard": standard.figures,
                     "rows": [dict(zip(header, row)) for row in rows],
                     "largest_difference_to_perturbations": difference,
@@ -227,7 +229,8 @@ def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: Out
     if fmt_ is OutputFormat.csv:
         print_csv(header, rows)
         return
-    console.print(rich_table(f"effects of small changes (% per 1 %), combustion model {run.model.combustion_model}:"
+    model = run.provenance["model"].combustion_model
+    console.print(rich_table(f"effects of small changes (% per 1 %), combustion model {model}:"
                              f" {by_ad.method}", header, rows))
     console.print(f"±1 % perturbations of the periodic running give the same table to within {difference:.2g}; "
                   f"the periodic running settles in about {standard.settling_cycles:.0f} cycles (largest Floquet "
@@ -266,7 +269,8 @@ def stability_command(volumes: Annotated[str, typer.Option(help="Receiver volume
                 running = periodic.periodic_running(run)
                 label = f"{volume / CUBIC_FOOT_M3:.3g} ft³"
                 runs[label] = run
-                rows.append([label, "not steady" if run.settled_from is None else run.settled_from + 1,
+                steady = run.settling.after_cycles
+                rows.append([label, "not steady" if steady is None else steady + 1,
                              running.settling_cycles, float(np.max(np.abs(running.multipliers))),
                              running.figures["idp_m"] / INCH_M, running.figures["gas_power_w"] / HORSEPOWER_W,
                              running.figures["receiver_pressure_pa"] / PSI_PA])

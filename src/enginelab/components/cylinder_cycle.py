@@ -757,9 +757,9 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
     ``steps_per_cycle`` steps a cycle (720: 1 °CA); with ``cycles``, instead the last of that many
     cycles run from :func:`initial_state` (the engine's first cycles). Its Result holds the cycle's
     traces (:func:`signals`, over ``crank_angle_rad`` and the time from the cycle's start), its
-    figures (:func:`cycle_kpis`; one that the cycle does not define, BSFC without brake work, absent), whether its start state repeats
-    itself to :data:`SETTLED_CHANGE_RATIO`, and warnings (a rich charge, a cycle that has not
-    settled). Raises ParameterError for an operating point that does not fit
+    figures (:func:`cycle_kpis`; one that the cycle does not define, BSFC without brake work,
+    absent), whether its start state repeats itself to :data:`SETTLED_CHANGE_RATIO`, and warnings
+    (a rich charge, a cycle that has not settled). Raises ParameterError for an operating point that does not fit
     (:func:`condition_problems`), SimulationError for a run that diverges."""
     from ..errors import ParameterError, SimulationError
 

@@ -41,8 +41,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..core.component import Component
-from ..core.results import Failure, Result
-from ..core.settling import settled_from
+from ..core.results import Result
+from ..core.settling import Settling, settled_from
 from ..core.simulation import Simulation
 from ..core.system import System
 from ..errors import ParameterError, Problem, SimulationError
@@ -619,40 +619,19 @@ def cycle_records(result) -> dict:
     return {name: np.asarray(result[f"piston.last_{name}"])[rises] for name in RECORD}
 
 
-@dataclasses.dataclass(frozen=True)
-class FreePistonRun:
-    """A run of ``cycles`` cycles from the air start: the core's Result, each cycle's figures (numpy
-    arrays, SI), the cycle from which it ran steadily (None if it did not settle), the failure that
-    ended it early (None if none), and its final states (local names: an IDP, the next cycle begun)."""
-
-    params: FreePistonParams
-    model: FreePistonModel
-    result: Result
-    figures: dict
-    settled_from: int | None
-    failure: Failure | None
-    end: dict
-
-    @property
-    def end_time_s(self) -> float:
-        return float(self.result.final()["simulation.stop_time_s"])
-
-    @property
-    def end_position_m(self) -> float:
-        return float(self.end["position_m"])
-
-    @property
-    def last(self) -> dict:
-        """The figures of the last cycle completed."""
-        done = np.flatnonzero(np.isfinite(self.figures["idp_m"]))
-        return {name: float(values[done[-1]]) for name, values in self.figures.items()} if len(done) else {}
+def end_state(run: Result) -> dict:
+    """The piston's states at the end of a run (local names: an IDP, the next cycle begun)."""
+    return {name.removeprefix("piston."): value for name, value in run.final().items() if name.startswith("piston.")}
 
 
 def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cycles: int = 100,
-             start_receiver_pressure_pa: float | None = None) -> FreePistonRun:
+             start_receiver_pressure_pa: float | None = None) -> Result:
     """Run the gasifier ``cycles`` cycles (after the start's first inward stroke) from rest at
     :data:`START_POSITION_FRAC` of the stroke, the receiver at ambient temperature and, unless given,
-    :data:`START_PRESSURE_RATIO` × ambient pressure (ME-240 §3.4's runs)."""
+    :data:`START_PRESSURE_RATIO` × ambient pressure (ME-240 §3.4's runs). Its Result holds each
+    cycle's figures (:func:`cycle_figures`) as its per-cycle table, the last cycle's as its key
+    figures, the limit that ended it early as its failure, the cycle after which it ran steadily
+    (:func:`settled_cycle`) as its settling, and the parameters and model in its provenance."""
     initial = {}
     if start_receiver_pressure_pa is not None:
         initial = start_state(p, START_POSITION_FRAC * p.stroke_limit_m, start_receiver_pressure_pa,
@@ -661,19 +640,23 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
         **{f"piston.{name}": value for name, value in initial.items()}, "simulation.stops_left_count": cycles + 1})
     records = {name: values[1:] for name, values in cycle_records(result).items()}  # the start's is no cycle
     figures = {name: np.asarray(values) for name, values in cycle_figures(p, records).items()}
-    failure = result.failure
-    end = {name.removeprefix("piston."): value for name, value in result.final().items() if name.startswith("piston.")}
-    return FreePistonRun(p, model, result, figures, None if failure else settled_cycle(p, figures), failure, end)
+    steady = None if result.failure else settled_cycle(p, figures)
+    done = np.flatnonzero(np.isfinite(figures["idp_m"]))
+    last = {name: float(values[done[-1]]) for name, values in figures.items()} if len(done) else {}
+    return result.replace(cycles=figures, kpis=last, settling=Settling(steady is not None, after_cycles=steady),
+                          provenance={"params": p, "model": model})
 
 
-def trace_cycle(run: FreePistonRun) -> dict:
-    """The cycle after a run's last, sampled every :data:`TRACE_STEP_S`: the time from its inner
-    dead point, the pistons' motion and each chamber's pressure and volume, as numpy arrays."""
+def trace_cycle(run: Result) -> dict:
+    """The cycle after a run's last (a run of :func:`simulate`), sampled every :data:`TRACE_STEP_S`:
+    the time from its inner dead point, the pistons' motion and each chamber's pressure and
+    volume, as numpy arrays."""
     if run.failure is not None:
         raise ValueError(f"a run that failed ({run.failure}) has no cycle to trace")
     restarted = ("cycle_start_s", "last_dead_point_s")  # the trace's time starts at its IDP
-    result = simulation(run.model, 1, TRACE_STEP_S).run({"piston": as_arrays(run.params)}, initial_state={
-        f"piston.{name}": value for name, value in run.end.items() if name not in restarted})
+    made = run.provenance
+    result = simulation(made["model"], 1, TRACE_STEP_S).run({"piston": as_arrays(made["params"])}, initial_state={
+        f"piston.{name}": value for name, value in end_state(run).items() if name not in restarted})
     within = result.time_s <= result.final()["simulation.stop_time_s"]
     names = ("position_m", "speed_m_s", *FreePiston.outputs)
     return {"time_s": result.time_s[within], **{name: np.asarray(result[f"piston.{name}"])[within] for name in names}}

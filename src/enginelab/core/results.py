@@ -232,15 +232,16 @@ class Result:
         time_series(self, [(f"{name} [{unit_of(name)}]", name, 1.0) for name in names], path, title)
 
     def save(self, path) -> None:
-        """The whole Result in one NumPy ``.npz`` file (arrays as they are, the rest as JSON),
-        written atomically; :meth:`load` reads it back equal."""
+        """The whole Result in one NumPy ``.npz`` file (arrays as they are, the rest as JSON: the
+        parameter sets of its provenance as their dictionaries), written atomically; :meth:`load`
+        reads it back equal (those parameter sets as dictionaries)."""
         arrays = {"time_s": np.asarray(self.time_s), **{f"signals/{k}": np.asarray(v) for k, v in self.signals.items()},
                   **{f"cycles/{k}": np.asarray(v) for k, v in self.cycles.items()}}
         rest = {"metadata": self.metadata, "kpis": _plain(self.kpis), "absent": self.absent,
                 "warnings": list(self.warnings), "audit": _plain(self.audit), "provenance": self.provenance,
                 "settling": None if self.settling is None else dataclasses.asdict(self.settling)}
         buffer = io.BytesIO()
-        np.savez(buffer, **arrays, rest=np.array(json.dumps(rest, allow_nan=False)))
+        np.savez(buffer, **arrays, rest=np.array(json.dumps(rest, allow_nan=False, default=_plain_value)))
         atomic_write(path, buffer.getvalue())
 
     @classmethod
@@ -252,8 +253,8 @@ class Result:
                     for prefix in ("signals", "cycles")}
             settling = rest.pop("settling")
             return cls(data["time_s"], part["signals"], rest.pop("metadata"), part["cycles"],
-                       warnings=tuple(rest.pop("warnings")), settling=None if settling is None else Settling(**settling),
-                       **rest)
+                       warnings=tuple(rest.pop("warnings")),
+                       settling=None if settling is None else Settling(**settling), **rest)
 
 
 def _number(value: np.ndarray) -> float | np.ndarray:
@@ -264,6 +265,17 @@ def _plain(figures: dict) -> dict:
     """Figures as JSON can hold them: numbers as floats, None (and a figure that is not finite,
     which no figure of a run may be) as null."""
     return {k: None if v is None or not np.isfinite(v) else float(v) for k, v in figures.items()}
+
+
+def _plain_value(value):
+    """A value of a Result's provenance or metadata that JSON does not know, as one it does."""
+    if hasattr(value, "to_dict"):  # a parameter set
+        return value.to_dict()
+    if dataclasses.is_dataclass(value):
+        return dataclasses.asdict(value)
+    if isinstance(value, (np.ndarray, np.generic)):
+        return value.tolist()
+    raise TypeError(f"a Result cannot save {type(value).__name__} {value!r}")
 
 
 _LEAVES = ("time_s", "signals", "cycles", "kpis", "audit")

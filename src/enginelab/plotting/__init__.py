@@ -482,7 +482,7 @@ def bsfc_map(table, path: Path) -> Path:
 
 
 def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
-    """The plots of a free-piston run (:class:`~enginelab.components.free_piston.FreePistonRun`) in the units of
+    """The plots of a free-piston run (of :func:`~enginelab.components.free_piston.simulate`) in the units of
     its report (NRC ME-240: inches, psi): the pistons' position and speed over one settled cycle
     (``motion.png``), the p–V loop of each chamber (``pv.png``) and the dead points, receiver
     pressure and frequency cycle by cycle from the start (``settling.png``)."""
@@ -492,8 +492,9 @@ def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
     time_ms = trace["time_s"] * 1e3
     fig, (ax_x, ax_v) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     ax_x.plot(time_ms, trace["position_m"] / INCH_M)
-    ax_x.axhline(run.params.stroke_limit_m / INCH_M, color="grey", linestyle="--", label="outer mechanical limit")
-    ax_x.axhline(run.params.exhaust_port_position_m / INCH_M, color="tab:red", linestyle=":",
+    params = run.provenance["params"]
+    ax_x.axhline(params.stroke_limit_m / INCH_M, color="grey", linestyle="--", label="outer mechanical limit")
+    ax_x.axhline(params.exhaust_port_position_m / INCH_M, color="tab:red", linestyle=":",
                  label="exhaust ports (x_d4)")
     ax_x.set(ylabel="piston travel from IML [in]")
     ax_x.legend(loc="lower center", fontsize="small")
@@ -513,7 +514,7 @@ def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
     axes[0, 0].set_xscale("log")
     axes[0, 0].xaxis.set_minor_formatter(_plain_ticks())
     files.append(_save(fig, folder / "pv.png"))
-    figures = run.figures
+    figures, steady = run.cycles, run.settling.after_cycles
     cycle = np.arange(1, len(figures["idp_m"]) + 1)
     fig, (ax_dead, ax_idp, ax_p) = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     ax_dead.plot(cycle, figures["odp_m"] / INCH_M)
@@ -524,10 +525,9 @@ def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
     ax_p.set(xlabel="cycle", ylabel="receiver pressure [psia]")
     for ax in (ax_dead, ax_idp, ax_p):
         ax.grid(True, alpha=0.3)
-        if run.settled_from is not None:
-            ax.axvline(run.settled_from + 1, color="grey", linestyle="--")
-    ax_dead.set_title("from the air start" + ("" if run.settled_from is None
-                                               else f": steady from cycle {run.settled_from + 1} (dashed)"))
+        if steady is not None:
+            ax.axvline(steady + 1, color="grey", linestyle="--")
+    ax_dead.set_title("from the air start" + ("" if steady is None else f": steady from cycle {steady + 1} (dashed)"))
     files.append(_save(fig, folder / "settling.png"))
     return files
 
@@ -557,9 +557,9 @@ def free_piston_stability(runs: dict, path: Path) -> Path:
     plt = _pyplot()
     fig, (ax_idp, ax_p) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, layout="constrained")
     for label, run in runs.items():
-        cycle = np.arange(1, len(run.figures["idp_m"]) + 1)
-        ax_idp.plot(cycle, run.figures["idp_m"] / INCH_M, label=label)
-        ax_p.plot(cycle, run.figures["receiver_pressure_pa"] / PSI_PA, label=label)
+        cycle = np.arange(1, len(run.cycles["idp_m"]) + 1)
+        ax_idp.plot(cycle, run.cycles["idp_m"] / INCH_M, label=label)
+        ax_p.plot(cycle, run.cycles["receiver_pressure_pa"] / PSI_PA, label=label)
     ax_idp.set(ylabel="inner dead point [in]", title="settling from the air start, by receiver volume")
     ax_p.set(xlabel="cycle", ylabel="receiver pressure [psia]")
     for ax in (ax_idp, ax_p):
