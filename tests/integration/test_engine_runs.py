@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from enginelab import presets, scenarios
-from enginelab.analysis.engine_runs import SETTLED_DRIFT_PER_S, drift_per_s, engine_kpis, run_engine
+from enginelab.analysis.engine_runs import SETTLED_DRIFT_PER_S, drift_per_s, engine_kpis, run_engine, stall_time_s
 from enginelab.components.crankshaft import Crankshaft
 from enginelab.core.results import Result
 from enginelab.core.simulation import Simulation
@@ -31,16 +31,16 @@ def test_a_load_the_engine_cannot_carry_stalls_it_at_the_located_crossing():
     speed, stall = free["crankshaft.speed_rad_s"], chosen.params["crankshaft"].stall_speed_rad_s
     k = np.flatnonzero(speed < stall)[0]
     crossing = np.interp(stall, [speed[k], speed[k - 1]], [free.time_s[k], free.time_s[k - 1]])
-    assert run.stalled_at_s == pytest.approx(crossing, abs=1e-4)
-    after = run.result.time_s > run.stalled_at_s
-    assert np.all(run.result["crankshaft.speed_rad_s"][after] == 0.0)
-    assert np.all(run.result["crankshaft.speed_rad_s"] >= 0.0)
+    assert stall_time_s(run) == pytest.approx(crossing, abs=1e-4)
+    after = run.time_s > stall_time_s(run)
+    assert np.all(run["crankshaft.speed_rad_s"][after] == 0.0)
+    assert np.all(run["crankshaft.speed_rad_s"] >= 0.0)
     assert set(run.kpis) == {"manifold_pressure_pa"}  # no figure of a running engine
-    load = run.result["crankshaft.load_torque_nm"]  # the scenario's input goes with the signals
+    load = run["crankshaft.load_torque_nm"]  # the scenario's input goes with the signals
     assert load[0] == chosen.operating_point["crankshaft.load_torque_nm"] and load[-1] == load[0] + 20.0
-    assert "stalled at t = " in run.absent["bsfc_kg_j"]
-    assert np.all(run.result["ports.mass_flow_kg_s"] >= 0.0)  # a stopped engine pumps no air backwards
-    assert run.result["manifold.pressure_pa"][-1] == pytest.approx(1e5, rel=1e-4)  # it fills to ambient, no more
+    assert "stalled at t = " in run.absent["bsfc_kg_j"] and run.warnings[0].startswith("the engine stalled at t = ")
+    assert np.all(run["ports.mass_flow_kg_s"] >= 0.0)  # a stopped engine pumps no air backwards
+    assert run["manifold.pressure_pa"][-1] == pytest.approx(1e5, rel=1e-4)  # it fills to ambient, no more
 
 
 def test_no_lambda_is_given_while_the_fuel_is_cut_off():
@@ -63,11 +63,11 @@ def test_a_steady_run_starts_where_the_engine_has_settled():
     plan = scenarios.built_in("steady", chosen.operating_point, 6.0)
     first = run_engine(chosen, plan, chosen.params)
     assert first.settling is None
-    assert max(drift_per_s(first.result, chosen.signals, 0.5).values()) > SETTLED_DRIFT_PER_S
+    assert max(drift_per_s(first, chosen.signals, 0.5).values()) > SETTLED_DRIFT_PER_S
     run = run_engine(chosen, plan, chosen.params, settle=True)
-    assert run.settling.settled and max(run.settling.drift_per_s.values()) < SETTLED_DRIFT_PER_S
-    assert run.settling.after_s in (12.0, 18.0, 24.0) and run.result.time_s[-1] == pytest.approx(6.0)
-    speed = run.result["crankshaft.speed_rad_s"]
+    assert run.settling.settled and max(run.settling.change.values()) < SETTLED_DRIFT_PER_S
+    assert run.settling.after_s in (12.0, 18.0, 24.0) and run.time_s[-1] == pytest.approx(6.0)
+    speed = run["crankshaft.speed_rad_s"]
     assert np.ptp(speed) < 1e-3 * speed[-1]  # steady from the start
     assert abs(run.kpis["torque_nm"] - 600.0) < 2e-4 * abs(first.kpis["torque_nm"] - 600.0)
 
@@ -78,10 +78,10 @@ def test_a_transient_starts_from_the_steady_state_of_its_first_inputs():
     chosen = presets.load("si-2l")
     plan = scenarios.built_in("tip-in", chosen.operating_point, 2.0)
     run = run_engine(chosen, plan, chosen.params, settle=True)
-    before = run.result["crankshaft.speed_rad_s"][np.asarray(run.result.time_s) < 1.0]
+    before = run["crankshaft.speed_rad_s"][np.asarray(run.time_s) < 1.0]
     assert run.settling.settled and np.ptp(before) < 1e-3 * before[-1]
     assert before[0] * 30 / np.pi > 2300.0
-    assert run.result["crankshaft.speed_rad_s"][-1] > 1.1 * before[-1]  # and the tip-in speeds it up
+    assert run["crankshaft.speed_rad_s"][-1] > 1.1 * before[-1]  # and the tip-in speeds it up
 
 
 def test_a_run_that_cannot_settle_in_time_says_so():
@@ -89,14 +89,14 @@ def test_a_run_that_cannot_settle_in_time_says_so():
     heavy = chosen.system.params_from_dict({"crankshaft": {"inertia_kg_m2": 300.0}}, base=chosen.params)
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 1.0), heavy, settle=True)
     assert run.settling.settled is False and run.settling.after_s == pytest.approx(100.0)  # 100 runs of 1 s
-    assert run.settling.drift_per_s["speed"] > SETTLED_DRIFT_PER_S
+    assert run.settling.change["speed"] > SETTLED_DRIFT_PER_S
 
 
 def test_a_run_that_does_not_stall_keeps_the_presets_system():
     chosen = presets.load("si-2l")
     run = run_engine(chosen, scenarios.built_in("steady", chosen.operating_point, 2.0), chosen.params)
-    assert run.stalled_at_s is None and not run.absent
-    assert "crankshaft.stalled_frac" not in run.result.signals
+    assert stall_time_s(run) is None and not run.absent
+    assert "crankshaft.stalled_frac" not in run.signals
     assert run.kpis["bsfc_kg_j"] == pytest.approx(run.kpis["fuel_flow_kg_s"] / run.kpis["power_w"], rel=1e-12)
 
 
@@ -139,5 +139,5 @@ def test_an_engine_that_slows_to_a_stall_under_a_load_stalls_instead_of_divergin
                                                                                                [1.0, 200.0]]}},
                                   chosen.operating_point, "heavy load")
     run = run_engine(chosen, plan, chosen.params)
-    assert run.stalled_at_s == pytest.approx(1.295, abs=2e-3)
-    assert np.all(np.isfinite(run.result["manifold.pressure_pa"]))
+    assert stall_time_s(run) == pytest.approx(1.295, abs=2e-3)
+    assert np.all(np.isfinite(run["manifold.pressure_pa"]))

@@ -15,7 +15,6 @@ have passed), and starts from there; it says whether the engine settled."""
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 
@@ -24,6 +23,7 @@ import numpy as np
 from ..components.crankshaft import Crankshaft
 from ..core import settling
 from ..core.results import Result
+from ..core.settling import Settling
 from ..core.simulation import Simulation
 from ..errors import SimulationError
 from ..physics.fuels import fuel
@@ -40,39 +40,18 @@ LONGEST_SETTLING_S = 100.0
 DRIFTING = ("speed", "torque", "manifold_pressure")
 
 
-@dataclasses.dataclass(frozen=True)
-class Settling:
-    """How an engine settled at constant inputs: whether it did, after how much simulated time,
-    and the drift of its key signals at the end (share of their value per second)."""
-
-    settled: bool
-    after_s: float
-    drift_per_s: dict[str, float]
-
-
-@dataclasses.dataclass(frozen=True)
-class EngineRun:
-    """A run (its signals and the scenario's inputs) with its key figures (SI units, averaged over
-    the last ``window_s``), each either in ``kpis`` or, with the reason it cannot be given, in
-    ``absent``; ``stalled_at_s`` is the located time at which the speed fell through the stall
-    speed, or None. ``settling`` says how the engine settled before the run (at the steady
-    scenario's inputs, or at a transient's first inputs), None if it was not asked to."""
-
-    result: Result
-    kpis: dict[str, float]
-    absent: dict[str, str]
-    stalled_at_s: float | None
-    settling: Settling | None = None
-
-
 def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: float = 0.5,
-               settle: bool = False, progress=None) -> EngineRun:
-    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``. With
+               settle: bool = False, progress=None) -> Result:
+    """``chosen`` (a :class:`~enginelab.presets.Preset`) with ``params`` through ``plan``: the run's
+    Result, with the scenario's inputs among its signals and its key figures (SI units, averaged
+    over the last ``window_s``), each either in ``kpis`` or, with the reason it cannot be given, in
+    ``absent``; a stall (:func:`stall_time_s`) among its warnings. With
     ``settle``, the engine first settles at the plan's first input values (runs of the plan's
     length, each from where the last ended, until the drift is under :data:`SETTLED_DRIFT_PER_S`
     or :data:`LONGEST_SETTLING_S` have passed), and the plan starts from there: a steady run is
-    then steady throughout, a tip-in starts from equilibrium. ``progress(plan, share)`` hears how
-    far each run has come (see ``Simulation.run``)."""
+    then steady throughout, a tip-in starts from equilibrium, and the Result's ``settling`` says
+    how it settled (the drift per second of speed, torque and manifold pressure its ``change``).
+    ``progress(plan, share)`` hears how far each run has come (see ``Simulation.run``)."""
     simulations = {}
     report = None if progress is None else functools.partial(progress, plan)
 
@@ -82,8 +61,7 @@ def run_engine(chosen, plan: Scenario, params, method: str = "rk4", window_s: fl
         return simulations[system]
     start, settling = (_settled_state(chosen, plan, params, window_s, simulation, report) if settle else
                        (None, None))
-    return dataclasses.replace(_run_engine(chosen, plan, params, window_s, simulation, start, report),
-                               settling=settling)
+    return _run_engine(chosen, plan, params, window_s, simulation, start, report).replace(settling=settling)
 
 
 def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation,
@@ -101,16 +79,16 @@ def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation,
         try:
             result = run.run(params, inputs, initial_state=state, progress=progress)
         except SimulationError:
-            return None, Settling(False, elapsed + plan.duration_s, {key: math.inf for key in DRIFTING})
+            return None, Settling(False, elapsed + plan.duration_s, change={key: math.inf for key in DRIFTING})
         elapsed += plan.duration_s
         drift = drift_per_s(result, chosen.signals, min(window_s, plan.duration_s / 2.0))  # two windows a run
         if np.min(result[chosen.signals["speed"]]) < stall:
-            return None, Settling(False, elapsed, drift)
+            return None, Settling(False, elapsed, change=drift)
         final = result.final()
         state = {name: final[name] for name in state}
         settled = max(drift.values()) < SETTLED_DRIFT_PER_S
         if settled or elapsed >= LONGEST_SETTLING_S:
-            return state, Settling(settled, elapsed, drift)
+            return state, Settling(settled, elapsed, change=drift)
 
 
 def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
@@ -130,7 +108,7 @@ def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dic
 
 
 def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None,
-                progress=None) -> EngineRun:
+                progress=None) -> Result:
     def run(system):
         known = system.states + system.discrete_states
         initial = None if start is None else {k: v for k, v in start.items() if k in known}
@@ -147,16 +125,19 @@ def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, sta
     else:
         if can_stall and np.min(result["crankshaft.speed_rad_s"]) < params["crankshaft"].stall_speed_rad_s:
             result = run(chosen.system.replaced(Crankshaft("crankshaft", stall=True)))
-    stalled_at_s = _stall_time_s(result)
+    stalled_at_s = stall_time_s(result)
     inputs = plan.input_arrays(np.asarray(result.time_s))  # the scenario's inputs go with the run's signals
-    result = Result(result.time_s, {**inputs, **result.signals}, result.metadata)
+    result = result.replace(signals={**inputs, **result.signals})
     # λ with the L_st the model burns at: its combustion's, or (where that has none) the preset fuel's
     afr = getattr(params.get("combustion"), "stoichiometric_afr_ratio", fuel(chosen.fuel).stoichiometric_afr_ratio)
     kpis, absent = engine_kpis(result, chosen.signals, float(afr), window_s, stalled_at_s)
-    return EngineRun(result, kpis, absent, stalled_at_s)
+    stall = () if stalled_at_s is None else (f"the engine stalled at t = {stalled_at_s:.4f} s",)
+    return result.replace(kpis=kpis, absent=absent, warnings=stall)
 
 
-def _stall_time_s(result: Result) -> float | None:
+def stall_time_s(result: Result) -> float | None:
+    """The located time at which the speed of an engine run fell through the crankshaft's stall
+    speed, or None if it did not stall."""
     stalled = result.signals.get("crankshaft.stalled_frac")
     return float(result["crankshaft.stall_time_s"][-1]) if stalled is not None and stalled[-1] > 0.5 else None
 
@@ -169,7 +150,7 @@ def _stalled_smoothly(run, system, params, error: SimulationError) -> Result:
         result = run(system.replaced(Crankshaft("crankshaft", stall=True)))
     except SimulationError:
         raise error from None
-    stalled_at_s = _stall_time_s(result)
+    stalled_at_s = stall_time_s(result)
     if stalled_at_s is None:
         raise error
     before = result["crankshaft.speed_rad_s"][np.asarray(result.time_s) < stalled_at_s]

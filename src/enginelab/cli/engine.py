@@ -86,7 +86,7 @@ def engine(preset_name: Annotated[str, typer.Option("--preset", help="An engine;
             provenance = {"preset": chosen.name, "config": None if config is None else str(config.resolve()),
                           "overrides": overrides, "scenario": plan.name,
                           "scenario_file": None if scenario in scenarios.BUILT_IN else str(Path(scenario).resolve()),
-                          "method": method, "step_s": plan.step_s, "duration_s": float(run.result.time_s[-1])}
+                          "method": method, "step_s": plan.step_s, "duration_s": float(run.time_s[-1])}
             _report(chosen, plan, run, provenance, format, folder, stem, data, plot)
     run_guarded(act)
 
@@ -107,18 +107,20 @@ def _progress_bar(plan):
 
 def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Optional[Path], stem: str,
             data: DataFormat, plot: bool):
-    result, kpis = run.result, run.kpis
+    from ..analysis.engine_runs import stall_time_s
+
+    kpis, stalled_at_s = run.kpis, stall_time_s(run)
     rows = [[label, convert(kpis[key]) if key in kpis else "—"] for label, key, convert in ENGINE_KPIS]
-    if run.stalled_at_s is not None:
-        rows.insert(0, ["stalled at t [s]", round(run.stalled_at_s, 4)])
+    if stalled_at_s is not None:
+        rows.insert(0, ["stalled at t [s]", round(stalled_at_s, 4)])
     settling = None
     if run.settling is not None:
         done = run.settling
         rows.insert(0, ["settled first", f"{'yes' if done.settled else 'no'}, after {done.after_s:g} s"])
         settling = {"settled": done.settled, "after_s": done.after_s,  # an unmeasured drift is null
-                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in done.drift_per_s.items()}}
-    record = {**provenance, "stalled_at_s": run.stalled_at_s, "settling": settling, "kpis": kpis,
-              "absent": run.absent, "metadata": chosen.metadata, "simulation": result.metadata, "versions": versions()}
+                    "drift_per_s": {k: v if np.isfinite(v) else None for k, v in done.change.items()}}
+    record = {**provenance, "stalled_at_s": stalled_at_s, "settling": settling, "kpis": kpis,
+              "absent": run.absent, "metadata": chosen.metadata, "simulation": run.metadata, "versions": versions()}
     if fmt is OutputFormat.json:
         print_json(record)
     elif fmt is OutputFormat.csv:  # an absent figure is an empty field, as data tools expect
@@ -133,7 +135,7 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
         if run.settling is not None and not run.settling.settled:
             from ..analysis.engine_runs import SETTLED_DRIFT_PER_S
 
-            drift = run.settling.drift_per_s
+            drift = run.settling.change
             worst = max(drift, key=drift.get)
             console.print(f"— the engine did not settle at the first inputs within {run.settling.after_s:g} s: its "
                           f"{worst.replace('_', ' ')} still changed {drift[worst]:.2%} per second (settled is under "
@@ -142,34 +144,32 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
     if folder is None:
         return
     if data is DataFormat.parquet:
-        result.to_parquet(folder / f"{stem}.parquet")
+        run.to_parquet(folder / f"{stem}.parquet")
     else:
-        result.to_csv(folder / f"{stem}.csv")
+        run.to_csv(folder / f"{stem}.csv")
     atomic_write(folder / f"{stem}-kpis.json", json_text(record))
     if plot:
-        _engine_plot(chosen, plan, run, folder / f"{stem}.png")
+        _engine_plot(chosen, plan, run, stalled_at_s, folder / f"{stem}.png")
     if fmt is OutputFormat.table:
         console.print(f"wrote the time series{', the key figures and a plot' if plot else ' and the key figures'} to "
                       f"{folder.parent / stem}/")
 
 
-def _engine_plot(chosen, plan, run, path: Path):
+def _engine_plot(chosen, plan, result, stalled_at_s: float | None, path: Path):
     """Manifold pressure, speed, torque (with the load) and air flow over time; a stall marked, and
     the stopped engine's torque and flows not drawn."""
-    from ..core.results import Result
     from ..plotting import time_series
 
-    result = run.result
     s = chosen.signals
     panels = [("manifold p [bar]", s["manifold_pressure"], units.pa_to_bar(1.0)),
               ("speed [rpm]", s["speed"], units.rad_s_to_rpm(1.0)),
               ("torque [N·m]", (s["torque"], *[n for n in result.signals if n.endswith("load_torque_nm")]), 1.0),
               ("air flow [g/s]", s["air_flow"], units.kg_s_to_g_s(1.0))]
-    title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {run.stalled_at_s:.3f} s"
-                                              if run.stalled_at_s is not None else "")
+    title = f"{chosen.name}: {plan.name}" + (f", stalled at t = {stalled_at_s:.3f} s"
+                                              if stalled_at_s is not None else "")
     shown = result
-    if run.stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
-        after = np.asarray(result.time_s) > run.stalled_at_s
-        shown = Result(result.time_s, {**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
-                                                             for k in ("torque", "air_flow")}}, result.metadata)
-    time_series(shown, panels, path, title, marks={"stall": run.stalled_at_s})
+    if stalled_at_s is not None:  # a stopped engine's torque and flows are not drawn
+        after = np.asarray(result.time_s) > stalled_at_s
+        shown = result.replace(signals={**result.signals, **{s[k]: np.where(after, np.nan, result[s[k]])
+                                                              for k in ("torque", "air_flow")}})
+    time_series(shown, panels, path, title, marks={"stall": stalled_at_s})
