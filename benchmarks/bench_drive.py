@@ -154,8 +154,8 @@ def _forward() -> list[Measurement]:
     rows = []
     for form, run in runs.items():
         fuel_error = run.kpis["fuel_kg"] / reference.kpis["fuel_kg"] - 1
-        speed = np.interp(reference.columns["time_s"], run.columns["time_s"], run.columns["speed_m_s"])
-        speed_error = np.sqrt(np.mean((speed - reference.columns["speed_m_s"]) ** 2))
+        speed = np.interp(reference.time_s, run.time_s, run["speed_m_s"])
+        speed_error = np.sqrt(np.mean((speed - reference["speed_m_s"]) ** 2))
         rows.append(Measurement(f"wltc_class3b, forward, midsize-6at at 10 ms steps (180 000), {form}, one core",
                                 f"{seconds[form]:.2f} s; against 1 ms steps: fuel {100 * fuel_error:+.3f} %, speed "
                                 f"RMS {speed_error * 3.6:.4f} km/h", f"real time, {cycle.duration_s:.0f} s",

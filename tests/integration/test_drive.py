@@ -77,7 +77,7 @@ def test_the_quasi_static_audit_gives_each_energy_its_own_term_on_udds(car):
     assert cycle.speed_m_s[0] == cycle.speed_m_s[-1] == 0.0
     assert audit["vehicle_kinetic_j"] == 0.0 and audit["rotating_kinetic_j"] == 0.0
     assert 0.0 < audit["shift_kinetic_j"] < 0.01 * fuel
-    assert run.warnings == [] and abs(audit["unaccounted_j"]) < QUASI_STATIC_CLOSURE_FRAC * fuel
+    assert run.warnings == () and abs(audit["unaccounted_j"]) < QUASI_STATIC_CLOSURE_FRAC * fuel
 
 
 def test_the_quasi_static_vehicle_kinetic_energy_is_half_m_v_squared_of_a_cycle_ending_in_motion(car):
@@ -105,17 +105,18 @@ def test_a_quasi_static_audit_with_a_term_left_out_does_not_close(car, omitted):
 
 def test_the_driver_follows_the_trace_without_stalling(both_modes):
     forward, _ = both_modes
-    c = forward.columns
-    assert forward.warnings == []  # no missed trace, stall or over-speed
+    c = {"time_s": forward.time_s, **forward.signals}
+    assert forward.warnings == ()  # no missed trace, stall or over-speed
     assert forward.kpis["trace_rms_error_m_s"] < 0.5 / 3.6
-    assert forward.kpis["distance_m"] == pytest.approx(forward.cycle.distance_m, rel=2e-3)
+    assert forward.kpis["distance_m"] == pytest.approx(forward.provenance["cycle"].distance_m, rel=2e-3)
     assert np.all(c["speed_m_s"] >= 0.0) and np.all(c["engine_speed_rad_s"] > 600 * np.pi / 30)
     top = c["gear_count"] == 6
     assert np.mean(c["locked_frac"][top]) > 0.9  # the lock-up clutch closes in top gear
 
 
 def test_a_car_at_rest_is_held_by_its_brakes(forward_runs):
-    c = forward_runs("wltc_class3b").columns
+    run = forward_runs("wltc_class3b")
+    c = {"time_s": run.time_s, **run.signals}
     idle = c["time_s"] < 11.0  # WLTC 3b stands for its first 11 s
     assert np.all(c["speed_m_s"][idle] == 0.0)
     assert c["fuel_flow_kg_s"][idle].min() > 0.0  # the engine idles against the converter
@@ -201,7 +202,7 @@ def test_a_trace_at_uneven_times_runs_as_the_same_trace_on_its_common_grid(car):
                                  grade_frac=full.grade_frac[keep])
     even = dataclasses.replace(full, time_s=full.time_s[:301], speed_m_s=linear, grade_frac=full.grade_frac[:301])
     resampled, reference = drives.run_quasi_static(car, uneven), drives.run_quasi_static(car, even)
-    assert len(resampled.columns["time_s"]) == 300
+    assert len(resampled.time_s) == 300
     assert resampled.kpis["fuel_kg"] == pytest.approx(reference.kpis["fuel_kg"], rel=1e-12)
     assert resampled.kpis["distance_m"] == pytest.approx(uneven.distance_m, rel=1e-12)
 

@@ -45,7 +45,7 @@ def test_on_a_dry_road_it_pulls_as_the_rigid_car_and_the_audit_closes_with_the_n
     assert run.kpis["time_0_100_km_h_s"] == pytest.approx(11.6, rel=0.03)
     assert 0.0 < audit["tyre_slip_j"] < 0.01 * fuel and 0.0 < audit["shaft_loss_j"] < 0.01 * fuel
     assert abs(audit["unaccounted_j"]) < 1e-3 * fuel
-    assert run.warnings == []
+    assert run.warnings == ()
 
 
 def test_on_ice_the_traction_limit_holds_the_acceleration_and_the_wheels_spin(pull):
@@ -53,7 +53,7 @@ def test_on_ice_the_traction_limit_holds_the_acceleration_and_the_wheels_spin(pu
     faster than 0.1 × 0.6 g; its wheels spin the engine up to the rev limiter, and the tyres'
     slip takes more of the work than the vehicle's speed does."""
     run = pull(0.1)
-    c = run.columns
+    c = {"time_s": run.time_s, **run.signals}
     moving = c["time_s"] > 1.0
     acceleration = np.diff(c["speed_m_s"][moving]) / np.diff(c["time_s"][moving])
     limit = 0.1 * 0.6 * STANDARD_GRAVITY_M_S2

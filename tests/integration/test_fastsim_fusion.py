@@ -26,7 +26,7 @@ def _fuel_mj(run, vehicle):
 @pytest.mark.parametrize("cycle", sorted(FASTSIM_FUEL_MJ))
 def test_quasi_static_fuel_is_within_two_percent_of_fastsim(fusion, cycle):
     run = drives.run_quasi_static(fusion, drive_cycles.load(cycle))
-    assert run.warnings == []
+    assert run.warnings == ()
     assert _fuel_mj(run, fusion) == pytest.approx(FASTSIM_FUEL_MJ[cycle], rel=0.02)
 
 
@@ -37,10 +37,10 @@ def forward_udds(fusion):
 
 def test_the_automated_manual_car_launches_shifts_and_follows_udds(fusion, forward_udds):
     run = forward_udds
-    c = run.columns
-    assert run.warnings == []
+    c = {"time_s": run.time_s, **run.signals}
+    assert run.warnings == ()
     assert run.kpis["trace_rms_error_m_s"] < 0.5 / 3.6
-    assert run.kpis["distance_m"] == pytest.approx(run.cycle.distance_m, rel=2e-3)
+    assert run.kpis["distance_m"] == pytest.approx(run.provenance["cycle"].distance_m, rel=2e-3)
     assert set(np.unique(c["gear_count"])) >= {1.0, 2.0, 3.0, 4.0}
     assert _fuel_mj(run, fusion) == pytest.approx(FASTSIM_FUEL_MJ["udds"], rel=0.02)
     assert abs(run.audit["unaccounted_j"]) < 5e-3 * run.audit["fuel_energy_j"]  # the energy audit closes
@@ -49,7 +49,7 @@ def test_the_automated_manual_car_launches_shifts_and_follows_udds(fusion, forwa
 def test_at_rest_the_clutch_is_open_and_the_engine_burns_for_its_accessories(fusion, forward_udds):
     """Standing, the idling engine gives the accessories' 700 W and nothing else, so its fuel power
     is 700 W over the efficiency at 700 W / 130.5 kW, 0.12 + 0.04 (0.00536 - 0.005) / 0.01."""
-    c = forward_udds.columns
+    c = {"time_s": forward_udds.time_s, **forward_udds.signals}
     standing = (c["time_s"] > 5.0) & (c["time_s"] < 19.0)  # UDDS stands for its first 20 s
     engine = fusion.params["engine"]
     efficiency = 0.12 + 0.04 * (700.0 / 130.5e3 - 0.005) / 0.01
@@ -66,7 +66,7 @@ def test_a_wide_open_throttle_pull_holds_the_engine_at_full_load(fusion, forward
 
     udds = drive_cycles.load("udds")  # a pull as long as UDDS runs on the simulation compiled for it
     run = drives.run_forward(fusion, drives.wide_open_throttle(udds.duration_s - drives.WOT_HOLD_S))
-    c, engine = run.columns, fusion.params["engine"]
+    c, engine = {"time_s": run.time_s, **run.signals}, fusion.params["engine"]
     shifted = c["time_s"][np.flatnonzero(np.diff(c["gear_count"])) + 1]
     settled = np.array([np.all((t - shifted < 0.0) | (t - shifted > 1.5)) for t in c["time_s"]])
     steady = settled & (c["locked_frac"] == 1.0) & (c["time_s"] > 3.0)

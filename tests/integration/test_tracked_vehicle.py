@@ -55,7 +55,7 @@ def test_the_curves_and_the_fuel_map_are_the_engine_presets_steady_running(track
 def test_the_pull_reaches_32_km_h_with_its_turbo_lagging_and_the_audit_closes(standard):
     """At launch the boost is low and the smoke limiter holds the torque well under the full-load
     curve (the turbo lag of Luo et al. Figure 7); the energy audit closes within 0.5 %."""
-    c = standard.columns
+    c = {"time_s": standard.time_s, **standard.signals}
     assert 4.0 < standard.kpis["time_0_32_km_h_s"] < 12.0
     assert not any("stalled" in w or "over-sped" in w for w in standard.warnings)
     launch = (c["time_s"] > 1.0) & (c["speed_m_s"] < 2.0)
@@ -91,7 +91,7 @@ def test_the_steady_maps_quasi_statically_agree_with_the_dynamic_engine_on_a_gen
     trip = DriveCycle("short-trip", time_s, speed_m_s, np.zeros_like(time_s), "to 25 km/h and back to rest",
                       "enginelab tests", "MIT (part of enginelab)")
     dynamic, steady = drives.run_forward(tracked, trip), drives.run_quasi_static(mapped, trip)
-    assert dynamic.warnings == [] and steady.warnings == []
+    assert dynamic.warnings == () and steady.warnings == ()
     assert dynamic.kpis["fuel_kg"] == pytest.approx(steady.kpis["fuel_kg"], rel=0.03)
 
 

@@ -15,6 +15,7 @@ import functools
 import numpy as np
 
 from ..assemblies.vehicle import engine_kind, vehicle_coupling
+from ..core.results import Result
 from ..errors import ParameterError, Problem
 from ..physics.fuels import fuel as fuel_properties
 from ..presets import Preset
@@ -46,24 +47,6 @@ ACCELERATION_TIMES_KM_H = {"time_0_32_km_h_s": (0.0, 32.0), "time_0_100_km_h_s":
 _CO2_PER_CARBON = 44.0095 / 12.011  # molar masses of CO2 and C, g/mol (IUPAC)
 _US_GALLON_M3 = 3.785411784e-3
 _MILE_M = 1609.344
-
-
-@dataclasses.dataclass(frozen=True)
-class DriveRun:
-    """A run's columns (SI, numpy arrays: ``time_s``, ``duration_s`` (the time a row stands for: the
-    step to the next point forward, the interval quasi-statically), ``target_speed_m_s`` and
-    :data:`COLUMNS`), its
-    key figures (SI; None where a figure has no meaning, as fuel per distance when the vehicle did
-    not move) and what went wrong (a missed trace, a stall, an over-speed), in words."""
-
-    mode: str
-    vehicle: str
-    cycle: DriveCycle
-    columns: dict[str, np.ndarray]
-    kpis: dict[str, float]
-    warnings: list[str]
-    #: where the fuel's energy went, J (see :func:`_audit`)
-    audit: dict[str, float]
 
 
 def _audit(fuel_j, brake_j, accessory_j, engine_kinetic_j, coupling_in_j, coupling_out_j, coupling_stored_j,
@@ -144,7 +127,7 @@ def _simulation(system, step_s: float, duration_s: float, output_step_s: float, 
 
 
 def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float = FORWARD_STEP_S,
-                output_step_s: float = 0.1, progress=None, compile_params: bool = False) -> DriveRun:
+                output_step_s: float = 0.1, progress=None, compile_params: bool = False) -> Result:
     """The vehicle driven through the cycle by its driver, integrated with fixed steps of ``step_s``.
     ``compile_params``: the parameters compiled in as constants, which XLA folds: the run about 1.5
     times faster and compiled sooner, but compiled again for other parameters (the command line's
@@ -168,7 +151,7 @@ def run_forward(vehicle: Preset, cycle: DriveCycle, params=None, step_s: float =
     if np.any(over := np.asarray(result["engine.overspeed_frac"]) > 0.5):
         warnings.append(f"the engine over-sped at {columns['time_s'][np.argmax(over)]:.1f} s")
     return _finished("forward", vehicle, cycle, columns, distance, fuel_kg, warnings + audit_warnings(audit, step_s),
-                     audit)
+                     audit, result.metadata)
 
 
 def audit_warnings(audit: dict[str, float], step_s: float) -> list[str]:
@@ -303,7 +286,7 @@ def quasi_static_table(vehicle: Preset, cycle: DriveCycle, params=None) -> dict[
             "duration_s": np.diff(cycle.time_s)}
 
 
-def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRun:
+def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> Result:
     """The powertrain worked back from the cycle (:mod:`enginelab.assemblies.quasi_static`)."""
     if cycle.name == WOT_NAME:
         raise ParameterError(Problem("mode", "quasi-static", "a wide-open-throttle pull runs forward only: the "
@@ -323,7 +306,8 @@ def run_quasi_static(vehicle: Preset, cycle: DriveCycle, params=None) -> DriveRu
         times = table["time_s"][missed]
         warnings.append(f"the engine could not give the trace's power in {missed.sum()} intervals, from "
                         f"{times[0]:.0f} s to {times[-1]:.0f} s")
-    return _finished("quasi-static", vehicle, cycle, columns, distance, fuel_kg, warnings, audit)
+    return _finished("quasi-static", vehicle, cycle, columns, distance, fuel_kg, warnings, audit,
+                     {"integrator": "euler", "step_s": float(np.min(table["duration_s"]))})
 
 
 def quasi_static_audit(table: dict[str, np.ndarray], speed_m_s, params) -> dict[str, float]:
@@ -358,7 +342,13 @@ def quasi_static_audit(table: dict[str, np.ndarray], speed_m_s, params) -> dict[
 
 
 def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: float, fuel_kg: float,
-              warnings: list[str], audit: dict[str, float]) -> DriveRun:
+              warnings: list[str], audit: dict[str, float], metadata: dict) -> Result:
+    """A drive run's Result: its columns (SI: ``duration_s``, the time a row stands for, the step
+    to the next point forward or the interval quasi-statically; ``target_speed_m_s`` and
+    :data:`COLUMNS`) over ``time_s``, its key figures (None where a figure has no meaning, as fuel
+    per distance when the vehicle did not move), what went wrong (a missed trace, a stall, an
+    over-speed) in words, the energy audit (:func:`_audit`), and the vehicle, cycle and mode that
+    made it."""
     properties = fuel_properties(vehicle.fuel)
     volume_m3 = fuel_kg / properties.density_kg_m3
     pull = cycle.name == WOT_NAME
@@ -386,12 +376,14 @@ def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: flo
         warnings = [*warnings, f"trace missed (speed off by more than {MISSED_SPEED_M_S * 3.6:.1f} km/h for over "
                     f"{MISSED_FOR_S:g} s) at " + ", ".join(point(i) for i in where[:5])
                     + (f" and {len(where) - 5} more" if len(where) > 5 else "")]
-    return DriveRun(mode, vehicle.name, cycle, columns, kpis, warnings, audit)
+    return Result(columns["time_s"], {k: v for k, v in columns.items() if k != "time_s"}, metadata, kpis=kpis,
+                  warnings=tuple(warnings), audit=audit, provenance={"vehicle": vehicle.name, "cycle": cycle,
+                                                                      "mode": mode})
 
 
-def time_in_gear_s(run: DriveRun) -> dict[int, float]:
-    """The time the run spent in each gear."""
-    durations, gears = run.columns["duration_s"], run.columns["gear_count"].astype(int)
+def time_in_gear_s(run: Result) -> dict[int, float]:
+    """The time a drive run spent in each gear."""
+    durations, gears = run["duration_s"], run["gear_count"].astype(int)
     return {int(g): float(durations[gears == g].sum()) for g in np.unique(gears)}
 
 

@@ -40,7 +40,7 @@ class Mode(str, Enum):
     quasi_static = "quasi-static"
 
 
-#: the key figures: table label, key of ``DriveRun.kpis``, conversion from SI
+#: the key figures: table label, key of the run's ``kpis``, conversion from SI
 DRIVE_KPIS = [("distance [km]", "distance_m", lambda v: v / 1e3), ("fuel [kg]", "fuel_kg", lambda v: v),
               ("fuel [L/100 km]", "fuel_l_100km", lambda v: v), ("fuel economy [mpg US]", "fuel_economy_mpg",
                                                                  lambda v: v),
@@ -53,7 +53,7 @@ DRIVE_KPIS = [("distance [km]", "distance_m", lambda v: v / 1e3), ("fuel [kg]", 
                                                                        lambda v: v * 3.6)]
 
 
-#: the energy audit's rows: table label, key of ``DriveRun.audit``
+#: the energy audit's rows: table label, key of the run's ``audit``
 AUDIT_ROWS = [("fuel energy", "fuel_energy_j"), ("engine losses", "engine_loss_j"), ("accessories", "accessory_j"),
               ("engine's kinetic energy, change", "engine_kinetic_j"),
               ("converter or clutch losses", "coupling_loss_j"), ("gearbox losses", "gearbox_loss_j"),
@@ -136,14 +136,15 @@ def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[P
     rows = [[label, "—" if run.kpis[key] is None else convert(run.kpis[key])]
             for label, key, convert in DRIVE_KPIS if key in run.kpis]
     record = {**provenance, "kpis": run.kpis, "energy_audit_j": run.audit, "time_in_gear_s": time_in_gear_s(run),
-              "warnings": run.warnings, "metadata": chosen.metadata, "versions": versions()}
+              "warnings": list(run.warnings), "metadata": chosen.metadata, "versions": versions()}
     if fmt is OutputFormat.json:
         print_json(record)
     elif fmt is OutputFormat.csv:
         sys.stdout.write(csv_text(["quantity", "value"], rows))
     else:
         note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
-        console.print(rich_table(f"{chosen.name} on {run.cycle.name}, {run.mode}{note}", ["quantity", "value"], rows))
+        title = f"{chosen.name} on {run.provenance['cycle'].name}, {run.provenance['mode']}{note}"
+        console.print(rich_table(title, ["quantity", "value"], rows))
         fuel = run.audit["fuel_energy_j"]
         if fuel > 0.0:
             audit = [[label, round(run.audit[key] / 1e6, 3) + 0.0, round(100.0 * run.audit[key] / fuel, 2) + 0.0]
@@ -153,9 +154,7 @@ def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[P
             console.print(f"[bold yellow]warning:[/] {escape(warning)}")
     if folder is None:
         return
-    import pandas as pd
-
-    frame = pd.DataFrame(run.columns)
+    frame = run.to_pandas().reset_index()
     if data is DataFormat.parquet:
         buffer = frame.to_parquet()
         atomic_write(folder / f"{stem}.parquet", buffer)

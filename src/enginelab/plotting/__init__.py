@@ -111,13 +111,13 @@ def drive_trace(run, path: Path) -> Path:
     from ..analysis.drives import ACCELERATION_TIMES_KM_H, WOT_NAME
 
     plt = _pyplot()
-    c = run.columns
+    c, made = {"time_s": run.time_s, **run.signals}, run.provenance
     fig, (ax_v, ax_g, ax_c) = plt.subplots(3, 1, figsize=(11, 7), sharex=True,
                                            gridspec_kw={"height_ratios": [3, 1, 1]})
-    pull = run.cycle.name == WOT_NAME
+    pull = made["cycle"].name == WOT_NAME
     if not pull:
-        ax_v.plot(c["time_s"], c["target_speed_m_s"] * 3.6, color="0.6", lw=2.5, label=f"{run.cycle.name} (trace)")
-    ax_v.plot(c["time_s"], c["speed_m_s"] * 3.6, color="C0", lw=1.0, label=f"vehicle ({run.mode})")
+        ax_v.plot(c["time_s"], c["target_speed_m_s"] * 3.6, color="0.6", lw=2.5, label=f"{made['cycle'].name} (trace)")
+    ax_v.plot(c["time_s"], c["speed_m_s"] * 3.6, color="C0", lw=1.0, label=f"vehicle ({made['mode']})")
     economy = ("did not move" if run.kpis["fuel_l_100km"] is None else
                f"{run.kpis['fuel_l_100km']:.2f} L/100 km, {run.kpis['co2_g_km']:.0f} g CO₂/km")
     if pull:
@@ -126,7 +126,8 @@ def drive_trace(run, path: Path) -> Path:
         economy = ", ".join(times) or "no acceleration time reached"
         for _, high in ACCELERATION_TIMES_KM_H.values():
             ax_v.axhline(high, color="C3", lw=0.6, ls=":")
-    ax_v.set(ylabel="speed [km/h]", title=f"{run.vehicle} on {run.cycle.title or run.cycle.name}: {economy}")
+    trace = made["cycle"].title or made["cycle"].name
+    ax_v.set(ylabel="speed [km/h]", title=f"{made['vehicle']} on {trace}: {economy}")
     ax_v.legend(fontsize=8, loc="upper left")
     ax_g.step(c["time_s"], c["gear_count"], where="post", color="C1", lw=1.0)
     ax_g.set(ylabel="gear")
@@ -165,11 +166,12 @@ def operating_points(run, engine, engine_params, path: Path) -> Path:
     ax.plot(rpm, full, color="k", lw=1.5, label="full load")
     ax.plot(rpm, np.interp(grid_speed, p.curve_speed_rad_s, p.motoring_torque_nm), color="k", lw=1, ls="--",
             label="motoring")
-    c = run.columns
+    c, made = run.signals, run.provenance
     ax.scatter(c["engine_speed_rad_s"] * 60 / (2 * np.pi), c["engine_torque_nm"], s=3, alpha=0.15, color="C0",
-               label=f"operating points ({run.mode})")
+               label=f"operating points ({made['mode']})")
     ax.set(xlabel="engine speed [rpm]", ylabel="brake torque [N·m]",
-           title=f"{run.vehicle} on {run.cycle.name}: operating points" + (" over BSFC [g/kWh]" if mapped else ""))
+           title=f"{made['vehicle']} on {made['cycle'].name}: operating points"
+           + (" over BSFC [g/kWh]" if mapped else ""))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     return _save(fig, path)
@@ -181,7 +183,7 @@ def drive_histograms(run, engine_params, path: Path) -> Path:
     from ..analysis.drives import time_in_gear_s
 
     plt = _pyplot()
-    p, c = engine_params, run.columns
+    p, c = engine_params, run.signals
     fig, (ax_g, ax_o) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [1, 2]})
     gears = time_in_gear_s(run)
     total = sum(gears.values())
@@ -199,7 +201,8 @@ def drive_histograms(run, engine_params, path: Path) -> Path:
     ax_o.plot(curve_rpm, p.motoring_torque_nm, color="k", lw=1, ls="--", label="motoring")
     ax_o.set(xlabel="engine speed [rpm]", ylabel="brake torque [N·m]", title="time over speed and torque")
     ax_o.legend(fontsize=8, loc="upper left")
-    fig.suptitle(f"{run.vehicle} on {run.cycle.name}, {run.mode}")
+    made = run.provenance
+    fig.suptitle(f"{made['vehicle']} on {made['cycle'].name}, {made['mode']}")
     return _save(fig, path)
 
 
