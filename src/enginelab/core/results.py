@@ -12,7 +12,7 @@ import json
 import jax
 import numpy as np
 
-from ..errors import unknown_choice
+from ..errors import ParameterError, unknown_choice
 from ..io import atomic_write
 from ..units import unit_of
 from .settling import Settling
@@ -176,7 +176,7 @@ class Result:
         import pandas as pd
 
         if table not in ("signals", "cycles"):
-            raise ValueError(unknown_choice("table", table, ["signals", "cycles"]).message)
+            raise ParameterError(unknown_choice("table", table, ["signals", "cycles"]))
         if table == "cycles":
             rows = len(next(iter(self.cycles.values()), ()))
             return pd.DataFrame({k: np.asarray(v) for k, v in self.cycles.items()},
@@ -224,7 +224,7 @@ class Result:
     def plot(self, names, path, title: str = "") -> None:
         """The signals ``names`` over time, one panel each labelled with its unit, written to ``path``
         (PNG, atomically)."""
-        from ..plotting import time_series
+        from .plots import time_series
 
         names = [names] if isinstance(names, str) else list(names)
         for name in names:
