@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import enginelab.components
+import enginelab.control
 from enginelab.core.component import Component
 from enginelab.core.system import System
 from enginelab.params import Params
@@ -19,8 +20,11 @@ from enginelab.units import unit_of
 
 
 def _all_components():
-    for module in pkgutil.iter_modules(enginelab.components.__path__):
-        importlib.import_module(f"enginelab.components.{module.name}")
+    """Every component class of the package: the components' layer and the controllers of the
+    control layer (which read an analysis, as the CA50 controller its heat release)."""
+    for package in (enginelab.components, enginelab.control):
+        for module in pkgutil.iter_modules(package.__path__):
+            importlib.import_module(f"{package.__name__}.{module.name}")
     found, stack = [], list(Component.__subclasses__())
     while stack:
         cls = stack.pop()
@@ -34,7 +38,8 @@ COMPONENTS = _all_components()
 
 # a plausible value for a signal, by its unit (pressures, temperatures, speeds, flows ...)
 TYPICAL = {"Pa": 0.8e5, "K": 320.0, "rad/s": 200.0, "kg/s": 0.02, "rad": 0.3, "N·m": 50.0, "1": 0.9, "V": 14.0,
-           "s": 2e-3, "kg": 1e-4, "W": 1e4, "m/s": 12.0, "m/s²": 0.5, "rad/s²": 2.0, "N": 600.0, "kg·m²": 0.2, "m": 0.3}
+           "s": 2e-3, "kg": 1e-4, "W": 1e4, "m/s": 12.0, "m/s²": 0.5, "rad/s²": 2.0, "N": 600.0, "kg·m²": 0.2, "m": 0.3,
+           "m³": 5e-4}
 
 
 def _typical(names):
@@ -125,7 +130,8 @@ def test_a_batch_along_the_last_axis_gives_each_member_its_single_result(cls):
     element-wise (nothing summed or stacked over an axis a batch may occupy)."""
     component, params = cls("part"), cls.Params()
     states, inputs = _states(component, params), _typical(cls.inputs)
-    batch = [jax.tree.map(lambda v: jnp.asarray(v, dtype=float) * FACTORS, tree) for tree in (params, states, inputs)]
+    batch = [jax.tree.map(lambda v: jnp.asarray(v, dtype=float)[..., None] * FACTORS, tree)
+             for tree in (params, states, inputs)]
     members = [[_member(tree, i) for tree in (params, states, inputs)] for i in range(len(FACTORS))]
 
     def evaluate(p, x, u):

@@ -72,7 +72,8 @@ def _report(runs: dict, loop, fmt_: OutputFormat, files: list[Path]):
     """The second half of each run: CA50's mean and spread, the ignition's, and the IMEP's
     coefficient of variation."""
     summary = {}
-    for label, run in runs.items():
+    for label, result in runs.items():
+        run = result.cycles
         late = slice(len(run["ca50_rad"]) // 2, None)
         imep = run["net_imep_pa"][late]
         summary[label] = {"ca50_mean_rad": float(np.mean(run["ca50_rad"][late])),
@@ -82,7 +83,7 @@ def _report(runs: dict, loop, fmt_: OutputFormat, files: list[Path]):
                           "imep_cov_ratio": float(np.std(imep) / np.mean(imep))}
     if fmt_ is OutputFormat.json:
         print_json({"target_ca50_rad": loop.target_ca50_rad, "gain_ratio": loop.gain_ratio, "summary": summary,
-                    "runs": {k: {n: v.tolist() for n, v in run.items()} for k, run in runs.items()},
+                    "runs": {k: {n: v.tolist() for n, v in run.cycles.items()} for k, run in runs.items()},
                     "files": [str(f) for f in files]})
         return
     header = ["run (second half)", "CA50 mean [°]", "CA50 std [°]", "ignition mean [°]", "ignition std [°]",

@@ -158,6 +158,10 @@ class CycleConditions(Params):
     ignition_rad: float = param(_deg(-25.0), doc="spark (SI) or start of injection (CI), from firing TDC")
     lambda_ratio: float = param(1.0, doc="air-fuel equivalence ratio λ of a premixed (SI) charge", gt=0.0)
     fuel_per_cycle_kg: float = param(0.0, doc="fuel injected per cycle (CI)", ge=0.0)
+    burn_delay_rad: float = param(0.0, doc="this cycle's burn starting later than its Wiebe starts say "
+                                  "(cycle-to-cycle variation)")
+    burn_duration_ratio: float = param(1.0, doc="this cycle's burn lasting this factor of its Wiebe durations "
+                                       "(cycle-to-cycle variation)", gt=0.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -326,9 +330,9 @@ def signals(model: CylinderModel, p: CylinderParams, c: CycleConditions, angle_r
     exhaust = valve("exhaust", c.exhaust_pressure_pa, c.exhaust_temperature_k, 1.0)
 
     start = latched[_L["start_of_combustion_rad"]]
-    scale = duration_scale_ratio(p, c)
+    scale = duration_scale_ratio(p, c) * c.burn_duration_ratio
     burn_rate = combustion.multi_wiebe_burn_rate_per_rad(
-        angle_rad, p.wiebe_share_frac, tuple(start + s for s in p.wiebe_start_rad),
+        angle_rad, p.wiebe_share_frac, tuple(start + c.burn_delay_rad + s for s in p.wiebe_start_rad),
         tuple(d * scale for d in p.wiebe_duration_rad), p.wiebe_shape_ratio, p.wiebe_completeness_ratio)
     fuel_kg = burnable_fuel_kg(model, c, latched[_L["trapped_fresh_kg"]])
     burn = single_zone.burn_stream(fuel_kg * burn_rate, fuel.lower_heating_value_j_kg, fuel.stoichiometric_afr_ratio,
@@ -439,7 +443,8 @@ def initial_state(model: CylinderModel, p: CylinderParams, c: CycleConditions):
 
 #: the operating point's fields, which are the cylinder's inputs
 CONDITIONS = ("speed_rad_s", "intake_pressure_pa", "intake_temperature_k", "exhaust_pressure_pa",
-              "exhaust_temperature_k", "ambient_pressure_pa", "ignition_rad", "lambda_ratio", "fuel_per_cycle_kg")
+              "exhaust_temperature_k", "ambient_pressure_pa", "ignition_rad", "lambda_ratio", "fuel_per_cycle_kg",
+              "burn_delay_rad", "burn_duration_ratio")
 #: the signals of :func:`signals` a cylinder outputs (its temperature is a state)
 OUTPUTS = ("pressure_pa", "volume_m3", "mass_kg", "burned_mass_frac", "burn_rate_per_rad", "fuel_heat_rate_j_rad",
            "wall_heat_rate_j_rad", "intake_flow_kg_rad", "exhaust_flow_kg_rad", "heat_transfer_coefficient_w_m2k")
@@ -559,7 +564,7 @@ def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state
     720°/``steps_per_cycle`` from ``state`` and ``latched`` at crank angle ``start_rad``, through
     the core's run (:func:`bench`; under ``jit``, ``vmap`` and ``grad``): the angles, the states at
     every angle [points, states] and the latched values there [points, latched]."""
-    inputs, start = _inputs_and_start(c, state, latched, start_rad)
+    inputs, start = inputs_and_start(c, state, latched, start_rad)
     result = bench(model, steps, steps_per_cycle, method).solve({"shaft": DynamometerParams(), "cylinder": p}, inputs,
                                                                 start)
     return result["crank_angle_rad"] + start_rad, _stacked(result, STATES), _stacked(result, LATCHED)
@@ -607,7 +612,7 @@ def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, 
     to 1e-10, 0.11 s for the fixed four cycles this replaced)."""
     x, latched = initial_state(model, p, c) if guess is None else guess
     x = x.at[jnp.asarray([_S[name] for name in INTEGRALS])].set(0.0)
-    inputs, start = _inputs_and_start(c, x, latched, CYCLE_START_RAD)
+    inputs, start = inputs_and_start(c, x, latched, CYCLE_START_RAD)
     mass = x[_S["fresh_kg"]] + x[_S["burned_kg"]]
     scale = {"cylinder.fresh_kg": mass, "cylinder.burned_kg": mass, "cylinder.temperature_k": x[_S["temperature_k"]]}
     found = periodic_steady_state(bench(model, steps_per_cycle, steps_per_cycle, method, every_step=False),
@@ -717,7 +722,7 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     }
 
 
-def _inputs_and_start(c: CycleConditions, state, latched, start_rad) -> tuple[dict, dict]:
+def inputs_and_start(c: CycleConditions, state, latched, start_rad) -> tuple[dict, dict]:
     """The external inputs of :func:`bench`'s system at the operating point, and its states at the
     start: the cylinder's, and the crank angle."""
     inputs = {"shaft.set_speed_rad_s": c.speed_rad_s,
@@ -772,7 +777,7 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
         except (ValueError, RuntimeError) as error:  # the run of one cycle from the guess says where
             if not diverged(error):
                 raise
-    inputs, start = _inputs_and_start(c, *start, CYCLE_START_RAD)
+    inputs, start = inputs_and_start(c, *start, CYCLE_START_RAD)
     try:
         result = bench(model, (cycles or 1) * steps_per_cycle, steps_per_cycle).run(
             {"shaft": DynamometerParams(), "cylinder": p}, inputs, start)

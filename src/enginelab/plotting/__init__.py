@@ -397,10 +397,12 @@ def heat_release_analysis(analysis: dict, folder: Path) -> list[Path]:
 
 def ignition_control(runs: dict, target_rad: float, path: Path) -> Path:
     """CA50 and the ignition angle over the cycles of closed-loop ignition control, for each run
-    (label -> the arrays of :func:`enginelab.control.ignition_control.run`), with the target."""
+    (label -> the Result of :func:`enginelab.control.ignition_control.run`, whose per-cycle table is
+    drawn), with the target."""
     plt = _pyplot()
     fig, (ax_ca50, ax_ignition, ax_imep) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
-    for label, run in runs.items():
+    for label, result in runs.items():
+        run = result.cycles
         cycles = np.arange(1, len(run["ca50_rad"]) + 1)
         ax_ca50.plot(cycles, np.degrees(run["ca50_rad"]), marker=".", lw=0.8, label=label)
         ax_ignition.plot(cycles, np.degrees(run["ignition_rad"]), lw=1.0, label=label)
