@@ -29,44 +29,12 @@ import numpy as np
 
 from ..errors import ParameterError, Problem, SimulationError, unknown_choice
 from ..params import bounds_text, violates
-from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step, switched_by_update
-from .preparation import prepared
+from . import loops, recording
+from .integrators import ADAPTIVE, METHODS
+from .layout import Layout
 from .results import STOP, STOP_STATES, STOP_TIME, STOPS_LEFT, Result
+from .stepping import Stepping
 from .system import System, SystemParams
-from .tangent import run_steps
-
-
-class _Layout:
-    """Named values of declared shapes (scalars by default) packed into one vector along its first
-    axis; a batch occupies the axes after the value's own."""
-
-    def __init__(self, names: tuple[str, ...], shapes: Mapping[str, tuple[int, ...]]):
-        self.names, self.shapes = names, {n: tuple(shapes.get(n, ())) for n in names}
-        sizes = [math.prod(self.shapes[n]) for n in names]
-        self.offsets = dict(zip(names, np.cumsum([0, *sizes[:-1]]).tolist()))
-        self.sizes, self.size = dict(zip(names, sizes)), sum(sizes)
-
-    def pack(self, values: Mapping[str, object], batch: tuple[int, ...]) -> jax.Array:
-        """One vector [entries, *batch] of the values, each broadcast to its shape and the batch."""
-        if not self.names:
-            return jnp.zeros((0, *batch))
-        parts = []
-        for name in self.names:
-            value, shape = jnp.asarray(values[name], dtype=float), self.shapes[name]
-            extra = value.shape[len(shape):]  # the batch axes come after the value's own shape
-            value = jnp.broadcast_to(value.reshape(*shape, *(1,) * (len(batch) - len(extra)), *extra), (*shape, *batch))
-            parts.append(value.reshape(self.sizes[name], *batch))
-        return jnp.concatenate(parts)
-
-    def unpack(self, vector) -> dict:
-        return {n: (vector[self.offsets[n]] if not self.shapes[n] else
-                    vector[self.offsets[n]:self.offsets[n] + self.sizes[n]].reshape(*self.shapes[n], *vector.shape[1:]))
-                for n in self.names}
-
-    def batch_shape(self, values: Mapping[str, object]) -> tuple[int, ...]:
-        """The batch axes of these values (what follows each value's declared shape)."""
-        return jnp.broadcast_shapes(*(jnp.shape(values[n])[len(self.shapes[n]):] for n in self.names))
-
 
 #: steps run in one block when a system has events: a block where an event was crossed is run again
 #: from its first crossed chunk, with steps that locate it (midsize-6at through WLTC 3b: 32 steps
@@ -80,16 +48,6 @@ SEGMENT_STEPS = 16384
 #: steps of a segment of ``run`` for a system that may end early (stop events): it goes no further
 #: than the segment it ended in
 STOP_SEGMENT_STEPS = 1024
-#: recorded points whose outputs are evaluated together (vectorised) after the run
-OUTPUT_BATCH = 4096
-#: the most states whose fixed-step run is differentiated by its tangent-linear recurrence
-#: (:mod:`enginelab.core.tangent`, an n×n Jacobian a step); a larger one by JAX's own rule, one
-#: tangent a direction. The mean-value engines (4-10 states) gain 3-5× by the recurrence; the
-#: crank-angle cylinder (15) compiles its derivatives 2-4× longer by it (jvp of its IMEP over two
-#: cycles: 47 s against 13 s; grad 34 s against 24 s) for runs 1.4-2.8× shorter
-TANGENT_MAX_STATES = 12
-
-
 #: what a traced run's error says of a state that stopped being finite (see :func:`diverged`)
 DIVERGED = "diverged (not finite)"
 
@@ -230,10 +188,10 @@ class Simulation:
                                          f"{MAX_RECORDED_BYTES / 2**30:g} GiB a run may hold: a shorter run or a "
                                          "longer step; in Python also fewer points (output_step_s) or signals "
                                          "(record)"))
-        self._states = _Layout(continuous, system.shapes)
-        self._discrete = _Layout(system.discrete_states + stop_states, system.shapes)
-        self._carried = _Layout(continuous + system.discrete_states + stop_states, system.shapes)
-        self._recorded = _Layout(self.signal_names, system.shapes)
+        self._states = Layout(continuous, system.shapes)
+        self._discrete = Layout(system.discrete_states + stop_states, system.shapes)
+        self._carried = Layout(continuous + system.discrete_states + stop_states, system.shapes)
+        self._recorded = Layout(self.signal_names, system.shapes)
         self._metadata = {"integrator": self.method, "system": system.name,
                           **({"step_rad": self.step_s, "independent": "crank_angle_rad", "speed": _crank_speed}
                              if _crank_speed else {"step_s": self.step_s, "independent": "time_s"}),
@@ -317,10 +275,10 @@ class Simulation:
         prepared values are then not bundled: a bundle's tangent is one array, so a derivative by one
         parameter would carry a tangent of every prepared value through every step (grad 3-4 times
         dearer, measured). ``forward_mode``: the adaptive solves are differentiated by ``jax.jvp``
-        (see :meth:`sensitivities`)."""
-        system, dt, count = self.system, self.step_s, self._states.size
+        (see :meth:`sensitivities`). The steps are :class:`~enginelab.core.stepping.Stepping`'s, the
+        loop :func:`~enginelab.core.loops.history`, the table :func:`~enginelab.core.recording.table`."""
+        system, count = self.system, self._states.size
         segment = offset is not None
-        first = offset if segment else 0  # the index of the first step
         chunks = (self._segment_steps if segment else self.steps) // self._decimation
         if segment:
             initial, batch = initial_state, ()
@@ -331,185 +289,9 @@ class Simulation:
                                          *(jnp.shape(v)[1 + len(system.shapes.get(k, ())):] for k, v in inputs.items()
                                            if jnp.ndim(v) > len(system.shapes.get(k, ()))))  # (B,) in a batch
             initial = self._carried.pack(start, batch)
-
-        angle = self._crank_speed is not None
-
-        def named(x, discrete):
-            return {**self._states.unpack(x), **discrete}
-
-        def time_of(point, states):  # the independent variable is the time, or the crank angle with time a state
-            return states["time_s"] if angle else point
-
-        def inputs_at(index, given=inputs):  # an input is a constant or one value per step; after the last
-            values = {}  # step it is held
-            for name, v in given.items():
-                shape = system.shapes.get(name, ())
-                v = v[jnp.minimum(index, len(v) - 1)] if jnp.ndim(v) > len(shape) else v
-                values[name] = v.reshape(*shape, *(1,) * len(batch)) if shape else v  # batch axes after its own
-            return values
-
-        def running(discrete):  # whether no stop event has ended the run (which then holds its states)
-            return discrete[STOP] == 0.0 if self._stops else True
-
-        def step_of(params, given, vector, index, located):  # one step (see step_function for its preparation)
-            def derivative(point, x, u, discrete):
-                states = named(x, discrete)
-                t = time_of(point, states)
-                rates = system.rhs(t, states, u, params)
-                if not angle:
-                    vector = self._states.pack(rates, batch)
-                else:  # dx/dα = (dx/dt) / ω, dt/dα = 1 / ω: the vector of time rates divided at once (a
-                    # division of each rate before packing costs a kernel each)
-                    speed = {**states, **system.output(t, states, u, params)}[self._crank_speed]
-                    vector = self._states.pack({**rates, "time_s": jnp.ones_like(speed)}, batch) / speed
-                return jnp.where(running(discrete), vector, 0.0) if self._stops else vector
-
-            def conditions(point, x, u, discrete):
-                states = named(x, discrete)
-                values = system.event_conditions(time_of(point, states), states, u, params)
-                # a run that has ended holds every condition at 1: none crosses again
-                return {k: jnp.where(running(discrete), v, 1.0) for k, v in values.items()} if self._stops else values
-
-            def effects(point, x, u, discrete):
-                states = self._states.unpack(x)
-                t = time_of(point, states)
-                out = system.on_events(t, states, discrete, u, params)
-                for index, name in enumerate(self._stops):  # a stop event ends the run, at its time
-                    new_x, new_d = out[name]
-                    left = discrete[STOPS_LEFT] - (1.0 if name == self._stop_at else 0.0)
-                    ends = running(discrete) & ((left <= 0.0) | (name != self._stop_at))
-                    out[name] = (new_x, {**new_d, STOPS_LEFT: left, STOP: jnp.where(ends, index + 1.0, discrete[STOP]),
-                                         STOP_TIME: jnp.where(ends, t, discrete[STOP_TIME])})
-                return {event: (self._states.pack({**states, **new_x}, batch), new_d)
-                        for event, (new_x, new_d) in out.items()}
-
-            def advance(t, x, discrete, u, u_next, located):
-                if self.method in ADAPTIVE:
-                    return adaptive_step(self.method, derivative, conditions, effects, system.events, t, x, discrete, u,
-                                         u_next, dt, **self._tolerances, forward_mode=forward_mode), False
-                if located:
-                    return fixed_step(self.method, derivative, conditions, effects, system.events, t, x, discrete, u,
-                                      u_next, dt, self._tolerances["max_events"]), False
-                end = runge_kutta_step(self.method, derivative, t, x, discrete, u, u_next, dt)
-                if not system.events:
-                    return (end, discrete), False
-                before, after = conditions(t, x, u, discrete), conditions(t + dt, end, u_next, discrete)
-                return (end, discrete), crossed_any(before, after, system.events)
-
-            t = (first + index) * dt
-            u, u_next = inputs_at(index, given), inputs_at(index + 1, given)
-            discrete = self._discrete.unpack(vector[count:])
-            (x, discrete), crossed = advance(t, vector[:count], discrete, u, u_next, located)
-            due = {name: (first + index + 1) % period == 0 for name, period in self._periods.items() if period > 1}
-            before = (x, discrete)
-            x, discrete = system.update(time_of(t + dt, self._states.unpack(x)), self._states.unpack(x), discrete,
-                                        u_next, params, due)
-            if self._stops:  # an ended run holds its states
-                x, discrete = jax.tree.map(functools.partial(jnp.where, running(before[1])), (x, discrete),
-                                           (self._states.unpack(before[0]), before[1]))
-            if system.events and self.method in METHODS:
-                (x, discrete), switched = switched_by_update(conditions, effects, system.events, t + dt, before,
-                                                             (self._states.pack(x, batch), discrete), u_next, located)
-                x, crossed = self._states.unpack(x), crossed | switched
-            return self._carried.pack({**x, **discrete}, batch), crossed
-
-        # the step, with what depends on the parameters alone prepared now, outside the loop (with
-        # parameters compiled in XLA folds that itself)
-        def step_function(located, params=params, given=inputs, differentiated=traced):
-            if self.fixed_params is not None or not self._prepare:
-                function = functools.partial(step_of, params, given, located=located)
-            else:
-                index = jax.ShapeDtypeStruct((), jnp.arange(1).dtype)
-                function = prepared(lambda pu, vector, i: step_of(*pu, vector, i, located), (params, given), initial,
-                                    index, bundle=not differentiated)
-            # reverse mode saves only the states of each step and recomputes the step's intermediate
-            # values when it goes back (idle-4, 10 000 steps: a gradient 65-80 -> 23 forward runs)
-            return jax.checkpoint(function, prevent_cse=False) if differentiated else function
-        step = step_function(False)
-        step_locating = step_function(True) if system.events and self.method in METHODS else None
-
-        def chunk(carry, xs):  # the steps between two recorded points, noting whether an event was crossed
-            vector, crossed = carry
-            end, flags = jax.lax.scan(step, vector, xs)
-            return (end, crossed | jnp.any(flags)), vector
-
-        def located_chunk(vector, xs):  # plain steps again, and steps that locate events where one is crossed
-            end, flags = jax.lax.scan(step, vector, xs)
-            return jax.lax.cond(jnp.any(flags), lambda: jax.lax.scan(step_locating, vector, xs)[0], lambda: end), vector
-
-        def block(vector, xs):
-            """Chunks run fast, with plain steps; if an event was crossed in them they are run again
-            from the first chunk where one was, each chunk where one is crossed with steps that locate
-            it. (A step that could locate an event costs several plain ones, so this is paid only where
-            events happen.)"""
-            def plain(v, steps):
-                end, flags = jax.lax.scan(step, v, steps)
-                return end, (v, jnp.any(flags))
-            end, (history, crossed) = jax.lax.scan(plain, vector, xs)
-            first = jnp.argmax(crossed)
-
-            def again(v, numbered):  # the chunks before the first crossing as they were run
-                index, steps = numbered
-                return jax.lax.cond(index < first, lambda: (history[jnp.minimum(index + 1, len(xs) - 1)], v),
-                                    lambda: located_chunk(v, steps))
-            return jax.lax.cond(jnp.any(crossed), lambda: jax.lax.scan(again, vector, (jnp.arange(len(xs)), xs)),
-                                lambda: (end, history))
-
-        def outputs(point, vector, u):
-            all_states = self._carried.unpack(vector)
-            return {**all_states, **system.output(time_of(point, all_states), all_states, u, params)}
-        # the step indices of each chunk, the chunks in whole blocks (the last one's steps beyond the
-        # end run with the last inputs held and are not recorded); the history is the state at the
-        # start, then at the end of each chunk
-        size = self._block_chunks
-        total = -(-chunks // size) * size
-        per_chunk = jnp.arange(total * self._decimation).reshape(total, self._decimation)
-        if system.events and self.method in METHODS:
-            final, history = jax.lax.scan(block, initial, per_chunk.reshape(-1, size, self._decimation))
-            history = jnp.concatenate([history.reshape(-1, *history.shape[2:]), final[None]])[:chunks + 1]
-        elif traced and self.method in METHODS and not batch and count <= TANGENT_MAX_STATES:
-            # every step's start, differentiated by the tangent-linear recurrence (see
-            # enginelab.core.tangent: grad and jacfwd 3-5 times cheaper)
-            def loop_step(p, u):  # the prepared step of the loop, which JAX does not differentiate
-                function = step_function(False, p, u, differentiated=False)
-                return lambda x, i: function(x, i)[0]
-            states = run_steps(lambda p, u, x, i: step_of(p, u, x, i, False)[0], loop_step, params, inputs, initial,
-                               chunks * self._decimation)
-            history = states[::self._decimation]
-        elif traced:  # the history as the scan's output (reverse mode through a carried history would
-            # move its cotangent through every step: grad 2.5 times dearer)
-            (final, _), history = jax.lax.scan(chunk, (initial, False), per_chunk)
-            history = jnp.concatenate([history, final[None]])
-        else:  # each chunk's end written into the history in place (a concatenation would copy it)
-            def record(carry, xs):
-                history, vector = carry
-                point, steps = xs
-                end = jax.lax.scan(step, vector, steps)[0]
-                return (jax.lax.dynamic_update_index_in_dim(history, end, point + 1, 0), end), None
-            empty = jnp.zeros((chunks + 1, *initial.shape)).at[0].set(initial)
-            history = jax.lax.scan(record, (empty, initial), (jnp.arange(chunks), per_chunk))[0][0]
-
-        def row(xs):  # every recorded signal at a recorded point
-            point, vector = xs
-            index = point * self._decimation
-            signals = outputs((first + index) * dt, vector, inputs_at(index))
-            return self._recorded.pack(signals, batch)
-        # [points, signals] in one buffer, evaluated vectorised over OUTPUT_BATCH points at a time (the
-        # last batch overlaps the one before), so that the intermediate arrays stay small however long
-        # the run: the run's memory is its history of states and the table
-        points = chunks + 1
-        if self._recorded.names == self._carried.names:  # the states alone: the history is the table
-            table = history
-        elif points <= OUTPUT_BATCH:
-            table = jax.vmap(row)((jnp.arange(points), history))
-        else:
-            def fill(batch, table):
-                start = jnp.minimum(batch * OUTPUT_BATCH, points - OUTPUT_BATCH)
-                rows = jax.vmap(row)((start + jnp.arange(OUTPUT_BATCH),
-                                      jax.lax.dynamic_slice_in_dim(history, start, OUTPUT_BATCH)))
-                return jax.lax.dynamic_update_slice_in_dim(table, rows, start, axis=0)
-            empty = jnp.zeros((points, self._recorded.size, *initial.shape[1:]))
-            table = jax.lax.fori_loop(0, -(-points // OUTPUT_BATCH), fill, empty)
+        stepping = Stepping(self, inputs, batch, offset if segment else 0, forward_mode)
+        kept = loops.history(stepping, params, initial, chunks, traced)
+        table = recording.table(stepping, params, kept)
         if traced:
             import equinox as eqx  # only here: importing it costs a command-line run 0.15 s
 
@@ -517,7 +299,7 @@ class Simulation:
             table = eqx.branched_error_if(table, ~finite.all(), jnp.argmin(finite),
                                           [f"state {name} {DIVERGED}" for name in self._states.names
                                            for _ in range(self._states.sizes[name])])
-        return (table, history[-1]) if segment else table
+        return (table, kept[-1]) if segment else table
 
     def _result(self, points, signals: dict, **metadata) -> Result:
         """The Result over ``points``: the times, or in crank angle the time state (the angles become
