@@ -11,6 +11,8 @@ import pandas as pd
 import pytest
 from enginelab_cli import ENV, README_COMMANDS_CHECKED_HERE, readme_args, run, run_fresh
 
+from enginelab.core.results import Result
+
 
 def test_cycle_prints_tables_and_writes_plots_and_data(tmp_path):
     done = run("cycle", "otto", "--compression-ratio", "11", "--out", str(tmp_path))
@@ -111,6 +113,10 @@ def test_engine_steady_prints_key_figures_and_writes_data(tmp_path):
     assert 200 < kpis["bsfc_kg_j"] * 3.6e9 < 600  # g/kWh at part load
     for name in ("si-2l-steady.csv", "si-2l-steady.png", "si-2l-steady-kpis.json"):
         assert (tmp_path / "si-2l-steady" / name).stat().st_size > 0
+    saved = Result.load(tmp_path / "si-2l-steady" / "si-2l-steady-result.npz")  # the whole run, what made it too
+    assert saved.kpis == kpis and saved.settling.settled and saved.provenance["preset"] == "si-2l"
+    assert saved.provenance["versions"] == record["versions"]
+    np.testing.assert_allclose(saved["crankshaft.speed_rad_s"], table["crankshaft.speed_rad_s"], rtol=1e-15)
 
 
 def test_engine_writes_its_time_series_as_parquet(tmp_path):
@@ -365,6 +371,9 @@ def test_drive_quasi_static_prints_fuel_and_writes_its_files(hwfet_at_preset_mas
     gears = record["time_in_gear_s"]
     assert sum(gears.values()) == pytest.approx(765.0) and gears["5"] + gears["6"] > 0.7 * 765.0  # a highway cycle
     assert len(pd.read_csv(folder / "midsize-6at-hwfet-quasi-static.csv")) == 765
+    saved = Result.load(folder / "midsize-6at-hwfet-quasi-static-result.npz")
+    assert saved.kpis == record["kpis"] and saved.audit == record["energy_audit_j"]
+    assert saved.provenance["mode"] == "quasi-static" and saved.provenance["cycle"] == "hwfet"
 
 
 @pytest.mark.parametrize("args, names", [

@@ -175,6 +175,13 @@ def versions() -> dict[str, str]:
     return {"enginelab": __version__, "jax": jax.__version__}
 
 
+def save_result(run, path: Path, provenance: dict) -> Path:
+    """The whole Result of a command's run, with what made it (the command's inputs and the
+    versions) in its provenance, to ``path`` (``Result.load`` reads it back)."""
+    run.replace(provenance={**run.provenance, **provenance, "versions": versions()}).save(path)
+    return path
+
+
 def engine_preset(name: str, config: Path | None, sets: list[str] | None):
     """(the engine preset ``name``, its parameters with the config file's and the ``--set``
     overrides on top)."""

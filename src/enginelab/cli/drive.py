@@ -31,6 +31,7 @@ from .common import (
     results_folder,
     rich_table,
     run_guarded,
+    save_result,
     versions,
 )
 
@@ -161,6 +162,7 @@ def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[P
     else:
         atomic_write(folder / f"{stem}.csv", frame.to_csv(index=False))
     atomic_write(folder / f"{stem}-kpis.json", json_text(record))
+    save_result(run, folder / f"{stem}-result.npz", provenance)
     written = "the time series and the key figures"
     if plot:
         from ..plotting import drive_histograms, drive_trace, operating_points

@@ -33,6 +33,7 @@ from .common import (
     results_folder,
     rich_table,
     run_guarded,
+    save_result,
     versions,
 )
 
@@ -148,6 +149,7 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
     else:
         run.to_csv(folder / f"{stem}.csv")
     atomic_write(folder / f"{stem}-kpis.json", json_text(record))
+    save_result(run, folder / f"{stem}-result.npz", provenance)
     if plot:
         _engine_plot(chosen, plan, run, stalled_at_s, folder / f"{stem}.png")
     if fmt is OutputFormat.table:
