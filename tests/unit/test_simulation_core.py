@@ -138,6 +138,17 @@ def test_a_diverging_traced_run_fails_naming_the_state():
         eqx.filter_jit(lambda p: simulation.solve(p))({"tank": _DecayParams(rate_ratio=-2000.0)})
 
 
+def test_an_unchecked_solve_turns_nan_and_its_program_has_no_host_callback():
+    """``checked=False``: the diverging run's states turn NaN instead of failing, and its compiled
+    program calls nothing on the host (XLA's persistent cache keeps no program that does)."""
+    checked, unchecked = (Simulation(System([_Decay("tank")]), 1e-3, 1.0, checked=flag) for flag in (True, False))
+    diverging = {"tank": _DecayParams(rate_ratio=-2000.0)}
+    result = jax.jit(unchecked.solve)(diverging)
+    assert not np.isfinite(np.asarray(result["tank.pressure_pa"])[-1])
+    assert "callback" in jax.jit(checked.solve).lower(diverging).as_text()
+    assert "callback" not in jax.jit(unchecked.solve).lower(diverging).as_text()
+
+
 class _SampleParams(Params):
     pass
 

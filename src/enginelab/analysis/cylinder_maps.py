@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..components import cylinder_cycle as cc
-from ..errors import ParameterError, Problem
+from ..errors import ParameterError, Problem, SimulationError
 from ..physics.four_stroke import CYCLE_ANGLE_RAD
 from ..presets.cylinders import CylinderPreset
 
@@ -158,6 +158,11 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
                           iterations if ca50_target_rad is not None else 1, steps_per_cycle,
                           ca50_target_rad is not None, mbt)
         figures = {k: np.asarray(v) for k, v in figures.items()}
+        diverged = ~np.isfinite(figures["net_imep_pa"] + figures["peak_pressure_pa"])
+        if np.any(diverged):  # the cycles' states turned NaN (the core's unchecked solve)
+            load = loads[np.argmax(diverged)]
+            raise SimulationError("the cylinder's states", f"the map point at {speed * 30 / np.pi:.0f} rpm, {field} = "
+                                  f"{load:g}", "diverged (not finite)")
         per_second = count * speed / CYCLE_ANGLE_RAD  # cylinder cycles per second
         rows.append({**figures, "brake_torque_nm": figures["bmep_pa"] * displaced / CYCLE_ANGLE_RAD,
                      "fuel_flow_kg_s": figures["fuel_per_cycle_kg"] * per_second,

@@ -40,7 +40,7 @@ from ..core import settling
 from ..core.component import Component
 from ..core.periodic import periodic_steady_state
 from ..core.results import Result
-from ..core.simulation import Simulation, diverged
+from ..core.simulation import Simulation
 from ..core.system import System
 from ..params import Params, param, problems_where
 from ..physics import combustion, gas, heat_transfer, kinematics, single_zone, torque
@@ -547,7 +547,9 @@ def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: 
     """The cylinder on a dynamometer (``shaft``, which holds the speed and turns the crank), run
     in crank angle for ``steps`` steps of 720°/``steps_per_cycle``, recording its states at every
     step (``every_step=False``: at the start and the end only); one compiled program for each
-    (model, steps, step, method, recording)."""
+    (model, steps, step, method, recording). Its ``solve`` is unchecked (a diverging run's states
+    turn NaN: :func:`simulate` and the maps check theirs), so that the persistent cache keeps its
+    programs: a command's periodic cycle is not compiled again in the next process."""
     system = System([Dynamometer("shaft", angle=True), Cylinder("cylinder", model)],
                     connections={"cylinder.crank_angle_rad": "shaft.crank_angle_rad",
                                  "cylinder.speed_rad_s": "shaft.speed_rad_s"},
@@ -555,7 +557,7 @@ def bench(model: CylinderModel, steps: int, steps_per_cycle: int = 720, method: 
     step = CYCLE_ANGLE_RAD / steps_per_cycle
     # one large expression a step: XLA runs it faster with the parameters' arithmetic left in place
     return Simulation.in_crank_angle(system, step, steps * step, speed="shaft.speed_rad_s", method=method, record=[],
-                                     prepare=False, output_step_s=None if every_step else steps * step)
+                                     prepare=False, output_step_s=None if every_step else steps * step, checked=False)
 
 
 def integrate(model: CylinderModel, p: CylinderParams, c: CycleConditions, state, latched, start_rad, steps: int,
@@ -772,11 +774,9 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
         raise ParameterError(problems)
     start = initial_state(model, p, c)
     if not cycles:
-        try:
-            start = periodic_start(model, p, c, steps_per_cycle)[0]
-        except (ValueError, RuntimeError) as error:  # the run of one cycle from the guess says where
-            if not diverged(error):
-                raise
+        periodic = periodic_start(model, p, c, steps_per_cycle)[0]
+        if all(np.all(np.isfinite(np.asarray(part))) for part in periodic):
+            start = periodic  # else the guess diverged: the run of one cycle from it says where
     inputs, start = inputs_and_start(c, *start, CYCLE_START_RAD)
     try:
         result = bench(model, (cycles or 1) * steps_per_cycle, steps_per_cycle).run(

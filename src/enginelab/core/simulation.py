@@ -107,6 +107,9 @@ class Simulation:
     (``run`` stops after the segment it ended in), and its Result says how it ended
     (``result.stopped``, ``result.failure``). ``forward_mode``: the adaptive solves of ``solve`` are
     differentiable by ``jax.jvp`` and ``jacfwd`` (diffrax's ``ForwardMode``) instead of by ``grad``.
+    ``checked=False``: ``solve`` does not fail where a state stops being finite (its states turn NaN,
+    for a caller that checks them itself); without that check's host callback, XLA's persistent
+    cache keeps its compiled program, so another process does not compile it again.
 
     A component built with ``sample_period_s`` (a whole multiple of ``step_s``) has its ``update``
     applied only at the ends of its sample periods, t = k·T; with T = ``step_s`` that is every step.
@@ -119,7 +122,8 @@ class Simulation:
     def __init__(self, system: System, step_s: float, duration_s: float, fixed_params: SystemParams | None = None,
                  method: str = "rk4", record: Iterable[str] | None = None, output_step_s: float | None = None,
                  rtol: float = 1e-6, atol: float = 1e-9, max_events: int = 2, prepare: bool = True,
-                 stop_at: str | None = None, forward_mode: bool = False, *, _crank_speed: str | None = None):
+                 stop_at: str | None = None, forward_mode: bool = False, checked: bool = True, *,
+                 _crank_speed: str | None = None):
         step, duration = ("step_rad", "duration_rad") if _crank_speed else ("step_s", "duration_s")
         if problems := _positive(step, step_s):
             raise ParameterError(problems)
@@ -147,7 +151,7 @@ class Simulation:
         self._tolerances = {"rtol": rtol, "atol": atol, "max_events": int(max_events)}
         self.steps = int(round(duration_s / step_s))
         self.time_s = np.arange(self.steps) * self.step_s
-        self.fixed_params, self._prepare = fixed_params, bool(prepare)
+        self.fixed_params, self._prepare, self._checked_solve = fixed_params, bool(prepare), bool(checked)
         self._decimation, problems = (1, []) if output_step_s is None else _whole_multiple(
             "output_step_s", output_step_s, self.step_s, "step_s")
         if not problems and self.steps % self._decimation:
@@ -292,7 +296,7 @@ class Simulation:
         stepping = Stepping(self, inputs, batch, offset if segment else 0, forward_mode)
         kept = loops.history(stepping, params, initial, chunks, traced)
         table = recording.table(stepping, params, kept)
-        if traced:
+        if traced and self._checked_solve:
             import equinox as eqx  # only here: importing it costs a command-line run 0.15 s
 
             finite = jnp.isfinite(table[:, :count]).all(axis=tuple(i for i in range(table.ndim) if i != 1))
