@@ -100,6 +100,7 @@ def test_heat_release_analyses_the_cylinders_own_trace_and_refuses_bad_traces(tm
     assert bad.returncode == 2 and "--window" in bad.stderr
 
 
+@pytest.mark.slow  # its own compilation: the longest in the suite
 def test_map_writes_tables_a_bsfc_plot_and_a_vehicle_that_drives_on_it(tmp_path):
     # the README's map (and tests/integration/test_cylinder_maps.py's: their compiled runs shared)
     done = run(*readme_args(README_COMMANDS_CHECKED_HERE[1]), "--format", "json", "--out", str(tmp_path))

@@ -65,6 +65,7 @@ def test_the_cylinders_fire_in_their_order_180_degrees_apart(engine):
     np.testing.assert_allclose(gaps, 180.0, atol=1.0)
 
 
+@pytest.mark.slow  # its own compilation: the longest in the suite
 def test_net_imep_is_differentiated_by_the_wiebe_parameters_through_the_core():
     """dIMEP/dΔα and dIMEP/dm, the gradient by forward mode through the core's run of si-2l's
     cylinder (one cycle at 1 °CA from its start), agree with central differences to 1e-6."""

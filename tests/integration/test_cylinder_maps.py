@@ -82,6 +82,7 @@ def test_the_map_becomes_the_fuel_map_of_a_mapped_engine_and_survives_netcdf(pre
     xr.testing.assert_allclose(again, table)
 
 
+@pytest.mark.slow  # its own compilation: the longest in the suite
 def test_mbt_is_the_ignition_of_the_largest_brake_torque(preset):
     """Against single runs a degree either side; MBT's CA50 where Heywood puts it (about 8°, later
     with a slow burn)."""

@@ -37,6 +37,7 @@ def test_the_shooting_finds_the_running_the_settling_approaches_at_the_rate_of_i
     np.testing.assert_allclose(standard.figures["diesel_energy_residual_frac"], 0.0, atol=1e-6)
 
 
+@pytest.mark.slow  # its own compilation: the longest in the suite
 def test_table_two_by_ad_equals_plus_and_minus_one_percent_and_shows_the_report_s_findings(settling, standard):
     """ME-240 §3.3: ambient pressure moves IDP, gas horsepower, mass and fuel flow strongly; bounce
     reference pressure and the compressor's expansion exponent move IDP strongly, the start of heat
