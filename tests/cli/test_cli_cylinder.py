@@ -36,6 +36,9 @@ def test_a_diesel_cylinders_load_is_its_fuel_and_a_motored_one_has_no_bsfc(tmp_p
     record = json.loads(done.stdout)
     assert record["conditions"]["fuel_per_cycle_kg"] == 0.0 and record["engine"]["cylinders"] == 6
     assert record["kpis"]["bsfc_kg_j"] is None and record["kpis"]["bmep_pa"] < 0  # JSON null, not NaN
+    # a motored cycle places no burn, and its start state repeats itself (no burned gas to divide by)
+    assert {"ca50_rad", "start_of_combustion_rad"} <= set(record["absent"]) and record["kpis"]["ca50_rad"] is None
+    assert record["settled"] is True and record["warnings"] == []
     table = run("cylinder", "--preset", "turbo-diesel-bf6m1015", "--load", "0mg", "--no-plot", "--out",
                 str(tmp_path), "--overwrite")
     assert next(line for line in table.stdout.splitlines() if "BSFC" in line).split("│")[2].strip() == "—"

@@ -108,7 +108,8 @@ def test_the_driver_follows_the_trace_without_stalling(both_modes):
     c = {"time_s": forward.time_s, **forward.signals}
     assert forward.warnings == ()  # no missed trace, stall or over-speed
     assert forward.kpis["trace_rms_error_m_s"] < 0.5 / 3.6
-    assert forward.kpis["distance_m"] == pytest.approx(forward.provenance["cycle"].distance_m, rel=2e-3)
+    trace = drive_cycles.load(forward.provenance["cycle"])
+    assert forward.kpis["distance_m"] == pytest.approx(trace.distance_m, rel=2e-3)
     assert np.all(c["speed_m_s"] >= 0.0) and np.all(c["engine_speed_rad_s"] > 600 * np.pi / 30)
     top = c["gear_count"] == 6
     assert np.mean(c["locked_frac"][top]) > 0.9  # the lock-up clutch closes in top gear

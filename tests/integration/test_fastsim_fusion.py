@@ -40,7 +40,7 @@ def test_the_automated_manual_car_launches_shifts_and_follows_udds(fusion, forwa
     c = {"time_s": run.time_s, **run.signals}
     assert run.warnings == ()
     assert run.kpis["trace_rms_error_m_s"] < 0.5 / 3.6
-    assert run.kpis["distance_m"] == pytest.approx(run.provenance["cycle"].distance_m, rel=2e-3)
+    assert run.kpis["distance_m"] == pytest.approx(drive_cycles.load(run.provenance["cycle"]).distance_m, rel=2e-3)
     assert set(np.unique(c["gear_count"])) >= {1.0, 2.0, 3.0, 4.0}
     assert _fuel_mj(run, fusion) == pytest.approx(FASTSIM_FUEL_MJ["udds"], rel=0.02)
     assert abs(run.audit["unaccounted_j"]) < 5e-3 * run.audit["fuel_energy_j"]  # the energy audit closes

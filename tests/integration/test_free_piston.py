@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from enginelab.components import free_piston as fp
+from enginelab.core.results import Result
 from enginelab.errors import ParameterError
 from enginelab.units import HORSEPOWER_W, INCH_M, POUND_MASS_KG, PSI_PA
 
@@ -77,7 +78,7 @@ def test_a_larger_receiver_settles_later_towards_the_same_equilibrium(runs):
         assert gap[-1] < 0.06 and gap[-1] < gap[110] < gap[80] < gap[40], name
 
 
-def test_a_run_that_hits_a_limit_ends_there_with_a_typed_failure_and_no_figures_after():
+def test_a_run_that_hits_a_limit_ends_there_with_a_typed_failure_and_no_figures_after(tmp_path):
     """The limit is a located failure event of the core: the run holds from it, its Result says
     which, when; the cycles completed before it are the run's figures."""
     run = fp.simulate(fp.FreePistonParams(fuel_per_cycle_kg=0.1e-3), fp.FreePistonModel(2), cycles=CYCLES)
@@ -85,6 +86,12 @@ def test_a_run_that_hits_a_limit_ends_there_with_a_typed_failure_and_no_figures_
     assert run.failure.reason == fp.FreePiston.failures["outer_limit"]
     assert run.final()["piston.position_m"] == pytest.approx(5.2 * INCH_M, rel=1e-9) and 0.0 < run.failure.time_s < 1.0
     assert not run.settling.settled and len(run.cycles["idp_m"]) < CYCLES
+    # saved and loaded, the run still says what made it (as dictionaries in the file)
+    run.save(tmp_path / "run.npz")
+    loaded = Result.load(tmp_path / "run.npz")
+    assert fp.made_by(loaded) == fp.made_by(run) == (fp.FreePistonParams(fuel_per_cycle_kg=0.1e-3),
+                                                     fp.FreePistonModel(2))
+    assert loaded.failure == run.failure
 
 
 def test_a_stroke_that_turns_before_the_ports_is_no_running():
@@ -92,6 +99,8 @@ def test_a_stroke_that_turns_before_the_ports_is_no_running():
     inner limit, if the burnt charge drives the pistons there first)."""
     run = fp.simulate(fp.FreePistonParams(exhaust_port_position_m=5.0 * INCH_M), fp.FreePistonModel(2), cycles=CYCLES)
     assert run.failure.event in ("piston.no_gas_exchange", "piston.inner_limit") and not run.settling.settled
+    assert not run.kpis  # no cycle completed: each figure is absent, with the failure as the reason
+    assert set(run.absent) == set(run.cycles) and str(run.failure) in run.absent["idp_m"]
 
 
 def test_bad_parameters_are_named_with_what_is_allowed():

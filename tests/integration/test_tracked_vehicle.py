@@ -58,6 +58,8 @@ def test_the_pull_reaches_32_km_h_with_its_turbo_lagging_and_the_audit_closes(st
     c = {"time_s": standard.time_s, **standard.signals}
     assert 4.0 < standard.kpis["time_0_32_km_h_s"] < 12.0
     assert not any("stalled" in w or "over-sped" in w for w in standard.warnings)
+    assert standard.kpis["trace_rms_error_m_s"] is None and standard.absent["trace_rms_error_m_s"] == (
+        "a pull follows no trace")  # a figure without meaning is absent, with why
     launch = (c["time_s"] > 1.0) & (c["speed_m_s"] < 2.0)
     assert np.all(c["engine_torque_nm"][launch] < 1000.0)  # full load at those speeds is 1100-1420 N·m
     assert c["engine_torque_nm"].max() > 1350.0  # and it reaches it once the boost is up

@@ -9,7 +9,7 @@ import pytest
 import enginelab as el
 from enginelab.core.results import STOP, STOP_TIME, Result
 from enginelab.core.settling import Settling
-from enginelab.errors import ParameterError
+from enginelab.errors import DataError, ParameterError
 
 
 def _full_result() -> Result:
@@ -45,10 +45,26 @@ def test_a_saved_result_loads_back_equal_with_its_failure(tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # written through a temporary file, none left
 
 
-def test_a_figure_that_is_not_finite_is_saved_as_absent_not_as_nan(tmp_path):
-    result = _full_result().replace(kpis={"gas_power_w": float("nan"), "idp_m": 0.01})
-    result.save(tmp_path / "run.npz")
-    assert Result.load(tmp_path / "run.npz").kpis == {"gas_power_w": None, "idp_m": 0.01}
+def test_a_figure_that_is_not_finite_is_refused_and_an_unmeasured_change_comes_back_unmeasured(tmp_path):
+    """A NaN figure is not saved as if it had no meaning: it belongs in ``absent``, with why. A
+    settling whose change was never measured (infinite) comes back so."""
+    with pytest.raises(ValueError, match=r"kpis\['gas_power_w'\] = nan is not finite.*absent"):
+        _full_result().replace(kpis={"gas_power_w": float("nan")}).save(tmp_path / "run.npz")
+    with pytest.raises(ValueError, match="metadata and provenance must be finite"):
+        _full_result().replace(metadata={"step_s": float("nan")}).save(tmp_path / "run.npz")
+    assert not (tmp_path / "run.npz").exists()
+    unmeasured = _full_result().replace(settling=Settling(False, after_s=100.0, change={"speed": float("inf")}))
+    unmeasured.save(tmp_path / "run.npz")
+    assert Result.load(tmp_path / "run.npz").settling == unmeasured.settling
+
+
+def test_a_file_that_is_not_a_saved_result_is_refused_by_name(tmp_path):
+    np.savez(tmp_path / "other.npz", x=np.ones(3))
+    np.save(tmp_path / "array.npy", np.ones(3))
+    (tmp_path / "text.npz").write_text("time_s,speed\n")
+    for name in ("other.npz", "array.npy", "text.npz"):
+        with pytest.raises(DataError, match=f"{name}: not a Result that Result.save wrote"):
+            Result.load(tmp_path / name)
 
 
 def test_the_per_cycle_table_is_a_frame_indexed_by_cycle_from_one():
@@ -63,8 +79,10 @@ def test_plot_draws_the_named_signals_and_refuses_an_unknown_one(tmp_path):
     result = _full_result()
     result.plot(["piston.position_m"], tmp_path / "position.png", "a run")
     assert (tmp_path / "position.png").stat().st_size > 1000
-    with pytest.raises(KeyError, match="did you mean 'piston.position_m'"):
+    with pytest.raises(ParameterError, match="did you mean 'piston.position_m'"):
         result.plot("piston.positon_m", tmp_path / "typo.png")
+    with pytest.raises(ParameterError, match="at least one signal"):
+        result.plot([], tmp_path / "none.png")
 
 
 def test_a_result_with_its_figures_passes_through_jit_and_vmap():

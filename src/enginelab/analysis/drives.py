@@ -347,8 +347,8 @@ def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: flo
     to the next point forward or the interval quasi-statically; ``target_speed_m_s`` and
     :data:`COLUMNS`) over ``time_s``, its key figures (None where a figure has no meaning, as fuel
     per distance when the vehicle did not move), what went wrong (a missed trace, a stall, an
-    over-speed) in words, the energy audit (:func:`_audit`), and the vehicle, cycle and mode that
-    made it."""
+    over-speed) in words, each figure without meaning in ``absent`` with why, the energy audit
+    (:func:`_audit`), and the vehicle, the cycle (its name and title) and the mode that made it."""
     properties = fuel_properties(vehicle.fuel)
     volume_m3 = fuel_kg / properties.density_kg_m3
     pull = cycle.name == WOT_NAME
@@ -376,9 +376,16 @@ def _finished(mode, vehicle: Preset, cycle: DriveCycle, columns, distance_m: flo
         warnings = [*warnings, f"trace missed (speed off by more than {MISSED_SPEED_M_S * 3.6:.1f} km/h for over "
                     f"{MISSED_FOR_S:g} s) at " + ", ".join(point(i) for i in where[:5])
                     + (f" and {len(where) - 5} more" if len(where) > 5 else "")]
+    reasons = {"fuel_l_100km": "the vehicle did not move", "co2_g_km": "the vehicle did not move",
+               "fuel_economy_mpg": "no fuel burnt" if moved else "the vehicle did not move",
+               "trace_rms_error_m_s": "a pull follows no trace", "trace_max_error_m_s": "a pull follows no trace",
+               **{name: f"{to_km_h:g} km/h not reached in {cycle.duration_s:g} s"
+                  for name, (_, to_km_h) in ACCELERATION_TIMES_KM_H.items()}}
+    absent = {name: reasons[name] for name, value in kpis.items() if value is None}
     return Result(columns["time_s"], {k: v for k, v in columns.items() if k != "time_s"}, metadata, kpis=kpis,
-                  warnings=tuple(warnings), audit=audit, provenance={"vehicle": vehicle.name, "cycle": cycle,
-                                                                      "mode": mode})
+                  absent=absent, warnings=tuple(warnings), audit=audit,
+                  provenance={"vehicle": vehicle.name, "cycle": cycle.name, "cycle_title": cycle.title or cycle.name,
+                              "mode": mode})
 
 
 def time_in_gear_s(run: Result) -> dict[int, float]:

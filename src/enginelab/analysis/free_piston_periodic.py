@@ -138,7 +138,7 @@ def periodic_running(run: Result, target: DeliveryTarget | None = None,
     """The periodic running near the end of ``run`` (its guess, or ``near``'s running), by the
     core's shooting; with ``target``, at the fuel per cycle that meets it; with ``params``, of those
     parameters instead of the run's. A guess whose cycle diverges is reported as not converged."""
-    model, run_params = run.provenance["model"], run.provenance["params"]
+    run_params, model = fp.made_by(run)
     params = run_params if params is None else params
     section = section_of(run)
     start = section if near is None else near.start
@@ -162,7 +162,7 @@ def figure_derivatives(run: Result, running: PeriodicRunning, names: tuple[str, 
     """d figure / d change of each of ``names`` (relative changes) along the periodic running at
     constant fuel per cycle (found without a target): forward-mode AD through the shooting, whose
     derivative optimistix takes by the implicit-function theorem."""
-    model, params = run.provenance["model"], run.provenance["params"]
+    params, model = fp.made_by(run)
     derivatives = _figure_derivatives(model, tuple(names))(
         jnp.zeros(len(names)), fp.as_arrays(params), running.start, _scale(section_of(run), params))
     return {name: np.asarray(value) for name, value in derivatives.items()}

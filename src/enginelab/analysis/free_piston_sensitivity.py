@@ -105,7 +105,7 @@ def by_perturbation(run: Result, standard: periodic.PeriodicRunning, report=None
     parameter. With ``rows``, only those of Table 2's parameters are perturbed (the others' rows
     are NaN)."""
     def figures(changes):
-        params = periodic.with_changes(run.provenance["params"], WITH_RESPECT_TO, changes)
+        params = periodic.with_changes(fp.made_by(run)[0], WITH_RESPECT_TO, changes)
         found = periodic.periodic_running(run, params=params, near=standard)
         if not found.converged:  # Newton from the run's own end, where the standard one led it astray
             found = periodic.periodic_running(run, params=params)

@@ -71,7 +71,7 @@ def sweep(run: Result, name: str, values, target: periodic.DeliveryTarget | None
     if run.failure is not None:
         raise ValueError(f"a sweep starts from a run that did not fail; this one failed: {run.failure}")
     values = [float(v) for v in values]
-    params = run.provenance["params"] if params is None else params
+    params = fp.made_by(run)[0] if params is None else params
     standard = periodic.periodic_running(run, target, params=params)
     order = np.argsort(values, kind="stable")
     split = int(np.searchsorted(np.asarray(values)[order], getattr(params, name)))
@@ -84,7 +84,7 @@ def sweep(run: Result, name: str, values, target: periodic.DeliveryTarget | None
             if found is None:  # Newton from the base run's own end, where the neighbour's led it astray
                 found = _shot(base, point, target, None)
             if found is None:
-                settling = fp.simulate(point, run.provenance["model"], cycles)
+                settling = fp.simulate(point, fp.made_by(run)[1], cycles)
                 if settling.failure is not None:
                     points[index] = _missing(values[index], f"settling from the air start: {settling.failure.reason}")
                 else:

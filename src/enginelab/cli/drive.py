@@ -137,14 +137,15 @@ def _report(chosen, run, provenance: dict, fmt: OutputFormat, folder: Optional[P
     rows = [[label, "—" if run.kpis[key] is None else convert(run.kpis[key])]
             for label, key, convert in DRIVE_KPIS if key in run.kpis]
     record = {**provenance, "kpis": run.kpis, "energy_audit_j": run.audit, "time_in_gear_s": time_in_gear_s(run),
-              "warnings": list(run.warnings), "metadata": chosen.metadata, "versions": versions()}
+              "absent": run.absent, "warnings": list(run.warnings), "metadata": chosen.metadata,
+              "versions": versions()}
     if fmt is OutputFormat.json:
         print_json(record)
     elif fmt is OutputFormat.csv:
         sys.stdout.write(csv_text(["quantity", "value"], rows))
     else:
         note = " (illustrative parameters)" if chosen.metadata.get("illustrative") else ""
-        title = f"{chosen.name} on {run.provenance['cycle'].name}, {run.provenance['mode']}{note}"
+        title = f"{chosen.name} on {run.provenance['cycle']}, {run.provenance['mode']}{note}"
         console.print(rich_table(title, ["quantity", "value"], rows))
         fuel = run.audit["fuel_energy_j"]
         if fuel > 0.0:

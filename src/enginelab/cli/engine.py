@@ -121,7 +121,8 @@ def _report(chosen, plan, run, provenance: dict, fmt: OutputFormat, folder: Opti
         settling = {"settled": done.settled, "after_s": done.after_s,  # an unmeasured drift is null
                     "drift_per_s": {k: v if np.isfinite(v) else None for k, v in done.change.items()}}
     record = {**provenance, "stalled_at_s": stalled_at_s, "settling": settling, "kpis": kpis,
-              "absent": run.absent, "metadata": chosen.metadata, "simulation": run.metadata, "versions": versions()}
+              "absent": run.absent, "warnings": list(run.warnings), "metadata": chosen.metadata,
+              "simulation": run.metadata, "versions": versions()}
     if fmt is OutputFormat.json:
         print_json(record)
     elif fmt is OutputFormat.csv:  # an absent figure is an empty field, as data tools expect

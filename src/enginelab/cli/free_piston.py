@@ -8,6 +8,7 @@ from typing import Annotated, Optional
 
 import numpy as np
 import typer
+from rich.markup import escape
 
 from ..errors import ParameterError, Problem, SimulationError, unknown_choice
 from ..io import atomic_write
@@ -138,7 +139,9 @@ def run_command(combustion_model: Annotated[int, typer.Option(help="1: constant 
 
 
 def _report(run, fmt_: OutputFormat, files: list[Path]):
-    last, steady, model = run.kpis, run.settling.after_cycles, run.provenance["model"]
+    from ..components import free_piston as fp
+
+    last, steady, model = run.kpis, run.settling.after_cycles, fp.made_by(run)[1]
     if fmt_ is OutputFormat.json:
         print_json({"combustion_model": model.combustion_model, "figures": last,
                     "settled_from_cycle": None if steady is None else steady + 1,
@@ -153,10 +156,9 @@ def _report(run, fmt_: OutputFormat, files: list[Path]):
     count = len(run.cycles["idp_m"])
     console.print(rich_table(f"free-piston gasifier, combustion model {model.combustion_model}: cycle {count} "
                              "from the air start", header, rows))
-    if steady is None:
-        console.print("[yellow]warning:[/] running has not settled: the dead points, receiver pressure or "
-                      "frequency still change (run more --cycles)")
-    else:
+    for warning in run.warnings:
+        console.print(f"[yellow]warning:[/] {escape(warning)}")
+    if steady is not None:
         console.print(f"steady from cycle {steady + 1}")
     if files:
         console.print(f"wrote {', '.join(str(f) for f in files)}")
@@ -180,6 +182,7 @@ def sensitivity_command(combustion_model: Annotated[int, typer.Option(help="1 or
     def act():
         from .. import plotting
         from ..analysis import free_piston_sensitivity as sens
+        from ..components import free_piston as fp
 
         run = _settled(combustion_model, cycles, config, set_)
         standard = sens.standard_running(run)
@@ -196,7 +199,7 @@ def sensitivity_command(combustion_model: Annotated[int, typer.Option(help="1 or
                         [row[1] for row in sens.ROWS], list(OUTPUT_LABELS), by_ad.elasticities,
                         f"effects of small changes, combustion model {combustion_model} (NRC ME-240 Table 2)",
                         folder / "sensitivity.png"))
-                table = _sensitivity_csv(sens, run.provenance["params"], by_ad, by_steps)
+                table = _sensitivity_csv(sens, fp.made_by(run)[0], by_ad, by_steps)
                 atomic_write(folder / "sensitivity.csv", table.encode())
                 files.append(folder / "sensitivity.csv")
         _report_sensitivity(sens, run, standard, by_ad, difference, format, [out / stem / f.name for f in files])
@@ -216,10 +219,12 @@ def _sensitivity_csv(sens, params, by_ad, by_steps) -> str:
 
 
 def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: OutputFormat, files: list[Path]):
+    from ..components import free_piston as fp
+
     header = ["parameter", "standard", "unit", *OUTPUT_LABELS, "Fig.", "held"]
-    rows = _sensitivity_rows(sens, run.provenance["params"], by_ad)
+    rows = _sensitivity_rows(sens, fp.made_by(run)[0], by_ad)
     if fmt_ is OutputFormat.json:
-        print_json({"combustion_model": run.provenance["model"].combustion_model, "method": by_ad.method,
+        print_json({"combustion_model": fp.made_by(run)[1].combustion_model, "method": by_ad.method,
                     "outputs": list(OUTPUT_LABELS), "standard": standard.figures,
                     "rows": [dict(zip(header, row)) for row in rows],
                     "largest_difference_to_perturbations": difference,
@@ -229,7 +234,7 @@ def _report_sensitivity(sens, run, standard, by_ad, difference: float, fmt_: Out
     if fmt_ is OutputFormat.csv:
         print_csv(header, rows)
         return
-    model = run.provenance["model"].combustion_model
+    model = fp.made_by(run)[1].combustion_model
     console.print(rich_table(f"effects of small changes (% per 1 %), combustion model {model}:"
                              f" {by_ad.method}", header, rows))
     console.print(f"±1 % perturbations of the periodic running give the same table to within {difference:.2g}; "

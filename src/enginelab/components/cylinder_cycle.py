@@ -692,9 +692,10 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     energy_in = (total[_S["fuel_heat_j"]] - total[_S["wall_heat_j"]] - total[_S["work_j"]]
                  + total[_S["intake_enthalpy_j"]] + total[_S["exhaust_enthalpy_j"]])
     starts = starts[-2:]  # the cylinder's mass, burned mass and temperature at the last two cycles' starts
-    change = jnp.max(jnp.stack(list(settling.change_ratio({
-        "mass_kg": starts[:, _S["fresh_kg"]] + starts[:, _S["burned_kg"]], "burned_kg": starts[:, _S["burned_kg"]],
-        "temperature_k": starts[:, _S["temperature_k"]]}).values())))
+    mass = starts[:, _S["fresh_kg"]] + starts[:, _S["burned_kg"]]
+    change = jnp.max(jnp.stack(list(settling.change_ratio(  # the burned mass against the whole (none when motored)
+        {"mass_kg": mass, "burned_kg": starts[:, _S["burned_kg"]], "temperature_k": starts[:, _S["temperature_k"]]},
+        {"burned_kg": jnp.abs(mass[-1])}).values())))
     friction = (torque.friction_mep_pa(c.speed_rad_s, p.friction_constant_pa, p.friction_linear_pa,
                                        p.friction_quadratic_pa) + p.friction_peak_pressure_ratio * pressure[peak])
     brake = total[_S["work_j"]] / displaced - friction
@@ -722,6 +723,10 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
         "cycle_change_ratio": change,
         "start_of_combustion_rad": latches[-1, _L["start_of_combustion_rad"]],
     }
+
+
+#: the figures that place a burn, which a motored cycle does not have
+BURN_FIGURES = ("ca10_rad", "ca50_rad", "ca90_rad", "start_of_combustion_rad")
 
 
 def inputs_and_start(c: CycleConditions, state, latched, start_rad) -> tuple[dict, dict]:
@@ -796,6 +801,8 @@ def simulate(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycles
     kpis = {k: float(v) for k, v in kpis.items()}
     absent = {k: "the cycle gives no brake work" if k == "bsfc_kg_j" else "not defined for this cycle (no fuel burnt)"
               for k, v in kpis.items() if not math.isfinite(v)}
+    if not kpis["fuel_per_cycle_kg"] > 0.0:  # a motored cycle: no burn to place
+        absent |= dict.fromkeys(BURN_FIGURES, "no fuel burnt (a motored cycle)")
     change = kpis["cycle_change_ratio"]
     warnings = []
     if kpis["trapped_lambda_ratio"] < 1.0:

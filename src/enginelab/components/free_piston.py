@@ -640,11 +640,24 @@ def simulate(p: FreePistonParams, model: FreePistonModel = FreePistonModel(), cy
         **{f"piston.{name}": value for name, value in initial.items()}, "simulation.stops_left_count": cycles + 1})
     records = {name: values[1:] for name, values in cycle_records(result).items()}  # the start's is no cycle
     figures = {name: np.asarray(values) for name, values in cycle_figures(p, records).items()}
-    steady = None if result.failure else settled_cycle(p, figures)
+    failure = result.failure
+    steady = None if failure else settled_cycle(p, figures)
     done = np.flatnonzero(np.isfinite(figures["idp_m"]))
     last = {name: float(values[done[-1]]) for name, values in figures.items()} if len(done) else {}
-    return result.replace(cycles=figures, kpis=last, settling=Settling(steady is not None, after_cycles=steady),
+    absent = {} if last else dict.fromkeys(figures, f"no cycle completed: {failure}")
+    warnings = () if failure or steady is not None else (
+        "running has not settled: the dead points, receiver pressure or frequency still change (run more cycles)",)
+    return result.replace(cycles=figures, kpis=last, absent=absent, warnings=warnings,
+                          settling=Settling(steady is not None, after_cycles=steady),
                           provenance={"params": p, "model": model})
+
+
+def made_by(run: Result) -> tuple[FreePistonParams, FreePistonModel]:
+    """The parameters and the model of a run of :func:`simulate`, from its provenance (as objects,
+    or as the dictionaries a saved and loaded Result holds)."""
+    params, model = run.provenance["params"], run.provenance["model"]
+    return (params if isinstance(params, FreePistonParams) else FreePistonParams.from_dict(params),
+            model if isinstance(model, FreePistonModel) else FreePistonModel(**model))
 
 
 def trace_cycle(run: Result) -> dict:
@@ -654,8 +667,8 @@ def trace_cycle(run: Result) -> dict:
     if run.failure is not None:
         raise ValueError(f"a run that failed ({run.failure}) has no cycle to trace")
     restarted = ("cycle_start_s", "last_dead_point_s")  # the trace's time starts at its IDP
-    made = run.provenance
-    result = simulation(made["model"], 1, TRACE_STEP_S).run({"piston": as_arrays(made["params"])}, initial_state={
+    params, model = made_by(run)
+    result = simulation(model, 1, TRACE_STEP_S).run({"piston": as_arrays(params)}, initial_state={
         f"piston.{name}": value for name, value in end_state(run).items() if name not in restarted})
     within = result.time_s <= result.final()["simulation.stop_time_s"]
     names = ("position_m", "speed_m_s", *FreePiston.outputs)

@@ -8,11 +8,12 @@ import csv
 import dataclasses
 import io
 import json
+import math
 
 import jax
 import numpy as np
 
-from ..errors import ParameterError, unknown_choice
+from ..errors import DataError, ParameterError, Problem, unknown_choice
 from ..io import atomic_write
 from ..units import unit_of
 from .settling import Settling
@@ -43,7 +44,8 @@ class Result:
     - ``time_s`` and ``signals``: each signal by dotted name, over the points' times (a crank-angle
       run has its angle as the signal ``crank_angle_rad``);
     - ``metadata``: how the Simulation computed it (integrator, step, the stop events);
-    - ``cycles``: one row per cycle (a free piston's dead points, a cylinder's IMEP …), by column;
+    - ``cycles``: one row per cycle (a free piston's dead points; a CA50 loop's ignition, CA50 and
+      IMEP), by column;
     - ``kpis``: the key figures (SI; None where a figure has no meaning), and ``absent``: a figure
       that cannot be given, with why;
     - ``warnings``: what went wrong in words (a missed trace, a cycle that did not repeat itself);
@@ -227,31 +229,50 @@ class Result:
         from .plots import time_series
 
         names = [names] if isinstance(names, str) else list(names)
-        for name in names:
-            self[name]  # an unknown name is refused with the names there are
+        if not names:
+            raise ParameterError(Problem("names", names, "must name at least one signal"))
+        unknown = [name for name in names if name not in self.signals]
+        if unknown:
+            raise ParameterError([unknown_choice("signal", name, sorted(self.signals)) for name in unknown])
         time_series(self, [(f"{name} [{unit_of(name)}]", name, 1.0) for name in names], path, title)
 
     def save(self, path) -> None:
         """The whole Result in one NumPy ``.npz`` file (arrays as they are, the rest as JSON: the
-        parameter sets of its provenance as their dictionaries), written atomically; :meth:`load`
-        reads it back equal (those parameter sets as dictionaries)."""
+        parameter sets of its provenance as their dictionaries, a settling's change that was not
+        measured as None), written atomically; :meth:`load` reads it back equal. A key figure or
+        audit term that is not finite is refused: what a run cannot give belongs in ``absent``."""
         arrays = {"time_s": np.asarray(self.time_s), **{f"signals/{k}": np.asarray(v) for k, v in self.signals.items()},
                   **{f"cycles/{k}": np.asarray(v) for k, v in self.cycles.items()}}
-        rest = {"metadata": self.metadata, "kpis": _plain(self.kpis), "absent": self.absent,
-                "warnings": list(self.warnings), "audit": _plain(self.audit), "provenance": self.provenance,
-                "settling": None if self.settling is None else dataclasses.asdict(self.settling)}
+        settling = None if self.settling is None else {
+            **dataclasses.asdict(self.settling),
+            "change": {k: float(v) if np.isfinite(v) else None for k, v in self.settling.change.items()}}
+        rest = {"metadata": self.metadata, "kpis": _finite(self.kpis, "kpis"), "absent": self.absent,
+                "warnings": list(self.warnings), "audit": _finite(self.audit, "audit"), "provenance": self.provenance,
+                "settling": settling}
+        try:
+            text = json.dumps(rest, allow_nan=False, default=_plain_value)
+        except ValueError as error:
+            raise ValueError(f"a Result's metadata and provenance must be finite to be saved: {error}") from None
         buffer = io.BytesIO()
-        np.savez(buffer, **arrays, rest=np.array(json.dumps(rest, allow_nan=False, default=_plain_value)))
+        np.savez(buffer, **arrays, rest=np.array(text))
         atomic_write(path, buffer.getvalue())
 
     @classmethod
     def load(cls, path) -> Result:
-        """A Result from a file :meth:`save` wrote."""
-        with np.load(path, allow_pickle=False) as data:
+        """A Result from a file :meth:`save` wrote (a DataError for any other file)."""
+        try:
+            data = np.load(path, allow_pickle=False)
+        except (ValueError, OSError) as error:
+            raise DataError(f"{path}: not a Result that Result.save wrote ({error})") from None
+        if not isinstance(data, np.lib.npyio.NpzFile) or "rest" not in data.files:
+            raise DataError(f"{path}: not a Result that Result.save wrote (it has no 'rest' entry)")
+        with data:
             rest = json.loads(str(data["rest"]))
             part = {prefix: {k.removeprefix(f"{prefix}/"): data[k] for k in data.files if k.startswith(f"{prefix}/")}
                     for prefix in ("signals", "cycles")}
             settling = rest.pop("settling")
+            if settling is not None:
+                settling["change"] = {k: math.inf if v is None else v for k, v in settling["change"].items()}
             return cls(data["time_s"], part["signals"], rest.pop("metadata"), part["cycles"],
                        warnings=tuple(rest.pop("warnings")),
                        settling=None if settling is None else Settling(**settling), **rest)
@@ -261,10 +282,17 @@ def _number(value: np.ndarray) -> float | np.ndarray:
     return float(value) if np.ndim(value) == 0 else value
 
 
-def _plain(figures: dict) -> dict:
-    """Figures as JSON can hold them: numbers as floats, None (and a figure that is not finite,
-    which no figure of a run may be) as null."""
-    return {k: None if v is None or not np.isfinite(v) else float(v) for k, v in figures.items()}
+def _finite(figures: dict, part: str) -> dict:
+    """Figures as JSON holds them (None as null, an array as a list); one that is not finite is
+    refused, naming it."""
+    plain = {}
+    for name, value in figures.items():
+        values = None if value is None else np.asarray(value, dtype=float)
+        if values is not None and not np.all(np.isfinite(values)):
+            raise ValueError(f"the Result's {part}[{name!r}] = {value!r} is not finite: a figure a run cannot give "
+                             "belongs in absent, with the reason")
+        plain[name] = None if values is None else values.tolist()
+    return plain
 
 
 def _plain_value(value):

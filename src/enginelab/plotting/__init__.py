@@ -72,9 +72,9 @@ def drive_trace(run, path: Path) -> Path:
     c, made = {"time_s": run.time_s, **run.signals}, run.provenance
     fig, (ax_v, ax_g, ax_c) = plt.subplots(3, 1, figsize=(11, 7), sharex=True,
                                            gridspec_kw={"height_ratios": [3, 1, 1]})
-    pull = made["cycle"].name == WOT_NAME
+    pull = made["cycle"] == WOT_NAME
     if not pull:
-        ax_v.plot(c["time_s"], c["target_speed_m_s"] * 3.6, color="0.6", lw=2.5, label=f"{made['cycle'].name} (trace)")
+        ax_v.plot(c["time_s"], c["target_speed_m_s"] * 3.6, color="0.6", lw=2.5, label=f"{made['cycle']} (trace)")
     ax_v.plot(c["time_s"], c["speed_m_s"] * 3.6, color="C0", lw=1.0, label=f"vehicle ({made['mode']})")
     economy = ("did not move" if run.kpis["fuel_l_100km"] is None else
                f"{run.kpis['fuel_l_100km']:.2f} L/100 km, {run.kpis['co2_g_km']:.0f} g CO₂/km")
@@ -84,7 +84,7 @@ def drive_trace(run, path: Path) -> Path:
         economy = ", ".join(times) or "no acceleration time reached"
         for _, high in ACCELERATION_TIMES_KM_H.values():
             ax_v.axhline(high, color="C3", lw=0.6, ls=":")
-    trace = made["cycle"].title or made["cycle"].name
+    trace = made["cycle_title"]
     ax_v.set(ylabel="speed [km/h]", title=f"{made['vehicle']} on {trace}: {economy}")
     ax_v.legend(fontsize=8, loc="upper left")
     ax_g.step(c["time_s"], c["gear_count"], where="post", color="C1", lw=1.0)
@@ -128,7 +128,7 @@ def operating_points(run, engine, engine_params, path: Path) -> Path:
     ax.scatter(c["engine_speed_rad_s"] * 60 / (2 * np.pi), c["engine_torque_nm"], s=3, alpha=0.15, color="C0",
                label=f"operating points ({made['mode']})")
     ax.set(xlabel="engine speed [rpm]", ylabel="brake torque [N·m]",
-           title=f"{made['vehicle']} on {made['cycle'].name}: operating points"
+           title=f"{made['vehicle']} on {made['cycle']}: operating points"
            + (" over BSFC [g/kWh]" if mapped else ""))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
@@ -160,7 +160,7 @@ def drive_histograms(run, engine_params, path: Path) -> Path:
     ax_o.set(xlabel="engine speed [rpm]", ylabel="brake torque [N·m]", title="time over speed and torque")
     ax_o.legend(fontsize=8, loc="upper left")
     made = run.provenance
-    fig.suptitle(f"{made['vehicle']} on {made['cycle'].name}, {made['mode']}")
+    fig.suptitle(f"{made['vehicle']} on {made['cycle']}, {made['mode']}")
     return _save(fig, path)
 
 
@@ -455,7 +455,9 @@ def free_piston_run(run, trace: dict, folder: Path) -> list[Path]:
     time_ms = trace["time_s"] * 1e3
     fig, (ax_x, ax_v) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     ax_x.plot(time_ms, trace["position_m"] / INCH_M)
-    params = run.provenance["params"]
+    from ..components.free_piston import made_by
+
+    params = made_by(run)[0]
     ax_x.axhline(params.stroke_limit_m / INCH_M, color="grey", linestyle="--", label="outer mechanical limit")
     ax_x.axhline(params.exhaust_port_position_m / INCH_M, color="tab:red", linestyle=":",
                  label="exhaust ports (x_d4)")
