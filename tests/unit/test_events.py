@@ -71,6 +71,10 @@ def test_a_bouncing_ball_hits_the_ground_at_the_analytic_times(method):
         after = np.flatnonzero(count == n + 1)[0]  # the first recorded point after impact n + 1
         assert impacts[after] == pytest.approx(expected, abs=1e-9)
     assert np.all(result["ball.height_m"] > -1e-9)
+    # the Result says which events fired, how often and (to a recorded point) when
+    assert result.events == {"ball.impact": 4}
+    fired = result.event_times("ball.impact")
+    assert len(fired) == 4 and np.all((fired > times) & (fired <= np.array(times) + 1e-2 + 1e-12))
 
 
 def test_events_are_located_however_seldom_the_run_records():
@@ -170,6 +174,7 @@ def test_a_batch_with_events_gives_each_member_its_single_run():
         np.testing.assert_allclose(batch["ball.height_m"][i], single["ball.height_m"], rtol=1e-12, atol=1e-12)
         last = max(t for t in impact_times_s(h0, e, count=8) if t < 1.5)
         assert batch["ball.last_impact_s"][i][-1] == pytest.approx(last, abs=1e-9)
+        assert batch.events["ball.impact"][i] == sum(t < 1.5 for t in impact_times_s(h0, e, count=8))
 
 
 def test_an_overloaded_engine_stalls_at_a_located_time_and_stands_still():

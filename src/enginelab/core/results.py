@@ -23,6 +23,13 @@ from .settling import Settling
 #: before the run ends (1 unless an initial state says more)
 STOP, STOP_TIME, STOPS_LEFT = "simulation.stop_count", "simulation.stop_time_s", "simulation.stops_left_count"
 STOP_STATES = (STOP, STOP_TIME, STOPS_LEFT)
+#: the start of the discrete state that counts an event's firings (one per event of the system)
+FIRED = "simulation.events."
+
+
+def fired_count(event: str) -> str:
+    """The name of the discrete state (and signal) that counts the firings of ``event`` (dotted)."""
+    return f"{FIRED}{event}_count"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,6 +98,25 @@ class Result:
             return None
         name, reason = self.metadata["stops"][code - 1]
         return name, reason, float(np.asarray(self.signals[STOP_TIME])[-1])
+
+    @property
+    def events(self) -> dict[str, int | np.ndarray]:
+        """How often each event of the system fired in the run, by its dotted name (per member for
+        a batch); :meth:`event_times` says when."""
+        axis = len(self._dims()) - 1  # the points' axis
+        last = {name[len(FIRED):-len("_count")]: np.take(np.asarray(v), -1, axis=axis)
+                for name, v in self.signals.items() if name.startswith(FIRED)}
+        return {name: int(v) if v.ndim == 0 else v.astype(int) for name, v in last.items()}
+
+    def event_times(self, event: str) -> np.ndarray:
+        """The times of a single run's recorded points at which ``event`` had fired once more than
+        at the point before (each firing, to the resolution of the recorded points)."""
+        if event not in self.events:
+            raise ParameterError(unknown_choice("event", event, sorted(self.events)))
+        if self._members() is not None:
+            raise ValueError("a batch's members fire each their own way: ask result.member(i)")
+        count = np.asarray(self.signals[fired_count(event)])
+        return np.asarray(self.time_s)[1:][np.diff(count) > 0.0]
 
     @property
     def failure(self) -> Failure | None:

@@ -32,7 +32,7 @@ from ..params import bounds_text, violates
 from . import loops, recording
 from .integrators import ADAPTIVE, METHODS
 from .layout import Layout
-from .results import STOP, STOP_STATES, STOP_TIME, STOPS_LEFT, Result
+from .results import STOP, STOP_STATES, STOP_TIME, STOPS_LEFT, Result, fired_count
 from .stepping import Stepping
 from .system import System, SystemParams
 
@@ -166,7 +166,8 @@ class Simulation:
         #: the events that end a run: ``stop_at`` (its last occurrence of STOPS_LEFT), then the failures
         self._stops = ((stop_at,) if stop_at else ()) + tuple(system.failures)
         self._stop_at = stop_at
-        stop_states = STOP_STATES if self._stops else ()
+        #: the Simulation's own discrete states: the stop states, and a count of each event's firings
+        self._own_states = (STOP_STATES if self._stops else ()) + tuple(fired_count(e) for e in system.events)
         if _crank_speed is not None:
             if _crank_speed not in system.states + system.outputs:
                 choices = list(dict.fromkeys(system.states + system.outputs))
@@ -184,7 +185,7 @@ class Simulation:
         if unknown:
             raise ParameterError([unknown_choice("record", name, list(system.outputs)) for name in unknown])
         continuous = system.states + (("time_s",) if _crank_speed else ())  # in crank angle, time is a state
-        self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + stop_states + outputs))
+        self.signal_names = tuple(dict.fromkeys(continuous + system.discrete_states + self._own_states + outputs))
         size = self.output_time_s.size * sum(math.prod(system.shapes.get(name, ())) for name in self.signal_names) * 8
         if size > MAX_RECORDED_BYTES:
             raise ParameterError(Problem(duration, duration_s, f"would record {self.output_time_s.size:,} points of "
@@ -193,8 +194,8 @@ class Simulation:
                                          "longer step; in Python also fewer points (output_step_s) or signals "
                                          "(record)"))
         self._states = Layout(continuous, system.shapes)
-        self._discrete = Layout(system.discrete_states + stop_states, system.shapes)
-        self._carried = Layout(continuous + system.discrete_states + stop_states, system.shapes)
+        self._discrete = Layout(system.discrete_states + self._own_states, system.shapes)
+        self._carried = Layout(continuous + system.discrete_states + self._own_states, system.shapes)
         self._recorded = Layout(self.signal_names, system.shapes)
         self._metadata = {"integrator": self.method, "system": system.name,
                           **({"step_rad": self.step_s, "independent": "crank_angle_rad", "speed": _crank_speed}
@@ -237,8 +238,9 @@ class Simulation:
         """The states at the start: from the parameters, except those given in ``initial_state``."""
         system = self.system
         stops = {STOP: 0.0, STOP_TIME: 0.0, STOPS_LEFT: 1.0} if self._stops else {}
+        fired = {fired_count(event): 0.0 for event in system.events}
         return {**system.initial_state(params), **system.initial_discrete_state(params), "time_s": 0.0, **stops,
-                **initial_state}
+                **fired, **initial_state}
 
     @classmethod
     def in_crank_angle(cls, system: System, step_rad: float, duration_rad: float, speed: str, **options):
@@ -367,7 +369,7 @@ class Simulation:
         """The initial states given, continuous or discrete (the others come from the parameters), as
         arrays of ``xp``; concrete values are checked (finite, of the state's shape, or (B,) per
         member of a batch). A run continues another from its final states."""
-        known = self.system.states + self.system.discrete_states + (STOP_STATES if self._stops else ())
+        known = self.system.states + self.system.discrete_states + self._own_states
         unknown = [k for k in (initial_state or {}) if k not in known]
         if unknown:
             raise ParameterError([unknown_choice("initial_state", k, list(known)) for k in unknown])

@@ -11,7 +11,7 @@ import jax.numpy as jnp
 
 from .integrators import ADAPTIVE, METHODS, adaptive_step, crossed_any, fixed_step, runge_kutta_step, switched_by_update
 from .preparation import prepared
-from .results import STOP, STOP_TIME, STOPS_LEFT
+from .results import STOP, STOP_TIME, STOPS_LEFT, fired_count
 
 
 class Stepping:
@@ -69,7 +69,8 @@ class Stepping:
         return {k: jnp.where(self.running(discrete), v, 1.0) for k, v in values.items()}
 
     def effects(self, params, point, x, u, discrete):
-        """Every event's effect, (vector, discrete states); a stop event also ends the run at its time."""
+        """Every event's effect, (vector, discrete states): it counts the event's firing, and a stop
+        event also ends the run at its time."""
         simulation = self.simulation
         states = simulation._states.unpack(x)
         t = self.time_of(point, states)
@@ -80,7 +81,8 @@ class Stepping:
             ends = self.running(discrete) & ((left <= 0.0) | (name != simulation._stop_at))
             out[name] = (new_x, {**new_d, STOPS_LEFT: left, STOP: jnp.where(ends, index + 1.0, discrete[STOP]),
                                  STOP_TIME: jnp.where(ends, t, discrete[STOP_TIME])})
-        return {event: (simulation._states.pack({**states, **new_x}, self.batch), new_d)
+        return {event: (simulation._states.pack({**states, **new_x}, self.batch),
+                         {**new_d, fired_count(event): discrete[fired_count(event)] + 1.0})
                 for event, (new_x, new_d) in out.items()}
 
     def advance(self, params, t, x, discrete, u, u_next, located):
