@@ -104,13 +104,16 @@ def apply_events(effects, events: dict[str, str], time_s, x, discrete, inputs, h
     return jax.lax.fori_loop(0, len(names), one, (x, discrete))  # static bounds: a scan, reverse-differentiable
 
 
-def switched_by_update(conditions, effects, events: dict[str, str], time_s, before, after, inputs, apply: bool):
+def switched_by_update(conditions, effects, events: dict[str, str], time_s, before, after, inputs, apply: bool,
+                       before_values: dict | None = None):
     """The events whose conditions a discrete update made cross (``before`` and ``after`` are the
-    (x, d) on either side of the update at ``time_s``): with ``apply``, their effects on ``after``
-    (:func:`apply_events`); and whether any crossed. (A sampled controller's command can switch a
-    condition between two steps, where no step would see it cross.)"""
-    crossed = _crossings(conditions(time_s, before[0], inputs, before[1]),
-                         conditions(time_s, after[0], inputs, after[1]), events)
+    (x, d) on either side of the update at ``time_s``; ``before_values`` the conditions at ``before``
+    where the step has them): with ``apply``, their effects on ``after`` (:func:`apply_events`); and
+    whether any crossed. (A sampled controller's command can switch a condition between two steps,
+    where no step would see it cross.)"""
+    if before_values is None:
+        before_values = conditions(time_s, before[0], inputs, before[1])
+    crossed = _crossings(before_values, conditions(time_s, after[0], inputs, after[1]), events)
     if apply:
         after = apply_events(effects, events, time_s, *after, inputs, crossed)
     return after, jnp.any(jnp.stack(list(crossed.values())))
@@ -122,7 +125,8 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
     docstring). It is a loop of sub-steps, each one Runge-Kutta step from its start to its target:
     to the step's end, where a crossing makes the located event the next target, or to an event,
     where its effect applies and the end is the next target. (One Runge-Kutta step in the loop
-    keeps the compiled program small: compiling a vehicle took 64 s with three of them.)"""
+    keeps the compiled program small: compiling a vehicle took 64 s with three of them.) Gives the
+    states, the discrete states and the events' conditions at the step's end."""
     import optimistix as optx
 
     end_s, inputs_at = time_s + step_s, _inputs_between(inputs, next_inputs, time_s, step_s)
@@ -189,7 +193,7 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
     # each event takes two sub-steps (to the end, where it is located, and to it), the last one to the end
     carry = jax.lax.fori_loop(0, 2 * max_events + 1,
                               lambda _, c: jax.lax.cond(c[0] == done, lambda: c, lambda: sub_step(c)), carry)
-    return carry[2], carry[3]
+    return carry[2], carry[3], carry[5]
 
 
 def adaptive_step(method: str, derivative, conditions, effects, events: dict[str, str], time_s, x, discrete, inputs,

@@ -36,19 +36,19 @@ class _Plan:
     reciprocal) to its value; a nested call has a plan of its own (one per call site: calls of one
     jitted function share their jaxpr, not their prepared values)."""
 
-    def __init__(self, jaxpr, values: dict):
+    def __init__(self, jaxpr, values: dict, memo: dict):
         self.jaxpr, self.steps, self.needed = jaxpr, [], {}
         for eqn in jaxpr.eqns:
             ready = [isinstance(v, Literal) or v in values for v in eqn.invars]
             if all(ready) and not eqn.effects and not _inflates(eqn):
-                values.update(zip(eqn.outvars, _bind(eqn, [_read(values, v) for v in eqn.invars])))
+                values.update(zip(eqn.outvars, _evaluated(eqn, [_read(values, v) for v in eqn.invars], memo)))
                 continue
             if eqn.primitive in _INLINED:
                 inner = eqn.params["jaxpr"]
                 inner_values = dict(zip(inner.jaxpr.constvars, inner.consts))
                 inner_values.update({var: _read(values, outer) for outer, var, known
                                      in zip(eqn.invars, inner.jaxpr.invars, ready) if known})
-                plan = _Plan(inner.jaxpr, inner_values)
+                plan = _Plan(inner.jaxpr, inner_values, memo)
                 self.steps.append(("call", eqn, plan))
                 values.update({var: inner_values[out] for var, out in zip(eqn.outvars, inner.jaxpr.outvars)
                                if not isinstance(out, Literal) and out in inner_values})
@@ -99,6 +99,24 @@ def _read(values: dict, var):
     return var.val if isinstance(var, Literal) else values[var]
 
 
+def _evaluated(eqn, inputs: list, memo: dict) -> list:
+    """The equation applied to ``inputs``, or its outputs where the same equation was applied to the
+    same values before (``memo``): a step evaluates its right-hand side at each of its stages, whose
+    prepared parts are one computation. (Each reader in the loop still has its own copy of a value
+    in the bundle: with one slice read by several of the loop's kernels, midsize-6at's drive
+    through WLTC 3b ran in 2.7-3.0 s instead of 2.0-2.3 s.)"""
+    try:
+        key = (eqn.primitive, tuple(sorted(eqn.params.items())),
+               tuple(("literal", v, jnp.result_type(v)) if jnp.ndim(v) == 0 and not isinstance(v, jax.core.Tracer)
+                     else id(v) for v in inputs))
+        hash(key)
+    except TypeError:  # parameters that cannot be compared (arrays): evaluated each time
+        return _bind(eqn, inputs)
+    if key not in memo:  # the memo keeps the inputs alive, so that the ids in the key stay theirs
+        memo[key] = (inputs, _bind(eqn, inputs))
+    return memo[key][1]
+
+
 def _bind(eqn, inputs: list) -> list:
     """The equation applied to ``inputs`` (as :func:`jax.core.eval_jaxpr` does)."""
     with eqn.ctx.manager:
@@ -118,7 +136,7 @@ def prepared(step, params, *examples, bundle: bool = True):
     closed, out_shape = jax.make_jaxpr(lambda leaves, *args: step(jax.tree.unflatten(structure, leaves), *args),
                                        return_shape=True)(leaves, *examples)
     jaxpr = closed.jaxpr
-    plan = _Plan(jaxpr, {**dict(zip(jaxpr.constvars, closed.consts)), **dict(zip(jaxpr.invars, leaves))})
+    plan = _Plan(jaxpr, {**dict(zip(jaxpr.constvars, closed.consts)), **dict(zip(jaxpr.invars, leaves))}, {})
     # the prepared values that are traced (not constants) go into the loop in one array per shape,
     # type and kind of tracer, read back by slicing: one kernel argument instead of one per value.
     # (Values being differentiated here, whose tracers are of another kind, are bundled apart from

@@ -86,22 +86,24 @@ class Stepping:
                 for event, (new_x, new_d) in out.items()}
 
     def advance(self, params, t, x, discrete, u, u_next, located):
-        """The integrator's step: ((states, discrete), whether an event was crossed and not located)."""
+        """The integrator's step: ((states, discrete), whether an event was crossed and not located,
+        the events' conditions at its end where the step has them, else None)."""
         simulation, events = self.simulation, self.system.events
         dt = simulation.step_s
         derivative, conditions, effects = (functools.partial(f, params) for f in
                                            (self.derivative, self.conditions, self.effects))
         if simulation.method in ADAPTIVE:
             return adaptive_step(simulation.method, derivative, conditions, effects, events, t, x, discrete, u,
-                                 u_next, dt, **simulation._tolerances, forward_mode=self.forward_mode), False
+                                 u_next, dt, **simulation._tolerances, forward_mode=self.forward_mode), False, None
         if located:
-            return fixed_step(simulation.method, derivative, conditions, effects, events, t, x, discrete, u, u_next,
-                              dt, simulation._tolerances["max_events"]), False
+            *end, at_end = fixed_step(simulation.method, derivative, conditions, effects, events, t, x, discrete, u,
+                                      u_next, dt, simulation._tolerances["max_events"])
+            return tuple(end), False, at_end
         end = runge_kutta_step(simulation.method, derivative, t, x, discrete, u, u_next, dt)
         if not events:
-            return (end, discrete), False
-        return (end, discrete), crossed_any(conditions(t, x, u, discrete), conditions(t + dt, end, u_next, discrete),
-                                            events)
+            return (end, discrete), False, None
+        at_end = conditions(t + dt, end, u_next, discrete)
+        return (end, discrete), crossed_any(conditions(t, x, u, discrete), at_end, events), at_end
 
     def step(self, params, given, vector, index, located):
         """Step ``index`` of the run from the carried ``vector``: (the vector after it, crossed)."""
@@ -109,7 +111,7 @@ class Stepping:
         t = (self.first + index) * dt
         u, u_next = self.inputs_at(index, given), self.inputs_at(index + 1, given)
         discrete = simulation._discrete.unpack(vector[count:])
-        (x, discrete), crossed = self.advance(params, t, vector[:count], discrete, u, u_next, located)
+        (x, discrete), crossed, at_end = self.advance(params, t, vector[:count], discrete, u, u_next, located)
         due = {name: (self.first + index + 1) % period == 0 for name, period in simulation._periods.items()
                if period > 1}
         before = (x, discrete)
@@ -121,7 +123,7 @@ class Stepping:
         if system.events and simulation.method in METHODS:
             (x, discrete), switched = switched_by_update(
                 functools.partial(self.conditions, params), functools.partial(self.effects, params), system.events,
-                t + dt, before, (simulation._states.pack(x, self.batch), discrete), u_next, located)
+                t + dt, before, (simulation._states.pack(x, self.batch), discrete), u_next, located, at_end)
             x, crossed = simulation._states.unpack(x), crossed | switched
         return simulation._carried.pack({**x, **discrete}, self.batch), crossed
 
