@@ -66,12 +66,12 @@ def history(stepping: Stepping, params, initial, chunks: int, traced: bool):
 
 def _block(step, step_locating):
     """A block of chunks run fast, with plain steps; if an event was crossed in them they are run
-    again from the first chunk where one was, with steps that locate it. (A step that could locate
-    an event costs more than a plain one, so this is paid only where events happen; the plain step
-    is in the program once, which compiles a fifth sooner.) Gives (the vector at the block's end,
-    the vector at each chunk's start)."""
+    again from the first chunk where one was, each chunk where one is crossed with steps that locate
+    it. (A step that could locate an event costs several plain ones, so this is paid only where
+    events happen.) Gives (the vector at the block's end, the vector at each chunk's start)."""
     def located_chunk(vector, steps):
-        return jax.lax.scan(step_locating, vector, steps)[0], vector
+        end, flags = jax.lax.scan(step, vector, steps)
+        return jax.lax.cond(jnp.any(flags), lambda: jax.lax.scan(step_locating, vector, steps)[0], lambda: end), vector
 
     def block(vector, xs):
         def plain(v, steps):
