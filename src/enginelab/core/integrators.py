@@ -57,13 +57,18 @@ def _inputs_between(inputs, next_inputs, time_s, step_s):
 def runge_kutta_step(method: str, derivative, time_s, x, discrete, inputs, next_inputs, step_s):
     """One step of an explicit Runge-Kutta method of :data:`METHODS` for ``x' = derivative(t, x, u, d)``
     on a state vector; the inputs go linearly from ``inputs`` to ``next_inputs`` over the step."""
+    return _runge_kutta(method, derivative, time_s, x, discrete, inputs, next_inputs, step_s)[0]
+
+
+def _runge_kutta(method: str, derivative, time_s, x, discrete, inputs, next_inputs, step_s):
+    """:func:`runge_kutta_step` and the rate at its start (its first stage's)."""
     nodes, matrix, weights = METHODS[method]
     rates = []
     for c, row in zip(nodes, matrix):
         u = _blend(inputs, next_inputs, c) if c else inputs
         stage = x + step_s * sum(a * k for a, k in zip(row, rates) if a) if any(row) else x
         rates.append(derivative(time_s + c * step_s, stage, u, discrete))
-    return x + step_s * sum(b * k for b, k in zip(weights, rates))
+    return x + step_s * sum(b * k for b, k in zip(weights, rates)), rates[0]
 
 
 def _crossed(before, after, direction: str):
@@ -135,13 +140,13 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
     def crossings(before, after):
         return _crossings(before, after, events)
 
-    def locate(start, y, d, y_end, before, after):
+    def locate(start, y, d, rate, y_end, before, after):
         """The time of the earliest crossing between ``start`` and the end, and the events that
-        happen there (name -> boolean)."""
+        happen there (name -> boolean); ``rate`` is the states' at ``start``."""
         crossed, span = crossings(before, after), end_s - start
         # the states between ``start`` and the end as a cubic Hermite interpolant of the states and
         # their rates at both ends (exact for motion of up to third order in time)
-        rate, rate_end = derivative(start, y, inputs_at(start), d), derivative(end_s, y_end, next_inputs, d)
+        rate_end = derivative(end_s, y_end, next_inputs, d)
 
         def ahead(h):  # each crossed event's condition, positive before its crossing and negative after it
             s = h / span
@@ -170,13 +175,14 @@ def fixed_step(method: str, derivative, conditions, effects, events: dict[str, s
 
     def sub_step(carry):
         phase, start, y, d, target, before, hits, count = carry
-        reached = runge_kutta_step(method, derivative, start, y, d, inputs_at(start), inputs_at(target), target - start)
+        reached, rate = _runge_kutta(method, derivative, start, y, d, inputs_at(start), inputs_at(target),
+                                     target - start)
 
         def at_end():  # a crossing located, or the step done
             after = conditions(end_s, reached, next_inputs, d)
 
             def located():
-                event_s, happening = locate(start, y, d, reached, before, after)
+                event_s, happening = locate(start, y, d, rate, reached, before, after)
                 return to_event, start, y, d, event_s, before, happening, count
             return jax.lax.cond(jnp.any(jnp.stack(list(crossings(before, after).values()))) & (count < max_events),
                                 located, lambda: (done, end_s, reached, d, end_s, after, hits, count))
