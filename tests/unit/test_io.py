@@ -2,12 +2,14 @@
 
 import os
 import stat
+import threading
 
 import pytest
 import yaml
 
 from enginelab.errors import ParameterError
-from enginelab.io import atomic_write, load_yaml, run_folder
+from enginelab import io
+from enginelab.io import atomic_write, discard_unfinished, load_yaml, run_folder
 
 
 @pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)])
@@ -65,3 +67,21 @@ def test_an_unwritable_output_place_is_refused(tmp_path):
     with pytest.raises(ParameterError, match="permission denied"):
         with run_folder(locked / "out", "run"):
             raise AssertionError("the run must not start")
+
+
+def test_a_write_after_an_interrupt_cannot_bring_back_the_discarded_run_folder(tmp_path):
+    """Ctrl-C's thread discards the unfinished run folders while the run goes on writing: a write
+    that comes after waits (until the process ends) instead of making the folder again."""
+    unfinished = run_folder(tmp_path, "run")
+    staging = unfinished.__enter__()
+    discard_unfinished()
+    late = threading.Thread(target=atomic_write, args=(staging / "late.json", "{}"), daemon=True)
+    late.start()
+    late.join(0.5)
+    try:
+        assert late.is_alive() and not staging.exists()
+    finally:  # this process goes on: the writes are let through again and the run ends unfinished
+        io._WRITING.release()
+        late.join()
+        unfinished.__exit__(RuntimeError, RuntimeError("interrupted"), None)
+    assert list(tmp_path.iterdir()) == []

@@ -6,6 +6,7 @@ import contextlib
 import os
 import shutil
 import tempfile
+import threading
 from pathlib import Path
 
 import yaml
@@ -43,16 +44,17 @@ def atomic_write(path: str | Path, data: bytes | str) -> Path:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename,
     so that a reader never sees a half-written file and an interrupted run leaves no debris."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data.encode() if isinstance(data, str) else data)
-        os.chmod(tmp, 0o666 & ~_umask())  # as a file opened for writing would be, not mkstemp's 0600
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with _WRITING:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(data.encode() if isinstance(data, str) else data)
+            os.chmod(tmp, 0o666 & ~_umask())  # as a file opened for writing would be, not mkstemp's 0600
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
     return path
 
 
@@ -98,15 +100,16 @@ def run_folder(parent: str | Path, name: str, overwrite: bool = False, option: s
     _UNFINISHED.add(staging)
     try:
         yield staging
-        os.chmod(staging, 0o777 & ~_umask())
-        target = parent / name
-        if target.exists():
-            aside = Path(tempfile.mkdtemp(dir=parent, prefix=f".{name}.", suffix=".replaced"))
-            os.replace(target, aside / name)
-            os.replace(staging, target)
-            shutil.rmtree(aside)
-        else:
-            os.replace(staging, target)
+        with _WRITING:
+            os.chmod(staging, 0o777 & ~_umask())
+            target = parent / name
+            if target.exists():
+                aside = Path(tempfile.mkdtemp(dir=parent, prefix=f".{name}.", suffix=".replaced"))
+                os.replace(target, aside / name)
+                os.replace(staging, target)
+                shutil.rmtree(aside)
+            else:
+                os.replace(staging, target)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         for folder in made:  # the folders made for a run that did not finish, if they stayed empty
@@ -119,9 +122,15 @@ def run_folder(parent: str | Path, name: str, overwrite: bool = False, option: s
 
 #: the staging folders of the runs now being written
 _UNFINISHED: set[Path] = set()
+#: held while a file is written or a run folder is put in place; for good once unfinished runs are
+#: discarded, so that no write can bring back a folder just removed
+_WRITING = threading.Lock()
 
 
 def discard_unfinished() -> None:
-    """Remove the staging folders of unfinished runs (for a process about to end at once)."""
+    """Remove the staging folders of unfinished runs, for a process about to end at once (from
+    another thread than the one writing): a write under way finishes first, and any later write
+    waits until the process has ended."""
+    _WRITING.acquire()
     for staging in list(_UNFINISHED):
         shutil.rmtree(staging, ignore_errors=True)
