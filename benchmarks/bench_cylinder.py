@@ -133,12 +133,11 @@ def _map(chosen) -> list[Measurement]:
     small = cylinder_maps.cylinder_map(chosen, speeds[:2], loads)  # compiles the 20-wide batch
     del small
     seconds = min(_timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads)) for _ in range(2))
-    cylinder_maps.cylinder_map(chosen, speeds[:2], loads, math.radians(8.0), iterations=3)
-    targeted = _timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads, math.radians(8.0),
-                                                         iterations=3))
+    cylinder_maps.cylinder_map(chosen, speeds[:2], loads, math.radians(8.0))
+    targeted = _timed(lambda: cylinder_maps.cylinder_map(chosen, speeds, loads, math.radians(8.0)))
     return [Measurement("si-2l 20 × 20 map (speed × intake pressure), its periodic cycle a point, at 1 °CA",
                         f"{seconds:.2f} s", "the issue's goal of 10 s", 10.0 / seconds),
-            Measurement("si-2l 20 × 20 map at CA50 = 8°, two corrections a cycle each, then the periodic cycle",
+            Measurement("si-2l 20 × 20 map at CA50 = 8°, the ignition trimmed with the periodic cycle",
                         f"{targeted:.2f} s", "the issue's goal of 10 s", 10.0 / targeted)]
 
 

@@ -26,7 +26,7 @@ def preset():
 
 @pytest.fixture(scope="module")
 def table(preset):
-    return cylinder_maps.cylinder_map(preset, SPEEDS, LOADS, TARGET, iterations=3)
+    return cylinder_maps.cylinder_map(preset, SPEEDS, LOADS, TARGET)
 
 
 def test_every_point_settles_on_its_ca50_target_or_on_the_earliest_burn_its_spark_can_give(table, preset):
@@ -37,7 +37,7 @@ def test_every_point_settles_on_its_ca50_target_or_on_the_earliest_burn_its_spar
     ca50 = np.degrees(np.asarray(table["ca50_rad"]))
     missed = np.abs(ca50 - 8.0) > 0.1
     assert len(cylinder_maps.missed_points(table)) == missed.sum() and not missed[:, -1].any()  # full load reaches
-    np.testing.assert_allclose(ca50[~missed], 8.0, atol=0.05)
+    np.testing.assert_allclose(ca50[~missed], 8.0, atol=1e-4)
     assert np.all(ca50[missed] > 8.0)
     ignition = np.degrees(np.asarray(table["ignition_rad"]))
     assert np.all(np.diff(ignition[:, -1]) < 0)  # a longer delay in crank angle: the spark advances with speed

@@ -72,9 +72,9 @@ def test_repeating_the_period_finds_the_same_response_and_a_wrong_method_is_name
     assert float(found.start["lag.value_ratio"]) == pytest.approx(periodic_start(3.0, 2.0), rel=1e-9)
     with pytest.raises(ParameterError, match="'chrod'.*did you mean 'chord'"):
         periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="chrod")
-    with pytest.raises(ParameterError, match="a trim needs the chord method"):
+    with pytest.raises(ParameterError, match="a trim without an update needs the chord method"):
         periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, method="fixed-point",
-                              trim=Trim(lambda params, factor: params, lambda params, result: 0.0))
+                              trim=Trim(lambda params, inputs, factor: (params, inputs), lambda params, result: 0.0))
 
 
 def test_the_periodic_start_is_differentiated_through_the_shooting(period):
@@ -94,10 +94,26 @@ def test_a_trim_sets_the_forcing_that_gives_the_asked_for_periodic_start(period)
     """The gain b trimmed (by a factor) until x_p(0) = 0.1: b = 0.1 (a² + ω²)/a, the closed form's."""
     p = {"lag": LagParams()}
 
-    def with_gain(params, factor):
-        return {"lag": params["lag"].replace(gain_per_s=factor * params["lag"].gain_per_s)}
+    def with_gain(params, inputs, factor):
+        return {"lag": params["lag"].replace(gain_per_s=factor * params["lag"].gain_per_s)}, inputs
     found = periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0},
                                   trim=Trim(with_gain, lambda params, result: result["lag.value_ratio"][-1] - 0.1))
     assert bool(found.converged)
-    assert float(found.factor) * 2.0 == pytest.approx(0.1 * (3.0 ** 2 + FREQUENCY_RAD_S ** 2) / 3.0, rel=1e-9)
+    assert float(found.trimmed) * 2.0 == pytest.approx(0.1 * (3.0 ** 2 + FREQUENCY_RAD_S ** 2) / 3.0, rel=1e-9)
     assert float(found.start["lag.value_ratio"]) == pytest.approx(0.1, rel=1e-9)
+
+
+def test_a_trim_moved_after_each_period_repeats_with_the_response_at_the_same_forcing(period):
+    """The fixed-point method with a trim's update (the gain scaled by how far x(T) is from 0.1
+    after each period, as a controller would move it) settles on the closed form's b too."""
+    p = {"lag": LagParams()}
+
+    def with_gain(params, inputs, factor):
+        return {"lag": params["lag"].replace(gain_per_s=factor * params["lag"].gain_per_s)}, inputs
+    trim = Trim(with_gain, lambda params, result: 0.0,
+                update=lambda factor, result: factor * 0.1 / result["lag.value_ratio"][-1])
+    found = periodic_steady_state(period, ["lag.value_ratio"], p, {"lag.value_ratio": 1.0}, trim=trim,
+                                  method="fixed-point")
+    assert bool(found.converged)
+    assert float(found.trimmed) * 2.0 == pytest.approx(0.1 * (3.0 ** 2 + FREQUENCY_RAD_S ** 2) / 3.0, rel=1e-8)
+    assert float(found.start["lag.value_ratio"]) == pytest.approx(0.1, rel=1e-8)

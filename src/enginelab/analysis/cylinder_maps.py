@@ -6,12 +6,13 @@ feeding a dynamic model).
 
 The load is the intake pressure of a premixed (SI) cylinder and the fuel per cycle of a CI one.
 Every speed's loads run as one ``vmap`` batch of one compiled function; with a CA50 target each
-point's ignition is corrected ``iterations`` - 1 times: its start of combustion is moved by its CA50
-error (the burn's own CA50, which moves with it) by solving for the ignition angle that gives it
-(:func:`_ignition_for`), after a cycle at each ignition going on from the one before; the
-figures are those of the periodic cycle at the last ignition. MBT starts there, at
-CA50 = 8°, and finds where the brake torque's slope over the ignition angle (forward-mode AD
-through a cycle) is zero (:func:`_mbt_ignition`).
+point's ignition angle is a trim of its periodic cycle (:func:`~enginelab.core.periodic.
+periodic_steady_state` by fixed-point iteration): after each cycle its start of combustion is moved
+by the cycle's CA50 error (the burn's own CA50, which moves with it) by solving for the ignition
+angle that gives it (:func:`_ignition_for`), until cycle and ignition both repeat; the figures are
+those of the periodic cycle at that ignition. MBT starts there, at CA50 = 8°, and finds where the
+brake torque's slope over the ignition angle (forward-mode AD through a cycle) is zero
+(:func:`_mbt_ignition`).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..components import cylinder_cycle as cc
+from ..core.periodic import Trim
 from ..errors import ParameterError, Problem, SimulationError
 from ..physics.four_stroke import CYCLE_ANGLE_RAD
 from ..presets.cylinders import CylinderPreset
@@ -47,10 +49,28 @@ def load_field(chosen: CylinderPreset) -> str:
     return "intake_pressure_pa" if chosen.model.premixed else "fuel_per_cycle_kg"
 
 
-@functools.partial(jax.jit, static_argnames=("model", "iterations", "steps_per_cycle", "targeted", "mbt"))
-def _points(model, p, conditions, target, iterations, steps_per_cycle, targeted, mbt=False):
+@functools.partial(jax.jit, static_argnames=("model", "steps_per_cycle", "targeted", "mbt"))
+def _points(model, p, conditions, target, steps_per_cycle, targeted, mbt=False):
     """The figures of a batch of points (``conditions`` with one value per point in each leaf)."""
-    return jax.vmap(lambda c: _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt))(conditions)
+    return jax.vmap(lambda c: _point(model, p, c, target, steps_per_cycle, targeted, mbt))(conditions)
+
+
+def _ca50_trim(model, p, c, target, steps_per_cycle) -> Trim:
+    """The ignition angle trimmed until the periodic cycle's CA50 is ``target``: after each cycle,
+    moved so that its start of combustion moves by the cycle's CA50 error (:func:`_ignition_for`)."""
+    ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)
+
+    def apply(params, inputs, ignition):
+        return params, {**inputs, "cylinder.ignition_rad": ignition}
+
+    def ca50_error(result):
+        cycle = cc.recorded_cycle(result, steps_per_cycle)
+        return cc.cycle_kpis(model, p, c, *cycle)["ca50_rad"] - target, cycle[2][-1]
+
+    def update(ignition, result):
+        error, latched = ca50_error(result)
+        return _ignition_for(model, p, c, latched, ignition, error, ivc, evo)
+    return Trim(apply, lambda params, result: ca50_error(result)[0], c.ignition_rad, update)
 
 
 def _ignition_for(model, p, c, latched, ignition, ca50_error, ivc, evo):
@@ -96,36 +116,30 @@ def _mbt_ignition(model, p, c, start, ignition, steps_per_cycle, ivc, evo):
     return jnp.clip(found.value, lower, upper)
 
 
-def _point(model, p, c, target, iterations, steps_per_cycle, targeted, mbt):
+def _point(model, p, c, target, steps_per_cycle, targeted, mbt):
     """One point: the figures of its periodic cycle (:func:`~enginelab.components.cylinder_cycle.
-    periodic_start`); when ``targeted``, at the ignition that ``iterations`` - 1 corrections by the
-    CA50 error set, each after a cycle going on from the one before; with ``mbt``, then moved to MBT
-    and run again."""
+    periodic_start`); when ``targeted``, at the ignition angle trimmed with it for the CA50
+    ``target`` (:func:`_ca50_trim`); with ``mbt``, then moved to MBT and run again."""
     ivc, evo = cc.in_cycle_rad(p.intake_closes_rad), cc.in_cycle_rad(p.exhaust_opens_rad)
 
-    def run(start, ignition, periodic=True):
+    def run(start, ignition):
         conditions = dataclasses.replace(c, ignition_rad=ignition)
-        if periodic:
-            start, _ = cc.periodic_start(model, p, conditions, steps_per_cycle, guess=start)
         angles, history, latches, starts = cc.run_cycles(model, p, conditions, 1, steps_per_cycle, start=start)
         kpis = cc.cycle_kpis(model, p, conditions, angles, history, latches, starts)
         return (history[-1], latches[-1]), {**kpis, "ignition_rad": ignition}
-
-    def correction(carry, _):
-        start, ignition = carry
-        end, kpis = run(start, ignition, periodic=False)
-        return (end, _ignition_for(model, p, c, end[1], ignition, kpis["ca50_rad"] - target, ivc, evo)), None
-    start, ignition = cc.initial_state(model, p, c), c.ignition_rad
-    if targeted:
-        (start, ignition), _ = jax.lax.scan(correction, (start, ignition), None, length=iterations - 1)
+    start, found = cc.periodic_start(model, p, c, steps_per_cycle,
+                                     trim=_ca50_trim(model, p, c, target, steps_per_cycle) if targeted else None)
+    ignition = found.trimmed if targeted else c.ignition_rad
     end, figures = run(start, ignition)
     if not mbt:
         return figures
-    return run(end, _mbt_ignition(model, p, c, end, ignition, steps_per_cycle, ivc, evo))[1]
+    ignition = _mbt_ignition(model, p, c, end, ignition, steps_per_cycle, ivc, evo)
+    start, _ = cc.periodic_start(model, p, dataclasses.replace(c, ignition_rad=ignition), steps_per_cycle, guess=end)
+    return run(start, ignition)[1]
 
 
 def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: float | None = None,
-                 iterations: int = 3, steps_per_cycle: int = 720, report=None, mbt: bool = False):
+                 steps_per_cycle: int = 720, report=None, mbt: bool = False):
     """The map of ``chosen`` over ``speeds_rad_s`` (rows) × ``loads`` (columns, see :func:`load_field`)
     as an ``xarray.Dataset`` of :data:`FIGURES` (engine figures for all its cylinders), at the
     preset's ignition, with ``ca50_target_rad`` at the ignition that puts each point's CA50 there,
@@ -154,8 +168,7 @@ def cylinder_map(chosen: CylinderPreset, speeds_rad_s, loads, ca50_target_rad: f
     for index, speed in enumerate(speeds):
         conditions = jax.tree.map(lambda v: jnp.full(loads.shape, v), dataclasses.replace(base, speed_rad_s=speed))
         conditions = dataclasses.replace(conditions, **{field: jnp.asarray(loads)})
-        figures = _points(chosen.model, chosen.params, conditions, target,
-                          iterations if ca50_target_rad is not None else 1, steps_per_cycle,
+        figures = _points(chosen.model, chosen.params, conditions, target, steps_per_cycle,
                           ca50_target_rad is not None, mbt)
         figures = {k: np.asarray(v) for k, v in figures.items()}
         diverged = ~np.isfinite(figures["net_imep_pa"] + figures["peak_pressure_pa"])
@@ -210,7 +223,7 @@ def motoring_torque_nm(chosen: CylinderPreset, speeds_rad_s, steps_per_cycle: in
         fuel_per_cycle_kg=jnp.zeros(speeds.shape))
     conditions = jax.tree.map(lambda v: jnp.full(speeds.shape, v), base)
     conditions = dataclasses.replace(conditions, speed_rad_s=jnp.asarray(speeds), **unfuelled)
-    figures = _points(chosen.model, chosen.params, conditions, 0.0, 1, steps_per_cycle, False)
+    figures = _points(chosen.model, chosen.params, conditions, 0.0, steps_per_cycle, False)
     displaced = float(cc.displaced_volume_m3(chosen.params)) * chosen.cylinder_count
     return np.asarray(figures["bmep_pa"]) * displaced / CYCLE_ANGLE_RAD
 

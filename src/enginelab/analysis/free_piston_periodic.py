@@ -75,8 +75,9 @@ def _shooting_params(p: fp.FreePistonParams) -> dict:
 
 def _fuel_trim(target_pa) -> Trim:
     """The fuel per cycle trimmed until the receiver's cycle-mean pressure is ``target_pa``."""
-    def apply(params, factor):
-        return {"piston": params["piston"].replace(fuel_per_cycle_kg=factor * params["piston"].fuel_per_cycle_kg)}
+    def apply(params, inputs, factor):
+        piston = params["piston"]
+        return {"piston": piston.replace(fuel_per_cycle_kg=factor * piston.fuel_per_cycle_kg)}, inputs
 
     def residual(params, result):
         return fp.cycle_figures(params["piston"], _record(result))["receiver_pressure_pa"] / target_pa - 1.0
@@ -93,7 +94,7 @@ def _solver(model: fp.FreePistonModel, trimmed: bool):
         params = _shooting_params(p)
         trim = _fuel_trim(target_pa) if trimmed else None
         found = periodic_steady_state(simulation, UNKNOWNS, params, start, scale=scale, trim=trim)
-        params = params if trim is None else trim.apply(params, found.factor)
+        params = params if trim is None else trim.apply(params, None, found.trimmed)[0]
         vector = jnp.stack([found.start[name] for name in UNKNOWNS])
         jacobian, result = jax.jacfwd(cycle_map(simulation, UNKNOWNS, params, found.start), has_aux=True)(vector)
         return found, fp.cycle_figures(params["piston"], _record(result)), jacobian
@@ -154,7 +155,7 @@ def periodic_running(run: Result, target: DeliveryTarget | None = None,
         return PeriodicRunning(dict.fromkeys(fp.cycle_figures(params, dict.fromkeys(fp.RECORD, 1.0)), np.nan),
                                np.nan, np.array([np.nan]), False, start)
     return PeriodicRunning({name: float(v) for name, v in figures.items()},
-                           float(found.factor) * float(params.fuel_per_cycle_kg),
+                           float(found.trimmed) * float(params.fuel_per_cycle_kg),
                            np.linalg.eigvals(np.asarray(jacobian)), bool(found.converged), found.start)
 
 

@@ -601,10 +601,13 @@ def run_cycles(model: CylinderModel, p: CylinderParams, c: CycleConditions, cycl
 
 @functools.partial(jax.jit, static_argnames=("model", "steps_per_cycle", "method"))
 def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, steps_per_cycle: int = 720,
-                   method: str = "rk4", guess=None):
-    """(states, latched values) at -360° of the periodic cycle at the operating point, and whether
-    it was found (:func:`~enginelab.core.periodic.periodic_steady_state` on the states of
-    :data:`CARRIED`, from ``guess`` or :func:`initial_state`, to :data:`PERIODIC_TOLERANCE`); the
+                   method: str = "rk4", guess=None, trim=None):
+    """(states, latched values) at -360° of the periodic cycle at the operating point, and the
+    solve's :class:`~enginelab.core.periodic.PeriodicSteadyState` (whether it converged; a trim's
+    value): :func:`~enginelab.core.periodic.periodic_steady_state` on the states of
+    :data:`CARRIED`, from ``guess`` or :func:`initial_state`, to :data:`PERIODIC_TOLERANCE`, with
+    ``trim`` (a :class:`~enginelab.core.periodic.Trim` of the cylinder's inputs, moved after each
+    cycle by its update from the cycle's Result, recorded at every step) where given; the
     integrals start at zero. Traceable (``jit``, ``vmap``, ``jacfwd``).
 
     Found by repeating the cycle until it repeats itself: the cycle map contracts by about 40× a
@@ -617,13 +620,20 @@ def periodic_start(model: CylinderModel, p: CylinderParams, c: CycleConditions, 
     inputs, start = inputs_and_start(c, x, latched, CYCLE_START_RAD)
     mass = x[_S["fresh_kg"]] + x[_S["burned_kg"]]
     scale = {"cylinder.fresh_kg": mass, "cylinder.burned_kg": mass, "cylinder.temperature_k": x[_S["temperature_k"]]}
-    found = periodic_steady_state(bench(model, steps_per_cycle, steps_per_cycle, method, every_step=False),
+    found = periodic_steady_state(bench(model, steps_per_cycle, steps_per_cycle, method, every_step=trim is not None),
                                   [f"cylinder.{name}" for name in CARRIED],
-                                  {"shaft": DynamometerParams(), "cylinder": p}, start, inputs, scale,
+                                  {"shaft": DynamometerParams(), "cylinder": p}, start, inputs, scale, trim,
                                   method="fixed-point", tolerance=PERIODIC_TOLERANCE)
     x = x.at[jnp.asarray([_S[name] for name in CARRIED])].set(jnp.stack([found.start[f"cylinder.{name}"]
                                                                           for name in CARRIED]))
-    return (x.at[_S["motored_temperature_k"]].set(x[_S["temperature_k"]]), latched), found.converged
+    return (x.at[_S["motored_temperature_k"]].set(x[_S["temperature_k"]]), latched), found
+
+
+def recorded_cycle(result, steps_per_cycle: int = 720):
+    """What :func:`run_cycles` gives, from the Result of a run of :func:`bench` from -360° recorded
+    at every step: the last cycle's angles, states and latched values, and the states at the start
+    of every cycle and at the end."""
+    return _last_cycle(_stacked(result, STATES), _stacked(result, LATCHED), steps_per_cycle)
 
 
 def _last_cycle(history, latches, steps_per_cycle: int):

@@ -41,25 +41,33 @@ MAX_STEPS = 32
 METHODS = ("chord", "fixed-point")
 
 
+@functools.partial(jax.tree_util.register_dataclass, data_fields=["guess"],
+                   meta_fields=["apply", "residual", "update"])
 @dataclasses.dataclass(frozen=True)
 class Trim:
-    """A parameter trimmed so that the periodic cycle meets one more condition (a delivery pressure
-    held by the fuel): ``apply(params, factor)`` gives the parameters at ``factor`` (1: as given),
-    ``residual(params, result)`` the condition on the cycle's Result, zero where it is met."""
+    """A value trimmed so that the periodic cycle meets one more condition (a fuel that holds a
+    delivery pressure, an ignition angle that holds CA50): ``apply(params, inputs, value)`` gives
+    the parameters and inputs at ``value`` (``guess`` to start from), ``residual(params, result)``
+    the condition on the cycle's Result, zero where it is met (the chord method solves for it).
+    ``update(value, result)``, where given, is the value for the next cycle after one at ``value``,
+    as a controller moves it: the fixed-point method repeats it beside the cycle until both repeat.
+    A pytree: its guess may be traced, its functions are static."""
 
     apply: Callable
     residual: Callable
+    guess: float = 1.0
+    update: Callable | None = None
 
 
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
 class PeriodicSteadyState:
     """The start of the periodic cycle (every state the run starts from, the ``unknowns`` at their
-    fixed point), the trim's factor (1 without one), whether the shooting converged, and the chord
-    steps it took."""
+    fixed point), the trim's value (1 without one), whether the shooting converged, and the steps
+    it took."""
 
     start: dict
-    factor: jax.Array
+    trimmed: jax.Array
     converged: jax.Array
     steps: jax.Array
 
@@ -80,36 +88,41 @@ def periodic_steady_state(simulation: Simulation, unknowns: Sequence[str], param
                           method: str = "chord", tolerance: float = TOLERANCE) -> PeriodicSteadyState:
     """The periodic steady state of the cycle ``simulation`` runs, from ``start`` (its states at a
     cycle's start; ``unknowns`` there are the guess), each unknown scaled by its ``scale`` (default:
-    its size at the guess), to ``tolerance`` of each scaled unknown; with ``trim``, at the factor
-    of its parameter that meets its condition too. ``method``: "chord" (shooting), or
-    "fixed-point" (the cycles repeated until they repeat themselves to the tolerance: cheaper where
-    the map contracts strongly, its largest multiplier far below 1, since a chord step's Jacobian
-    costs a cycle a state; no trim). Traceable; a solve that did not converge says so in
-    ``converged``."""
+    its size at the guess), to ``tolerance`` of each scaled unknown; with ``trim``, at the value
+    that meets its condition too. ``method``: "chord" (shooting), or "fixed-point" (the cycles
+    repeated until they repeat themselves to the tolerance, a trim's value moved by its ``update``
+    after each: cheaper where the map contracts strongly, its largest multiplier far below 1, since
+    a chord step's Jacobian costs a cycle a state). Traceable; a solve that did not converge says
+    so in ``converged``."""
     if method not in METHODS:
         raise ParameterError(unknown_choice("method", method, list(METHODS)))
-    if trim is not None and method != "chord":
-        raise ParameterError(Problem("method", method, "a trim needs the chord method (\"chord\")"))
+    if trim is not None and method != "chord" and trim.update is None:
+        raise ParameterError(Problem("method", method, "a trim without an update needs the chord method (\"chord\")"))
     guess = jnp.stack([jnp.asarray(start[name], dtype=float) for name in unknowns])
     sizes = jnp.abs(guess) if scale is None else jnp.stack([jnp.asarray(scale[name], dtype=float) for name in unknowns])
-    if method == "fixed-point":
-        def repeated(z, _):
-            return cycle_map(simulation, unknowns, params, start, inputs)(z * sizes)[0] / sizes
-        found = optx.fixed_point(repeated, optx.FixedPointIteration(rtol=tolerance, atol=tolerance), guess / sizes,
-                                 max_steps=MAX_STEPS, throw=False)
-        return PeriodicSteadyState({**start, **dict(zip(unknowns, found.value * sizes))}, jnp.asarray(1.0),
-                                   found.result == optx.RESULTS.successful, found.stats["num_steps"])
+    value = jnp.asarray(1.0 if trim is None else trim.guess, dtype=float)
 
-    def residual(z, _):
-        trimmed = params if trim is None else trim.apply(params, z[-1])
-        end, result = cycle_map(simulation, unknowns, trimmed, start, inputs)(z[:len(unknowns)] * sizes)
-        change = end / sizes - z[:len(unknowns)]
-        return change if trim is None else jnp.append(change, trim.residual(trimmed, result))
-    z = guess / sizes if trim is None else jnp.append(guess / sizes, 1.0)
-    found = optx.root_find(residual, optx.Chord(rtol=tolerance, atol=tolerance), z, max_steps=MAX_STEPS, throw=False)
-    fixed = found.value[:len(unknowns)] * sizes
-    return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed))},
-                               jnp.asarray(1.0) if trim is None else found.value[-1],
+    def cycle(z, value):
+        trimmed = (params, inputs) if trim is None else trim.apply(params, inputs, value)
+        end, result = cycle_map(simulation, unknowns, trimmed[0], start, trimmed[1])(z * sizes)
+        return end / sizes, trimmed[0], result
+    if method == "fixed-point":
+        def repeated(y, _):
+            end, _, result = cycle(*y)
+            return end, y[1] if trim is None else jnp.asarray(trim.update(y[1], result), dtype=float)
+        found = optx.fixed_point(repeated, optx.FixedPointIteration(rtol=tolerance, atol=tolerance),
+                                 (guess / sizes, value), max_steps=MAX_STEPS, throw=False)
+        fixed, value = found.value
+    else:
+        def residual(z, _):
+            end, trimmed, result = cycle(z[:len(unknowns)], value if trim is None else z[-1])
+            change = end - z[:len(unknowns)]
+            return change if trim is None else jnp.append(change, trim.residual(trimmed, result))
+        z = guess / sizes if trim is None else jnp.append(guess / sizes, value)
+        found = optx.root_find(residual, optx.Chord(rtol=tolerance, atol=tolerance), z, max_steps=MAX_STEPS,
+                               throw=False)
+        fixed, value = found.value[:len(unknowns)], value if trim is None else found.value[-1]
+    return PeriodicSteadyState({**start, **dict(zip(unknowns, fixed * sizes))}, value,
                                found.result == optx.RESULTS.successful, found.stats["num_steps"])
 
 
