@@ -253,26 +253,40 @@ def temperature_k(gas: IdealGas, mass_kg, pressure_pa, volume_m3):
 
 
 # ---- isentropic end temperature (Newton, exact in one step for constant properties) ----------
-# Newton in ln T converges to round-off in 4 steps over 200-3500 K and volume ratios 1/50-50;
-# with constant cp the residual is linear in ln T and one step is exact.
-_NEWTON_STEPS = 8
+#: Newton in ln T converges to round-off in 4 steps over 200-3500 K and volume ratios 1/50-50
+#: (with constant cp the residual is linear in ln T and one step is exact); it is given this many
+_NEWTON_STEPS = 16
+#: and stops where its step and its residual's change are below this (relative and absolute): above
+#: the 6e-9 jump of s°/R where the NASA fits meet (an end state there has no exact root); a step's
+#: error is then far below it (Newton's error squares each step)
+_NEWTON_TOLERANCE = 1e-8
 
 
 def _isentropic(gas: IdealGas, temperature_k, log_ratio, given_volume: bool):
-    """Solve ds = 0 (eq. 2.10) for the end temperature, by Newton's method in ln T.
+    """Solve ds = 0 (eq. 2.10) for the end temperature, by Newton's method in ln T (optimistix; its
+    derivatives by the implicit-function theorem). NaN outside the gas's temperature range.
 
     Volume given: ∫cv/T dT = -R ln(V2/V1); pressure given: ∫cp/T dT = R ln(p2/p1).
     """
+    import optimistix as optx
+
     t1 = _in_range(gas, temperature_k)
     c = 1.0 if given_volume else 0.0  # φ(T) = s°/R - c ln T has slope cp/R - c = (cv or cp)/R
     target = _s0_over_r(gas, t1) - c * jnp.log(t1) + (-log_ratio if given_volume else log_ratio)
     t_low, t_high = max(gas.t_min_k, 1e-6), min(gas.t_max_k, 1e7)
 
-    def step(_, log_t):
+    def residual(log_t, wanted):
         t = jnp.clip(jnp.exp(log_t), t_low, t_high)
-        return log_t - (_s0_over_r(gas, t) - c * jnp.log(t) - target) / (_cp_over_r(gas, t) - c)
-    t2 = jnp.exp(jax.lax.fori_loop(0, 1 if gas.constant_cp else _NEWTON_STEPS, step, jnp.log(t1)))
-    return jnp.where((t2 >= gas.t_min_k) & (t2 <= gas.t_max_k), t2, jnp.nan)
+        return _s0_over_r(gas, t) - c * jnp.log(t) - wanted
+
+    @jnp.vectorize  # each temperature its own scalar solve
+    def solve(start, wanted):
+        found = optx.root_find(residual, optx.Newton(rtol=_NEWTON_TOLERANCE, atol=_NEWTON_TOLERANCE), jnp.log(start), wanted,
+                               max_steps=_NEWTON_STEPS, throw=False)
+        t2 = jnp.exp(found.value)
+        return jnp.where((t2 >= gas.t_min_k) & (t2 <= gas.t_max_k) & (found.result == optx.RESULTS.successful),
+                         t2, jnp.nan)
+    return solve(t1, target)
 
 
 def isentropic_temperature_for_volume_k(gas: IdealGas, temperature_k, volume_ratio):
