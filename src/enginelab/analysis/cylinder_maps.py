@@ -64,8 +64,8 @@ def _ca50_trim(model, p, c, target, steps_per_cycle) -> Trim:
         return params, {**inputs, "cylinder.ignition_rad": ignition}
 
     def ca50_error(result):
-        cycle = cc.recorded_cycle(result, steps_per_cycle)
-        return cc.cycle_kpis(model, p, c, *cycle)["ca50_rad"] - target, cycle[2][-1]
+        angles, history, latches, _ = cc.recorded_cycle(result, steps_per_cycle)
+        return cc.burn_angle_rad(angles, history, 0.5) - target, latches[-1]
 
     def update(ignition, result):
         error, latched = ca50_error(result)

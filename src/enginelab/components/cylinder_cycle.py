@@ -660,6 +660,13 @@ def _internal_energy_j(model: CylinderModel, x):
             + x[_S["burned_kg"]] * gas.sensible_internal_energy_j_kg(burned, t))
 
 
+def burn_angle_rad(angles, history, level_frac):
+    """The angle at which a cycle's burn (its states ``history`` at ``angles``) has burnt
+    ``level_frac`` of the fuel it burns (CA50: 0.5; :func:`~enginelab.physics.combustion.burn_angle_rad`)."""
+    return combustion.burn_angle_rad(angles, history[:, _S["fuel_burned_kg"]] - history[0, _S["fuel_burned_kg"]],
+                                     level_frac)
+
+
 def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angles, history, latches, starts) -> dict:
     """The figures of the last cycle of :func:`run_cycles` (jit- and vmap-able): gross and net IMEP
     (∮p dV / V_h over compression and expansion, and over the whole cycle), PMEP (their difference),
@@ -709,9 +716,7 @@ def cycle_kpis(model: CylinderModel, p: CylinderParams, c: CycleConditions, angl
     friction = (torque.friction_mep_pa(c.speed_rad_s, p.friction_constant_pa, p.friction_linear_pa,
                                        p.friction_quadratic_pa) + p.friction_peak_pressure_ratio * pressure[peak])
     brake = total[_S["work_j"]] / displaced - friction
-    burned = history[:, _S["fuel_burned_kg"]] - history[0, _S["fuel_burned_kg"]]
-    burn_points = {f"ca{round(level * 100)}_rad": combustion.burn_angle_rad(angles, burned, level)
-                   for level in (0.1, 0.5, 0.9)}
+    burn_points = {f"ca{round(level * 100)}_rad": burn_angle_rad(angles, history, level) for level in (0.1, 0.5, 0.9)}
     return {**burn_points,
         "gross_imep_pa": gross / displaced, "net_imep_pa": total[_S["work_j"]] / displaced,
         "fmep_pa": friction, "bmep_pa": brake, "brake_eff": brake * displaced / fuel_heat,
