@@ -67,6 +67,10 @@ def test_a_steady_run_starts_where_the_engine_has_settled():
     run = run_engine(chosen, plan, chosen.params, settle=True)
     assert run.settling.settled and max(run.settling.change.values()) < SETTLED_DRIFT_PER_S
     assert run.settling.after_s in (12.0, 18.0, 24.0) and run.time_s[-1] == pytest.approx(6.0)
+    both = first.replace(signals={name: np.stack([first[name], run[name]]) for name in chosen.signals.values()})
+    batch = drift_per_s(both, chosen.signals, 0.5)  # a batch's drift: each member's own
+    for member, single in enumerate((first, run)):
+        assert {k: v[member] for k, v in batch.items()} == pytest.approx(drift_per_s(single, chosen.signals, 0.5))
     speed = run["crankshaft.speed_rad_s"]
     assert np.ptp(speed) < 1e-3 * speed[-1]  # steady from the start
     assert abs(run.kpis["torque_nm"] - 600.0) < 2e-4 * abs(first.kpis["torque_nm"] - 600.0)

@@ -52,6 +52,15 @@ def test_the_curves_and_the_fuel_map_are_the_engine_presets_steady_running(track
     assert np.all(np.diff(torque, axis=1) >= -1e-9)  # more pedal, never less torque
 
 
+def test_a_steady_map_too_short_to_settle_is_refused_naming_the_point_and_the_drift():
+    """The engine runs' settling rule (each key signal's drift under 1e-4 of its value per second):
+    3 s is too short for the turbo-diesel to settle from its preset's start."""
+    with pytest.raises(ParameterError, match=r"duration_s = 3.0: too short: at 100.0 rad/s and fueling.pedal_frac = "
+                                             r"0.5 the .* still changes by .*% per second"):
+        engine_maps.steady_map(presets.load("turbo-diesel-bf6m1015"), [100.0, 200.0], [0.5, 1.0],
+                               "fueling.pedal_frac", duration_s=3.0)
+
+
 def test_the_pull_reaches_32_km_h_with_its_turbo_lagging_and_the_audit_closes(standard):
     """At launch the boost is low and the smoke limiter holds the torque well under the full-load
     curve (the turbo lag of Luo et al. Figure 7); the energy audit closes within 0.5 %."""

@@ -9,10 +9,9 @@ import numpy as np
 
 from ..errors import ParameterError, Problem
 from ..presets import Preset, on_dynamometer
+from .engine_runs import SETTLED_DRIFT_PER_S, drift_per_s
 
-#: a map point has settled when its torque drifts by less than this over its run's last window, N·m/s
-SETTLED_TORQUE_DRIFT_NM_S = 0.05
-#: the window the drift is measured over, the last of the run, s
+#: the windows a map point's drift is measured over (the last two of its run) and its output step, s
 DRIFT_WINDOW_S = 1.0
 
 
@@ -20,8 +19,11 @@ def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s
                step_s: float = 1e-3):
     """Brake torque and fuel flow of the engine preset ``chosen`` at each speed (rows) and value of
     its pedal input ``pedal`` (columns), each held for ``duration_s`` from the preset's initial
-    state, as an ``xarray.Dataset``. A point whose torque still drifts (by more than
-    :data:`SETTLED_TORQUE_DRIFT_NM_S` over the last :data:`DRIFT_WINDOW_S`) is refused, naming it."""
+    state, as an ``xarray.Dataset``. A point that has not settled by the engine runs' rule (speed,
+    torque and manifold pressure each drifting by less than
+    :data:`~enginelab.analysis.engine_runs.SETTLED_DRIFT_PER_S` of their value per second, from the
+    window before the last :data:`DRIFT_WINDOW_S` to the last: :func:`~enginelab.analysis.
+    engine_runs.drift_per_s`) is refused, naming it."""
     import xarray as xr
 
     from ..core.simulation import Simulation
@@ -37,12 +39,14 @@ def steady_map(chosen: Preset, speeds_rad_s, pedals_frac, pedal: str, duration_s
                                                  "dynamometer.set_speed_rad_s": grid_speed.reshape(-1, 1),
                                                  pedal: grid_pedal.reshape(-1, 1)})
     torque = np.asarray(result[chosen.signals["torque"]])
-    drift = np.abs(torque[:, -1] - torque[:, -2]) / DRIFT_WINDOW_S
-    if (unsettled := drift > SETTLED_TORQUE_DRIFT_NM_S).any():
+    drift = drift_per_s(result, bench.signals, DRIFT_WINDOW_S)
+    if (unsettled := ~(np.maximum.reduce(list(drift.values())) < SETTLED_DRIFT_PER_S)).any():  # NaN: unsettled
         first = int(np.flatnonzero(unsettled)[0])
+        worst = max(drift, key=lambda key: np.nan_to_num(drift[key][first], nan=np.inf))
         raise ParameterError(Problem("duration_s", duration_s, f"too short: at {grid_speed.flat[first]:.1f} rad/s "
-                                     f"and {pedal} = {grid_pedal.flat[first]:g} the torque still drifts by "
-                                     f"{drift[first]:.3g} N·m/s ({int(unsettled.sum())} points unsettled)"))
+                                     f"and {pedal} = {grid_pedal.flat[first]:g} the {worst.replace('_', ' ')} "
+                                     f"still changes by {drift[worst][first]:.2%} per second (settled is under "
+                                     f"{SETTLED_DRIFT_PER_S:.2%}; {int(unsettled.sum())} points unsettled)"))
     shape = grid_speed.shape
     return xr.Dataset({"brake_torque_nm": (("speed_rad_s", "pedal_frac"), torque[:, -1].reshape(shape)),
                        "fuel_flow_kg_s": (("speed_rad_s", "pedal_frac"),

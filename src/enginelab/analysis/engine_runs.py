@@ -91,20 +91,24 @@ def _settled_state(chosen, plan: Scenario, params, window_s: float, simulation,
             return state, Settling(settled, elapsed, change=drift)
 
 
-def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict[str, float]:
+def drift_per_s(result: Result, signals: dict[str, str], window_s: float) -> dict:
     """How fast speed, torque and manifold pressure still change at the end of a run: the change of
     their mean from the window before the last ``window_s`` to the last (the core's rule,
     :func:`~enginelab.core.settling.change_ratio`, over the two means), as a share of their value
-    per second (of at least 1 % of its largest value in the run, for a signal near zero)."""
+    per second (of at least 1 % of its largest value in the run, for a signal near zero). A float
+    each for a run, an array (one per member) for a batch's Result."""
     time_s = np.asarray(result.time_s)
     last = time_s > time_s[-1] - window_s
     before = (time_s > time_s[-1] - 2.0 * window_s) & ~last
-    if not before.any():
-        return {key: math.inf for key in DRIFTING}
     values = {key: np.asarray(result[signals[key]]) for key in DRIFTING}
-    means = {key: np.array([v[before].mean(), v[last].mean()]) for key, v in values.items()}
-    scale = {key: max(abs(means[key][-1]), 0.01 * np.max(np.abs(values[key])), 1e-300) for key in DRIFTING}
-    return {key: float(ratio) / window_s for key, ratio in settling.change_ratio(means, scale).items()}
+    if not before.any():
+        return {key: np.full(v.shape[:-1], math.inf) if v.ndim > 1 else math.inf for key, v in values.items()}
+    means = {key: np.stack([v[..., before].mean(axis=-1), v[..., last].mean(axis=-1)], axis=-1)
+             for key, v in values.items()}
+    scale = {key: np.maximum(np.maximum(np.abs(means[key][..., -1]), 0.01 * np.max(np.abs(values[key]), axis=-1)),
+                             1e-300) for key in DRIFTING}
+    ratios = {key: np.asarray(ratio) / window_s for key, ratio in settling.change_ratio(means, scale).items()}
+    return {key: float(r) if r.ndim == 0 else r for key, r in ratios.items()}
 
 
 def _run_engine(chosen, plan: Scenario, params, window_s: float, simulation, start: dict | None,
