@@ -8,8 +8,9 @@ start of a cycle go to those at the start of the next, by one run of its
 unknowns each scaled by its size, found by shooting with optimistix's chord method (Newton's with
 the Jacobian from forward-mode AD through the cycle, taken once at the guess), or by fixed-point
 iteration (the cycle repeated until it repeats itself: cheaper where the map contracts strongly).
-A :class:`Trim` adds a parameter and a condition on the cycle to the shooting (a fuel that holds a
-delivery pressure). The map's Jacobian at the fixed point gives the Floquet multipliers (how fast
+A :class:`Trim` adds a value (a parameter or an input) and a condition on the cycle: to the
+shooting's unknowns (a fuel that holds a delivery pressure), or to the repeated cycles, moved after
+each by its update as a controller would (an ignition angle that holds CA50). The map's Jacobian at the fixed point gives the Floquet multipliers (how fast
 a disturbance dies from cycle to cycle) and, by the implicit-function theorem, the derivatives of
 the periodic state by the parameters (Aprille & Trick, Proc. IEEE 60, 1972: shooting for periodic
 steady states).
