@@ -10,10 +10,10 @@ the Jacobian from forward-mode AD through the cycle, taken once at the guess), o
 iteration (the cycle repeated until it repeats itself: cheaper where the map contracts strongly).
 A :class:`Trim` adds a value (a parameter or an input) and a condition on the cycle: to the
 shooting's unknowns (a fuel that holds a delivery pressure), or to the repeated cycles, moved after
-each by its update as a controller would (an ignition angle that holds CA50). The map's Jacobian at the fixed point gives the Floquet multipliers (how fast
-a disturbance dies from cycle to cycle) and, by the implicit-function theorem, the derivatives of
-the periodic state by the parameters (Aprille & Trick, Proc. IEEE 60, 1972: shooting for periodic
-steady states).
+each by its update as a controller would (an ignition angle that holds CA50). The map's Jacobian
+at the fixed point gives the Floquet multipliers (how fast a disturbance dies from cycle to cycle)
+and, by the implicit-function theorem, the derivatives of the periodic state by the parameters
+(Aprille & Trick, Proc. IEEE 60, 1972: shooting for periodic steady states).
 
 :func:`periodic_steady_state` is traceable (``jit``, ``vmap``, ``jacfwd`` through it by optimistix's
 implicit derivative); :func:`floquet_multipliers` is its concrete companion.

@@ -281,8 +281,8 @@ def _isentropic(gas: IdealGas, temperature_k, log_ratio, given_volume: bool):
 
     @jnp.vectorize  # each temperature its own scalar solve
     def solve(start, wanted):
-        found = optx.root_find(residual, optx.Newton(rtol=_NEWTON_TOLERANCE, atol=_NEWTON_TOLERANCE), jnp.log(start), wanted,
-                               max_steps=_NEWTON_STEPS, throw=False)
+        newton = optx.Newton(rtol=_NEWTON_TOLERANCE, atol=_NEWTON_TOLERANCE)
+        found = optx.root_find(residual, newton, jnp.log(start), wanted, max_steps=_NEWTON_STEPS, throw=False)
         t2 = jnp.exp(found.value)
         return jnp.where((t2 >= gas.t_min_k) & (t2 <= gas.t_max_k) & (found.result == optx.RESULTS.successful),
                          t2, jnp.nan)
